@@ -1,0 +1,139 @@
+//! The constants of the world and of the rewards (SPEC §1, §3). `Default` is SPEC's value for
+//! every field; a manifest may override any of them.
+
+use serde::{Deserialize, Serialize};
+
+/// Everything that fixes the world's physics, sensing, spawning and rewards.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvConfig {
+    /// Side of the square arena, m (paper §5.1: 800).
+    pub arena: f64,
+    /// Radius R of every obstacle disc, m (paper §5.1: 50).
+    pub obstacle_radius: f64,
+    /// Number of obstacles drawn at a random reset (paper §5.1: 2).
+    pub obstacles: usize,
+    /// UAV mass m, kg (open; SPEC: 10).
+    pub mass: f64,
+    /// Sampling interval Δt, s (open; SPEC: 0.1).
+    pub dt: f64,
+    /// Bound of each thrust component, N (paper §5.1: 400).
+    pub thrust_max: f64,
+    /// Bound of each UAV velocity component, m/s (open; SPEC: 40).
+    pub v_max: f64,
+    /// Sensor range, m (paper §5.1: 200).
+    pub sensor_range: f64,
+    /// Safety distance d_safe to a wall or an obstacle surface, m (open; SPEC: 10).
+    pub safety_distance: f64,
+    /// Target speed, m/s (paper §5.3: 30).
+    pub target_speed: f64,
+    /// Clearance of a randomly spawned UAV from every wall and obstacle surface, m (SPEC: 50).
+    pub spawn_clearance: f64,
+    /// Upper bound of a randomly spawned UAV's initial speed, m/s (SPEC: 5).
+    pub spawn_speed_max: f64,
+    /// Side of a coverage cell, m (SPEC: 10, an 80 × 80 grid).
+    pub cell: f64,
+    /// Search: the per-step cost r_step (Eq. 15; the paper prints "0.1", meant as a cost).
+    pub step_cost: f64,
+    /// Search: the reward ratio p per m² newly covered (Eq. 16: 0.001).
+    pub coverage_ratio: f64,
+    /// Search: the covered fraction that completes the task (paper §4.1: 0.95).
+    pub complete_fraction: f64,
+    /// Search: r_complete (paper §4.1: 300).
+    pub complete_reward: f64,
+    /// Every training task: r_collision (paper: −200).
+    pub collision_reward: f64,
+    /// Tracking and single-stage: the numerator of r_pro = k / (d + 0.5) (Eq. 17: 5).
+    pub proximity_gain: f64,
+    /// Single-stage: r_search, paid once on the first step the target is sensed (Eq. 20: 100).
+    pub find_reward: f64,
+}
+
+impl Default for EnvConfig {
+    fn default() -> Self {
+        Self {
+            arena: 800.0,
+            obstacle_radius: 50.0,
+            obstacles: 2,
+            mass: 10.0,
+            dt: 0.1,
+            thrust_max: 400.0,
+            v_max: 40.0,
+            sensor_range: 200.0,
+            safety_distance: 10.0,
+            target_speed: 30.0,
+            spawn_clearance: 50.0,
+            spawn_speed_max: 5.0,
+            cell: 10.0,
+            step_cost: 0.1,
+            coverage_ratio: 0.001,
+            complete_fraction: 0.95,
+            complete_reward: 300.0,
+            collision_reward: -200.0,
+            proximity_gain: 5.0,
+            find_reward: 100.0,
+        }
+    }
+}
+
+impl EnvConfig {
+    /// Cells per side of the coverage grid.
+    pub fn grid_side(&self) -> usize {
+        (self.arena / self.cell).round() as usize
+    }
+
+    /// Checks that the numbers describe a world this simulator can run; the error names the
+    /// field. The coverage grid keeps a row in one 128-bit word, so at most 128 cells a side.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        let positive = [
+            ("arena", self.arena),
+            ("obstacle_radius", self.obstacle_radius),
+            ("mass", self.mass),
+            ("dt", self.dt),
+            ("thrust_max", self.thrust_max),
+            ("v_max", self.v_max),
+            ("sensor_range", self.sensor_range),
+            ("cell", self.cell),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((field, format!("must be a finite number > 0, got {value}")));
+            }
+        }
+        let non_negative = [
+            ("safety_distance", self.safety_distance),
+            ("target_speed", self.target_speed),
+            ("spawn_clearance", self.spawn_clearance),
+            ("spawn_speed_max", self.spawn_speed_max),
+        ];
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err((field, format!("must be a finite number >= 0, got {value}")));
+            }
+        }
+        let side = self.arena / self.cell;
+        if (side - side.round()).abs() > 1e-9 || !(1.0..=128.0).contains(&side.round()) {
+            return Err((
+                "cell",
+                format!("arena / cell must be a whole number from 1 to 128, got {side}"),
+            ));
+        }
+        if !(self.complete_fraction > 0.0 && self.complete_fraction <= 1.0) {
+            return Err(("complete_fraction", "must be in (0, 1]".to_string()));
+        }
+        let rewards = [
+            ("step_cost", self.step_cost),
+            ("coverage_ratio", self.coverage_ratio),
+            ("complete_reward", self.complete_reward),
+            ("collision_reward", self.collision_reward),
+            ("proximity_gain", self.proximity_gain),
+            ("find_reward", self.find_reward),
+        ];
+        for (field, value) in rewards {
+            if !value.is_finite() {
+                return Err((field, format!("must be finite, got {value}")));
+            }
+        }
+        Ok(())
+    }
+}

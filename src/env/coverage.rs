@@ -1,0 +1,148 @@
+//! The coverage grid (SPEC §3): square cells of `cell` metres; a cell is covered once its centre
+//! has been within the sensor range of the UAV. Each grid row is one 128-bit word, so marking the
+//! sensor disc costs one interval mask per row it spans, not one test per cell.
+
+use super::geometry::Vec2;
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Coverage {
+    rows: Vec<u128>,
+    covered: u32,
+    side: usize,
+    cell_bits: u64,
+}
+
+impl Coverage {
+    /// An empty grid of `side` × `side` cells (`side` ≤ 128).
+    pub fn new(side: usize, cell: f64) -> Self {
+        assert!(
+            (1..=128).contains(&side),
+            "grid side {side} outside 1..=128"
+        );
+        Self {
+            rows: vec![0; side],
+            covered: 0,
+            side,
+            cell_bits: cell.to_bits(),
+        }
+    }
+
+    pub fn clear(&mut self) {
+        self.rows.iter_mut().for_each(|r| *r = 0);
+        self.covered = 0;
+    }
+
+    fn cell(&self) -> f64 {
+        f64::from_bits(self.cell_bits)
+    }
+
+    /// Marks every cell whose centre is within `range` of `p`; returns how many were new.
+    pub fn mark(&mut self, p: Vec2, range: f64) -> u32 {
+        let cell = self.cell();
+        let last = self.side as i64 - 1;
+        let r2 = range * range;
+        // Row j's centre is at (j + ½)·cell.
+        let j_lo = (((p.y - range) / cell - 0.5).ceil() as i64).max(0);
+        let j_hi = (((p.y + range) / cell - 0.5).floor() as i64).min(last);
+        let mut new = 0;
+        for j in j_lo..=j_hi {
+            let dy = (j as f64 + 0.5) * cell - p.y;
+            let h2 = r2 - dy * dy;
+            if h2 < 0.0 {
+                continue;
+            }
+            let h = h2.sqrt();
+            let i_lo = (((p.x - h) / cell - 0.5).ceil() as i64).max(0);
+            let i_hi = (((p.x + h) / cell - 0.5).floor() as i64).min(last);
+            if i_lo > i_hi {
+                continue;
+            }
+            let mask = (u128::MAX >> (127 - i_hi)) & (u128::MAX << i_lo);
+            let row = &mut self.rows[j as usize];
+            new += (mask & !*row).count_ones();
+            *row |= mask;
+        }
+        self.covered += new;
+        new
+    }
+
+    /// Cells covered so far.
+    pub fn covered(&self) -> u32 {
+        self.covered
+    }
+
+    /// Covered fraction of the grid, in [0, 1].
+    pub fn fraction(&self) -> f64 {
+        f64::from(self.covered) / (self.side * self.side) as f64
+    }
+
+    /// Whether the cell in column `i`, row `j` is covered.
+    pub fn is_covered(&self, i: usize, j: usize) -> bool {
+        self.rows[j] >> i & 1 == 1
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Marks by testing every cell centre: the definition the word-per-row form must equal.
+    fn brute_force(points: &[Vec2], range: f64) -> Vec<bool> {
+        let mut grid = vec![false; 80 * 80];
+        for p in points {
+            for j in 0..80 {
+                for i in 0..80 {
+                    let c = Vec2::new((i as f64 + 0.5) * 10.0, (j as f64 + 0.5) * 10.0);
+                    if (c - *p).norm() <= range {
+                        grid[j * 80 + i] = true;
+                    }
+                }
+            }
+        }
+        grid
+    }
+
+    #[test]
+    fn marks_exactly_the_cells_whose_centres_are_in_range() {
+        let points = [
+            Vec2::new(400.0, 400.0),
+            Vec2::new(12.3, 787.0),
+            Vec2::new(405.0, 400.0),
+            Vec2::new(799.9, 0.1),
+        ];
+        let mut cov = Coverage::new(80, 10.0);
+        let mut total = 0;
+        for p in points {
+            total += cov.mark(p, 200.0);
+        }
+        let expected = brute_force(&points, 200.0);
+        for j in 0..80 {
+            for i in 0..80 {
+                assert_eq!(
+                    cov.is_covered(i, j),
+                    expected[j * 80 + i],
+                    "cell ({i}, {j})"
+                );
+            }
+        }
+        assert_eq!(total as usize, expected.iter().filter(|&&c| c).count());
+        assert_eq!(cov.covered(), total);
+    }
+
+    #[test]
+    fn increments_count_only_new_cells() {
+        let mut cov = Coverage::new(80, 10.0);
+        let first = cov.mark(Vec2::new(400.0, 400.0), 200.0);
+        let disc = brute_force(&[Vec2::new(400.0, 400.0)], 200.0);
+        assert_eq!(first as usize, disc.iter().filter(|&&c| c).count());
+        assert_eq!(
+            cov.mark(Vec2::new(400.0, 400.0), 200.0),
+            0,
+            "same place, nothing new"
+        );
+        // Moving 10 m right uncovers one new cell per row the disc spans, near its right edge.
+        let step = cov.mark(Vec2::new(410.0, 400.0), 200.0);
+        assert!(step > 30 && step < 45, "{step}");
+        assert!((cov.fraction() - f64::from(first + step) / 6400.0).abs() < 1e-12);
+    }
+}

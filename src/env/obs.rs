@@ -1,0 +1,93 @@
+//! Observation encodings (Eq. 2, Eq. 13, Table 1; SPEC §2). Every entry lies in [−1, 1] or
+//! [0, 1]; offsets keep their sign and are scaled by the sensor range.
+
+use super::config::EnvConfig;
+use super::geometry::Vec2;
+
+/// Length of the search-stage state [p_UAV, v_UAV, d_obs] (Eq. 13).
+pub const SEARCH_DIM: usize = 6;
+/// Length of the tracking and single-stage state [p_UAV, v_UAV, d_target, v_target, d_obs] (Eq. 2).
+pub const TRACKING_DIM: usize = 10;
+
+/// Both stage states of one world at one instant, so that a controller can switch per step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Observation {
+    /// [p_UAV, v_UAV, d_obs], sensor-limited.
+    pub search: [f32; SEARCH_DIM],
+    /// [p_UAV, v_UAV, d_target, v_target, d_obs]; under full perception (tracking training) the
+    /// target and the nearest obstacle are read at any range, otherwise only within the sensor.
+    pub tracking: [f32; TRACKING_DIM],
+    /// The target is within the sensor range (the two-stage controller's switch, Figure 4).
+    pub target_sensed: bool,
+}
+
+/// p_UAV: 2p/L − 1 per axis, in [−1, 1].
+pub fn position(p: Vec2, cfg: &EnvConfig) -> [f32; 2] {
+    [
+        (2.0 * p.x / cfg.arena - 1.0) as f32,
+        (2.0 * p.y / cfg.arena - 1.0) as f32,
+    ]
+}
+
+/// v_UAV: v / v_max per axis, in [−1, 1].
+pub fn velocity(v: Vec2, cfg: &EnvConfig) -> [f32; 2] {
+    [(v.x / cfg.v_max) as f32, (v.y / cfg.v_max) as f32]
+}
+
+/// d_target and d_obs: (clip(Δ/range, −1, 1) + 1)/2 per axis, in [0, 1]; nothing sensed: (1, 1).
+pub fn offset(delta: Option<Vec2>, cfg: &EnvConfig) -> [f32; 2] {
+    match delta {
+        None => [1.0, 1.0],
+        Some(d) => {
+            let enc = |x: f64| (((x / cfg.sensor_range).clamp(-1.0, 1.0) + 1.0) / 2.0) as f32;
+            [enc(d.x), enc(d.y)]
+        }
+    }
+}
+
+/// v_target: (v/v_max + 1)/2 per axis, in [0, 1]; nothing sensed: (0, 0).
+pub fn target_velocity(v: Option<Vec2>, cfg: &EnvConfig) -> [f32; 2] {
+    match v {
+        None => [0.0, 0.0],
+        Some(v) => [
+            ((v.x / cfg.v_max + 1.0) / 2.0) as f32,
+            ((v.y / cfg.v_max + 1.0) / 2.0) as f32,
+        ],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn encodings_match_table_1_and_spec_2() {
+        let cfg = EnvConfig::default();
+        assert_eq!(position(Vec2::new(0.0, 800.0), &cfg), [-1.0, 1.0]);
+        assert_eq!(position(Vec2::new(200.0, 400.0), &cfg), [-0.5, 0.0]);
+        assert_eq!(velocity(Vec2::new(-40.0, 10.0), &cfg), [-1.0, 0.25]);
+        // A target 100 m to the left and 50 m above reads (0.25, 0.625).
+        assert_eq!(offset(Some(Vec2::new(-100.0, 50.0)), &cfg), [0.25, 0.625]);
+        // Beyond the range an axis saturates (full perception).
+        assert_eq!(offset(Some(Vec2::new(500.0, -300.0)), &cfg), [1.0, 0.0]);
+        assert_eq!(
+            target_velocity(Some(Vec2::new(30.0, -20.0)), &cfg),
+            [0.875, 0.25]
+        );
+    }
+
+    #[test]
+    fn sentinels_are_the_papers() {
+        let cfg = EnvConfig::default();
+        assert_eq!(
+            offset(None, &cfg),
+            [1.0, 1.0],
+            "distance 1 when nothing is sensed"
+        );
+        assert_eq!(
+            target_velocity(None, &cfg),
+            [0.0, 0.0],
+            "velocity 0 when nothing is sensed"
+        );
+    }
+}

@@ -1,0 +1,6 @@
+//! `repro`: a deterministic reproduction of Liu, Wei & Liu, "A Two-Stage Target Search and
+//! Tracking Method for UAV Based on Deep Reinforcement Learning", Drones 2024, 8, 544.
+//! See ARCHITECTURE.md for the code map.
+
+pub mod env;
+pub mod rng;
