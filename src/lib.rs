@@ -3,4 +3,10 @@
 //! See ARCHITECTURE.md for the code map.
 
 pub mod env;
+pub mod eval;
+pub mod io;
+pub mod policy;
 pub mod rng;
+pub mod rollout;
+pub mod scenario;
+pub mod scripted;

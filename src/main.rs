@@ -1,1 +1,214 @@
-fn main() {}
+//! The `repro` command line: parses arguments, calls the library, prints the error chain.
+
+use std::error::Error;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
+use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::policy::PolicySpec;
+use repro::rollout::{rollout, trace_csv};
+use repro::scenario::Scenario;
+
+#[derive(Parser)]
+#[command(
+    name = "repro",
+    version,
+    about = "Reproduce Drones 2024, 8, 544 deterministically"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one episode and write its trace as CSV.
+    Rollout {
+        /// A scenario file fixing the start (task, UAV, target, obstacles).
+        #[arg(long, conflicts_with_all = ["task", "episode"])]
+        scenario: Option<PathBuf>,
+        /// Without a scenario: the task of a random start.
+        #[arg(long, value_parser = parse_task, required_unless_present = "scenario")]
+        task: Option<Task>,
+        /// Without a scenario: which random start (episode index under --seed).
+        #[arg(long)]
+        episode: Option<u64>,
+        /// zero, random, pursuit, lawnmower, two_stage_scripted, or a CSV of thrusts
+        /// (header `force_x,force_y`, N).
+        #[arg(long, value_parser = PolicySpec::parse)]
+        policy: PolicySpec,
+        /// Seed of the random start and of the random policy.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Where the trace goes.
+        #[arg(long)]
+        trace: PathBuf,
+    },
+    /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
+    Evaluate {
+        #[arg(long, value_parser = parse_task)]
+        task: Task,
+        #[arg(long, value_parser = PolicySpec::parse)]
+        policy: PolicySpec,
+        #[arg(long, default_value_t = 1000)]
+        episodes: u64,
+        /// The evaluation seed: it fixes the episodes.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        #[arg(long, default_value_t = 2)]
+        threads: usize,
+        /// Worlds stepped together per thread.
+        #[arg(long, default_value_t = 256)]
+        batch: usize,
+        /// Write the metrics as YAML here.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn parse_task(s: &str) -> Result<Task, String> {
+    Task::ALL
+        .into_iter()
+        .find(|t| t.name() == s)
+        .ok_or_else(|| {
+            format!("unknown task `{s}`: expected search, tracking, single_stage or whole_period")
+        })
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprint!("error: {e}");
+            let mut source = e.source();
+            while let Some(s) = source {
+                eprint!(": {s}");
+                source = s.source();
+            }
+            eprintln!();
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
+    let cfg = EnvConfig::default();
+    match cli.command {
+        Command::Rollout {
+            scenario,
+            task,
+            episode,
+            policy,
+            seed,
+            trace,
+        } => {
+            let (mut env, episode) = match scenario {
+                Some(path) => {
+                    let s = Scenario::load(&path, &cfg)?;
+                    let mut env = Env::new(s.task, cfg, s.max_steps);
+                    env.reset_to(&s.start);
+                    (env, 0)
+                }
+                None => {
+                    let task = task.expect("clap requires --task without --scenario");
+                    let episode = episode.unwrap_or(0);
+                    let mut env = Env::new(task, cfg, task.default_max_steps());
+                    EpisodeStarts::new(seed).reset(&mut env, episode)?;
+                    (env, episode)
+                }
+            };
+            let rows = rollout(&mut env, episode, policy.build(&cfg, seed).as_mut());
+            repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
+                .map_err(|e| format!("{}: {e}", trace.display()))?;
+            let last = rows.last().expect("a trace has its start row");
+            let obstacles: Vec<String> = env
+                .world()
+                .obstacles
+                .iter()
+                .map(|c| format!("({:.1}, {:.1})", c.x, c.y))
+                .collect();
+            eprintln!(
+                "{} steps, return {:.2}, coverage {:.1} %, collided {}, obstacles [{}]: {}",
+                last.step,
+                rows.iter().map(|r| r.reward).sum::<f64>(),
+                100.0 * last.coverage,
+                last.collided,
+                obstacles.join(", "),
+                trace.display()
+            );
+        }
+        Command::Evaluate {
+            task,
+            policy,
+            episodes,
+            seed,
+            threads,
+            batch,
+            out,
+        } => {
+            let spec = EvalSpec {
+                task,
+                cfg,
+                max_steps: task.default_max_steps(),
+                seed,
+                episodes,
+                threads,
+                batch,
+            };
+            let started = std::time::Instant::now();
+            let records = evaluate(&spec, &|| policy.build(&cfg, seed))?;
+            let m = Metrics::of(&records);
+            print_metrics(task, &m);
+            eprintln!(
+                "{episodes} episodes in {:.2} s",
+                started.elapsed().as_secs_f64()
+            );
+            if let Some(out) = out {
+                let yaml = serde_yaml::to_string(&m)?;
+                repro::io::write_atomic(&out, yaml.as_bytes())
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn print_metrics(task: Task, m: &Metrics) {
+    let pct = |r: &repro::eval::Rate| {
+        format!(
+            "{} of {} = {:.2} % [{:.2}, {:.2}]",
+            r.count,
+            r.of,
+            100.0 * r.rate,
+            100.0 * r.low,
+            100.0 * r.high
+        )
+    };
+    println!("task            {}", task.name());
+    println!("collisions      {}", pct(&m.collisions));
+    match task {
+        Task::Search => println!("coverage        {:.2} %", 100.0 * m.coverage),
+        Task::Tracking | Task::SingleStage => {
+            println!("tracking        {}", pct(&m.tracking_success))
+        }
+        Task::WholePeriod => {}
+    }
+    if matches!(task, Task::SingleStage | Task::WholePeriod) {
+        let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+        println!(
+            "found           {}, mean step {}",
+            pct(&m.found),
+            opt(m.mean_steps_to_find)
+        );
+        println!(
+            "tracked         {}, mean step {}",
+            pct(&m.tracked),
+            opt(m.mean_steps_to_track)
+        );
+    }
+    println!("mean return     {:.2}", m.mean_return);
+    println!("mean length     {:.1}", m.mean_steps);
+}

@@ -128,11 +128,11 @@ impl VecEnv {
         mut on_step: impl FnMut(u64, &StepOutcome, &Env),
     ) -> Result<(), SpawnError> {
         assert_eq!(thrust.len(), self.envs.len(), "one thrust row per slot");
-        for slot in 0..self.envs.len() {
+        for (slot, &force) in thrust.iter().enumerate() {
             let Some(episode) = self.contexts[slot].episode else {
                 continue;
             };
-            let outcome = self.envs[slot].step(thrust[slot]);
+            let outcome = self.envs[slot].step(force);
             self.contexts[slot].step += 1;
             on_step(episode, &outcome, &self.envs[slot]);
             if outcome.done() {

@@ -1,0 +1,336 @@
+//! Evaluation (SPEC §5): a policy over N seeded episodes on the vectorized simulator, split
+//! across threads by episode index. Every policy evaluated with one evaluation seed sees the same
+//! episodes; the records are sorted by episode, so the result does not depend on the number of
+//! threads or worlds per thread.
+
+use serde::{Deserialize, Serialize};
+
+use crate::env::{EnvConfig, Observation, SpawnError, StepOutcome, Task, VecEnv};
+use crate::policy::Policy;
+
+/// Tracking counts as close within this distance, m (SPEC §5: 20).
+pub const TRACK_DISTANCE: f64 = 20.0;
+/// Tracking success: close at each of the episode's last this-many steps (SPEC §5: 50).
+pub const SUCCESS_WINDOW: u32 = 50;
+/// Steps to track: the first step from which the target stays close this long (SPEC §5: 10).
+pub const TRACK_WINDOW: u32 = 10;
+
+/// What one evaluation episode did.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EpisodeRecord {
+    pub episode: u64,
+    pub steps: u32,
+    #[serde(rename = "return")]
+    pub episode_return: f64,
+    pub collided: bool,
+    /// Covered fraction at the end.
+    pub coverage: f64,
+    /// No collision and within 20 m at each of the last 50 steps.
+    pub tracked: bool,
+    /// First step (counting actions from 1) at which the target is sensed.
+    pub steps_to_find: Option<u32>,
+    /// First step from which the target stays within 20 m for 10 consecutive steps.
+    pub steps_to_track: Option<u32>,
+}
+
+impl EpisodeRecord {
+    fn new(episode: u64) -> Self {
+        Self {
+            episode,
+            steps: 0,
+            episode_return: 0.0,
+            collided: false,
+            coverage: 0.0,
+            tracked: false,
+            steps_to_find: None,
+            steps_to_track: None,
+        }
+    }
+}
+
+/// Accumulates one episode's record step by step.
+#[derive(Clone, Debug)]
+struct Tally {
+    record: EpisodeRecord,
+    /// Consecutive steps so far within `TRACK_DISTANCE`.
+    close_run: u32,
+}
+
+impl Tally {
+    fn new(episode: u64) -> Self {
+        Self {
+            record: EpisodeRecord::new(episode),
+            close_run: 0,
+        }
+    }
+
+    fn add(&mut self, out: &StepOutcome) {
+        let r = &mut self.record;
+        r.steps += 1;
+        r.episode_return += out.reward;
+        r.collided |= out.collided;
+        r.coverage = out.coverage;
+        if out.target_sensed && r.steps_to_find.is_none() {
+            r.steps_to_find = Some(r.steps);
+        }
+        self.close_run = if out.target_distance <= TRACK_DISTANCE {
+            self.close_run + 1
+        } else {
+            0
+        };
+        if self.close_run == TRACK_WINDOW && r.steps_to_track.is_none() {
+            r.steps_to_track = Some(r.steps + 1 - TRACK_WINDOW);
+        }
+        if out.done() {
+            r.tracked = !r.collided && self.close_run >= SUCCESS_WINDOW;
+        }
+    }
+}
+
+/// What to evaluate on.
+#[derive(Clone, Copy, Debug)]
+pub struct EvalSpec {
+    pub task: Task,
+    pub cfg: EnvConfig,
+    pub max_steps: u32,
+    /// The evaluation seed: it fixes the episodes, independent of any training seed.
+    pub seed: u64,
+    pub episodes: u64,
+    pub threads: usize,
+    /// Worlds stepped together per thread (the batch of a policy forward).
+    pub batch: usize,
+}
+
+/// Runs `spec.episodes` episodes; `make_policy` builds one policy per thread.
+pub fn evaluate(
+    spec: &EvalSpec,
+    make_policy: &(dyn Fn() -> Box<dyn Policy> + Sync),
+) -> Result<Vec<EpisodeRecord>, SpawnError> {
+    let threads = spec.threads.max(1) as u64;
+    let per = spec.episodes.div_ceil(threads);
+    let ranges: Vec<_> = (0..threads)
+        .map(|t| (t * per).min(spec.episodes)..((t + 1) * per).min(spec.episodes))
+        .filter(|r| !r.is_empty())
+        .collect();
+    let mut parts = std::thread::scope(|s| {
+        let handles: Vec<_> = ranges
+            .into_iter()
+            .map(|range| {
+                s.spawn(move || {
+                    let mut policy = make_policy();
+                    run_range(spec, range, policy.as_mut())
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("evaluation thread panicked"))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let mut records: Vec<EpisodeRecord> = parts.drain(..).flatten().collect();
+    records.sort_by_key(|r| r.episode);
+    Ok(records)
+}
+
+fn run_range(
+    spec: &EvalSpec,
+    range: std::ops::Range<u64>,
+    policy: &mut dyn Policy,
+) -> Result<Vec<EpisodeRecord>, SpawnError> {
+    let slots = spec.batch.clamp(1, (range.end - range.start) as usize);
+    let first = range.start;
+    let mut venv = VecEnv::new(
+        spec.task,
+        spec.cfg,
+        spec.max_steps,
+        spec.seed,
+        range.clone(),
+        slots,
+    )?;
+    let mut tallies: Vec<Option<Tally>> = vec![None; (range.end - first) as usize];
+    let mut records = Vec::with_capacity(tallies.len());
+    let mut obs = vec![Observation::default(); slots];
+    let mut thrust = vec![[0.0; 2]; slots];
+    while !venv.finished() {
+        venv.observe(&mut obs);
+        policy.act(venv.contexts(), &obs, &mut thrust);
+        venv.step(&thrust, |episode, out, _| {
+            let slot = &mut tallies[(episode - first) as usize];
+            let tally = slot.get_or_insert_with(|| Tally::new(episode));
+            tally.add(out);
+            if out.done() {
+                records.push(slot.take().map(|t| t.record).expect("tally"));
+            }
+        })?;
+    }
+    Ok(records)
+}
+
+/// A rate over episodes with its Wilson 95 % interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rate {
+    pub count: u64,
+    pub of: u64,
+    pub rate: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+impl Rate {
+    /// Wilson score interval at z = 1.96.
+    pub fn wilson(count: u64, of: u64) -> Self {
+        if of == 0 {
+            return Self {
+                count,
+                of,
+                rate: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            };
+        }
+        let z = 1.959_963_984_540_054_f64;
+        let n = of as f64;
+        let p = count as f64 / n;
+        let denom = 1.0 + z * z / n;
+        let centre = (p + z * z / (2.0 * n)) / denom;
+        let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
+        Self {
+            count,
+            of,
+            rate: p,
+            // Exact at the ends, where rounding would leave a hair off 0 or 1.
+            low: if count == 0 { 0.0 } else { centre - half },
+            high: if count == of { 1.0 } else { centre + half },
+        }
+    }
+}
+
+/// The SPEC §5 metrics of a set of episodes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Metrics {
+    pub episodes: u64,
+    /// Episodes ending in collision (Tables 4, 6, 7).
+    pub collisions: Rate,
+    /// Mean final covered fraction (Table 4).
+    pub coverage: f64,
+    /// No collision and within 20 m over the last 50 steps (Table 6).
+    pub tracking_success: Rate,
+    /// Episodes in which the target was sensed at all, and the mean step of first detection
+    /// over those (Table 7).
+    pub found: Rate,
+    pub mean_steps_to_find: Option<f64>,
+    /// Episodes in which the UAV came within 20 m for 10 steps, and the mean first such step
+    /// over those (Table 7).
+    pub tracked: Rate,
+    pub mean_steps_to_track: Option<f64>,
+    pub mean_return: f64,
+    pub mean_steps: f64,
+}
+
+fn mean(xs: impl Iterator<Item = f64>) -> Option<f64> {
+    let (n, sum) = xs.fold((0u64, 0.0), |(n, s), x| (n + 1, s + x));
+    (n > 0).then(|| sum / n as f64)
+}
+
+impl Metrics {
+    pub fn of(records: &[EpisodeRecord]) -> Self {
+        let n = records.len() as u64;
+        let count =
+            |f: &dyn Fn(&EpisodeRecord) -> bool| records.iter().filter(|r| f(r)).count() as u64;
+        let find = records.iter().filter_map(|r| r.steps_to_find);
+        let track = records.iter().filter_map(|r| r.steps_to_track);
+        Self {
+            episodes: n,
+            collisions: Rate::wilson(count(&|r| r.collided), n),
+            coverage: mean(records.iter().map(|r| r.coverage)).unwrap_or(f64::NAN),
+            tracking_success: Rate::wilson(count(&|r| r.tracked), n),
+            found: Rate::wilson(count(&|r| r.steps_to_find.is_some()), n),
+            mean_steps_to_find: mean(find.map(f64::from)),
+            tracked: Rate::wilson(count(&|r| r.steps_to_track.is_some()), n),
+            mean_steps_to_track: mean(track.map(f64::from)),
+            mean_return: mean(records.iter().map(|r| r.episode_return)).unwrap_or(f64::NAN),
+            mean_steps: mean(records.iter().map(|r| f64::from(r.steps))).unwrap_or(f64::NAN),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::policy::Random;
+
+    #[test]
+    fn wilson_matches_worked_values() {
+        // 189 of 10 000 (Table 6, DDPG-3C): p = 1.89 %, interval ≈ [1.64 %, 2.18 %].
+        let r = Rate::wilson(189, 10_000);
+        assert!((r.rate - 0.0189).abs() < 1e-12);
+        assert!(
+            (r.low - 0.01640).abs() < 5e-5 && (r.high - 0.02177).abs() < 5e-5,
+            "{r:?}"
+        );
+        let zero = Rate::wilson(0, 100);
+        assert_eq!(zero.low, 0.0);
+        assert!((zero.high - 0.0370).abs() < 1e-3);
+    }
+
+    #[test]
+    fn tally_finds_tracks_and_succeeds() {
+        let out = |d: f64, done: bool| StepOutcome {
+            force: [0.0; 2],
+            reward: 1.0,
+            terminated: false,
+            truncated: done,
+            collided: false,
+            target_sensed: d <= 200.0,
+            target_distance: d,
+            coverage: 0.5,
+        };
+        let mut t = Tally::new(3);
+        // Steps 1–4 far, 5 sensed, 6–7 near, 8 away, then near from step 9 to the end (60).
+        for step in 1..=60 {
+            let d = match step {
+                1..=4 => 300.0,
+                5 => 150.0,
+                6 | 7 => 10.0,
+                8 => 30.0,
+                _ => 5.0,
+            };
+            t.add(&out(d, step == 60));
+        }
+        let r = t.record;
+        assert_eq!(r.steps_to_find, Some(5));
+        assert_eq!(r.steps_to_track, Some(9));
+        assert!(r.tracked, "close over the last 50 steps");
+        assert_eq!(r.steps, 60);
+        assert_eq!(r.episode_return, 60.0);
+    }
+
+    #[test]
+    fn records_do_not_depend_on_threads_or_batch() {
+        let base = EvalSpec {
+            task: Task::Tracking,
+            cfg: EnvConfig::default(),
+            max_steps: 60,
+            seed: 3,
+            episodes: 23,
+            threads: 1,
+            batch: 1,
+        };
+        let make = || Box::new(Random::new(1, 400.0)) as Box<dyn Policy>;
+        let one = evaluate(&base, &make).unwrap();
+        assert_eq!(one.len(), 23);
+        assert!(one.iter().enumerate().all(|(i, r)| r.episode == i as u64));
+        for (threads, batch) in [(2, 1), (1, 7), (2, 64)] {
+            let other = evaluate(
+                &EvalSpec {
+                    threads,
+                    batch,
+                    ..base
+                },
+                &make,
+            )
+            .unwrap();
+            assert_eq!(one, other, "threads {threads}, batch {batch}");
+        }
+    }
+}
