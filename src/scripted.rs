@@ -347,3 +347,75 @@ impl Policy for Lawnmower {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Task;
+    use crate::eval::{evaluate, EvalSpec, Metrics};
+    use crate::policy::PolicySpec;
+
+    fn metrics(task: Task, policy: &str, episodes: u64) -> Metrics {
+        let cfg = EnvConfig::default();
+        let spec = EvalSpec {
+            task,
+            cfg,
+            max_steps: task.default_max_steps(),
+            seed: 0,
+            episodes,
+            threads: 2,
+            batch: 64,
+        };
+        let policy = PolicySpec::parse(policy).unwrap();
+        Metrics::of(&evaluate(&spec, &|| policy.build(&cfg, 0)).unwrap())
+    }
+
+    /// The world is trackable and coverable: a plain controller reaches the bars of issue 7
+    /// (collisions under 5 %, tracking success over 90 %, coverage over 85 %).
+    #[test]
+    fn scripted_controllers_reach_the_yardstick() {
+        let pursuit = metrics(Task::Tracking, "pursuit", 1000);
+        assert!(pursuit.collisions.rate < 0.05, "{pursuit:?}");
+        assert!(pursuit.tracking_success.rate > 0.90, "{pursuit:?}");
+        let lawnmower = metrics(Task::Search, "lawnmower", 1000);
+        assert!(lawnmower.collisions.rate < 0.05, "{lawnmower:?}");
+        assert!(lawnmower.coverage > 0.85, "{lawnmower:?}");
+        let two_stage = metrics(Task::WholePeriod, "two_stage_scripted", 400);
+        assert!(
+            two_stage.found.rate > 0.8 && two_stage.tracked.rate > 0.8,
+            "{two_stage:?}"
+        );
+    }
+
+    #[test]
+    fn decoder_inverts_the_encodings() {
+        let cfg = EnvConfig::default();
+        let dec = Decoder { cfg };
+        let p = dec.position(&[-0.5, 0.25]);
+        assert_eq!(p, Vec2::new(200.0, 500.0));
+        assert_eq!(dec.offset(&[1.0, 1.0]), None);
+        assert_eq!(dec.offset(&[0.25, 0.5]), Some(Vec2::new(-100.0, 0.0)));
+        assert_eq!(dec.target_velocity(&[0.875, 0.5]), Vec2::new(30.0, 0.0));
+        // A wall reading from (30, 500) is the foot of the perpendicular on x = 0.
+        assert!(dec.is_wall(Vec2::new(-30.0, 0.0), Vec2::new(30.0, 500.0)));
+        assert!(!dec.is_wall(Vec2::new(-30.0, 0.0), Vec2::new(300.0, 500.0)));
+    }
+
+    #[test]
+    fn guard_brakes_before_a_wall() {
+        let dec = Decoder {
+            cfg: EnvConfig::default(),
+        };
+        // 20 m from the right wall, asked for +40 m/s: the guard allows at most
+        // √(2·20·(20 − 16)) − 2 ≈ 10.6 m/s towards it.
+        let p = Vec2::new(780.0, 400.0);
+        let v = dec.guard(Vec2::new(40.0, 0.0), p, Vec2::ZERO, None, None, false);
+        assert!(
+            (v.x - ((2.0f64 * 20.0 * 4.0).sqrt() - 2.0)).abs() < 1e-9,
+            "{v:?}"
+        );
+        // Away from the wall it is not limited.
+        let v = dec.guard(Vec2::new(-40.0, 0.0), p, Vec2::ZERO, None, None, false);
+        assert_eq!(v.x, -40.0);
+    }
+}

@@ -4,9 +4,11 @@
 
 use super::geometry::Vec2;
 
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug)]
 pub struct Coverage {
     rows: Vec<u128>,
+    /// Scratch: the disc's half-width on each row it spans, in cells.
+    half: Vec<f64>,
     covered: u32,
     side: usize,
     cell_bits: u64,
@@ -21,6 +23,7 @@ impl Coverage {
         );
         Self {
             rows: vec![0; side],
+            half: vec![0.0; side],
             covered: 0,
             side,
             cell_bits: cell.to_bits(),
@@ -37,24 +40,55 @@ impl Coverage {
     }
 
     /// Marks every cell whose centre is within `range` of `p`; returns how many were new.
+    ///
+    /// Works in cell units with cell (i, j)'s centre at (i, j): per row the covered cells are the
+    /// interval |i − x| ≤ √(r² − (j − y)²), one mask. Rounding is done by integer conversion,
+    /// which is much faster than `f64::floor` / `ceil` without SSE4.1 (the hot spot of the
+    /// simulator).
     pub fn mark(&mut self, p: Vec2, range: f64) -> u32 {
-        let cell = self.cell();
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("popcnt") {
+            // SAFETY: the CPU has the instructions `mark_popcnt` is compiled for.
+            return unsafe { self.mark_popcnt(p, range) };
+        }
+        self.mark_any(p, range)
+    }
+
+    /// `mark_any` compiled with the POPCNT instruction; the same result bit for bit.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "popcnt")]
+    unsafe fn mark_popcnt(&mut self, p: Vec2, range: f64) -> u32 {
+        self.mark_any(p, range)
+    }
+
+    #[inline(always)]
+    fn mark_any(&mut self, p: Vec2, range: f64) -> u32 {
+        let inv = 1.0 / self.cell();
         let last = self.side as i64 - 1;
-        let r2 = range * range;
-        // Row j's centre is at (j + ½)·cell.
-        let j_lo = (((p.y - range) / cell - 0.5).ceil() as i64).max(0);
-        let j_hi = (((p.y + range) / cell - 0.5).floor() as i64).min(last);
+        let (x, y, r) = (p.x * inv - 0.5, p.y * inv - 0.5, range * inv);
+        let (j_lo, j_hi) = (ceil(y - r).max(0), floor(y + r).min(last));
+        if j_lo > j_hi {
+            return 0;
+        }
+        let rows = (j_hi - j_lo + 1) as usize;
+        // Pass 1, branch-free so that it vectorizes: the half-width of the disc on each row.
+        let mut half = std::mem::take(&mut self.half);
+        for (k, h) in half[..rows].iter_mut().enumerate() {
+            let dy = (j_lo + k as i64) as f64 - y;
+            *h = (r * r - dy * dy).max(0.0).sqrt();
+        }
+        // Pass 2: one interval mask per row. A row the disc only grazes (h2 < 0 above) has
+        // h = 0 and marks at most the cell under x, which is then within range only if exactly
+        // on the circle; test it with the exact predicate.
         let mut new = 0;
-        for j in j_lo..=j_hi {
-            let dy = (j as f64 + 0.5) * cell - p.y;
-            let h2 = r2 - dy * dy;
-            if h2 < 0.0 {
+        for (k, &h) in half[..rows].iter().enumerate() {
+            let j = j_lo + k as i64;
+            let (i_lo, i_hi) = (ceil(x - h).max(0), floor(x + h).min(last));
+            if i_lo > i_hi {
                 continue;
             }
-            let h = h2.sqrt();
-            let i_lo = (((p.x - h) / cell - 0.5).ceil() as i64).max(0);
-            let i_hi = (((p.x + h) / cell - 0.5).floor() as i64).min(last);
-            if i_lo > i_hi {
+            let dy = j as f64 - y;
+            if h == 0.0 && dy * dy > r * r {
                 continue;
             }
             let mask = (u128::MAX >> (127 - i_hi)) & (u128::MAX << i_lo);
@@ -62,6 +96,7 @@ impl Coverage {
             new += (mask & !*row).count_ones();
             *row |= mask;
         }
+        self.half = half;
         self.covered += new;
         new
     }
@@ -82,6 +117,18 @@ impl Coverage {
     }
 }
 
+/// ⌊x⌋ for |x| well inside the i64 range.
+fn floor(x: f64) -> i64 {
+    let t = x as i64;
+    t - i64::from((t as f64) > x)
+}
+
+/// ⌈x⌉ for |x| well inside the i64 range.
+fn ceil(x: f64) -> i64 {
+    let t = x as i64;
+    t + i64::from((t as f64) < x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -100,6 +147,14 @@ mod tests {
             }
         }
         grid
+    }
+
+    #[test]
+    fn integer_rounding_matches_floor_and_ceil() {
+        for x in [-3.5, -3.0, -0.2, 0.0, 0.2, 2.0, 2.7, 79.999] {
+            assert_eq!(floor(x), x.floor() as i64, "{x}");
+            assert_eq!(ceil(x), x.ceil() as i64, "{x}");
+        }
     }
 
     #[test]

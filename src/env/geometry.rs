@@ -24,8 +24,10 @@ impl Vec2 {
         self.x * other.x + self.y * other.y
     }
 
+    /// Euclidean length, as √(x² + y²) (`f64::hypot` guards against overflow the simulator
+    /// cannot reach and costs several times more).
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        (self.x * self.x + self.y * self.y).sqrt()
     }
 
     pub fn is_finite(self) -> bool {

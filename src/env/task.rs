@@ -569,3 +569,59 @@ mod tests {
         assert_eq!(err.what, "obstacles");
     }
 }
+
+#[cfg(test)]
+mod properties {
+    use super::*;
+    use crate::env::vec::EpisodeStarts;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// The target never ends a step inside a disc or outside the arena, and coverage never
+        /// decreases, whatever the thrust.
+        #[test]
+        fn target_stays_free_and_coverage_grows(
+            seed in any::<u64>(),
+            episode in 0u64..1_000_000,
+            obstacles in 0usize..8,
+            thrusts in proptest::collection::vec([-600.0f64..600.0, -600.0f64..600.0], 1..300),
+        ) {
+            let cfg = EnvConfig { obstacles, ..EnvConfig::default() };
+            let mut env = Env::new(Task::Tracking, cfg, 1000);
+            EpisodeStarts::new(seed).reset(&mut env, episode).unwrap();
+            let mut coverage = env.coverage();
+            for t in thrusts {
+                let out = env.step(t);
+                let w = env.world();
+                let p = w.target.position;
+                prop_assert!((0.0..=800.0).contains(&p.x) && (0.0..=800.0).contains(&p.y), "{p:?}");
+                for &c in &w.obstacles {
+                    prop_assert!((p - c).norm() >= 50.0 - 1e-9, "target {p:?} inside {c:?}");
+                }
+                prop_assert!((w.target.velocity.norm() - 30.0).abs() < 1e-9);
+                prop_assert!(out.coverage >= coverage);
+                coverage = out.coverage;
+                if out.done() {
+                    break;
+                }
+            }
+        }
+
+        /// A reset is a pure function of (seed, episode index).
+        #[test]
+        fn same_seed_same_episode(seed in any::<u64>(), episode in any::<u64>()) {
+            let starts = EpisodeStarts::new(seed);
+            let mut a = Env::new(Task::SingleStage, EnvConfig::default(), 1000);
+            let mut b = a.clone();
+            starts.reset(&mut a, episode).unwrap();
+            starts.reset(&mut b, episode.wrapping_add(1)).unwrap();
+            starts.reset(&mut b, episode).unwrap();
+            prop_assert_eq!(a.world(), b.world());
+            for _ in 0..20 {
+                prop_assert_eq!(a.step([100.0, -50.0]), b.step([100.0, -50.0]));
+            }
+        }
+    }
+}

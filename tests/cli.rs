@@ -1,0 +1,226 @@
+//! Drives the `repro` binary in a temporary directory, as a user would.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn repro(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run repro")
+}
+
+fn scenario(name: &str) -> String {
+    let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
+        .iter()
+        .collect();
+    p.to_string_lossy().into_owned()
+}
+
+fn ok(out: &Output) -> &Output {
+    assert!(
+        out.status.success(),
+        "repro failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// The trace's rows as fields, header first.
+fn read_trace(path: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn rollout_writes_the_trace_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let trace = dir.path().join("fig9a.csv");
+    ok(&repro(
+        &[
+            "rollout",
+            "--scenario",
+            &scenario("fig9a.yaml"),
+            "--policy",
+            "two_stage_scripted",
+            "--trace",
+            trace.to_str().unwrap(),
+        ],
+        dir.path(),
+    ));
+    let rows = read_trace(&trace);
+    assert_eq!(
+        rows[0].join(","),
+        "step,uav_x,uav_y,uav_vx,uav_vy,target_x,target_y,target_vx,target_vy,force_x,force_y,reward,coverage,target_sensed,collided,done"
+    );
+    let col = |name: &str| rows[0].iter().position(|h| h == name).unwrap();
+    let start = &rows[1];
+    assert_eq!(start[col("step")], "0");
+    assert_eq!(
+        (start[col("uav_x")].as_str(), start[col("uav_y")].as_str()),
+        ("700", "700")
+    );
+    assert_eq!(
+        (
+            start[col("force_x")].as_str(),
+            start[col("reward")].as_str()
+        ),
+        ("0", "0")
+    );
+    assert!(
+        start[col("coverage")].parse::<f64>().unwrap() > 0.1,
+        "reset coverage counted"
+    );
+    let last = rows.last().unwrap();
+    assert_eq!(last[col("done")], "1");
+    assert_eq!(last[col("step")].parse::<usize>().unwrap(), rows.len() - 2);
+    assert!(rows[1..rows.len() - 1]
+        .iter()
+        .all(|r| r[col("done")] == "0"));
+    assert!(
+        rows[1..].iter().all(|r| r[col("reward")] == "0"),
+        "whole_period has no reward"
+    );
+    for (i, r) in rows[1..].iter().enumerate() {
+        assert_eq!(r[col("step")], i.to_string());
+    }
+}
+
+#[test]
+fn thrust_file_rows_repeat_and_are_clipped() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("f.csv"),
+        "force_x,force_y\n1000,-1000\n0,50\n",
+    )
+    .unwrap();
+    ok(&repro(
+        &[
+            "rollout",
+            "--scenario",
+            &scenario("fig9b.yaml"),
+            "--policy",
+            "f.csv",
+            "--trace",
+            "t.csv",
+        ],
+        dir.path(),
+    ));
+    let rows = read_trace(&dir.path().join("t.csv"));
+    let forces: Vec<(&str, &str)> = rows[2..6]
+        .iter()
+        .map(|r| (r[9].as_str(), r[10].as_str()))
+        .collect();
+    assert_eq!(
+        forces,
+        [("400", "-400"), ("0", "50"), ("400", "-400"), ("0", "50")]
+    );
+}
+
+#[test]
+fn same_command_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["a.csv", "b.csv"] {
+        ok(&repro(
+            &[
+                "rollout",
+                "--task",
+                "single_stage",
+                "--episode",
+                "17",
+                "--seed",
+                "3",
+                "--policy",
+                "random",
+                "--trace",
+                name,
+            ],
+            dir.path(),
+        ));
+    }
+    let a = std::fs::read(dir.path().join("a.csv")).unwrap();
+    assert_eq!(a, std::fs::read(dir.path().join("b.csv")).unwrap());
+    assert!(a.len() > 1000);
+}
+
+#[test]
+fn figure_10_as_printed_is_refused_by_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = repro(
+        &[
+            "rollout",
+            "--scenario",
+            &scenario("fig10a-paper-start.yaml"),
+            "--policy",
+            "zero",
+            "--trace",
+            "t.csv",
+        ],
+        dir.path(),
+    );
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(
+            "fig10a-paper-start.yaml: field `uav.position`: (700, 700) is inside obstacles[3]"
+        ),
+        "{err}"
+    );
+    assert!(!dir.path().join("t.csv").exists(), "nothing written");
+}
+
+#[test]
+fn every_committed_scenario_but_the_faulty_one_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in [
+        "fig9a.yaml",
+        "fig9b.yaml",
+        "fig10a.yaml",
+        "fig10b.yaml",
+        "fig10c.yaml",
+    ] {
+        ok(&repro(
+            &[
+                "rollout",
+                "--scenario",
+                &scenario(name),
+                "--policy",
+                "two_stage_scripted",
+                "--trace",
+                "t.csv",
+            ],
+            dir.path(),
+        ));
+    }
+}
+
+#[test]
+fn evaluate_writes_metrics() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = ok(&repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "pursuit",
+            "--episodes",
+            "50",
+            "--out",
+            "m.yaml",
+        ],
+        dir.path(),
+    ))
+    .stdout
+    .clone();
+    assert!(String::from_utf8_lossy(&out).contains("tracking"));
+    let yaml = std::fs::read_to_string(dir.path().join("m.yaml")).unwrap();
+    assert!(
+        yaml.contains("episodes: 50") && yaml.contains("tracking_success:"),
+        "{yaml}"
+    );
+}
