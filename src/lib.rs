@@ -2,10 +2,14 @@
 //! Tracking Method for UAV Based on Deep Reinforcement Learning", Drones 2024, 8, 544.
 //! See ARCHITECTURE.md for the code map.
 
+pub mod adam;
+pub mod agent;
 pub mod env;
 pub mod eval;
 pub mod io;
+pub mod nn;
 pub mod policy;
+pub mod replay;
 pub mod rng;
 pub mod rollout;
 pub mod scenario;

@@ -21,6 +21,17 @@ pub mod purpose {
     pub const ENV_RESET: &str = "env.reset";
     /// The `random` policy's uniform thrusts.
     pub const POLICY_RANDOM: &str = "policy.random";
+    /// Network initialization: stream 0 the actor, stream 1 + i critic i.
+    pub const INIT: &str = "agent.init";
+    /// Training episode starts (kept apart from evaluation's `env.reset`, so that a training
+    /// seed equal to the evaluation seed never trains on the evaluation episodes).
+    pub const TRAIN_RESET: &str = "train.env.reset";
+    /// Warm-up actions and Gaussian exploration noise.
+    pub const EXPLORE: &str = "train.explore";
+    /// Replay sampling.
+    pub const REPLAY: &str = "train.replay";
+    /// TD3's target-policy smoothing noise.
+    pub const TARGET_NOISE: &str = "train.target_noise";
 }
 
 /// The 32-byte ChaCha key of (seed, purpose).

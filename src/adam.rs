@@ -1,0 +1,69 @@
+//! Adam with its state in the open (dfdx 0.13's `Adam` keeps its moments private, and a
+//! checkpoint must hold them). PyTorch's formula, without weight decay or AMSGrad:
+//!
+//! t ← t + 1; m ← β₁m + (1 − β₁)g; v ← β₂v + (1 − β₂)g²;
+//! θ ← θ − (lr / (1 − β₁ᵗ)) · m / (√v / √(1 − β₂ᵗ) + ε)
+
+use dfdx::prelude::Gradients;
+
+use crate::nn::{Dev, Mlp};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Adam {
+    pub lr: f32,
+    pub beta1: f32,
+    pub beta2: f32,
+    pub eps: f32,
+    /// Steps taken.
+    pub t: u64,
+    /// First and second moments, one flat vector per parameter of the network (`Mlp::params`
+    /// order).
+    pub m: Vec<Vec<f32>>,
+    pub v: Vec<Vec<f32>>,
+}
+
+impl Adam {
+    /// Adam for `net` with PyTorch's defaults β = (0.9, 0.999), ε = 1e−8.
+    pub fn new(net: &Mlp, lr: f32) -> Self {
+        let zeros: Vec<Vec<f32>> = net
+            .params()
+            .iter()
+            .map(|(_, p)| vec![0.0; p.len()])
+            .collect();
+        Self {
+            lr,
+            beta1: 0.9,
+            beta2: 0.999,
+            eps: 1e-8,
+            t: 0,
+            m: zeros.clone(),
+            v: zeros,
+        }
+    }
+
+    /// One step on `net` with the gradients of its parameters in `grads`.
+    pub fn step(&mut self, net: &mut Mlp, grads: &Gradients<f32, Dev>) {
+        self.t += 1;
+        let t = self.t as i32;
+        let c1 = 1.0 - f64::from(self.beta1).powi(t);
+        let c2 = 1.0 - f64::from(self.beta2).powi(t);
+        let step_size = (f64::from(self.lr) / c1) as f32;
+        let c2_sqrt = c2.sqrt() as f32;
+        let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
+        for ((p, m), v) in net
+            .params_mut()
+            .into_iter()
+            .zip(&mut self.m)
+            .zip(&mut self.v)
+        {
+            let g = p.grad(grads);
+            let mut theta = p.values();
+            for i in 0..theta.len() {
+                m[i] = b1 * m[i] + (1.0 - b1) * g[i];
+                v[i] = b2 * v[i] + (1.0 - b2) * g[i] * g[i];
+                theta[i] -= step_size * m[i] / (v[i].sqrt() / c2_sqrt + eps);
+            }
+            p.set_values(&theta);
+        }
+    }
+}
