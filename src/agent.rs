@@ -159,8 +159,11 @@ impl AgentConfig {
         if self.policy_delay == 0 {
             return Err(("policy_delay", "must be at least 1".into()));
         }
-        if !(0.0..=1.0).contains(&self.gamma) || !(self.tau > 0.0 && self.tau <= 1.0) {
-            return Err(("gamma", "γ must be in [0, 1] and τ in (0, 1]".into()));
+        if !(0.0..=1.0).contains(&self.gamma) {
+            return Err(("gamma", format!("must be in [0, 1], got {}", self.gamma)));
+        }
+        if !(self.tau > 0.0 && self.tau <= 1.0) {
+            return Err(("tau", format!("must be in (0, 1], got {}", self.tau)));
         }
         if self.hidden.is_empty() || self.hidden.contains(&0) {
             return Err((
@@ -273,7 +276,7 @@ impl Agent {
         let critic_loss = self.critic_step(&s, &a, &y);
         self.updates += 1;
         let mut actor_loss = None;
-        if self.updates % u64::from(self.cfg.policy_delay) == 0 {
+        if self.updates.is_multiple_of(u64::from(self.cfg.policy_delay)) {
             actor_loss = Some(self.actor_step(&s));
             self.soft_update_targets();
         }
@@ -369,7 +372,6 @@ pub fn soft_update(target: &mut Mlp, source: &Mlp, tau: f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::nn::Param;
 
     /// Makes `net` output the constant `c`: every parameter 0 but the output bias.
     fn constant(net: &mut Mlp, c: f32) {

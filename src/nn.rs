@@ -193,6 +193,9 @@ impl Mlp {
 /// A parameter tensor seen as a flat f32 slice, whatever its shape.
 pub trait Param {
     fn len(&self) -> usize;
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     fn dims(&self) -> Vec<usize>;
     fn values(&self) -> Vec<f32>;
     fn set_values(&mut self, values: &[f32]);
