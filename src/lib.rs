@@ -12,5 +12,8 @@ pub mod policy;
 pub mod replay;
 pub mod rng;
 pub mod rollout;
+pub mod runner;
 pub mod scenario;
 pub mod scripted;
+pub mod train;
+pub mod weights;

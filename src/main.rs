@@ -6,7 +6,11 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+use repro::agent::Algorithm;
 use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
+use repro::policy::ActorPolicy;
+use repro::runner::{self, RunOptions};
+use repro::train::TrainSpec;
 use repro::eval::{evaluate, EvalSpec, Metrics};
 use repro::policy::PolicySpec;
 use repro::rollout::{rollout, trace_csv};
@@ -47,6 +51,44 @@ enum Command {
         #[arg(long)]
         trace: PathBuf,
     },
+    /// Train one algorithm on one task into a directory, resuming from its checkpoint, then
+    /// evaluate the final actor.
+    Train {
+        #[arg(long, value_parser = parse_task)]
+        task: Task,
+        /// ddpg, td3 or ddpg3c.
+        #[arg(long, value_parser = parse_algorithm)]
+        algorithm: Algorithm,
+        /// Budget in env steps.
+        #[arg(long, default_value_t = 100_000)]
+        steps: u64,
+        #[arg(long, default_value_t = 256)]
+        batch: usize,
+        /// Hidden widths of actor and critics, comma-separated (Table 2: 400,300).
+        #[arg(long, default_value = "400,300", value_delimiter = ',')]
+        hidden: Vec<usize>,
+        /// Env steps of uniform random actions before learning starts.
+        #[arg(long, default_value_t = 10_000)]
+        warmup: u64,
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Threads of the matmul.
+        #[arg(long, default_value_t = 1)]
+        threads: usize,
+        #[arg(long)]
+        out: PathBuf,
+        #[arg(long, default_value_t = 1000)]
+        eval_episodes: u64,
+        /// The evaluation seed (fixes the evaluation episodes).
+        #[arg(long, default_value_t = 0)]
+        eval_seed: u64,
+        /// Checkpoint at the first episode start after every this many steps.
+        #[arg(long, default_value_t = 10_000)]
+        checkpoint_every: u64,
+        /// Stop after this many steps (with a checkpoint), to be resumed later.
+        #[arg(long)]
+        stop_after: Option<u64>,
+    },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
         #[arg(long, value_parser = parse_task)]
@@ -76,6 +118,13 @@ fn parse_task(s: &str) -> Result<Task, String> {
         .ok_or_else(|| {
             format!("unknown task `{s}`: expected search, tracking, single_stage or whole_period")
         })
+}
+
+fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    Algorithm::ALL
+        .into_iter()
+        .find(|a| a.name() == s)
+        .ok_or_else(|| format!("unknown algorithm `{s}`: expected ddpg, td3 or ddpg3c"))
 }
 
 fn main() -> ExitCode {
@@ -139,6 +188,65 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 obstacles.join(", "),
                 trace.display()
             );
+        }
+        Command::Train {
+            task,
+            algorithm,
+            steps,
+            batch,
+            hidden,
+            warmup,
+            seed,
+            threads,
+            out,
+            eval_episodes,
+            eval_seed,
+            checkpoint_every,
+            stop_after,
+        } => {
+            let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
+            spec.agent.hidden = hidden;
+            spec.warmup = warmup;
+            spec.agent
+                .validate()
+                .map_err(|(field, msg)| format!("--{field}: {msg}"))?;
+            let opts = RunOptions {
+                threads,
+                checkpoint_every,
+                stop_after,
+                progress: true,
+            };
+            let started = std::time::Instant::now();
+            let Some(trainer) = runner::train(&spec, &out, opts)? else {
+                eprintln!("stopped with a checkpoint in {}", out.display());
+                return Ok(());
+            };
+            runner::write_results(&trainer, &out)?;
+            eprintln!("trained in {:.1} s", started.elapsed().as_secs_f64());
+            let actor = PolicySpec::Actor(ActorPolicy::new(
+                trainer.agent.actor.clone(),
+                repro::weights::ActorInfo {
+                    task,
+                    obs_dim: task.obs_dim(),
+                    hidden: spec.agent.hidden.clone(),
+                },
+                cfg.thrust_max,
+            ));
+            let eval = EvalSpec {
+                task,
+                cfg,
+                max_steps: task.default_max_steps(),
+                seed: eval_seed,
+                episodes: eval_episodes,
+                threads,
+                batch: 256,
+            };
+            let m = Metrics::of(&evaluate(&eval, &|| actor.build(&cfg, eval_seed))?);
+            print_metrics(task, &m);
+            let yaml = serde_yaml::to_string(&m)?;
+            let file = out.join("metrics.yaml");
+            repro::io::write_atomic(&file, yaml.as_bytes())
+                .map_err(|e| format!("{}: {e}", file.display()))?;
         }
         Command::Evaluate {
             task,

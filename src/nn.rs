@@ -90,6 +90,19 @@ impl Mlp {
         }
     }
 
+    /// A network of the given shape with every parameter 0 (to be loaded into).
+    pub fn zeros(dev: &Dev, arch: Arch, output: Output) -> Self {
+        let widths = arch.widths();
+        let (_, out0) = widths[0];
+        Self {
+            first: arch.inputs.iter().map(|&p| dev.zeros_like(&(out0, p))).collect(),
+            weights: widths[1..].iter().map(|&(i, o)| dev.zeros_like(&(o, i))).collect(),
+            biases: widths.iter().map(|&(_, o)| dev.zeros_like(&(o,))).collect(),
+            arch,
+            output,
+        }
+    }
+
     /// Every parameter with its name, in a fixed order: layer by layer, weights then bias.
     /// Names: `l0.weight` (or `l0.weight.0`, `l0.weight.1`, … for a first layer in parts),
     /// `l0.bias`, `l1.weight`, ….

@@ -9,7 +9,11 @@ use std::path::{Path, PathBuf};
 
 use rand::Rng as _;
 
+use dfdx::tensor::TensorFromVec;
+
 use crate::env::{EnvConfig, Observation, StepContext};
+use crate::nn::{Dev, Mlp};
+use crate::weights::{load_actor, ActorInfo, WeightsError};
 use crate::rng::{purpose, Rng, Streams};
 use crate::scripted::{Lawnmower, Pursuit};
 
@@ -175,6 +179,48 @@ impl Policy for TwoStage {
     }
 }
 
+/// A trained actor acting deterministically: thrust = μ(s)·F_max, one batched forward for all
+/// worlds. It reads the state of the task it was trained on (search: 6 values; otherwise 10).
+#[derive(Clone)]
+pub struct ActorPolicy {
+    net: Mlp,
+    info: ActorInfo,
+    thrust_max: f64,
+    dev: Dev,
+}
+
+impl ActorPolicy {
+    pub fn new(net: Mlp, info: ActorInfo, thrust_max: f64) -> Self {
+        Self {
+            net,
+            info,
+            thrust_max,
+            dev: Dev::default(),
+        }
+    }
+
+    pub fn load(path: &Path) -> Result<Self, WeightsError> {
+        let dev = Dev::default();
+        let (net, info) = load_actor(path, &dev)?;
+        Ok(Self::new(net, info, EnvConfig::default().thrust_max))
+    }
+}
+
+impl Policy for ActorPolicy {
+    fn act(&mut self, _: &[StepContext], obs: &[Observation], thrust: &mut [[f64; 2]]) {
+        let d = self.info.obs_dim;
+        let mut x = Vec::with_capacity(obs.len() * d);
+        for o in obs {
+            x.extend_from_slice(o.for_task(self.info.task));
+        }
+        let input = self.dev.tensor_from_vec(x, (obs.len(), d)); // [n, obs]
+        let a = self.net.forward(vec![input], false).as_vec(); // [n, 2]
+        for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
+            *t = [f64::from(a[0]) * self.thrust_max, f64::from(a[1]) * self.thrust_max];
+        }
+    }
+}
+
 /// A policy named on the command line or in a manifest.
 #[derive(Clone)]
 pub enum PolicySpec {
@@ -189,6 +235,8 @@ pub enum PolicySpec {
     TwoStageScripted,
     /// Thrust rows from a CSV file.
     Replay(Replay),
+    /// A trained actor (a `.safetensors` file written by training).
+    Actor(ActorPolicy),
 }
 
 impl PolicySpec {
@@ -204,10 +252,13 @@ impl PolicySpec {
             path if path.ends_with(".csv") => {
                 Self::Replay(Replay::load(Path::new(path)).map_err(|e| e.to_string())?)
             }
+            path if path.ends_with(".safetensors") => {
+                Self::Actor(ActorPolicy::load(Path::new(path)).map_err(|e| e.to_string())?)
+            }
             other => {
                 return Err(format!(
                     "unknown policy `{other}`: expected zero, random, pursuit, lawnmower, \
-                     two_stage_scripted, or a .csv file of thrusts"
+                     two_stage_scripted, a .csv file of thrusts or a .safetensors actor"
                 ))
             }
         })
@@ -225,6 +276,7 @@ impl PolicySpec {
                 Box::new(Pursuit::new(*cfg)),
             )),
             Self::Replay(r) => Box::new(r.clone()),
+            Self::Actor(a) => Box::new(a.clone()),
         }
     }
 }

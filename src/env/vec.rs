@@ -26,9 +26,15 @@ pub struct EpisodeStarts {
 }
 
 impl EpisodeStarts {
+    /// The evaluation episodes of `seed`.
     pub fn new(seed: u64) -> Self {
+        Self::with_purpose(seed, purpose::ENV_RESET)
+    }
+
+    /// Episodes under another purpose label (training draws its own).
+    pub fn with_purpose(seed: u64, label: &str) -> Self {
         Self {
-            streams: Streams::new(seed, purpose::ENV_RESET),
+            streams: Streams::new(seed, label),
         }
     }
 

@@ -1,0 +1,106 @@
+//! Update throughput of DDPG, TD3 and DDPG-3C (Table 2 networks, 400-300) at batch 256 and
+//! 1024 on one and two threads, the f32 matmul peak of this machine, and the achieved GFLOP/s.
+//! Prints one `name: value unit` line per figure.
+//!
+//! Run: `cargo bench --bench update` (or `scripts/bench.sh`). Arguments filter the figures by
+//! substring, e.g. `cargo bench --bench update -- ddpg3c.b256`.
+
+use std::time::Instant;
+
+use dfdx::prelude::*;
+use repro::agent::{Agent, Algorithm};
+use repro::replay::Batch;
+use repro::rng::Streams;
+
+const OBS: usize = 10;
+
+fn batch(n: usize) -> Batch {
+    let mut rng = Streams::new(0, "bench").get(0);
+    use rand::Rng as _;
+    let mut v = |k: usize| (0..k).map(|_| rng.gen_range(0.0..1.0)).collect::<Vec<f32>>();
+    Batch {
+        size: n,
+        obs: v(n * OBS),
+        action: v(n * 2),
+        reward: v(n),
+        next_obs: v(n * OBS),
+        terminal: vec![0.0; n],
+    }
+}
+
+/// FLOPs of one update: 2·M·N·K per matmul, backward twice the forward.
+fn update_flops(algo: Algorithm, n: usize) -> f64 {
+    let cfg = algo.config();
+    let layers = |input: usize| {
+        let mut dims = vec![input];
+        dims.extend(&cfg.hidden);
+        dims.push(if input == OBS { 2 } else { 1 });
+        dims.windows(2).map(|w| 2.0 * (n * w[0] * w[1]) as f64).sum::<f64>()
+    };
+    let (actor, critic) = (layers(OBS), layers(OBS + 2));
+    let c = cfg.critics as f64;
+    // target actor + target critics forward; critics forward + backward; actor step (actor and
+    // one critic, forward + backward), every policy_delay-th update.
+    let per_update = actor + c * critic + c * 3.0 * critic;
+    let actor_step = 3.0 * (actor + critic) / f64::from(cfg.policy_delay);
+    per_update + actor_step
+}
+
+fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let mut agent = Agent::new(algo.config(), OBS, 0);
+        let b = batch(n);
+        let mut noise = Streams::new(0, "noise").get(0);
+        for _ in 0..3 {
+            agent.update(&b, &mut noise);
+        }
+        let reps = if n >= 1024 { 10 } else { 30 };
+        let started = Instant::now();
+        for _ in 0..reps {
+            agent.update(&b, &mut noise);
+        }
+        started.elapsed().as_secs_f64() / reps as f64
+    })
+}
+
+fn peak(threads: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let dev = Cpu::default();
+        let n = 2048;
+        let a: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(vec![0.5; n * n], (n, n));
+        let b: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(vec![0.25; n * n], (n, n));
+        let _ = a.clone().matmul(b.clone());
+        let reps = 5;
+        let started = Instant::now();
+        for _ in 0..reps {
+            let _ = a.clone().matmul(b.clone());
+        }
+        2.0 * (n * n * n) as f64 * reps as f64 / started.elapsed().as_secs_f64() / 1e9
+    })
+}
+
+fn main() {
+    let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
+    for threads in [1, 2] {
+        let name = format!("peak.matmul.t{threads}");
+        if wanted(&name) {
+            println!("{name}: {:.1} GFLOP/s", peak(threads));
+        }
+    }
+    for algo in Algorithm::ALL {
+        for n in [256, 1024] {
+            for threads in [1, 2] {
+                let name = format!("update.{}.b{n}.t{threads}", algo.name());
+                if !wanted(&name) {
+                    continue;
+                }
+                let secs = time_updates(algo, n, threads);
+                println!("{name}: {:.2} ms", secs * 1e3);
+                println!("gflops.{}.b{n}.t{threads}: {:.1} GFLOP/s", algo.name(), update_flops(algo, n) / secs / 1e9);
+            }
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Runs a training spec into a directory: resumes from its checkpoint if there is one,
+//! checkpoints as it goes, and writes the final networks and curves. The checkpoint lives in the
+//! directory's `scratch/` folder, which results never include.
+
+use std::fmt::Write as _;
+use std::io::IsTerminal as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use crate::train::{Curves, TrainSpec, Trainer};
+use crate::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Weights(#[from] WeightsError),
+    #[error("{}: {source}", file.display())]
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("cannot start {threads} threads: {message}")]
+    Threads { threads: usize, message: String },
+}
+
+fn io(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+    move |source| RunError::Io {
+        file: file.to_path_buf(),
+        source,
+    }
+}
+
+/// How a run is driven.
+#[derive(Clone, Copy, Debug)]
+pub struct RunOptions {
+    /// Threads of the dfdx matmul (a rayon pool of this size).
+    pub threads: usize,
+    /// Take a checkpoint at the first episode start after every this many env steps.
+    pub checkpoint_every: u64,
+    /// Stop (after a checkpoint) once this many env steps are done; `None` runs to the end.
+    pub stop_after: Option<u64>,
+    /// Progress line on a terminal.
+    pub progress: bool,
+}
+
+/// Where the checkpoint of a run directory is.
+pub fn checkpoint_path(dir: &Path) -> PathBuf {
+    dir.join("scratch").join("checkpoint.safetensors")
+}
+
+/// Trains `spec` in `dir`. Returns the trainer when the budget is spent (or `None` when it
+/// stopped early at `stop_after`, leaving a checkpoint).
+pub fn train(spec: &TrainSpec, dir: &Path, opts: RunOptions) -> Result<Option<Trainer>, RunError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.max(1))
+        .build()
+        .map_err(|e| RunError::Threads {
+            threads: opts.threads,
+            message: e.to_string(),
+        })?;
+    pool.install(|| train_in_pool(spec, dir, opts))
+}
+
+fn train_in_pool(
+    spec: &TrainSpec,
+    dir: &Path,
+    opts: RunOptions,
+) -> Result<Option<Trainer>, RunError> {
+    let ckpt = checkpoint_path(dir);
+    let mut trainer = match std::fs::read(&ckpt) {
+        Ok(bytes) => Trainer::resume(spec.clone(), &ckpt, &bytes)?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
+        Err(e) => return Err(io(&ckpt)(e)),
+    };
+    let show = opts.progress && std::io::stderr().is_terminal();
+    let started = Instant::now();
+    let first_step = trainer.steps();
+    let mut last_shown = Instant::now();
+    let mut next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
+    while !trainer.done() {
+        trainer.step();
+        let stop = opts.stop_after.is_some_and(|s| trainer.steps() >= s);
+        if trainer.at_episode_start() && (trainer.steps() >= next_ckpt || stop) && !trainer.done() {
+            crate::io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io(&ckpt))?;
+            next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
+            if stop {
+                return Ok(None);
+            }
+        }
+        if show && last_shown.elapsed().as_secs_f64() >= 1.0 {
+            last_shown = Instant::now();
+            eprint!("\r{}", progress_line(&trainer, first_step, started));
+        }
+    }
+    if show {
+        eprintln!("\r{}", progress_line(&trainer, first_step, started));
+    }
+    Ok(Some(trainer))
+}
+
+fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
+    let done = t.steps();
+    let rate = (done - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9);
+    let eta = (t.spec.steps - done) as f64 / rate.max(1e-9);
+    let recent: Vec<f64> = t.curves.episodes.iter().rev().take(20).map(|e| e.episode_return).collect();
+    let mean = recent.iter().sum::<f64>() / recent.len().max(1) as f64;
+    format!(
+        "{} {} step {done}/{} ({:.0} %), {rate:.0} steps/s, ETA {:.0} s, recent return {mean:.1}   ",
+        t.spec.task.name(),
+        t.spec.algorithm.name(),
+        t.spec.steps,
+        100.0 * done as f64 / t.spec.steps as f64,
+        eta
+    )
+}
+
+/// The files a finished run leaves in its directory.
+pub const ACTOR_FILE: &str = "actor.safetensors";
+pub const CRITICS_FILE: &str = "critics.safetensors";
+pub const EPISODES_FILE: &str = "episodes.csv";
+pub const Q_FILE: &str = "q.csv";
+
+/// Writes the final actor, the critics and the curves of a finished run into `dir`.
+pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
+    let info = ActorInfo {
+        task: t.spec.task,
+        obs_dim: t.spec.task.obs_dim(),
+        hidden: t.spec.agent.hidden.clone(),
+    };
+    save_actor(&dir.join(ACTOR_FILE), &t.agent.actor, &info)?;
+    let mut critics = TensorFile::default();
+    for (i, q) in t.agent.critics.iter().enumerate() {
+        critics.network(&format!("critic{i}/"), q);
+    }
+    critics.save(&dir.join(CRITICS_FILE), &serde_yaml::to_string(&info).expect("yaml"))?;
+    let (episodes, q) = curves_csv(&t.curves);
+    for (name, text) in [(EPISODES_FILE, episodes), (Q_FILE, q)] {
+        let file = dir.join(name);
+        crate::io::write_atomic(&file, text.as_bytes()).map_err(io(&file))?;
+    }
+    Ok(())
+}
+
+/// The curves as CSV: one row per finished episode, one per block of target-Q updates.
+pub fn curves_csv(c: &Curves) -> (String, String) {
+    let mut e = String::from("step,return,length,collided,coverage,final_distance\n");
+    for p in &c.episodes {
+        let _ = writeln!(
+            e,
+            "{},{},{},{},{},{}",
+            p.step,
+            p.episode_return,
+            p.length,
+            u8::from(p.collided),
+            p.coverage,
+            p.final_distance
+        );
+    }
+    let mut q = String::from("step,updates,mean_y\n");
+    for p in &c.q {
+        let _ = writeln!(q, "{},{},{}", p.step, p.updates, p.mean_y);
+    }
+    (e, q)
+}

@@ -1,0 +1,222 @@
+//! Tensor files in the safetensors format: networks (final actors and critics) and training
+//! checkpoints. Written through `io::write_atomic`; read back with dfdx's `load_safetensor`, which
+//! refuses a tensor of the wrong shape.
+//!
+//! Each file carries one metadata entry, `repro`, a YAML document (a single entry keeps the
+//! header's bytes independent of hash-map order, so equal contents give equal files).
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+use safetensors::tensor::{Dtype, SafeTensors, TensorView};
+
+use crate::nn::{Arch, Dev, Mlp, Output};
+
+#[derive(Debug, thiserror::Error)]
+pub enum WeightsError {
+    #[error("{}: {message}", file.display())]
+    Invalid { file: PathBuf, message: String },
+    #[error("{}: {source}", file.display())]
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+}
+
+impl WeightsError {
+    pub fn invalid(file: &Path, message: impl Into<String>) -> Self {
+        Self::Invalid {
+            file: file.to_path_buf(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Named raw tensors collected for one file.
+#[derive(Default)]
+pub struct TensorFile {
+    tensors: Vec<(String, Dtype, Vec<usize>, Vec<u8>)>,
+}
+
+impl TensorFile {
+    pub fn f32(&mut self, name: impl Into<String>, shape: Vec<usize>, data: &[f32]) {
+        let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
+        self.tensors.push((name.into(), Dtype::F32, shape, bytes));
+    }
+
+    pub fn f64(&mut self, name: impl Into<String>, data: &[f64]) {
+        let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
+        self.tensors.push((name.into(), Dtype::F64, vec![data.len()], bytes));
+    }
+
+    pub fn u64(&mut self, name: impl Into<String>, data: &[u64]) {
+        let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
+        self.tensors.push((name.into(), Dtype::U64, vec![data.len()], bytes));
+    }
+
+    pub fn u8(&mut self, name: impl Into<String>, data: &[u8]) {
+        self.tensors.push((name.into(), Dtype::U8, vec![data.len()], data.to_vec()));
+    }
+
+    /// Every parameter of `net` under `prefix/`.
+    pub fn network(&mut self, prefix: &str, net: &Mlp) {
+        for (name, p) in net.params() {
+            self.f32(format!("{prefix}{name}"), p.dims(), &p.values());
+        }
+    }
+
+    /// The file's bytes with `metadata` as the `repro` entry.
+    pub fn to_bytes(&self, metadata: &str) -> Vec<u8> {
+        let views: Vec<(String, TensorView)> = self
+            .tensors
+            .iter()
+            .map(|(name, dtype, shape, bytes)| {
+                let view = TensorView::new(*dtype, shape.clone(), bytes)
+                    .expect("tensor bytes match their shape");
+                (name.clone(), view)
+            })
+            .collect();
+        let info = Some(HashMap::from([("repro".to_string(), metadata.to_string())]));
+        safetensors::tensor::serialize(views, &info).expect("serializable tensors")
+    }
+
+    pub fn save(&self, path: &Path, metadata: &str) -> Result<(), WeightsError> {
+        crate::io::write_atomic(path, &self.to_bytes(metadata)).map_err(|source| {
+            WeightsError::Io {
+                file: path.to_path_buf(),
+                source,
+            }
+        })
+    }
+}
+
+/// A parsed tensor file.
+pub struct Loaded<'a> {
+    pub file: &'a Path,
+    pub tensors: SafeTensors<'a>,
+    metadata: Option<String>,
+}
+
+impl<'a> Loaded<'a> {
+    pub fn parse(file: &'a Path, bytes: &'a [u8]) -> Result<Self, WeightsError> {
+        let bad = |e| WeightsError::invalid(file, format!("not a safetensors file: {e:?}"));
+        let tensors = SafeTensors::deserialize(bytes).map_err(bad)?;
+        let (_, header) = SafeTensors::read_metadata(bytes).map_err(bad)?;
+        let metadata = header.metadata().as_ref().and_then(|m| m.get("repro")).cloned();
+        Ok(Self {
+            file,
+            tensors,
+            metadata,
+        })
+    }
+
+    /// The `repro` metadata entry.
+    pub fn metadata(&self) -> Result<&str, WeightsError> {
+        self.metadata
+            .as_deref()
+            .ok_or_else(|| WeightsError::invalid(self.file, "no `repro` metadata entry"))
+    }
+
+    fn raw(&self, name: &str, dtype: Dtype) -> Result<&[u8], WeightsError> {
+        let t = self
+            .tensors
+            .tensor(name)
+            .map_err(|_| WeightsError::invalid(self.file, format!("missing tensor `{name}`")))?;
+        if t.dtype() != dtype {
+            return Err(WeightsError::invalid(
+                self.file,
+                format!("tensor `{name}` is {:?}, expected {dtype:?}", t.dtype()),
+            ));
+        }
+        Ok(t.data())
+    }
+
+    pub fn f32(&self, name: &str) -> Result<Vec<f32>, WeightsError> {
+        let raw = self.raw(name, Dtype::F32)?;
+        Ok(raw.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect())
+    }
+
+    pub fn f64(&self, name: &str) -> Result<Vec<f64>, WeightsError> {
+        let raw = self.raw(name, Dtype::F64)?;
+        Ok(raw.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect())
+    }
+
+    pub fn u64(&self, name: &str) -> Result<Vec<u64>, WeightsError> {
+        let raw = self.raw(name, Dtype::U64)?;
+        Ok(raw.chunks_exact(8).map(|b| u64::from_le_bytes(b.try_into().unwrap())).collect())
+    }
+
+    pub fn u8(&self, name: &str) -> Result<Vec<u8>, WeightsError> {
+        Ok(self.raw(name, Dtype::U8)?.to_vec())
+    }
+
+    /// Loads every parameter of `net` from `prefix/…` with dfdx's `load_safetensor`; a tensor of
+    /// another shape is an error naming it.
+    pub fn load_network(&self, prefix: &str, net: &mut Mlp) -> Result<(), WeightsError> {
+        let names: Vec<String> = net.params().into_iter().map(|(n, _)| n).collect();
+        let mut matrices = net.first.iter_mut().chain(net.weights.iter_mut());
+        let mut biases = net.biases.iter_mut();
+        for name in &names {
+            let key = format!("{prefix}{name}");
+            let is_bias = name.ends_with(".bias");
+            let result = if is_bias {
+                biases.next().expect("a bias per name").load_safetensor(&self.tensors, &key)
+            } else {
+                matrices.next().expect("a matrix per name").load_safetensor(&self.tensors, &key)
+            };
+            result.map_err(|e| {
+                let what = match e {
+                    dfdx::tensor::safetensors::Error::MismatchedDimension((found, wanted)) => {
+                        format!("tensor `{key}` has shape {found:?}, the network needs {wanted:?}")
+                    }
+                    other => format!("tensor `{key}`: {other:?}"),
+                };
+                WeightsError::invalid(self.file, what)
+            })?;
+        }
+        Ok(())
+    }
+}
+
+/// What an actor file says about its network.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActorInfo {
+    /// The task it was trained on; its observation decides the input.
+    pub task: crate::env::Task,
+    pub obs_dim: usize,
+    pub hidden: Vec<usize>,
+}
+
+/// Writes an actor with its description.
+pub fn save_actor(path: &Path, net: &Mlp, info: &ActorInfo) -> Result<(), WeightsError> {
+    let mut f = TensorFile::default();
+    f.network("", net);
+    let meta = serde_yaml::to_string(info).expect("serializable");
+    f.save(path, &meta)
+}
+
+/// Reads an actor written by `save_actor`.
+pub fn load_actor(path: &Path, dev: &Dev) -> Result<(Mlp, ActorInfo), WeightsError> {
+    let bytes = std::fs::read(path).map_err(|source| WeightsError::Io {
+        file: path.to_path_buf(),
+        source,
+    })?;
+    let loaded = Loaded::parse(path, &bytes)?;
+    let info: ActorInfo = serde_yaml::from_str(loaded.metadata()?)
+        .map_err(|e| WeightsError::invalid(path, format!("metadata: {e}")))?;
+    if info.obs_dim != info.task.obs_dim() {
+        return Err(WeightsError::invalid(
+            path,
+            format!("obs_dim {} does not match task {}", info.obs_dim, info.task.name()),
+        ));
+    }
+    let arch = Arch {
+        inputs: vec![info.obs_dim],
+        hidden: info.hidden.clone(),
+        output: 2,
+    };
+    let mut net = Mlp::zeros(dev, arch, Output::Tanh);
+    loaded.load_network("", &mut net)?;
+    Ok((net, info))
+}
