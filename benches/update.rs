@@ -17,7 +17,11 @@ const OBS: usize = 10;
 fn batch(n: usize) -> Batch {
     let mut rng = Streams::new(0, "bench").get(0);
     use rand::Rng as _;
-    let mut v = |k: usize| (0..k).map(|_| rng.gen_range(0.0..1.0)).collect::<Vec<f32>>();
+    let mut v = |k: usize| {
+        (0..k)
+            .map(|_| rng.gen_range(0.0..1.0))
+            .collect::<Vec<f32>>()
+    };
     Batch {
         size: n,
         obs: v(n * OBS),
@@ -35,7 +39,9 @@ fn update_flops(algo: Algorithm, n: usize) -> f64 {
         let mut dims = vec![input];
         dims.extend(&cfg.hidden);
         dims.push(if input == OBS { 2 } else { 1 });
-        dims.windows(2).map(|w| 2.0 * (n * w[0] * w[1]) as f64).sum::<f64>()
+        dims.windows(2)
+            .map(|w| 2.0 * (n * w[0] * w[1]) as f64)
+            .sum::<f64>()
     };
     let (actor, critic) = (layers(OBS), layers(OBS + 2));
     let c = cfg.critics as f64;
@@ -47,7 +53,10 @@ fn update_flops(algo: Algorithm, n: usize) -> f64 {
 }
 
 fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let mut agent = Agent::new(algo.config(), OBS, 0);
         let b = batch(n);
@@ -65,7 +74,10 @@ fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
 }
 
 fn peak(threads: usize) -> f64 {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let dev = Cpu::default();
         let n = 2048;
@@ -82,7 +94,10 @@ fn peak(threads: usize) -> f64 {
 }
 
 fn main() {
-    let filter: Vec<String> = std::env::args().skip(1).filter(|a| !a.starts_with("--")).collect();
+    let filter: Vec<String> = std::env::args()
+        .skip(1)
+        .filter(|a| !a.starts_with("--"))
+        .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
     for threads in [1, 2] {
         let name = format!("peak.matmul.t{threads}");
@@ -99,7 +114,11 @@ fn main() {
                 }
                 let secs = time_updates(algo, n, threads);
                 println!("{name}: {:.2} ms", secs * 1e3);
-                println!("gflops.{}.b{n}.t{threads}: {:.1} GFLOP/s", algo.name(), update_flops(algo, n) / secs / 1e9);
+                println!(
+                    "gflops.{}.b{n}.t{threads}: {:.1} GFLOP/s",
+                    algo.name(),
+                    update_flops(algo, n) / secs / 1e9
+                );
             }
         }
     }

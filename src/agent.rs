@@ -276,7 +276,10 @@ impl Agent {
         let critic_loss = self.critic_step(&s, &a, &y);
         self.updates += 1;
         let mut actor_loss = None;
-        if self.updates.is_multiple_of(u64::from(self.cfg.policy_delay)) {
+        if self
+            .updates
+            .is_multiple_of(u64::from(self.cfg.policy_delay))
+        {
             actor_loss = Some(self.actor_step(&s));
             self.soft_update_targets();
         }

@@ -9,6 +9,7 @@ pub mod eval;
 pub mod io;
 pub mod nn;
 pub mod policy;
+pub mod provenance;
 pub mod replay;
 pub mod rng;
 pub mod rollout;

@@ -8,13 +8,14 @@ use clap::{Parser, Subcommand};
 
 use repro::agent::Algorithm;
 use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
-use repro::policy::ActorPolicy;
-use repro::runner::{self, RunOptions};
-use repro::train::TrainSpec;
 use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::policy::ActorPolicy;
 use repro::policy::PolicySpec;
+use repro::provenance::Provenance;
 use repro::rollout::{rollout, trace_csv};
+use repro::runner::{self, RunOptions};
 use repro::scenario::Scenario;
+use repro::train::TrainSpec;
 
 #[derive(Parser)]
 #[command(
@@ -88,6 +89,9 @@ enum Command {
         /// Stop after this many steps (with a checkpoint), to be resumed later.
         #[arg(long)]
         stop_after: Option<u64>,
+        /// Also save the actor after these env steps (comma-separated).
+        #[arg(long, value_delimiter = ',')]
+        snapshots: Vec<u64>,
     },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
@@ -203,6 +207,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             eval_seed,
             checkpoint_every,
             stop_after,
+            snapshots,
         } => {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
             spec.agent.hidden = hidden;
@@ -215,14 +220,27 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 checkpoint_every,
                 stop_after,
                 progress: true,
+                snapshots,
             };
             let started = std::time::Instant::now();
-            let Some(trainer) = runner::train(&spec, &out, opts)? else {
+            let Some(trainer) = runner::train(&spec, &out, &opts)? else {
                 eprintln!("stopped with a checkpoint in {}", out.display());
                 return Ok(());
             };
             runner::write_results(&trainer, &out)?;
-            eprintln!("trained in {:.1} s", started.elapsed().as_secs_f64());
+            let wall = started.elapsed().as_secs_f64();
+            eprintln!("trained in {wall:.1} s");
+            for (name, yaml) in [
+                ("spec.yaml", serde_yaml::to_string(&spec)?),
+                (
+                    "provenance.yaml",
+                    serde_yaml::to_string(&Provenance::here(threads, wall))?,
+                ),
+            ] {
+                let file = out.join(name);
+                repro::io::write_atomic(&file, yaml.as_bytes())
+                    .map_err(|e| format!("{}: {e}", file.display()))?;
+            }
             let actor = PolicySpec::Actor(ActorPolicy::new(
                 trainer.agent.actor.clone(),
                 repro::weights::ActorInfo {

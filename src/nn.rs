@@ -95,8 +95,15 @@ impl Mlp {
         let widths = arch.widths();
         let (_, out0) = widths[0];
         Self {
-            first: arch.inputs.iter().map(|&p| dev.zeros_like(&(out0, p))).collect(),
-            weights: widths[1..].iter().map(|&(i, o)| dev.zeros_like(&(o, i))).collect(),
+            first: arch
+                .inputs
+                .iter()
+                .map(|&p| dev.zeros_like(&(out0, p)))
+                .collect(),
+            weights: widths[1..]
+                .iter()
+                .map(|&(i, o)| dev.zeros_like(&(o, i)))
+                .collect(),
             biases: widths.iter().map(|&(_, o)| dev.zeros_like(&(o,))).collect(),
             arch,
             output,

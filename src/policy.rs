@@ -13,9 +13,9 @@ use dfdx::tensor::TensorFromVec;
 
 use crate::env::{EnvConfig, Observation, StepContext};
 use crate::nn::{Dev, Mlp};
-use crate::weights::{load_actor, ActorInfo, WeightsError};
 use crate::rng::{purpose, Rng, Streams};
 use crate::scripted::{Lawnmower, Pursuit};
+use crate::weights::{load_actor, ActorInfo, WeightsError};
 
 pub trait Policy: Send {
     /// Writes one thrust row (N) per world into `thrust`. Rows whose context has no episode are
@@ -216,7 +216,10 @@ impl Policy for ActorPolicy {
         let input = self.dev.tensor_from_vec(x, (obs.len(), d)); // [n, obs]
         let a = self.net.forward(vec![input], false).as_vec(); // [n, 2]
         for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
-            *t = [f64::from(a[0]) * self.thrust_max, f64::from(a[1]) * self.thrust_max];
+            *t = [
+                f64::from(a[0]) * self.thrust_max,
+                f64::from(a[1]) * self.thrust_max,
+            ];
         }
     }
 }

@@ -31,7 +31,7 @@ fn io(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 }
 
 /// How a run is driven.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug, Default)]
 pub struct RunOptions {
     /// Threads of the dfdx matmul (a rayon pool of this size).
     pub threads: usize,
@@ -41,6 +41,9 @@ pub struct RunOptions {
     pub stop_after: Option<u64>,
     /// Progress line on a terminal.
     pub progress: bool,
+    /// Save the actor as `actor-<step>.safetensors` when these env steps are done (a run of a
+    /// smaller budget with the same seed ends with exactly that actor).
+    pub snapshots: Vec<u64>,
 }
 
 /// Where the checkpoint of a run directory is.
@@ -50,7 +53,7 @@ pub fn checkpoint_path(dir: &Path) -> PathBuf {
 
 /// Trains `spec` in `dir`. Returns the trainer when the budget is spent (or `None` when it
 /// stopped early at `stop_after`, leaving a checkpoint).
-pub fn train(spec: &TrainSpec, dir: &Path, opts: RunOptions) -> Result<Option<Trainer>, RunError> {
+pub fn train(spec: &TrainSpec, dir: &Path, opts: &RunOptions) -> Result<Option<Trainer>, RunError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.threads.max(1))
         .build()
@@ -64,7 +67,7 @@ pub fn train(spec: &TrainSpec, dir: &Path, opts: RunOptions) -> Result<Option<Tr
 fn train_in_pool(
     spec: &TrainSpec,
     dir: &Path,
-    opts: RunOptions,
+    opts: &RunOptions,
 ) -> Result<Option<Trainer>, RunError> {
     let ckpt = checkpoint_path(dir);
     let mut trainer = match std::fs::read(&ckpt) {
@@ -79,6 +82,18 @@ fn train_in_pool(
     let mut next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
     while !trainer.done() {
         trainer.step();
+        if opts.snapshots.contains(&trainer.steps()) {
+            let file = dir.join(format!("actor-{}.safetensors", trainer.steps()));
+            save_actor(&file, &trainer.agent.actor, &actor_info(&trainer))?;
+            if opts.progress {
+                eprintln!(
+                    "snapshot at step {}: {} ({:.1} s since this process started training)",
+                    trainer.steps(),
+                    file.display(),
+                    started.elapsed().as_secs_f64()
+                );
+            }
+        }
         let stop = opts.stop_after.is_some_and(|s| trainer.steps() >= s);
         if trainer.at_episode_start() && (trainer.steps() >= next_ckpt || stop) && !trainer.done() {
             crate::io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io(&ckpt))?;
@@ -102,7 +117,14 @@ fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
     let done = t.steps();
     let rate = (done - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9);
     let eta = (t.spec.steps - done) as f64 / rate.max(1e-9);
-    let recent: Vec<f64> = t.curves.episodes.iter().rev().take(20).map(|e| e.episode_return).collect();
+    let recent: Vec<f64> = t
+        .curves
+        .episodes
+        .iter()
+        .rev()
+        .take(20)
+        .map(|e| e.episode_return)
+        .collect();
     let mean = recent.iter().sum::<f64>() / recent.len().max(1) as f64;
     format!(
         "{} {} step {done}/{} ({:.0} %), {rate:.0} steps/s, ETA {:.0} s, recent return {mean:.1}   ",
@@ -122,23 +144,36 @@ pub const Q_FILE: &str = "q.csv";
 
 /// Writes the final actor, the critics and the curves of a finished run into `dir`.
 pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
-    let info = ActorInfo {
-        task: t.spec.task,
-        obs_dim: t.spec.task.obs_dim(),
-        hidden: t.spec.agent.hidden.clone(),
-    };
+    let info = actor_info(t);
     save_actor(&dir.join(ACTOR_FILE), &t.agent.actor, &info)?;
     let mut critics = TensorFile::default();
     for (i, q) in t.agent.critics.iter().enumerate() {
         critics.network(&format!("critic{i}/"), q);
     }
-    critics.save(&dir.join(CRITICS_FILE), &serde_yaml::to_string(&info).expect("yaml"))?;
+    critics.save(
+        &dir.join(CRITICS_FILE),
+        &serde_yaml::to_string(&info).expect("yaml"),
+    )?;
     let (episodes, q) = curves_csv(&t.curves);
     for (name, text) in [(EPISODES_FILE, episodes), (Q_FILE, q)] {
         let file = dir.join(name);
         crate::io::write_atomic(&file, text.as_bytes()).map_err(io(&file))?;
     }
-    Ok(())
+    // The run is complete: its checkpoint (with the replay buffer) is no longer needed.
+    let ckpt = checkpoint_path(dir);
+    match std::fs::remove_file(&ckpt) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io(&ckpt)(e)),
+        _ => Ok(()),
+    }
+}
+
+/// The description saved with the trainer's actor.
+pub fn actor_info(t: &Trainer) -> ActorInfo {
+    ActorInfo {
+        task: t.spec.task,
+        obs_dim: t.spec.task.obs_dim(),
+        hidden: t.spec.agent.hidden.clone(),
+    }
 }
 
 /// The curves as CSV: one row per finished episode, one per block of target-Q updates.

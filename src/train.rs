@@ -134,7 +134,10 @@ impl Trainer {
         let obs = env.observe().for_task(spec.task).to_vec();
         Self {
             agent: Agent::new(spec.agent.clone(), obs_dim, spec.seed),
-            replay: Replay::new(spec.replay_capacity.min(spec.steps.max(1) as usize), obs_dim),
+            replay: Replay::new(
+                spec.replay_capacity.min(spec.steps.max(1) as usize),
+                obs_dim,
+            ),
             explore: Streams::new(spec.seed, purpose::EXPLORE).get(0),
             sample: Streams::new(spec.seed, purpose::REPLAY).get(0),
             noise: Streams::new(spec.seed, purpose::TARGET_NOISE).get(0),
@@ -170,7 +173,10 @@ impl Trainer {
         let spec = &self.spec;
         // Warm-up: uniform in [−1, 1]²; then a = clip(μ(s) + N(0, σ²), −1, 1).
         let action: [f32; 2] = if self.step < spec.warmup {
-            [self.explore.gen_range(-1.0..=1.0), self.explore.gen_range(-1.0..=1.0)]
+            [
+                self.explore.gen_range(-1.0..=1.0),
+                self.explore.gen_range(-1.0..=1.0),
+            ]
         } else {
             let mu = self.agent.act(&self.obs);
             let sigma = spec.exploration_sigma;
@@ -181,7 +187,9 @@ impl Trainer {
             [noisy(mu[0]), noisy(mu[1])]
         };
         let f = spec.env.thrust_max;
-        let out = self.env.step([f64::from(action[0]) * f, f64::from(action[1]) * f]);
+        let out = self
+            .env
+            .step([f64::from(action[0]) * f, f64::from(action[1]) * f]);
         let next = self.env.observe().for_task(spec.task).to_vec();
         self.replay.push(Transition {
             obs: &self.obs,
@@ -246,7 +254,10 @@ impl Trainer {
     /// The whole state as a safetensors checkpoint. Only at an episode start: the env is then
     /// a pure function of the episode index and needs no saving.
     pub fn checkpoint(&self) -> Vec<u8> {
-        assert!(self.at_episode_start(), "checkpoints are taken at episode starts");
+        assert!(
+            self.at_episode_start(),
+            "checkpoints are taken at episode starts"
+        );
         let mut f = TensorFile::default();
         let a = &self.agent;
         let nets = std::iter::once(("actor/", &a.actor))
@@ -259,7 +270,8 @@ impl Trainer {
             f.network(&format!("critic_target{i}/"), t);
         }
         // Optimizer k: 0 the actor's, 1 + i critic i's.
-        let opts = std::iter::once((&a.actor, &a.actor_opt)).chain(a.critics.iter().zip(&a.critic_opts));
+        let opts =
+            std::iter::once((&a.actor, &a.actor_opt)).chain(a.critics.iter().zip(&a.critic_opts));
         for (k, (net, opt)) in opts.enumerate() {
             for ((name, p), (m, v)) in net.params().iter().zip(opt.m.iter().zip(&opt.v)) {
                 f.f32(format!("adam{k}/m/{name}"), p.dims(), m);
@@ -275,16 +287,43 @@ impl Trainer {
         f.u8("replay/terminated", &r.terminated[..n]);
         f.u8("replay/truncated", &r.truncated[..n]);
         let e = &self.curves.episodes;
-        f.u64("curves/episode_step", &e.iter().map(|p| p.step).collect::<Vec<_>>());
-        f.f64("curves/episode_return", &e.iter().map(|p| p.episode_return).collect::<Vec<_>>());
-        f.u64("curves/episode_length", &e.iter().map(|p| u64::from(p.length)).collect::<Vec<_>>());
-        f.u8("curves/episode_collided", &e.iter().map(|p| u8::from(p.collided)).collect::<Vec<_>>());
-        f.f64("curves/episode_coverage", &e.iter().map(|p| p.coverage).collect::<Vec<_>>());
-        f.f64("curves/episode_distance", &e.iter().map(|p| p.final_distance).collect::<Vec<_>>());
+        f.u64(
+            "curves/episode_step",
+            &e.iter().map(|p| p.step).collect::<Vec<_>>(),
+        );
+        f.f64(
+            "curves/episode_return",
+            &e.iter().map(|p| p.episode_return).collect::<Vec<_>>(),
+        );
+        f.u64(
+            "curves/episode_length",
+            &e.iter().map(|p| u64::from(p.length)).collect::<Vec<_>>(),
+        );
+        f.u8(
+            "curves/episode_collided",
+            &e.iter().map(|p| u8::from(p.collided)).collect::<Vec<_>>(),
+        );
+        f.f64(
+            "curves/episode_coverage",
+            &e.iter().map(|p| p.coverage).collect::<Vec<_>>(),
+        );
+        f.f64(
+            "curves/episode_distance",
+            &e.iter().map(|p| p.final_distance).collect::<Vec<_>>(),
+        );
         let q = &self.curves.q;
-        f.u64("curves/q_step", &q.iter().map(|p| p.step).collect::<Vec<_>>());
-        f.u64("curves/q_updates", &q.iter().map(|p| p.updates).collect::<Vec<_>>());
-        f.f64("curves/q_mean_y", &q.iter().map(|p| p.mean_y).collect::<Vec<_>>());
+        f.u64(
+            "curves/q_step",
+            &q.iter().map(|p| p.step).collect::<Vec<_>>(),
+        );
+        f.u64(
+            "curves/q_updates",
+            &q.iter().map(|p| p.updates).collect::<Vec<_>>(),
+        );
+        f.f64(
+            "curves/q_mean_y",
+            &q.iter().map(|p| p.mean_y).collect::<Vec<_>>(),
+        );
         let counters = Counters {
             step: self.step,
             episode: self.episode,
@@ -378,9 +417,15 @@ impl Trainer {
         let coverage = loaded.f64("curves/episode_coverage")?;
         let distance = loaded.f64("curves/episode_distance")?;
         let k = steps.len();
-        if [returns.len(), lengths.len(), collided.len(), coverage.len(), distance.len()]
-            .iter()
-            .any(|&l| l != k)
+        if [
+            returns.len(),
+            lengths.len(),
+            collided.len(),
+            coverage.len(),
+            distance.len(),
+        ]
+        .iter()
+        .any(|&l| l != k)
         {
             return Err(bad("episode curve columns of unequal length"));
         }
@@ -429,4 +474,122 @@ impl Trainer {
 
 fn net_len(net: &Mlp, j: usize) -> usize {
     net.params()[j].1.len()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sha2::{Digest, Sha256};
+
+    fn tiny(task: Task, algorithm: Algorithm) -> TrainSpec {
+        let mut spec = TrainSpec::new(task, algorithm, 1500, 32, 7);
+        spec.agent.hidden = vec![16, 16];
+        spec.warmup = 300;
+        spec.replay_capacity = 10_000;
+        spec
+    }
+
+    /// sha256 of every network parameter, every optimizer moment and the curves.
+    fn fingerprint(t: &Trainer) -> String {
+        let mut h = Sha256::new();
+        let a = &t.agent;
+        let nets = [&a.actor, &a.actor_target]
+            .into_iter()
+            .chain(&a.critics)
+            .chain(&a.critic_targets);
+        for net in nets {
+            for (_, p) in net.params() {
+                p.values().iter().for_each(|x| h.update(x.to_le_bytes()));
+            }
+        }
+        for opt in std::iter::once(&a.actor_opt).chain(&a.critic_opts) {
+            opt.m
+                .iter()
+                .chain(&opt.v)
+                .flatten()
+                .for_each(|x| h.update(x.to_le_bytes()));
+        }
+        h.update(serde_yaml::to_string(&t.curves).unwrap());
+        format!("{:x}", h.finalize())
+    }
+
+    fn run(spec: &TrainSpec, threads: usize) -> Trainer {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut t = Trainer::new(spec.clone());
+            t.run(|_| {});
+            t
+        })
+    }
+
+    #[test]
+    fn same_seed_same_bytes_on_one_or_two_threads() {
+        for algorithm in Algorithm::ALL {
+            let spec = tiny(Task::Tracking, algorithm);
+            let a = run(&spec, 1);
+            assert!(!a.curves.episodes.is_empty() && !a.curves.q.is_empty());
+            assert_eq!(
+                fingerprint(&a),
+                fingerprint(&run(&spec, 1)),
+                "{algorithm:?}"
+            );
+            assert_eq!(
+                fingerprint(&a),
+                fingerprint(&run(&spec, 2)),
+                "{algorithm:?} 1 vs 2 threads"
+            );
+            let other = TrainSpec { seed: 8, ..spec };
+            assert_ne!(fingerprint(&a), fingerprint(&run(&other, 1)));
+        }
+    }
+
+    #[test]
+    fn stop_and_resume_equals_one_run() {
+        for (task, algorithm) in [
+            (Task::Tracking, Algorithm::Td3),
+            (Task::Search, Algorithm::Ddpg3c),
+        ] {
+            let spec = tiny(task, algorithm);
+            let whole = run(&spec, 1);
+            let mut first = Trainer::new(spec.clone());
+            // Stop at the first episode start after step 700, in the learning phase.
+            while !(first.steps() > 700 && first.at_episode_start()) {
+                first.step();
+            }
+            let bytes = first.checkpoint();
+            let mut resumed =
+                Trainer::resume(spec.clone(), std::path::Path::new("c"), &bytes).unwrap();
+            assert_eq!(
+                resumed.checkpoint(),
+                bytes,
+                "a resumed trainer checkpoints the same bytes"
+            );
+            resumed.run(|_| {});
+            assert_eq!(
+                fingerprint(&resumed),
+                fingerprint(&whole),
+                "{task:?} {algorithm:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_of_another_spec_is_refused() {
+        let spec = tiny(Task::Tracking, Algorithm::Ddpg);
+        let t = Trainer::new(spec.clone());
+        let other = TrainSpec { batch: 64, ..spec };
+        let err = Trainer::resume(
+            other,
+            std::path::Path::new("c.safetensors"),
+            &t.checkpoint(),
+        )
+        .err()
+        .unwrap();
+        assert!(err
+            .to_string()
+            .contains("c.safetensors: the checkpoint belongs to another"));
+    }
 }

@@ -46,16 +46,19 @@ impl TensorFile {
 
     pub fn f64(&mut self, name: impl Into<String>, data: &[f64]) {
         let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
-        self.tensors.push((name.into(), Dtype::F64, vec![data.len()], bytes));
+        self.tensors
+            .push((name.into(), Dtype::F64, vec![data.len()], bytes));
     }
 
     pub fn u64(&mut self, name: impl Into<String>, data: &[u64]) {
         let bytes = data.iter().flat_map(|x| x.to_le_bytes()).collect();
-        self.tensors.push((name.into(), Dtype::U64, vec![data.len()], bytes));
+        self.tensors
+            .push((name.into(), Dtype::U64, vec![data.len()], bytes));
     }
 
     pub fn u8(&mut self, name: impl Into<String>, data: &[u8]) {
-        self.tensors.push((name.into(), Dtype::U8, vec![data.len()], data.to_vec()));
+        self.tensors
+            .push((name.into(), Dtype::U8, vec![data.len()], data.to_vec()));
     }
 
     /// Every parameter of `net` under `prefix/`.
@@ -81,11 +84,9 @@ impl TensorFile {
     }
 
     pub fn save(&self, path: &Path, metadata: &str) -> Result<(), WeightsError> {
-        crate::io::write_atomic(path, &self.to_bytes(metadata)).map_err(|source| {
-            WeightsError::Io {
-                file: path.to_path_buf(),
-                source,
-            }
+        crate::io::write_atomic(path, &self.to_bytes(metadata)).map_err(|source| WeightsError::Io {
+            file: path.to_path_buf(),
+            source,
         })
     }
 }
@@ -102,7 +103,11 @@ impl<'a> Loaded<'a> {
         let bad = |e| WeightsError::invalid(file, format!("not a safetensors file: {e:?}"));
         let tensors = SafeTensors::deserialize(bytes).map_err(bad)?;
         let (_, header) = SafeTensors::read_metadata(bytes).map_err(bad)?;
-        let metadata = header.metadata().as_ref().and_then(|m| m.get("repro")).cloned();
+        let metadata = header
+            .metadata()
+            .as_ref()
+            .and_then(|m| m.get("repro"))
+            .cloned();
         Ok(Self {
             file,
             tensors,
@@ -133,17 +138,26 @@ impl<'a> Loaded<'a> {
 
     pub fn f32(&self, name: &str) -> Result<Vec<f32>, WeightsError> {
         let raw = self.raw(name, Dtype::F32)?;
-        Ok(raw.chunks_exact(4).map(|b| f32::from_le_bytes(b.try_into().unwrap())).collect())
+        Ok(raw
+            .chunks_exact(4)
+            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .collect())
     }
 
     pub fn f64(&self, name: &str) -> Result<Vec<f64>, WeightsError> {
         let raw = self.raw(name, Dtype::F64)?;
-        Ok(raw.chunks_exact(8).map(|b| f64::from_le_bytes(b.try_into().unwrap())).collect())
+        Ok(raw
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+            .collect())
     }
 
     pub fn u64(&self, name: &str) -> Result<Vec<u64>, WeightsError> {
         let raw = self.raw(name, Dtype::U64)?;
-        Ok(raw.chunks_exact(8).map(|b| u64::from_le_bytes(b.try_into().unwrap())).collect())
+        Ok(raw
+            .chunks_exact(8)
+            .map(|b| u64::from_le_bytes(b.try_into().unwrap()))
+            .collect())
     }
 
     pub fn u8(&self, name: &str) -> Result<Vec<u8>, WeightsError> {
@@ -160,9 +174,15 @@ impl<'a> Loaded<'a> {
             let key = format!("{prefix}{name}");
             let is_bias = name.ends_with(".bias");
             let result = if is_bias {
-                biases.next().expect("a bias per name").load_safetensor(&self.tensors, &key)
+                biases
+                    .next()
+                    .expect("a bias per name")
+                    .load_safetensor(&self.tensors, &key)
             } else {
-                matrices.next().expect("a matrix per name").load_safetensor(&self.tensors, &key)
+                matrices
+                    .next()
+                    .expect("a matrix per name")
+                    .load_safetensor(&self.tensors, &key)
             };
             result.map_err(|e| {
                 let what = match e {
@@ -208,7 +228,11 @@ pub fn load_actor(path: &Path, dev: &Dev) -> Result<(Mlp, ActorInfo), WeightsErr
     if info.obs_dim != info.task.obs_dim() {
         return Err(WeightsError::invalid(
             path,
-            format!("obs_dim {} does not match task {}", info.obs_dim, info.task.name()),
+            format!(
+                "obs_dim {} does not match task {}",
+                info.obs_dim,
+                info.task.name()
+            ),
         ));
     }
     let arch = Arch {
@@ -219,4 +243,60 @@ pub fn load_actor(path: &Path, dev: &Dev) -> Result<(Mlp, ActorInfo), WeightsErr
     let mut net = Mlp::zeros(dev, arch, Output::Tanh);
     loaded.load_network("", &mut net)?;
     Ok((net, info))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Task;
+    use crate::rng::Streams;
+
+    #[test]
+    fn actor_round_trip_and_wrong_shape() {
+        let dir = tempfile::tempdir().unwrap();
+        let dev = Dev::default();
+        let arch = Arch {
+            inputs: vec![10],
+            hidden: vec![16, 8],
+            output: 2,
+        };
+        let net = Mlp::new(&dev, arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
+        let info = ActorInfo {
+            task: Task::Tracking,
+            obs_dim: 10,
+            hidden: vec![16, 8],
+        };
+        let path = dir.path().join("actor.safetensors");
+        save_actor(&path, &net, &info).unwrap();
+        let (back, back_info) = load_actor(&path, &dev).unwrap();
+        assert_eq!(back_info, info);
+        for ((_, a), (_, b)) in net.params().iter().zip(back.params()) {
+            assert_eq!(a.values(), b.values());
+        }
+        // Equal contents, equal bytes.
+        let again = dir.path().join("again.safetensors");
+        save_actor(&again, &back, &info).unwrap();
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            std::fs::read(&again).unwrap()
+        );
+        // A file whose description does not match its tensors.
+        let lying = ActorInfo {
+            hidden: vec![32, 8],
+            ..info
+        };
+        let bad = dir.path().join("bad.safetensors");
+        save_actor(&bad, &net, &lying).unwrap();
+        let err = load_actor(&bad, &dev).err().unwrap().to_string();
+        assert!(
+            err.contains("bad.safetensors: tensor `l0.weight` has shape [16, 10], the network needs [32, 10]"),
+            "{err}"
+        );
+        std::fs::write(&bad, b"not a tensor file").unwrap();
+        assert!(load_actor(&bad, &dev)
+            .err()
+            .unwrap()
+            .to_string()
+            .contains("not a safetensors file"));
+    }
 }

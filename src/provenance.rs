@@ -1,0 +1,87 @@
+//! Where a result came from: the binary, the machine and the CPU kernel it ran on.
+//!
+//! Bit-exactness holds per kernel: dfdx's matmul (the `gemm` crate) picks its SIMD kernel from
+//! the CPU at run time, and a different kernel may round differently. `kernel` names it.
+
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Provenance {
+    pub crate_version: String,
+    /// `git describe --always --dirty` of the working directory, if it is a git checkout.
+    pub git_commit: Option<String>,
+    pub rustc: String,
+    pub cpu_model: String,
+    /// The SIMD features gemm chooses among, as detected.
+    pub cpu_features: Vec<String>,
+    /// The matmul kernel those features select: `avx512f`, `fma` (AVX2 + FMA) or `scalar`.
+    pub kernel: String,
+    pub threads: usize,
+    pub wall_seconds: f64,
+    /// The command line that made the result.
+    pub command: Vec<String>,
+}
+
+/// The SIMD features gemm selects its kernel by, and the kernel.
+pub fn kernel() -> (Vec<String>, String) {
+    #[allow(unused_mut)]
+    let mut features: Vec<String> = Vec::new();
+    #[cfg(target_arch = "x86_64")]
+    {
+        for (name, on) in [
+            ("sse4.1", std::arch::is_x86_feature_detected!("sse4.1")),
+            ("avx", std::arch::is_x86_feature_detected!("avx")),
+            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
+            ("fma", std::arch::is_x86_feature_detected!("fma")),
+            ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
+        ] {
+            if on {
+                features.push(name.to_string());
+            }
+        }
+    }
+    let has = |f: &str| features.iter().any(|x| x == f);
+    let kernel = if has("avx512f") {
+        "avx512f"
+    } else if has("fma") && has("avx2") {
+        "fma"
+    } else {
+        "scalar"
+    };
+    (features, kernel.to_string())
+}
+
+impl Provenance {
+    /// The provenance of a result made now, by this process, on `threads` threads.
+    pub fn here(threads: usize, wall_seconds: f64) -> Self {
+        let (cpu_features, kernel) = kernel();
+        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|m| m.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".into());
+        let git_commit = std::process::Command::new("git")
+            .args(["describe", "--always", "--dirty"])
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string());
+        Self {
+            crate_version: env!("CARGO_PKG_VERSION").to_string(),
+            git_commit,
+            rustc: env!("REPRO_RUSTC_VERSION").to_string(),
+            cpu_model,
+            cpu_features,
+            kernel,
+            threads,
+            wall_seconds,
+            command: std::env::args().collect(),
+        }
+    }
+}
