@@ -42,7 +42,7 @@ impl Adam {
     }
 
     /// One step on `net` with the gradients of its parameters in `grads`.
-    pub fn step(&mut self, net: &mut Mlp, grads: &Gradients<f32, Dev>) {
+    pub fn step(&mut self, net: &mut Mlp, mut grads: Gradients<f32, Dev>) {
         self.t += 1;
         let t = self.t as i32;
         let c1 = 1.0 - f64::from(self.beta1).powi(t);
@@ -56,7 +56,7 @@ impl Adam {
             .zip(&mut self.m)
             .zip(&mut self.v)
         {
-            let g = p.grad(grads);
+            let g = p.grad(&mut grads);
             let mut theta = p.values();
             for i in 0..theta.len() {
                 m[i] = b1 * m[i] + (1.0 - b1) * g[i];

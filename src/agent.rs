@@ -332,7 +332,7 @@ impl Agent {
             let pred = q.forward(vec![s_taped, a.clone().retaped()], true); // [n, 1]
             let loss = mse_loss(pred, y.clone());
             total += loss.array();
-            opt.step(q, &loss.backward());
+            opt.step(q, loss.backward());
         }
         total
     }
@@ -346,7 +346,7 @@ impl Agent {
         let q = critic.forward(vec![s.clone().retaped(), mu], false); // [n, 1]
         let loss = -q.mean();
         let value = loss.array();
-        self.actor_opt.step(&mut self.actor, &loss.backward());
+        self.actor_opt.step(&mut self.actor, loss.backward());
         value
     }
 

@@ -92,6 +92,15 @@ enum Command {
         /// Also save the actor after these env steps (comma-separated).
         #[arg(long, value_delimiter = ',')]
         snapshots: Vec<u64>,
+        /// Override the discount γ (SPEC §4: 0.99).
+        #[arg(long)]
+        gamma: Option<f32>,
+        /// Override σ of the exploration noise (SPEC §4: 0.1).
+        #[arg(long)]
+        exploration_sigma: Option<f32>,
+        /// Override the sampling interval Δt in s (SPEC §1: 0.1).
+        #[arg(long)]
+        dt: Option<f64>,
     },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
@@ -208,10 +217,19 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             checkpoint_every,
             stop_after,
             snapshots,
+            gamma,
+            exploration_sigma,
+            dt,
         } => {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
             spec.agent.hidden = hidden;
             spec.warmup = warmup;
+            spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
+            spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
+            spec.env.dt = dt.unwrap_or(spec.env.dt);
+            spec.env
+                .validate()
+                .map_err(|(field, msg)| format!("--{field}: {msg}"))?;
             spec.agent
                 .validate()
                 .map_err(|(field, msg)| format!("--{field}: {msg}"))?;

@@ -219,8 +219,8 @@ pub trait Param {
     fn dims(&self) -> Vec<usize>;
     fn values(&self) -> Vec<f32>;
     fn set_values(&mut self, values: &[f32]);
-    /// This parameter's gradient in `grads` (zeros when it took no part).
-    fn grad(&self, grads: &Gradients<f32, Dev>) -> Vec<f32>;
+    /// This parameter's gradient in `grads`, read in place (zeros when it took no part).
+    fn grad<'g>(&self, grads: &'g mut Gradients<f32, Dev>) -> &'g [f32];
 }
 
 macro_rules! impl_param {
@@ -238,8 +238,8 @@ macro_rules! impl_param {
             fn set_values(&mut self, values: &[f32]) {
                 self.copy_from(values);
             }
-            fn grad(&self, grads: &Gradients<f32, Dev>) -> Vec<f32> {
-                grads.get(self).as_vec()
+            fn grad<'g>(&self, grads: &'g mut Gradients<f32, Dev>) -> &'g [f32] {
+                grads.get_or_alloc_mut(self).expect("CPU allocation")
             }
         }
     };
