@@ -3,3 +3,4 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo bench --bench sim "$@"
+cargo bench --bench update "$@"

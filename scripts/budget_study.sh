@@ -14,12 +14,13 @@ mkdir -p "$out"
 lane() {
   local task=$1
   for net in 64,64 128,128 400,300; do
-    local steps=200000 snaps=50000,100000
-    [ "$net" = 400,300 ] && steps=50000 snaps=
+    # 400-300 costs ~45 ms an update here: 50k steps only (about 40 minutes).
+    local steps=200000 snaps=(--snapshots 50000,100000)
+    [ "$net" = 400,300 ] && steps=50000 snaps=()
     local dir="$out/$task-${net/,/-}"
     local started=$(date +%s.%N)
     "$bin" train --task "$task" --algorithm ddpg3c --steps "$steps" --batch 256 --hidden "$net" \
-      --seed 0 --threads 1 --out "$dir" --eval-episodes 1000 --snapshots "$snaps" \
+      --seed 0 --threads 1 --out "$dir" --eval-episodes 1000 "${snaps[@]}" \
       > "$dir.log" 2>&1
     echo "$(date +%s.%N) $started" > "$dir.time"
   done

@@ -29,3 +29,9 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     }
     result
 }
+
+/// Writes `value` as YAML to `path`, atomically.
+pub fn write_yaml<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
+    let text = serde_yaml::to_string(value).map_err(std::io::Error::other)?;
+    write_atomic(path, text.as_bytes())
+}

@@ -9,9 +9,7 @@ use clap::{Parser, Subcommand};
 use repro::agent::Algorithm;
 use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
 use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::policy::ActorPolicy;
 use repro::policy::PolicySpec;
-use repro::provenance::Provenance;
 use repro::rollout::{rollout, trace_csv};
 use repro::runner::{self, RunOptions};
 use repro::scenario::Scenario;
@@ -98,9 +96,8 @@ enum Command {
         /// Override σ of the exploration noise (SPEC §4: 0.1).
         #[arg(long)]
         exploration_sigma: Option<f32>,
-        /// Override the sampling interval Δt in s (SPEC §1: 0.1).
-        #[arg(long)]
-        dt: Option<f64>,
+        #[command(flatten)]
+        world: WorldArgs,
     },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
@@ -121,7 +118,31 @@ enum Command {
         /// Write the metrics as YAML here.
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        world: WorldArgs,
     },
+}
+
+/// Departures from SPEC §1's world, for experiments (docs/LEARNING.md).
+#[derive(clap::Args)]
+struct WorldArgs {
+    /// Sampling interval Δt in s (SPEC §1: 0.1).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1: anywhere).
+    #[arg(long)]
+    target_within: Option<f64>,
+}
+
+impl WorldArgs {
+    fn config(&self) -> Result<EnvConfig, String> {
+        let mut cfg = EnvConfig::default();
+        cfg.dt = self.dt.unwrap_or(cfg.dt);
+        cfg.target_spawn_within = self.target_within;
+        cfg.validate()
+            .map_err(|(field, msg)| format!("world field `{field}`: {msg}"))?;
+        Ok(cfg)
+    }
 }
 
 fn parse_task(s: &str) -> Result<Task, String> {
@@ -219,17 +240,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             snapshots,
             gamma,
             exploration_sigma,
-            dt,
+            world,
         } => {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
             spec.agent.hidden = hidden;
             spec.warmup = warmup;
             spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
             spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
-            spec.env.dt = dt.unwrap_or(spec.env.dt);
-            spec.env
-                .validate()
-                .map_err(|(field, msg)| format!("--{field}: {msg}"))?;
+            spec.env = world.config()?;
             spec.agent
                 .validate()
                 .map_err(|(field, msg)| format!("--{field}: {msg}"))?;
@@ -240,49 +258,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 progress: true,
                 snapshots,
             };
-            let started = std::time::Instant::now();
-            let Some(trainer) = runner::train(&spec, &out, &opts)? else {
-                eprintln!("stopped with a checkpoint in {}", out.display());
-                return Ok(());
-            };
-            runner::write_results(&trainer, &out)?;
-            let wall = started.elapsed().as_secs_f64();
-            eprintln!("trained in {wall:.1} s");
-            for (name, yaml) in [
-                ("spec.yaml", serde_yaml::to_string(&spec)?),
-                (
-                    "provenance.yaml",
-                    serde_yaml::to_string(&Provenance::here(threads, wall))?,
-                ),
-            ] {
-                let file = out.join(name);
-                repro::io::write_atomic(&file, yaml.as_bytes())
-                    .map_err(|e| format!("{}: {e}", file.display()))?;
+            match runner::train_and_evaluate(&spec, &out, &opts, eval_episodes, eval_seed)? {
+                Some(m) => print_metrics(task, &m),
+                None => eprintln!("stopped with a checkpoint in {}", out.display()),
             }
-            let actor = PolicySpec::Actor(ActorPolicy::new(
-                trainer.agent.actor.clone(),
-                repro::weights::ActorInfo {
-                    task,
-                    obs_dim: task.obs_dim(),
-                    hidden: spec.agent.hidden.clone(),
-                },
-                cfg.thrust_max,
-            ));
-            let eval = EvalSpec {
-                task,
-                cfg,
-                max_steps: task.default_max_steps(),
-                seed: eval_seed,
-                episodes: eval_episodes,
-                threads,
-                batch: 256,
-            };
-            let m = Metrics::of(&evaluate(&eval, &|| actor.build(&cfg, eval_seed))?);
-            print_metrics(task, &m);
-            let yaml = serde_yaml::to_string(&m)?;
-            let file = out.join("metrics.yaml");
-            repro::io::write_atomic(&file, yaml.as_bytes())
-                .map_err(|e| format!("{}: {e}", file.display()))?;
         }
         Command::Evaluate {
             task,
@@ -292,7 +271,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             threads,
             batch,
             out,
+            world,
         } => {
+            let cfg = world.config()?;
             let spec = EvalSpec {
                 task,
                 cfg,
@@ -311,9 +292,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 started.elapsed().as_secs_f64()
             );
             if let Some(out) = out {
-                let yaml = serde_yaml::to_string(&m)?;
-                repro::io::write_atomic(&out, yaml.as_bytes())
-                    .map_err(|e| format!("{}: {e}", out.display()))?;
+                repro::io::write_yaml(&out, &m).map_err(|e| format!("{}: {e}", out.display()))?;
             }
         }
     }

@@ -7,6 +7,10 @@ use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::env::SpawnError;
+use crate::eval::{evaluate, EvalSpec, Metrics};
+use crate::policy::{ActorPolicy, Policy};
+use crate::provenance::Provenance;
 use crate::train::{Curves, TrainSpec, Trainer};
 use crate::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
 
@@ -21,6 +25,8 @@ pub enum RunError {
     },
     #[error("cannot start {threads} threads: {message}")]
     Threads { threads: usize, message: String },
+    #[error(transparent)]
+    Spawn(#[from] SpawnError),
 }
 
 fn io(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -165,6 +171,54 @@ pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io(&ckpt)(e)),
         _ => Ok(()),
     }
+}
+
+/// Trains `spec` in `dir` (resuming), writes its results, `spec.yaml` and `provenance.yaml`,
+/// then evaluates the final actor on `episodes` episodes of `eval_seed` in the training world
+/// and writes `metrics.yaml`. `None` when it stopped early with a checkpoint.
+pub fn train_and_evaluate(
+    spec: &TrainSpec,
+    dir: &Path,
+    opts: &RunOptions,
+    episodes: u64,
+    eval_seed: u64,
+) -> Result<Option<Metrics>, RunError> {
+    let started = Instant::now();
+    let Some(trainer) = train(spec, dir, opts)? else {
+        return Ok(None);
+    };
+    write_results(&trainer, dir)?;
+    let wall = started.elapsed().as_secs_f64();
+    write_yaml(dir, "spec.yaml", spec)?;
+    write_yaml(
+        dir,
+        "provenance.yaml",
+        &Provenance::here(opts.threads, wall),
+    )?;
+    let actor = ActorPolicy::new(
+        trainer.agent.actor.clone(),
+        actor_info(&trainer),
+        spec.env.thrust_max,
+    );
+    let eval = EvalSpec {
+        task: spec.task,
+        cfg: spec.env,
+        max_steps: spec.task.default_max_steps(),
+        seed: eval_seed,
+        episodes,
+        threads: opts.threads,
+        batch: 256,
+    };
+    let metrics = Metrics::of(&evaluate(&eval, &|| {
+        Box::new(actor.clone()) as Box<dyn Policy>
+    })?);
+    write_yaml(dir, "metrics.yaml", &metrics)?;
+    Ok(Some(metrics))
+}
+
+fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {
+    let file = dir.join(name);
+    crate::io::write_yaml(&file, value).map_err(io(&file))
 }
 
 /// The description saved with the trainer's actor.

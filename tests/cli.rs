@@ -224,3 +224,74 @@ fn evaluate_writes_metrics() {
         "{yaml}"
     );
 }
+
+#[test]
+fn train_stopped_and_resumed_gives_the_same_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = |out: &str| -> Vec<String> {
+        [
+            "train",
+            "--task",
+            "tracking",
+            "--algorithm",
+            "td3",
+            "--steps",
+            "1500",
+            "--warmup",
+            "300",
+            "--hidden",
+            "16,16",
+            "--batch",
+            "32",
+            "--eval-episodes",
+            "20",
+            "--checkpoint-every",
+            "400",
+            "--out",
+            out,
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect()
+    };
+    let run = |extra: &[&str], out: &str| {
+        let mut a = args(out);
+        a.extend(extra.iter().map(|s| s.to_string()));
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        ok(&repro(&a, dir.path()));
+    };
+    run(&[], "whole");
+    run(&["--stop-after", "700"], "parts");
+    assert!(dir
+        .path()
+        .join("parts/scratch/checkpoint.safetensors")
+        .exists());
+    assert!(
+        !dir.path().join("parts/actor.safetensors").exists(),
+        "no result before the end"
+    );
+    run(&[], "parts");
+    for file in [
+        "actor.safetensors",
+        "critics.safetensors",
+        "episodes.csv",
+        "q.csv",
+        "metrics.yaml",
+        "spec.yaml",
+    ] {
+        let a = std::fs::read(dir.path().join("whole").join(file)).unwrap();
+        assert_eq!(
+            a,
+            std::fs::read(dir.path().join("parts").join(file)).unwrap(),
+            "{file}"
+        );
+    }
+    assert!(
+        !dir.path()
+            .join("parts/scratch/checkpoint.safetensors")
+            .exists(),
+        "dropped at the end"
+    );
+    let provenance = std::fs::read_to_string(dir.path().join("whole/provenance.yaml")).unwrap();
+    assert!(provenance.contains("kernel:") && provenance.contains("cpu_features:"));
+}

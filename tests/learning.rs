@@ -16,7 +16,7 @@ const MARGIN: f64 = 40.0;
 
 fn mean_return(spec: &EvalSpec, policy: &PolicySpec) -> f64 {
     let cfg = spec.cfg;
-    Metrics::of(&evaluate(spec, &|| policy.build(&cfg, 1)).unwrap()).mean_return
+    Metrics::of(&evaluate(spec, &|| policy.build(&cfg, 0)).unwrap()).mean_return
 }
 
 #[test]

@@ -31,6 +31,9 @@ pub struct EnvConfig {
     pub spawn_clearance: f64,
     /// Upper bound of a randomly spawned UAV's initial speed, m/s (SPEC: 5).
     pub spawn_speed_max: f64,
+    /// If set, a random start puts the target at most this far from the UAV, m (SPEC: unset, the
+    /// target anywhere). Not applied where the target must start unseen.
+    pub target_spawn_within: Option<f64>,
     /// Side of a coverage cell, m (SPEC: 10, an 80 × 80 grid).
     pub cell: f64,
     /// Search: the per-step cost r_step (Eq. 15; the paper prints "0.1", meant as a cost).
@@ -64,6 +67,7 @@ impl Default for EnvConfig {
             target_speed: 30.0,
             spawn_clearance: 50.0,
             spawn_speed_max: 5.0,
+            target_spawn_within: None,
             cell: 10.0,
             step_cost: 0.1,
             coverage_ratio: 0.001,
@@ -109,6 +113,14 @@ impl EnvConfig {
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
                 return Err((field, format!("must be a finite number >= 0, got {value}")));
+            }
+        }
+        if let Some(d) = self.target_spawn_within {
+            if !(d.is_finite() && d > 0.0) {
+                return Err((
+                    "target_spawn_within",
+                    format!("must be a finite number > 0, got {d}"),
+                ));
             }
         }
         let side = self.arena / self.cell;

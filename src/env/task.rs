@@ -222,8 +222,10 @@ impl Env {
         let target_position = draw_until(rng, "target", |rng| {
             let p = Vec2::new(rng.gen_range(0.0..=l), rng.gen_range(0.0..=l));
             let outside = world.obstacles.iter().all(|&c| (p - c).norm() > r);
-            let far = !unseen || (p - uav_position).norm() > cfg.sensor_range;
-            (outside && far).then_some(p)
+            let d = (p - uav_position).norm();
+            let far = !unseen || d > cfg.sensor_range;
+            let near = unseen || cfg.target_spawn_within.is_none_or(|r| d <= r);
+            (outside && far && near).then_some(p)
         })?;
         let target_velocity = Vec2::from_angle(rng.gen_range(0.0..TAU)) * cfg.target_speed;
         Ok(Start {
