@@ -7,6 +7,7 @@ pub mod agent;
 pub mod env;
 pub mod eval;
 pub mod io;
+pub mod manifest;
 pub mod nn;
 pub mod policy;
 pub mod provenance;

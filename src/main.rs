@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 use repro::agent::Algorithm;
 use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
 use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::manifest::{Manifest, Status};
 use repro::policy::PolicySpec;
 use repro::rollout::{rollout, trace_csv};
 use repro::runner::{self, RunOptions};
@@ -69,6 +70,9 @@ enum Command {
         /// Env steps of uniform random actions before learning starts.
         #[arg(long, default_value_t = 10_000)]
         warmup: u64,
+        /// Replay capacity in transitions (SPEC §4: 1,000,000).
+        #[arg(long, default_value_t = 1_000_000)]
+        replay_capacity: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Threads of the matmul.
@@ -98,6 +102,19 @@ enum Command {
         exploration_sigma: Option<f32>,
         #[command(flatten)]
         world: WorldArgs,
+    },
+    /// List the training runs a manifest needs under a profile, with their status; with
+    /// `--commands`, one self-contained `repro train` command per run still to do (for a
+    /// cluster's scheduler: each writes only its own run directory).
+    Plan {
+        manifest: PathBuf,
+        #[arg(long, default_value = "reference")]
+        profile: String,
+        /// The results folder; runs live in RESULTS/PROFILE/runs/NAME.
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+        #[arg(long)]
+        commands: bool,
     },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
@@ -230,6 +247,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             batch,
             hidden,
             warmup,
+            replay_capacity,
             seed,
             threads,
             out,
@@ -245,6 +263,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
             spec.agent.hidden = hidden;
             spec.warmup = warmup;
+            spec.replay_capacity = replay_capacity;
             spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
             spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
             spec.env = world.config()?;
@@ -261,6 +280,44 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             match runner::train_and_evaluate(&spec, &out, &opts, eval_episodes, eval_seed)? {
                 Some(m) => print_metrics(task, &m),
                 None => eprintln!("stopped with a checkpoint in {}", out.display()),
+            }
+        }
+        Command::Plan {
+            manifest,
+            profile,
+            results,
+            commands,
+        } => {
+            let m = Manifest::load(&manifest)?;
+            if !repro::manifest::PROFILES.contains(&profile.as_str()) {
+                return Err(format!(
+                    "--profile {profile}: expected one of {:?}",
+                    repro::manifest::PROFILES
+                )
+                .into());
+            }
+            let runs = m.resolve(&profile);
+            let root = results.join(&profile).join("runs");
+            if !commands {
+                println!(
+                    "{} ({}, §{}): {} — profile {profile}, {} runs",
+                    manifest.display(),
+                    m.reproduces.paper,
+                    m.reproduces.section,
+                    m.reproduces.what,
+                    runs.len()
+                );
+            }
+            for r in &runs {
+                let dir = root.join(&r.name);
+                let status = Status::of(&dir);
+                if commands {
+                    if status != Status::Done {
+                        println!("{}", r.command(&dir));
+                    }
+                } else {
+                    println!("  {:<8} {}", status.label(), r.name);
+                }
             }
         }
         Command::Evaluate {

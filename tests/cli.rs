@@ -295,3 +295,61 @@ fn train_stopped_and_resumed_gives_the_same_bytes() {
     let provenance = std::fs::read_to_string(dir.path().join("whole/provenance.yaml")).unwrap();
     assert!(provenance.contains("kernel:") && provenance.contains("cpu_features:"));
 }
+
+#[test]
+fn plan_commands_make_the_runs_the_manifest_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let manifest: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table7.yaml"]
+        .iter()
+        .collect();
+    let manifest = manifest.to_string_lossy().into_owned();
+    let plan = |extra: &[&str]| -> String {
+        let mut args = vec![
+            "plan",
+            manifest.as_str(),
+            "--profile",
+            "smoke",
+            "--results",
+            "res",
+        ];
+        args.extend(extra);
+        String::from_utf8(ok(&repro(&args, dir.path())).stdout.clone()).unwrap()
+    };
+    assert_eq!(plan(&[]).matches("missing").count(), 3);
+    let commands = plan(&["--commands"]);
+    let lines: Vec<&str> = commands.lines().collect();
+    assert_eq!(lines.len(), 3);
+    // Run one of them as a scheduler would: a shell, in the results' parent folder.
+    let first = lines[0].replacen("repro", env!("CARGO_BIN_EXE_repro"), 1);
+    let status = Command::new("sh")
+        .arg("-c")
+        .arg(&first)
+        .current_dir(dir.path())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let listing = plan(&[]);
+    assert_eq!(
+        (
+            listing.matches("done").count(),
+            listing.matches("missing").count()
+        ),
+        (1, 2),
+        "{listing}"
+    );
+    assert_eq!(plan(&["--commands"]).lines().count(), 2);
+    // The run directory's spec hashes to the id in its name.
+    let name = first.rsplit('/').next().unwrap();
+    let spec_text = std::fs::read_to_string(
+        dir.path()
+            .join("res/smoke/runs")
+            .join(name)
+            .join("spec.yaml"),
+    )
+    .unwrap();
+    let spec: repro::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
+    assert!(
+        name.ends_with(&repro::manifest::run_id(&spec)[..12]),
+        "{name}"
+    );
+}

@@ -1,0 +1,34 @@
+# Figure 10 (paper §5.3): two-stage search and tracking among 5, 9 and 13 obstacles.
+reproduces: {paper: Figure 10, section: '5.3', what: 'Two-stage DDPG-3C trajectories with 5, 9 and 13 obstacles'}
+needs:
+  - {task: search, algorithms: [ddpg3c]}
+  - {task: tracking, algorithms: [ddpg3c]}
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+scenarios: [scenarios/fig10a.yaml, scenarios/fig10b.yaml, scenarios/fig10c.yaml]
+faults:
+  - fault: >-
+      Figure 10 starts the UAV at (700, 700), the centre of an obstacle in 10a and 10b (SPEC §6);
+      scenarios/fig10a-paper-start.yaml keeps that start and is refused, naming `uav.position`.
+    choice: The UAV starts at (760, 760), 35 m clear of that obstacle and 40 m from the walls.
+  - fault: >-
+      Figure 10c's 13 "evenly distributed" obstacles and the target's "predetermined trajectory"
+      are not given (SPEC §6).
+    choice: >-
+      The 9 obstacles of 10b plus (250, 250), (250, 550), (550, 250), (550, 550); the target
+      bounces at constant speed from (400, 500) at heading 13π/16 (scenarios/fig10c.yaml).

@@ -1,0 +1,20 @@
+# Figure 7 (paper §5.1): search-stage training curves, (a) EMA episode reward, (b) target Q.
+reproduces: {paper: Figure 7, section: '5.1', what: 'Search stage: smoothed episode reward and target Q against env steps'}
+needs: [{task: search, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.

@@ -1,0 +1,23 @@
+# Figure 9 (paper §5.3): two-stage search and tracking from two fixed starts.
+reproduces: {paper: Figure 9, section: '5.3', what: 'Two-stage DDPG-3C trajectories, scenarios 1 and 2, three snapshots each'}
+needs:
+  - {task: search, algorithms: [ddpg3c]}
+  - {task: tracking, algorithms: [ddpg3c]}
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+scenarios: [scenarios/fig9a.yaml, scenarios/fig9b.yaml]

@@ -1,0 +1,35 @@
+# Table 3 (paper §5.1): convergence reward and convergence step of the search stage.
+reproduces: {paper: Table 3, section: '5.1', what: 'Search stage: convergence reward and convergence step (SPEC §5)'}
+needs: [{task: search, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+checks:
+  # Checked against the text of §5.1 (see faults): DDPG-3C ~600 at ~2.8 M, TD3 ~560 at ~4 M, DDPG ~560 at ~7 M.
+  # Paper-profile bands: ±15 % of the reward, ±50 % of the step.
+  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690]}}
+  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644]}}
+  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000]}}
+faults:
+  - fault: >-
+      Table 3 prints DDPG ~600 at ~2.8 M, TD3 ~560 at ~4 M and DDPG-3C ~560 at ~7 M, but the text
+      of §5.1 gives DDPG-3C ~600 reached fastest and DDPG slowest at ~7 M: the DDPG and DDPG-3C
+      rows look swapped (SPEC §6).
+    choice: The checks follow the text, which agrees with the paper's claim; the report shows both.

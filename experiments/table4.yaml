@@ -1,0 +1,28 @@
+# Table 4 (paper §5.1): search-stage evaluation over 10,000 episodes.
+reproduces: {paper: Table 4, section: '5.1', what: 'Search stage: collisions of 10,000 episodes and mean coverage'}
+needs: [{task: search, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+checks:
+  # Paper-profile bands: ±2 percentage points.
+  - {row: ddpg, metric: collision_rate, paper: 0.0543, bands: {paper: [0.0343, 0.0743]}}
+  - {row: td3, metric: collision_rate, paper: 0.0461, bands: {paper: [0.0261, 0.0661]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0349, bands: {paper: [0.0149, 0.0549]}}
+  - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992]}}
+  - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114]}}
+  - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217]}}

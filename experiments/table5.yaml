@@ -1,0 +1,33 @@
+# Table 5 (paper §5.2): convergence reward and convergence step of the tracking stage.
+reproduces: {paper: Table 5, section: '5.2', what: 'Tracking stage: convergence reward and convergence step (SPEC §5)'}
+needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+checks:
+  # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000]}}
+faults:
+  - fault: >-
+      Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives
+      DDPG-3C ~200 at ~3 M and DDPG ~160 at ~7 M: the rows look swapped (SPEC §6).
+    choice: The checks follow the text; the report shows both.

@@ -1,0 +1,28 @@
+# Table 6 (paper §5.2): tracking-stage evaluation over 10,000 episodes.
+reproduces: {paper: Table 6, section: '5.2', what: 'Tracking stage: collisions and tracking successes of 10,000 episodes'}
+needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 1000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+checks:
+  # Paper-profile bands: ±2 percentage points.
+  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516]}}
+  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389]}}
+  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557]}}
+  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597]}}
+  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712]}}

@@ -1,0 +1,31 @@
+# Table 7 (paper §5.3): two-stage against single-stage DDPG-3C over 20,000 whole-period episodes.
+reproduces: {paper: Table 7, section: '5.3', what: 'Whole period: steps to find, steps to track and collision rate, two-stage vs single-stage'}
+needs:
+  - {task: search, algorithms: [ddpg3c]}
+  - {task: tracking, algorithms: [ddpg3c]}
+  - {task: single_stage, algorithms: [ddpg3c]}
+training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
+evaluation: {episodes: 20000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    evaluation: {episodes: 2000}
+    why: >-
+      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
+      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
+      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+  smoke:
+    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
+    evaluation: {episodes: 50}
+    seeds: [0]
+    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+checks:
+  # Paper-profile bands: ±20 % of the steps, ±2 percentage points of the rate.
+  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5]}}
+  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4]}}
+  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607]}}
+  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5]}}
+  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0]}}
+  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651]}}

@@ -1,0 +1,528 @@
+//! Manifests: one YAML file per paper table or figure under `experiments/`, saying what it
+//! reproduces, on which task, with which algorithms, seeds and budgets, the paper's values with
+//! a tolerance band per profile, and the paper's faults and the choices made about them.
+//!
+//! A manifest is parsed strictly (`deny_unknown_fields`; errors name the file, the field, the
+//! line and column) and expanded once, for one profile, into fully resolved runs that everything
+//! downstream takes. A run is named by the sha256 of its canonical resolved training spec, so two
+//! manifests that need the same training share one run.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::agent::Algorithm;
+use crate::env::{EnvConfig, Task};
+use crate::scenario::Scenario;
+use crate::train::TrainSpec;
+
+/// A manifest as written.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// What of the paper this reproduces.
+    pub reproduces: Reproduces,
+    /// The training runs it needs: per task, the algorithms (times the seeds).
+    pub needs: Vec<Need>,
+    /// Training settings of the paper profile; other profiles overlay them.
+    pub training: Training,
+    /// Evaluation settings of the paper profile; other profiles overlay them.
+    pub evaluation: Evaluation,
+    /// Training seeds of the paper profile.
+    pub seeds: Vec<u64>,
+    /// Overlays by profile name: `paper`, `reference`, `smoke`.
+    pub profiles: BTreeMap<String, Profile>,
+    /// The cells this manifest checks against the paper.
+    #[serde(default)]
+    pub checks: Vec<Check>,
+    /// Faults of the paper that bear on this table or figure, and what the project does.
+    #[serde(default)]
+    pub faults: Vec<Fault>,
+    /// Fixed-start scenario files the figure runs, relative to the manifest.
+    #[serde(default)]
+    pub scenarios: Vec<PathBuf>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Need {
+    pub task: Task,
+    pub algorithms: Vec<Algorithm>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reproduces {
+    /// "Table 6", "Figure 8", …
+    pub paper: String,
+    /// Section of the paper, e.g. "5.2".
+    pub section: String,
+    /// One line on what it shows.
+    pub what: String,
+}
+
+/// Training settings; absent fields keep SPEC §4's values.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Training {
+    /// Budget in env steps.
+    pub steps: Option<u64>,
+    /// Mini-batch size.
+    pub batch: Option<usize>,
+    /// Hidden widths of actor and critics.
+    pub hidden: Option<Vec<usize>>,
+    /// Env steps of uniform random actions before learning.
+    pub warmup: Option<u64>,
+    /// Replay capacity.
+    pub replay_capacity: Option<usize>,
+}
+
+/// Evaluation settings.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Evaluation {
+    /// Episodes per evaluated policy.
+    pub episodes: Option<u64>,
+    /// The evaluation seed: it fixes the episodes, the same for every algorithm.
+    pub seed: Option<u64>,
+}
+
+/// What a profile changes.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    #[serde(default)]
+    pub training: Training,
+    #[serde(default)]
+    pub evaluation: Evaluation,
+    pub seeds: Option<Vec<u64>>,
+    /// Why the profile departs from the paper, where it does.
+    pub why: Option<String>,
+}
+
+/// One checked cell: the paper's value and the band ours must fall in, per profile.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Check {
+    /// The row: an algorithm (`ddpg`, `td3`, `ddpg3c`) or a method (`two_stage`, `single_stage`).
+    pub row: String,
+    /// The metric of the column (`collision_rate`, `coverage`, `tracking_success`, …).
+    pub metric: String,
+    /// The paper's value.
+    pub paper: f64,
+    /// `[low, high]` by profile; a profile without a band does not check the cell.
+    pub bands: BTreeMap<String, [f64; 2]>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fault {
+    /// What the paper says, and why it cannot be right.
+    pub fault: String,
+    /// What this project does about it.
+    pub choice: String,
+}
+
+/// The profiles every manifest defines.
+pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
+
+/// Rows a check may name.
+pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage"];
+
+/// Metrics a check may name.
+pub const METRICS: [&str; 7] = [
+    "collision_rate",
+    "coverage",
+    "tracking_success",
+    "convergence_reward",
+    "convergence_step",
+    "steps_to_find",
+    "steps_to_track",
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum ManifestError {
+    #[error("{}: cannot read the manifest: {source}", file.display())]
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
+    /// serde_yaml's message names the field, line and column.
+    #[error("{}: {message}", file.display())]
+    Parse { file: PathBuf, message: String },
+    #[error("{}: field `{field}`: {message}", file.display())]
+    Invalid {
+        file: PathBuf,
+        field: String,
+        message: String,
+    },
+}
+
+/// A run a manifest needs, fully resolved.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    /// `<task>-<algorithm>-s<seed>-<first 12 hex of the id>`.
+    pub name: String,
+    /// sha256 of the canonical YAML of `train`.
+    pub id: String,
+    pub train: TrainSpec,
+    pub eval_episodes: u64,
+    pub eval_seed: u64,
+}
+
+impl Manifest {
+    pub fn load(path: &Path) -> Result<Self, ManifestError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Read {
+            file: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and validates `text`; `file` names it in errors, and scenario paths are relative
+    /// to its directory.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ManifestError> {
+        let m: Manifest = serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
+            file: file.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        m.validate()
+            .map_err(|(field, message)| ManifestError::Invalid {
+                file: file.to_path_buf(),
+                field,
+                message,
+            })?;
+        for (i, s) in m.scenarios.iter().enumerate() {
+            let path = file.parent().unwrap_or(Path::new("")).join(s);
+            Scenario::load(&path, &EnvConfig::default()).map_err(|e| ManifestError::Invalid {
+                file: file.to_path_buf(),
+                field: format!("scenarios[{i}]"),
+                message: e.to_string(),
+            })?;
+        }
+        Ok(m)
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        if self.needs.is_empty() {
+            return err("needs", "names no training run".into());
+        }
+        for (i, n) in self.needs.iter().enumerate() {
+            if n.algorithms.is_empty() {
+                return err(
+                    &format!("needs[{i}].algorithms"),
+                    "names no algorithm".into(),
+                );
+            }
+            if n.task == Task::WholePeriod {
+                return err(
+                    &format!("needs[{i}].task"),
+                    "whole_period is evaluation only".into(),
+                );
+            }
+        }
+        for name in self.profiles.keys() {
+            if !PROFILES.contains(&name.as_str()) {
+                return err(
+                    &format!("profiles.{name}"),
+                    format!("unknown profile; expected one of {PROFILES:?}"),
+                );
+            }
+        }
+        for p in PROFILES {
+            if !self.profiles.contains_key(p) {
+                return err("profiles", format!("defines no `{p}` profile"));
+            }
+            let runs = self.resolve(p);
+            if runs.is_empty() {
+                return err(
+                    &format!("profiles.{p}.seeds"),
+                    "no seeds: nothing to run".into(),
+                );
+            }
+            for r in &runs {
+                let t = &r.train;
+                if t.steps == 0 || t.batch == 0 || t.steps <= t.warmup {
+                    return err(
+                        &format!("profiles.{p}.training"),
+                        format!(
+                            "steps ({}) must exceed warmup ({}) and batch ({}) must be positive",
+                            t.steps, t.warmup, t.batch
+                        ),
+                    );
+                }
+                if t.replay_capacity == 0 {
+                    return err(
+                        &format!("profiles.{p}.training.replay_capacity"),
+                        "must be positive".into(),
+                    );
+                }
+                t.agent
+                    .validate()
+                    .map_err(|(f, m)| (format!("profiles.{p}.training.{f}"), m))?;
+                if r.eval_episodes == 0 {
+                    return err(
+                        &format!("profiles.{p}.evaluation.episodes"),
+                        "must be positive".into(),
+                    );
+                }
+            }
+        }
+        for (i, c) in self.checks.iter().enumerate() {
+            if !METRICS.contains(&c.metric.as_str()) {
+                return err(
+                    &format!("checks[{i}].metric"),
+                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
+                );
+            }
+            if !ROWS.contains(&c.row.as_str()) {
+                return err(
+                    &format!("checks[{i}].row"),
+                    format!("unknown row `{}`; expected one of {ROWS:?}", c.row),
+                );
+            }
+            if !c.paper.is_finite() {
+                return err(
+                    &format!("checks[{i}].paper"),
+                    format!("must be finite, got {}", c.paper),
+                );
+            }
+            for (p, [lo, hi]) in &c.bands {
+                if !PROFILES.contains(&p.as_str()) {
+                    return err(&format!("checks[{i}].bands.{p}"), "unknown profile".into());
+                }
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                    return err(
+                        &format!("checks[{i}].bands.{p}"),
+                        format!("[{lo}, {hi}] is not a band"),
+                    );
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The runs of `profile`: one per (task, algorithm, seed), in manifest order.
+    pub fn resolve(&self, profile: &str) -> Vec<RunSpec> {
+        let overlay = self.profiles.get(profile).cloned().unwrap_or_default();
+        let pick = |o: &Training, base: &Training| Training {
+            steps: o.steps.or(base.steps),
+            batch: o.batch.or(base.batch),
+            hidden: o.hidden.clone().or_else(|| base.hidden.clone()),
+            warmup: o.warmup.or(base.warmup),
+            replay_capacity: o.replay_capacity.or(base.replay_capacity),
+        };
+        let training = pick(&overlay.training, &self.training);
+        let episodes = overlay
+            .evaluation
+            .episodes
+            .or(self.evaluation.episodes)
+            .unwrap_or(1000);
+        let eval_seed = overlay
+            .evaluation
+            .seed
+            .or(self.evaluation.seed)
+            .unwrap_or(0);
+        let seeds = overlay.seeds.clone().unwrap_or_else(|| self.seeds.clone());
+        let mut runs = Vec::new();
+        let pairs = self
+            .needs
+            .iter()
+            .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
+        for (task, algorithm) in pairs {
+            for &seed in &seeds {
+                let steps = training.steps.unwrap_or(1_000_000);
+                let batch = training.batch.unwrap_or(1024);
+                let mut train = TrainSpec::new(task, algorithm, steps, batch, seed);
+                if let Some(h) = &training.hidden {
+                    train.agent.hidden = h.clone();
+                }
+                train.warmup = training.warmup.unwrap_or(train.warmup);
+                train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
+                runs.push(RunSpec::new(train, episodes, eval_seed));
+            }
+        }
+        runs
+    }
+}
+
+impl RunSpec {
+    pub fn new(train: TrainSpec, eval_episodes: u64, eval_seed: u64) -> Self {
+        let id = run_id(&train);
+        let name = format!(
+            "{}-{}-s{}-{}",
+            train.task.name(),
+            train.algorithm.name(),
+            train.seed,
+            &id[..12]
+        );
+        Self {
+            name,
+            id,
+            train,
+            eval_episodes,
+            eval_seed,
+        }
+    }
+
+    /// The self-contained command that makes this run in `dir`.
+    pub fn command(&self, dir: &Path) -> String {
+        let t = &self.train;
+        let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
+        format!(
+            "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
+            t.task.name(),
+            t.algorithm.name(),
+            t.steps,
+            t.batch,
+            hidden.join(","),
+            t.warmup,
+            t.replay_capacity,
+            t.seed,
+            self.eval_episodes,
+            self.eval_seed,
+            dir.display()
+        )
+    }
+}
+
+/// sha256 of the canonical YAML of a training spec (serde's field order is the struct's).
+pub fn run_id(spec: &TrainSpec) -> String {
+    let canonical = serde_yaml::to_string(spec).expect("a training spec serializes");
+    format!("{:x}", Sha256::digest(canonical.as_bytes()))
+}
+
+/// Whether a run directory holds a finished run, a checkpoint, or nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    Done,
+    Partial,
+    Missing,
+}
+
+impl Status {
+    pub fn of(dir: &Path) -> Self {
+        let done = ["actor.safetensors", "spec.yaml", "metrics.yaml"]
+            .iter()
+            .all(|f| dir.join(f).is_file());
+        if done {
+            Status::Done
+        } else if crate::runner::checkpoint_path(dir).is_file() {
+            Status::Partial
+        } else {
+            Status::Missing
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Status::Done => "done",
+            Status::Partial => "partial (resumes from its checkpoint)",
+            Status::Missing => "missing",
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = "reproduces: {paper: Table 6, section: '5.2', what: tracking evaluation}
+needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]
+training: {steps: 7000000, batch: 1024, hidden: [400, 300]}
+evaluation: {episodes: 10000, seed: 0}
+seeds: [0, 1, 2]
+profiles:
+  paper: {}
+  reference: {training: {steps: 200000, batch: 256, hidden: [64, 64]}, evaluation: {episodes: 1000}}
+  smoke: {training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}, evaluation: {episodes: 50}, seeds: [0]}
+checks:
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0089, 0.0289]}}
+";
+
+    fn check(text: &str) -> String {
+        match Manifest::parse(text, Path::new("m.yaml")) {
+            Ok(_) => "ok".into(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn profiles_overlay_and_runs_are_named_by_their_spec() {
+        let m = Manifest::parse(GOOD, Path::new("m.yaml")).unwrap();
+        let paper = m.resolve("paper");
+        assert_eq!(paper.len(), 9);
+        assert_eq!(
+            (paper[0].train.steps, paper[0].train.batch),
+            (7_000_000, 1024)
+        );
+        let smoke = m.resolve("smoke");
+        assert_eq!(smoke.len(), 3);
+        assert_eq!(smoke[0].train.agent.hidden, vec![16, 16]);
+        assert_eq!((smoke[0].train.warmup, smoke[0].eval_episodes), (500, 50));
+        assert!(smoke[2].name.starts_with("tracking-ddpg3c-s0-"));
+        assert_eq!(smoke[2].name.len(), "tracking-ddpg3c-s0-".len() + 12);
+        // The same training in another manifest is the same run.
+        assert_eq!(run_id(&smoke[0].train), smoke[0].id);
+        assert_ne!(smoke[0].id, smoke[1].id);
+    }
+
+    #[test]
+    fn bad_manifests_name_the_field() {
+        let cases = [
+            (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 2]\nseed: 3"), "m.yaml: unknown field `seed`"),
+            (GOOD.replace("episodes: 10000", "episodes: many"), "m.yaml: evaluation.episodes: invalid type: string \"many\", expected u64 at line 4"),
+            (GOOD.replace("ddpg, td3, ddpg3c", "ddpg, sac"), "m.yaml: needs[0].algorithms[1]: unknown variant `sac`"),
+            (GOOD.replace("  smoke:", "  quick:"), "m.yaml: field `profiles.quick`: unknown profile"),
+            (GOOD.replace("metric: collision_rate", "metric: colision_rate"), "m.yaml: field `checks[0].metric`: unknown metric `colision_rate`"),
+            (GOOD.replace("[0.0089, 0.0289]", "[0.3, 0.1]"), "m.yaml: field `checks[0].bands.paper`: [0.3, 0.1] is not a band"),
+            (GOOD.replace("warmup: 500", "warmup: 5000"), "m.yaml: field `profiles.smoke.training`: steps (2000) must exceed warmup (5000)"),
+            (GOOD.replace("hidden: [16, 16]", "hidden: []"), "m.yaml: field `profiles.smoke.training.hidden`"),
+            (GOOD.replace("task: tracking", "task: whole_period"), "m.yaml: field `needs[0].task`: whole_period is evaluation only"),
+        ];
+        for (text, expected) in cases {
+            let got = check(&text);
+            assert!(got.contains(expected), "expected {expected:?} in {got:?}");
+        }
+        assert_eq!(check(GOOD), "ok");
+    }
+
+    #[test]
+    fn an_impossible_scenario_is_refused_with_its_field() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("bad.yaml"),
+            "task: whole_period\nuav: {position: [700, 700]}\ntarget: {position: [1, 1], heading: 0}\nobstacles: [[700, 700]]\n",
+        )
+        .unwrap();
+        let file = dir.path().join("fig.yaml");
+        let text = format!("{GOOD}scenarios: [bad.yaml]\n");
+        let err = Manifest::parse(&text, &file).unwrap_err().to_string();
+        assert!(
+            err.contains("field `scenarios[0]`") && err.contains("field `uav.position`"),
+            "{err}"
+        );
+    }
+
+    /// Mangled manifests never panic the parser and always say where.
+    #[test]
+    fn mangled_manifests_are_errors_not_panics() {
+        let mut cases: Vec<String> = (0..GOOD.len())
+            .step_by(7)
+            .map(|n| GOOD[..n].to_string())
+            .collect();
+        cases.push(GOOD.replace("7000000", "1e400"));
+        cases.push(GOOD.replace("0.0189", ".nan"));
+        cases.push(GOOD.replace("7000000", "99999999999999999999999"));
+        cases.push(format!("{}{}", "[".repeat(200), "]".repeat(200)));
+        cases.push("{a: {b: {c: {d: {e: {f: [[[[1]]]]}}}}}}".into());
+        for text in cases {
+            if let Err(e) = Manifest::parse(&text, Path::new("m.yaml")) {
+                assert!(e.to_string().starts_with("m.yaml: "), "{e}");
+            }
+        }
+    }
+}
