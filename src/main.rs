@@ -298,9 +298,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             }
             let runs = m.resolve(&profile);
             let root = results.join(&profile).join("runs");
+            let mut text = String::new();
             if !commands {
-                println!(
-                    "{} ({}, §{}): {} — profile {profile}, {} runs",
+                text += &format!(
+                    "{} ({}, §{}): {} — profile {profile}, {} runs\n",
                     manifest.display(),
                     m.reproduces.paper,
                     m.reproduces.section,
@@ -311,14 +312,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             for r in &runs {
                 let dir = root.join(&r.name);
                 let status = Status::of(&dir);
-                if commands {
-                    if status != Status::Done {
-                        println!("{}", r.command(&dir));
-                    }
-                } else {
-                    println!("  {:<8} {}", status.label(), r.name);
+                if !commands {
+                    text += &format!("  {:<8} {}\n", status.label(), r.name);
+                } else if status != Status::Done {
+                    text += &format!("{}\n", r.command(&dir));
                 }
             }
+            print_piped(&text)?;
         }
         Command::Evaluate {
             task,
@@ -354,6 +354,15 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
         }
     }
     Ok(())
+}
+
+/// Prints `text` to stdout; a reader that stops early (`| head`) is not an error.
+fn print_piped(text: &str) -> std::io::Result<()> {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
 }
 
 fn print_metrics(task: Task, m: &Metrics) {
