@@ -29,7 +29,7 @@ pub enum RunError {
     Spawn(#[from] SpawnError),
 }
 
-fn io(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
         file: file.to_path_buf(),
         source,
@@ -79,7 +79,7 @@ fn train_in_pool(
     let mut trainer = match std::fs::read(&ckpt) {
         Ok(bytes) => Trainer::resume(spec.clone(), &ckpt, &bytes)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
-        Err(e) => return Err(io(&ckpt)(e)),
+        Err(e) => return Err(io_error(&ckpt)(e)),
     };
     let show = opts.progress && std::io::stderr().is_terminal();
     let started = Instant::now();
@@ -102,7 +102,7 @@ fn train_in_pool(
         }
         let stop = opts.stop_after.is_some_and(|s| trainer.steps() >= s);
         if trainer.at_episode_start() && (trainer.steps() >= next_ckpt || stop) && !trainer.done() {
-            crate::io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io(&ckpt))?;
+            crate::io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io_error(&ckpt))?;
             next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
             if stop {
                 return Ok(None);
@@ -163,12 +163,12 @@ pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
     let (episodes, q) = curves_csv(&t.curves);
     for (name, text) in [(EPISODES_FILE, episodes), (Q_FILE, q)] {
         let file = dir.join(name);
-        crate::io::write_atomic(&file, text.as_bytes()).map_err(io(&file))?;
+        crate::io::write_atomic(&file, text.as_bytes()).map_err(io_error(&file))?;
     }
     // The run is complete: its checkpoint (with the replay buffer) is no longer needed.
     let ckpt = checkpoint_path(dir);
     match std::fs::remove_file(&ckpt) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io(&ckpt)(e)),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_error(&ckpt)(e)),
         _ => Ok(()),
     }
 }
@@ -218,7 +218,7 @@ pub fn train_and_evaluate(
 
 fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {
     let file = dir.join(name);
-    crate::io::write_yaml(&file, value).map_err(io(&file))
+    crate::io::write_yaml(&file, value).map_err(io_error(&file))
 }
 
 /// The description saved with the trainer's actor.
