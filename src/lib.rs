@@ -17,5 +17,6 @@ pub mod rollout;
 pub mod runner;
 pub mod scenario;
 pub mod scripted;
+pub mod store;
 pub mod train;
 pub mod weights;

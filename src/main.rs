@@ -103,6 +103,24 @@ enum Command {
         #[command(flatten)]
         world: WorldArgs,
     },
+    /// Make the training runs a manifest needs under a profile (resuming partial ones, reusing
+    /// done ones) and record them with the hashes of their artifacts in RESULTS/PROFILE/repro.lock.
+    Run {
+        manifest: PathBuf,
+        #[arg(long, default_value = "reference")]
+        profile: String,
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+        /// Runs made side by side, one thread each (results do not depend on it).
+        #[arg(long, default_value_t = 2)]
+        jobs: usize,
+    },
+    /// Re-hash every artifact against the lock files under RESULTS; exit status 1 on any
+    /// mismatch, missing or extra file.
+    Verify {
+        #[arg(long, default_value = "results")]
+        results: PathBuf,
+    },
     /// List the training runs a manifest needs under a profile, with their status; with
     /// `--commands`, one self-contained `repro train` command per run still to do (for a
     /// cluster's scheduler: each writes only its own run directory).
@@ -282,6 +300,34 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 None => eprintln!("stopped with a checkpoint in {}", out.display()),
             }
         }
+        Command::Run {
+            manifest,
+            profile,
+            results,
+            jobs,
+        } => {
+            let m = Manifest::load(&manifest)?;
+            check_profile(&profile)?;
+            let report = repro::store::run(&manifest, &m, &profile, &results, jobs)?;
+            eprintln!(
+                "{} made, {} reused; lock: {}",
+                report.made.len(),
+                report.reused.len(),
+                repro::store::lock_path(&results, &profile).display()
+            );
+        }
+        Command::Verify { results } => {
+            let problems = repro::store::verify(&results)?;
+            for p in &problems {
+                println!("{p}");
+            }
+            if !problems.is_empty() {
+                return Err(
+                    format!("{} problems under {}", problems.len(), results.display()).into(),
+                );
+            }
+            eprintln!("every locked artifact under {} matches", results.display());
+        }
         Command::Plan {
             manifest,
             profile,
@@ -354,6 +400,17 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
         }
     }
     Ok(())
+}
+
+fn check_profile(profile: &str) -> Result<(), String> {
+    if repro::manifest::PROFILES.contains(&profile) {
+        Ok(())
+    } else {
+        Err(format!(
+            "--profile {profile}: expected one of {:?}",
+            repro::manifest::PROFILES
+        ))
+    }
 }
 
 /// Prints `text` to stdout; a reader that stops early (`| head`) is not an error.

@@ -353,3 +353,66 @@ fn plan_commands_make_the_runs_the_manifest_names() {
         "{name}"
     );
 }
+
+#[test]
+fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp = |name: &str| -> String {
+        let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", name]
+            .iter()
+            .collect();
+        p.to_string_lossy().into_owned()
+    };
+    let (table6, fig8) = (exp("table6.yaml"), exp("fig8.yaml"));
+    let run = |m: &str, results: &str, jobs: &str| {
+        let out = ok(&repro(
+            &[
+                "run",
+                m,
+                "--profile",
+                "smoke",
+                "--results",
+                results,
+                "--jobs",
+                jobs,
+            ],
+            dir.path(),
+        ))
+        .stderr
+        .clone();
+        String::from_utf8(out).unwrap()
+    };
+    assert!(run(&table6, "a", "2").contains("3 runs, 3 to make, 0 reused"));
+    assert!(
+        run(&fig8, "a", "2").contains("3 runs, 0 to make, 3 reused"),
+        "Figure 8 reuses Table 6's runs"
+    );
+    // The same manifest in another results folder, one job at a time: the same lock.
+    run(&table6, "b", "1");
+    run(&fig8, "b", "1");
+    let lock =
+        |r: &str| std::fs::read_to_string(dir.path().join(r).join("smoke/repro.lock")).unwrap();
+    assert_eq!(lock("a"), lock("b"));
+    assert!(lock("a").contains("sha256:"));
+    ok(&repro(&["verify", "--results", "a"], dir.path()));
+    // Flip one byte of one artifact.
+    let runs = dir.path().join("a/smoke/runs");
+    let run_dir = std::fs::read_dir(&runs)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let actor = run_dir.join("actor.safetensors");
+    let mut bytes = std::fs::read(&actor).unwrap();
+    let last = bytes.len() - 1;
+    bytes[last] ^= 1;
+    std::fs::write(&actor, bytes).unwrap();
+    let out = repro(&["verify", "--results", "a"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("mismatch: ") && text.contains("actor.safetensors"),
+        "{text}"
+    );
+}

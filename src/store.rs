@@ -1,0 +1,226 @@
+//! The result store: `results/<profile>/runs/<name>/` per run and `results/<profile>/repro.lock`,
+//! which lists each manifest's runs and the sha256 and size of every artifact (DVC's `dvc.lock`
+//! is the model). `run` makes what a manifest is missing, reusing what is done; `verify`
+//! re-hashes everything against the lock.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::manifest::{Manifest, RunSpec, Status};
+use crate::runner::{self, RunError, RunOptions};
+
+/// The lock file of a profile.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lock {
+    /// Manifest path (as given) → the runs it needs.
+    pub manifests: BTreeMap<String, Vec<String>>,
+    /// Run name → its artifacts.
+    pub runs: BTreeMap<String, LockedRun>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LockedRun {
+    /// sha256 of the canonical training spec (the name ends with its first 12 hex).
+    pub spec_sha256: String,
+    /// File name → hash and size. `provenance.yaml` is listed apart: its wall time differs from
+    /// one making of the run to the next.
+    pub artifacts: BTreeMap<String, Artifact>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Artifact {
+    pub sha256: String,
+    pub size: u64,
+}
+
+/// The artifacts a finished run is made of, all hashed.
+pub const ARTIFACTS: [&str; 6] = [
+    runner::ACTOR_FILE,
+    runner::CRITICS_FILE,
+    runner::EPISODES_FILE,
+    runner::Q_FILE,
+    "metrics.yaml",
+    "spec.yaml",
+];
+
+#[derive(Debug, thiserror::Error)]
+pub enum StoreError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    #[error("{}: {message}", file.display())]
+    File { file: PathBuf, message: String },
+}
+
+fn file_error(file: &Path, message: impl std::fmt::Display) -> StoreError {
+    StoreError::File {
+        file: file.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+/// sha256 and size of a file.
+pub fn hash_file(path: &Path) -> Result<Artifact, StoreError> {
+    let bytes = std::fs::read(path).map_err(|e| file_error(path, e))?;
+    Ok(Artifact {
+        sha256: format!("{:x}", Sha256::digest(&bytes)),
+        size: bytes.len() as u64,
+    })
+}
+
+pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
+    results.join(profile).join("repro.lock")
+}
+
+pub fn read_lock(path: &Path) -> Result<Lock, StoreError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_yaml::from_str(&text).map_err(|e| file_error(path, e)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Lock::default()),
+        Err(e) => Err(file_error(path, e)),
+    }
+}
+
+/// What `run` did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunReport {
+    pub made: Vec<String>,
+    pub reused: Vec<String>,
+}
+
+/// Makes every run `manifest` needs under `profile` that is not done, `jobs` at a time (one
+/// thread each; results do not depend on `jobs`), then records the manifest's runs in the lock.
+pub fn run(
+    manifest_path: &Path,
+    manifest: &Manifest,
+    profile: &str,
+    results: &Path,
+    jobs: usize,
+) -> Result<RunReport, StoreError> {
+    let runs = manifest.resolve(profile);
+    let root = results.join(profile).join("runs");
+    let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
+        .iter()
+        .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
+    eprintln!(
+        "{}: profile {profile}: {} runs, {} to make, {} reused",
+        manifest_path.display(),
+        runs.len(),
+        todo.len(),
+        reused.len()
+    );
+    let queue = Mutex::new(todo.clone());
+    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..jobs.max(1).min(todo.len().max(1)) {
+            s.spawn(|| loop {
+                let Some(r) = queue.lock().expect("queue").pop() else {
+                    break;
+                };
+                if failure.lock().expect("failure").is_some() {
+                    break;
+                }
+                let opts = RunOptions {
+                    threads: 1,
+                    checkpoint_every: 10_000,
+                    progress: jobs <= 1,
+                    ..RunOptions::default()
+                };
+                let dir = root.join(&r.name);
+                match runner::train_and_evaluate(
+                    &r.train,
+                    &dir,
+                    &opts,
+                    r.eval_episodes,
+                    r.eval_seed,
+                ) {
+                    Ok(_) => eprintln!("made {}", r.name),
+                    Err(e) => {
+                        failure.lock().expect("failure").get_or_insert(e.into());
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().expect("failure") {
+        return Err(e);
+    }
+    let lock_file = lock_path(results, profile);
+    let mut lock = read_lock(&lock_file)?;
+    let names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
+    for r in &runs {
+        let dir = root.join(&r.name);
+        let mut artifacts = BTreeMap::new();
+        for name in ARTIFACTS {
+            artifacts.insert(name.to_string(), hash_file(&dir.join(name))?);
+        }
+        lock.runs.insert(
+            r.name.clone(),
+            LockedRun {
+                spec_sha256: r.id.clone(),
+                artifacts,
+            },
+        );
+    }
+    lock.manifests
+        .insert(manifest_path.display().to_string(), names);
+    crate::io::write_yaml(&lock_file, &lock).map_err(|e| file_error(&lock_file, e))?;
+    Ok(RunReport {
+        made: todo.iter().map(|r| r.name.clone()).collect(),
+        reused: reused.iter().map(|r| r.name.clone()).collect(),
+    })
+}
+
+/// Re-hashes every artifact of every profile's lock under `results`; returns one line per
+/// mismatch, missing file or file the lock does not know.
+pub fn verify(results: &Path) -> Result<Vec<String>, StoreError> {
+    let mut problems = Vec::new();
+    let entries = std::fs::read_dir(results).map_err(|e| file_error(results, e))?;
+    let mut profiles: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
+    profiles.sort();
+    for profile in profiles.iter().filter(|p| p.join("repro.lock").is_file()) {
+        let lock_file = profile.join("repro.lock");
+        let lock = read_lock(&lock_file)?;
+        for (name, run) in &lock.runs {
+            let dir = profile.join("runs").join(name);
+            for (file, want) in &run.artifacts {
+                let path = dir.join(file);
+                if !path.is_file() {
+                    problems.push(format!("missing: {}", path.display()));
+                    continue;
+                }
+                let got = hash_file(&path)?;
+                if &got != want {
+                    problems.push(format!(
+                        "mismatch: {} has sha256 {} ({} bytes), the lock says {} ({} bytes)",
+                        path.display(),
+                        got.sha256,
+                        got.size,
+                        want.sha256,
+                        want.size
+                    ));
+                }
+            }
+            if let Ok(listing) = std::fs::read_dir(&dir) {
+                let mut extra: Vec<String> = listing
+                    .filter_map(|e| e.ok())
+                    .filter(|e| e.path().is_file())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|f| !run.artifacts.contains_key(f) && f != "provenance.yaml")
+                    .collect();
+                extra.sort();
+                problems.extend(
+                    extra
+                        .into_iter()
+                        .map(|f| format!("extra: {}", dir.join(f).display())),
+                );
+            }
+        }
+    }
+    Ok(problems)
+}
