@@ -416,3 +416,44 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
         "{text}"
     );
 }
+
+#[test]
+fn every_manifest_plans_and_runs_its_smoke_profile() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments"].iter().collect();
+    let mut manifests: Vec<PathBuf> = std::fs::read_dir(&exp)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    manifests.sort();
+    assert_eq!(manifests.len(), 9, "Tables 3-7 and Figures 7-10");
+    for m in &manifests {
+        let m = m.to_string_lossy();
+        ok(&repro(
+            &["run", &m, "--profile", "smoke", "--results", "r"],
+            dir.path(),
+        ));
+        let plan = String::from_utf8(
+            ok(&repro(
+                &["plan", &m, "--profile", "smoke", "--results", "r"],
+                dir.path(),
+            ))
+            .stdout
+            .clone(),
+        )
+        .unwrap();
+        assert!(!plan.contains("missing"), "{plan}");
+        // The paper and reference profiles resolve too.
+        for profile in ["paper", "reference"] {
+            ok(&repro(
+                &["plan", &m, "--profile", profile, "--results", "r"],
+                dir.path(),
+            ));
+        }
+    }
+    let lock = std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap();
+    // 3 search + 3 tracking + 1 single-stage run, shared by the 9 manifests.
+    assert_eq!(lock.matches("spec_sha256:").count(), 7, "{lock}");
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
