@@ -346,4 +346,28 @@ obstacles: [[200, 200], [400, 400]]
         }
         assert_eq!(check(FIG9A), "ok");
     }
+
+    /// Mangled scenarios never panic the parser and always say where.
+    #[test]
+    fn mangled_scenarios_are_errors_not_panics() {
+        let mut cases: Vec<String> = (0..FIG9A.len()).map(|n| FIG9A[..n].to_string()).collect();
+        for (from, to) in [
+            ("700, 700", "1e400, 700"),
+            ("700, 700", ".inf, -.inf"),
+            ("1000", "99999999999999999999"),
+            ("1000", "-1"),
+            ("0.3927", "[0.3927]"),
+            ("[[200, 200], [400, 400]]", "[[200], [400, 400, 1]]"),
+            ("speed: 30", "speed: ~"),
+        ] {
+            cases.push(FIG9A.replacen(from, to, 1));
+        }
+        cases.push(format!("{}{}", "[".repeat(500), "]".repeat(500)));
+        cases.push("obstacles: {a: {b: {c: {d: [[[[[[1]]]]]]}}}}".into());
+        for text in cases {
+            if let Err(e) = Scenario::parse(&text, Path::new("s.yaml"), &EnvConfig::default()) {
+                assert!(e.to_string().starts_with("s.yaml: "), "{e}");
+            }
+        }
+    }
 }
