@@ -32,26 +32,6 @@ fn batch(n: usize) -> Batch {
     }
 }
 
-/// FLOPs of one update: 2·M·N·K per matmul, backward twice the forward.
-fn update_flops(algo: Algorithm, n: usize) -> f64 {
-    let cfg = algo.config();
-    let layers = |input: usize| {
-        let mut dims = vec![input];
-        dims.extend(&cfg.hidden);
-        dims.push(if input == OBS { 2 } else { 1 });
-        dims.windows(2)
-            .map(|w| 2.0 * (n * w[0] * w[1]) as f64)
-            .sum::<f64>()
-    };
-    let (actor, critic) = (layers(OBS), layers(OBS + 2));
-    let c = cfg.critics as f64;
-    // target actor + target critics forward; critics forward + backward; actor step (actor and
-    // one critic, forward + backward), every policy_delay-th update.
-    let per_update = actor + c * critic + c * 3.0 * critic;
-    let actor_step = 3.0 * (actor + critic) / f64::from(cfg.policy_delay);
-    per_update + actor_step
-}
-
 fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -117,7 +97,7 @@ fn main() {
                 println!(
                     "gflops.{}.b{n}.t{threads}: {:.1} GFLOP/s",
                     algo.name(),
-                    update_flops(algo, n) / secs / 1e9
+                    algo.config().update_flops(OBS, n) / secs / 1e9
                 );
             }
         }

@@ -175,6 +175,29 @@ impl AgentConfig {
     }
 }
 
+impl AgentConfig {
+    /// Floating-point operations of one update on `obs_dim`-value states at `batch`: 2·M·N·K
+    /// per matmul, a backward twice its forward. Target actor and target critics forward; every
+    /// critic forward and backward; every `policy_delay`-th update the actor forward and backward
+    /// through one critic.
+    pub fn update_flops(&self, obs_dim: usize, batch: usize) -> f64 {
+        let layers = |input: usize, output: usize| {
+            let mut dims = vec![input];
+            dims.extend(&self.hidden);
+            dims.push(output);
+            dims.windows(2)
+                .map(|w| 2.0 * (batch * w[0] * w[1]) as f64)
+                .sum::<f64>()
+        };
+        let (actor, critic) = (layers(obs_dim, 2), layers(obs_dim + 2, 1));
+        let c = self.critics as f64;
+        actor
+            + c * critic
+            + c * 3.0 * critic
+            + 3.0 * (actor + critic) / f64::from(self.policy_delay)
+    }
+}
+
 /// What one update measured.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UpdateStats {

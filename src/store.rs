@@ -107,12 +107,15 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
+    let minutes: f64 = todo.iter().map(|r| estimate_seconds(&r.train)).sum::<f64>() / 60.0;
     eprintln!(
-        "{}: profile {profile}: {} runs, {} to make, {} reused",
+        "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {:.1} min on {} jobs",
         manifest_path.display(),
         runs.len(),
         todo.len(),
-        reused.len()
+        reused.len(),
+        minutes / jobs.clamp(1, todo.len().max(1)) as f64,
+        jobs.max(1)
     );
     let queue = Mutex::new(todo.clone());
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
@@ -174,6 +177,15 @@ pub fn run(
         made: todo.iter().map(|r| r.name.clone()).collect(),
         reused: reused.iter().map(|r| r.name.clone()).collect(),
     })
+}
+
+/// A rough time for a training run on one thread of this project's machine: per update a fixed
+/// 0.3 ms plus its FLOPs at 27 GFLOP/s (docs/PERFORMANCE.md, docs/LEARNING.md), per env step
+/// a batch-1 actor forward of ~50 µs.
+pub fn estimate_seconds(spec: &crate::train::TrainSpec) -> f64 {
+    let updates = spec.steps.saturating_sub(spec.warmup) as f64;
+    let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
+    updates * (3e-4 + flops / 27e9) + spec.steps as f64 * 5e-5
 }
 
 /// Re-hashes every artifact of every profile's lock under `results`; returns one line per
