@@ -4,6 +4,7 @@ needs:
   - {task: search, algorithms: [ddpg3c]}
   - {task: tracking, algorithms: [ddpg3c]}
   - {task: single_stage, algorithms: [ddpg3c]}
+whole_period: {algorithm: ddpg3c, methods: [two_stage, single_stage]}
 training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
 evaluation: {episodes: 20000, seed: 0}
 seeds: [0, 1, 2]

@@ -43,6 +43,45 @@ pub struct Manifest {
     /// Fixed-start scenario files the figure runs, relative to the manifest.
     #[serde(default)]
     pub scenarios: Vec<PathBuf>,
+    /// Whole-period evaluations of controllers built from the trained actors (Table 7).
+    #[serde(default)]
+    pub whole_period: Option<WholePeriod>,
+}
+
+/// Table 7's comparison: each method evaluated on the same whole-period episodes, per seed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WholePeriod {
+    /// The algorithm whose actors the methods use.
+    pub algorithm: Algorithm,
+    pub methods: Vec<Method>,
+}
+
+/// A whole-period controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Figure 4: the search actor until the target is sensed, the tracking actor while it is.
+    TwoStage,
+    /// The single-stage actor throughout.
+    SingleStage,
+}
+
+impl Method {
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::TwoStage => "two_stage",
+            Method::SingleStage => "single_stage",
+        }
+    }
+
+    /// The training tasks whose actors it needs.
+    pub fn tasks(self) -> &'static [Task] {
+        match self {
+            Method::TwoStage => &[Task::Search, Task::Tracking],
+            Method::SingleStage => &[Task::SingleStage],
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -271,6 +310,27 @@ impl Manifest {
                 }
             }
         }
+        if let Some(wp) = &self.whole_period {
+            for (i, m) in wp.methods.iter().enumerate() {
+                for task in m.tasks() {
+                    let needed = self
+                        .needs
+                        .iter()
+                        .any(|n| n.task == *task && n.algorithms.contains(&wp.algorithm));
+                    if !needed {
+                        return err(
+                            &format!("whole_period.methods[{i}]"),
+                            format!(
+                                "{} needs a {} run of {}, which `needs` does not list",
+                                m.name(),
+                                task.name(),
+                                wp.algorithm.name()
+                            ),
+                        );
+                    }
+                }
+            }
+        }
         for (i, c) in self.checks.iter().enumerate() {
             if !METRICS.contains(&c.metric.as_str()) {
                 return err(
@@ -482,6 +542,7 @@ checks:
             (GOOD.replace("warmup: 500", "warmup: 5000"), "m.yaml: field `profiles.smoke.training`: steps (2000) must exceed warmup (5000)"),
             (GOOD.replace("hidden: [16, 16]", "hidden: []"), "m.yaml: field `profiles.smoke.training.hidden`"),
             (GOOD.replace("task: tracking", "task: whole_period"), "m.yaml: field `needs[0].task`: whole_period is evaluation only"),
+            (format!("{GOOD}whole_period: {{algorithm: ddpg3c, methods: [two_stage]}}\n"), "m.yaml: field `whole_period.methods[0]`: two_stage needs a search run of ddpg3c"),
         ];
         for (text, expected) in cases {
             let got = check(&text);

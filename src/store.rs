@@ -10,7 +10,10 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::manifest::{Manifest, RunSpec, Status};
+use crate::env::{EnvConfig, Task};
+use crate::eval::{evaluate, EvalSpec, Metrics};
+use crate::manifest::{Manifest, Method, RunSpec, Status};
+use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::runner::{self, RunError, RunOptions};
 
 /// The lock file of a profile.
@@ -21,6 +24,10 @@ pub struct Lock {
     pub manifests: BTreeMap<String, Vec<String>>,
     /// Run name → its artifacts.
     pub runs: BTreeMap<String, LockedRun>,
+    /// Artifacts derived from several runs (Table 7's whole-period metrics), by path under the
+    /// profile's folder.
+    #[serde(default)]
+    pub derived: BTreeMap<String, Artifact>,
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -170,6 +177,10 @@ pub fn run(
             },
         );
     }
+    for rel in derive(manifest, &runs, &results.join(profile))? {
+        let hash = hash_file(&results.join(profile).join(&rel))?;
+        lock.derived.insert(rel, hash);
+    }
     lock.manifests
         .insert(manifest_path.display().to_string(), names);
     crate::io::write_yaml(&lock_file, &lock).map_err(|e| file_error(&lock_file, e))?;
@@ -177,6 +188,78 @@ pub fn run(
         made: todo.iter().map(|r| r.name.clone()).collect(),
         reused: reused.iter().map(|r| r.name.clone()).collect(),
     })
+}
+
+/// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
+/// evaluation seed), written as `derived/<manifest stem>/<method>-s<seed>.metrics.yaml` under
+/// `profile_dir`. Returns those paths relative to `profile_dir`.
+fn derive(
+    manifest: &Manifest,
+    runs: &[RunSpec],
+    profile_dir: &Path,
+) -> Result<Vec<String>, StoreError> {
+    let Some(wp) = &manifest.whole_period else {
+        return Ok(Vec::new());
+    };
+    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, StoreError> {
+        let run = runs
+            .iter()
+            .find(|r| {
+                r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
+            })
+            .expect("validation guarantees the runs");
+        Ok(ActorPolicy::load(
+            &profile_dir
+                .join("runs")
+                .join(&run.name)
+                .join(runner::ACTOR_FILE),
+        )
+        .map_err(RunError::from)?)
+    };
+    let stem = manifest.reproduces.paper.to_lowercase().replace(' ', "");
+    let mut seeds: Vec<u64> = runs.iter().map(|r| r.train.seed).collect();
+    seeds.dedup();
+    let mut written = Vec::new();
+    for seed in seeds {
+        let (episodes, eval_seed) = runs
+            .iter()
+            .find(|r| r.train.seed == seed)
+            .map(|r| (r.eval_episodes, r.eval_seed))
+            .expect("a run per seed");
+        for &method in &wp.methods {
+            let policy: Box<dyn Fn() -> Box<dyn Policy> + Sync> = match method {
+                Method::TwoStage => {
+                    let (search, tracking) =
+                        (actor(Task::Search, seed)?, actor(Task::Tracking, seed)?);
+                    Box::new(move || {
+                        Box::new(TwoStage::new(
+                            Box::new(search.clone()),
+                            Box::new(tracking.clone()),
+                        ))
+                    })
+                }
+                Method::SingleStage => {
+                    let single = actor(Task::SingleStage, seed)?;
+                    Box::new(move || Box::new(single.clone()))
+                }
+            };
+            let spec = EvalSpec {
+                task: Task::WholePeriod,
+                cfg: EnvConfig::default(),
+                max_steps: Task::WholePeriod.default_max_steps(),
+                seed: eval_seed,
+                episodes,
+                threads: 2,
+                batch: 256,
+            };
+            let metrics = Metrics::of(&evaluate(&spec, policy.as_ref()).map_err(RunError::from)?);
+            let rel = format!("derived/{stem}/{}-s{seed}.metrics.yaml", method.name());
+            let file = profile_dir.join(&rel);
+            crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
+            written.push(rel);
+        }
+    }
+    Ok(written)
 }
 
 /// A rough time for a training run on one thread of this project's machine: per update a fixed
@@ -198,6 +281,14 @@ pub fn verify(results: &Path) -> Result<Vec<String>, StoreError> {
     for profile in profiles.iter().filter(|p| p.join("repro.lock").is_file()) {
         let lock_file = profile.join("repro.lock");
         let lock = read_lock(&lock_file)?;
+        for (rel, want) in &lock.derived {
+            let path = profile.join(rel);
+            if !path.is_file() {
+                problems.push(format!("missing: {}", path.display()));
+            } else if &hash_file(&path)? != want {
+                problems.push(format!("mismatch: {}", path.display()));
+            }
+        }
         for (name, run) in &lock.runs {
             let dir = profile.join("runs").join(name);
             for (file, want) in &run.artifacts {

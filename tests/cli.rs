@@ -455,5 +455,15 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
     let lock = std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap();
     // 3 search + 3 tracking + 1 single-stage run, shared by the 9 manifests.
     assert_eq!(lock.matches("spec_sha256:").count(), 7, "{lock}");
+    // Table 7: two-stage and single-stage on the same whole-period episodes.
+    for method in ["two_stage", "single_stage"] {
+        let rel = format!("derived/table7/{method}-s0.metrics.yaml");
+        assert!(lock.contains(&rel), "{lock}");
+        let m = std::fs::read_to_string(dir.path().join("r/smoke").join(&rel)).unwrap();
+        assert!(
+            m.contains("episodes: 50") && m.contains("mean_steps_to_find"),
+            "{m}"
+        );
+    }
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
