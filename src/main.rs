@@ -364,6 +364,16 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                     text += &format!("{}\n", r.command(&dir));
                 }
             }
+            if !commands {
+                let todo = runs
+                    .iter()
+                    .filter(|r| Status::of(&root.join(&r.name)) != Status::Done);
+                let seconds: f64 = todo.map(|r| repro::store::estimate_seconds(&r.train)).sum();
+                text += &format!(
+                    "  estimate for what is not done: {:.1} min on one job\n",
+                    seconds / 60.0
+                );
+            }
             print_piped(&text)?;
         }
         Command::Evaluate {
