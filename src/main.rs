@@ -370,7 +370,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                     .filter(|r| Status::of(&root.join(&r.name)) != Status::Done);
                 let seconds: f64 = todo.map(|r| repro::store::estimate_seconds(&r.train)).sum();
                 text += &format!(
-                    "  estimate for what is not done: {:.1} min on one job\n",
+                    "  estimate for the runs still to make: {:.1} min on one job\n",
                     seconds / 60.0
                 );
             }
