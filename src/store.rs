@@ -35,8 +35,8 @@ pub struct Lock {
 pub struct LockedRun {
     /// sha256 of the canonical training spec (the name ends with its first 12 hex).
     pub spec_sha256: String,
-    /// File name → hash and size. `provenance.yaml` is listed apart: its wall time differs from
-    /// one making of the run to the next.
+    /// File name → hash and size. `provenance.yaml` is left out: its wall time differs from one
+    /// making of the run to the next (verify does not count it as an extra file).
     pub artifacts: BTreeMap<String, Artifact>,
 }
 
