@@ -3,6 +3,7 @@ reproduces: {paper: Figure 10, section: '5.3', what: 'Two-stage DDPG-3C trajecto
 needs:
   - {task: search, algorithms: [ddpg3c]}
   - {task: tracking, algorithms: [ddpg3c]}
+whole_period: {algorithm: ddpg3c, methods: [two_stage]}
 training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
 evaluation: {episodes: 10000, seed: 0}
 seeds: [0]

@@ -10,11 +10,13 @@ use std::sync::Mutex;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::env::{EnvConfig, Task};
+use crate::env::{Env, EnvConfig, Task};
 use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::manifest::{Manifest, Method, RunSpec, Status};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
+use crate::rollout::{rollout, trace_csv};
 use crate::runner::{self, RunError, RunOptions};
+use crate::scenario::Scenario;
 
 /// The lock file of a profile.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -177,7 +179,7 @@ pub fn run(
             },
         );
     }
-    for rel in derive(manifest, &runs, &results.join(profile))? {
+    for rel in derive(manifest_path, manifest, &runs, &results.join(profile))? {
         let hash = hash_file(&results.join(profile).join(&rel))?;
         lock.derived.insert(rel, hash);
     }
@@ -191,9 +193,12 @@ pub fn run(
 }
 
 /// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
-/// evaluation seed), written as `derived/<manifest stem>/<method>-s<seed>.metrics.yaml` under
-/// `profile_dir`. Returns those paths relative to `profile_dir`.
+/// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
+/// `profile_dir`; Figures 9–10: a trace of each of the manifest's scenarios per method and seed,
+/// `derived/<paper item>/<scenario>-<method>-s<seed>.csv`. Returns the paths relative to
+/// `profile_dir`.
 fn derive(
+    manifest_path: &Path,
     manifest: &Manifest,
     runs: &[RunSpec],
     profile_dir: &Path,
@@ -257,6 +262,28 @@ fn derive(
             let file = profile_dir.join(&rel);
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             written.push(rel);
+            // Figures 9–10: one trace per fixed start (the format of `repro rollout`).
+            for scenario in &manifest.scenarios {
+                let path = manifest_path
+                    .parent()
+                    .unwrap_or(Path::new(""))
+                    .join(scenario);
+                let cfg = EnvConfig::default();
+                let s = Scenario::load(&path, &cfg).map_err(|e| file_error(&path, e))?;
+                let mut env = Env::new(s.task, cfg, s.max_steps);
+                env.reset_to(&s.start);
+                let rows = rollout(&mut env, 0, policy().as_mut());
+                let name = path
+                    .file_stem()
+                    .unwrap_or_default()
+                    .to_string_lossy()
+                    .into_owned();
+                let rel = format!("derived/{stem}/{name}-{}-s{seed}.csv", method.name());
+                let file = profile_dir.join(&rel);
+                crate::io::write_atomic(&file, trace_csv(&rows).as_bytes())
+                    .map_err(|e| file_error(&file, e))?;
+                written.push(rel);
+            }
         }
     }
     Ok(written)
