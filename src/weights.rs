@@ -136,28 +136,30 @@ impl<'a> Loaded<'a> {
         Ok(t.data())
     }
 
-    pub fn f32(&self, name: &str) -> Result<Vec<f32>, WeightsError> {
-        let raw = self.raw(name, Dtype::F32)?;
+    /// The tensor `name` of `dtype`, decoded `N` little-endian bytes at a time.
+    fn decode<const N: usize, T>(
+        &self,
+        name: &str,
+        dtype: Dtype,
+        from_le: fn([u8; N]) -> T,
+    ) -> Result<Vec<T>, WeightsError> {
+        let raw = self.raw(name, dtype)?;
         Ok(raw
-            .chunks_exact(4)
-            .map(|b| f32::from_le_bytes(b.try_into().unwrap()))
+            .chunks_exact(N)
+            .map(|b| from_le(b.try_into().expect("chunks of N bytes")))
             .collect())
+    }
+
+    pub fn f32(&self, name: &str) -> Result<Vec<f32>, WeightsError> {
+        self.decode(name, Dtype::F32, f32::from_le_bytes)
     }
 
     pub fn f64(&self, name: &str) -> Result<Vec<f64>, WeightsError> {
-        let raw = self.raw(name, Dtype::F64)?;
-        Ok(raw
-            .chunks_exact(8)
-            .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
-            .collect())
+        self.decode(name, Dtype::F64, f64::from_le_bytes)
     }
 
     pub fn u64(&self, name: &str) -> Result<Vec<u64>, WeightsError> {
-        let raw = self.raw(name, Dtype::U64)?;
-        Ok(raw
-            .chunks_exact(8)
-            .map(|b| u64::from_le_bytes(b.try_into().unwrap()))
-            .collect())
+        self.decode(name, Dtype::U64, u64::from_le_bytes)
     }
 
     pub fn u8(&self, name: &str) -> Result<Vec<u8>, WeightsError> {
