@@ -18,3 +18,5 @@ profiles:
     evaluation: {episodes: 50}
     seeds: [0]
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
+claims:
+  - {says: 'Target Q: DDPG > TD3 > DDPG-3C, DDPG-3C "consistently lower" (§5.1, Figure 7b)', metric: final_q, descending: [ddpg, td3, ddpg3c]}

@@ -26,3 +26,8 @@ checks:
   - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992]}}
   - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114]}}
   - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217]}}
+claims:
+  - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.1, Table 4)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
+  - {says: 'Coverage: DDPG-3C > TD3 > DDPG (§5.1, Table 4)', metric: coverage, descending: [ddpg3c, td3, ddpg]}
+# A yardstick of what a hand-written controller reaches on the same episodes (not the paper's).
+scripted: [{policy: lawnmower, task: search, episodes: 10000}]

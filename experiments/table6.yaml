@@ -26,3 +26,8 @@ checks:
   - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557]}}
   - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597]}}
   - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712]}}
+claims:
+  - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
+  - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}
+# A yardstick of what a hand-written controller reaches on the same episodes (not the paper's).
+scripted: [{policy: pursuit, task: tracking, episodes: 10000}]

@@ -30,3 +30,9 @@ checks:
   - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5]}}
   - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0]}}
   - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651]}}
+claims:
+  - {says: 'Two-stage finds the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_find, descending: [single_stage, two_stage]}
+  - {says: 'Two-stage tracks the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_track, descending: [single_stage, two_stage]}
+  - {says: 'Two-stage collides less than single-stage (§5.3, Table 7)', metric: collision_rate, descending: [single_stage, two_stage]}
+# A yardstick of what a hand-written controller reaches on the same episodes (not the paper's).
+scripted: [{policy: two_stage_scripted, task: whole_period, episodes: 20000}]

@@ -1,7 +1,7 @@
 //! The `repro` command line: parses arguments, calls the library, prints the error chain.
 
 use std::error::Error;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -120,6 +120,36 @@ enum Command {
     Verify {
         #[arg(long, default_value = "results")]
         results: PathBuf,
+        /// Also re-evaluate the final actors of PROFILE's runs on their evaluation episodes:
+        /// the metrics must come out byte for byte as committed.
+        #[arg(long, value_name = "PROFILE")]
+        reevaluate: Option<String>,
+    },
+    /// Compare a lock made now with a golden one: bit-exact when this machine's matmul kernel
+    /// is the one the golden runs recorded; otherwise say so and check the made results against
+    /// the profile's bands instead.
+    CompareLock {
+        /// The committed profile folder, e.g. results/smoke.
+        golden: PathBuf,
+        /// The freshly made profile folder, e.g. /tmp/x/smoke.
+        made: PathBuf,
+        #[arg(long, default_value = "experiments")]
+        experiments: PathBuf,
+    },
+    /// Write RESULTS/PROFILE/REPORT.md, tables/*.csv and figures/* from the run store (never
+    /// trains): the paper's tables beside ours, its claims decided, its faults, provenance.
+    Report {
+        #[command(flatten)]
+        store: StoreArgs,
+        /// Also gate as `repro check` does: exit status 1 when a checked cell leaves its band.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Exit status 1 when any checked cell of the profile lies outside its band, naming the
+    /// table, the cell, the value and the band.
+    Check {
+        #[command(flatten)]
+        store: StoreArgs,
     },
     /// List the training runs a manifest needs under a profile, with their status; with
     /// `--commands`, one self-contained `repro train` command per run still to do (for a
@@ -194,6 +224,45 @@ fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
         .into_iter()
         .find(|a| a.name() == s)
         .ok_or_else(|| format!("unknown algorithm `{s}`: expected ddpg, td3 or ddpg3c"))
+}
+
+/// Where a report reads from.
+#[derive(clap::Args)]
+struct StoreArgs {
+    #[arg(long, default_value = "results")]
+    results: PathBuf,
+    #[arg(long, default_value = "reference")]
+    profile: String,
+    /// The folder of the manifests.
+    #[arg(long, default_value = "experiments")]
+    experiments: PathBuf,
+}
+
+impl StoreArgs {
+    fn report(&self) -> Result<repro::report::Report, repro::report::Error> {
+        repro::report::Report::build(&self.experiments, &self.results, &self.profile)
+    }
+}
+
+/// `repro check`: every failing cell on stdout, and an error when there is one.
+fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::error::Error>> {
+    let failures = report.failures();
+    for f in &failures {
+        println!("{f}");
+    }
+    if !failures.is_empty() {
+        return Err(format!(
+            "{} checked cells of profile {} are outside their bands",
+            failures.len(),
+            report.profile
+        )
+        .into());
+    }
+    eprintln!(
+        "every checked cell of profile {} is within its band",
+        report.profile
+    );
+    Ok(())
 }
 
 fn main() -> ExitCode {
@@ -316,8 +385,27 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 repro::store::lock_path(&results, &profile).display()
             );
         }
-        Command::Verify { results } => {
-            let problems = repro::store::verify(&results)?;
+        Command::Report { store, check } => {
+            let report = store.report()?;
+            let written = repro::report::write(&report, &store.results)?;
+            eprintln!(
+                "wrote {} files under {}",
+                written.len(),
+                store.results.join(&store.profile).display()
+            );
+            if check {
+                gate(&report)?;
+            }
+        }
+        Command::Check { store } => gate(&store.report()?)?,
+        Command::Verify {
+            results,
+            reevaluate,
+        } => {
+            let mut problems = repro::store::verify(&results)?;
+            if let Some(profile) = reevaluate {
+                problems.extend(repro::store::reevaluate(&results, &profile)?);
+            }
             for p in &problems {
                 println!("{p}");
             }
@@ -327,6 +415,50 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 );
             }
             eprintln!("every locked artifact under {} matches", results.display());
+        }
+        Command::CompareLock {
+            golden,
+            made,
+            experiments,
+        } => {
+            let read = |dir: &Path| repro::store::read_lock(&dir.join("repro.lock"));
+            let diffs = repro::store::compare_locks(&read(&golden)?, &read(&made)?);
+            if diffs.is_empty() {
+                eprintln!(
+                    "{} and {} lock the same bytes",
+                    golden.display(),
+                    made.display()
+                );
+                return Ok(());
+            }
+            let recorded = repro::store::recorded_kernels(&golden)?;
+            let here = repro::provenance::kernel().1;
+            if recorded == [here.clone()] {
+                for d in &diffs {
+                    println!("{d}");
+                }
+                return Err(format!(
+                    "{} entries differ from {} although the kernel ({here}) is the recorded one",
+                    diffs.len(),
+                    golden.display()
+                )
+                .into());
+            }
+            eprintln!(
+                "{} entries differ; the golden runs recorded kernel {recorded:?} and this machine                  uses {here}, so bit-exactness is not expected: checking the bands instead",
+                diffs.len()
+            );
+            let profile = golden
+                .file_name()
+                .ok_or("the golden folder names no profile")?
+                .to_string_lossy()
+                .into_owned();
+            let results = made.parent().ok_or("the made folder has no parent")?;
+            gate(&repro::report::Report::build(
+                &experiments,
+                results,
+                &profile,
+            )?)?;
         }
         Command::Plan {
             manifest,

@@ -46,6 +46,64 @@ pub struct Manifest {
     /// Whole-period evaluations of controllers built from the trained actors (Table 7).
     #[serde(default)]
     pub whole_period: Option<WholePeriod>,
+    /// The paper's qualitative claims this item bears on, each decided on our runs.
+    #[serde(default)]
+    pub claims: Vec<Claim>,
+    /// Scripted controllers evaluated on the same episodes, a yardstick row of the table.
+    #[serde(default)]
+    pub scripted: Vec<ScriptedRow>,
+}
+
+/// A claim that orders rows by a metric: `metric(descending[0]) > metric(descending[1]) > …`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Claim {
+    /// The claim in the paper's words, with where it is made.
+    pub says: String,
+    /// The metric that decides it (one of `METRICS`).
+    pub metric: String,
+    /// Rows from the largest value to the smallest.
+    pub descending: Vec<String>,
+}
+
+/// A scripted controller's row: evaluated once (it does not depend on a training seed) on
+/// episodes `0..episodes` of the manifest's evaluation seed, a superset of the learned rows'.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScriptedRow {
+    pub policy: Scripted,
+    /// The task it is evaluated on.
+    pub task: Task,
+    /// Episodes (the paper's counts: 10,000, or 20,000 for the whole period).
+    pub episodes: u64,
+}
+
+/// The scripted controllers of `scripted.rs`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Scripted {
+    Lawnmower,
+    Pursuit,
+    TwoStageScripted,
+}
+
+impl Scripted {
+    pub fn name(self) -> &'static str {
+        match self {
+            Scripted::Lawnmower => "lawnmower",
+            Scripted::Pursuit => "pursuit",
+            Scripted::TwoStageScripted => "two_stage_scripted",
+        }
+    }
+
+    pub fn spec(self) -> crate::policy::PolicySpec {
+        use crate::policy::PolicySpec;
+        match self {
+            Scripted::Lawnmower => PolicySpec::Lawnmower,
+            Scripted::Pursuit => PolicySpec::Pursuit,
+            Scripted::TwoStageScripted => PolicySpec::TwoStageScripted,
+        }
+    }
 }
 
 /// Table 7's comparison: each method evaluated on the same whole-period episodes, per seed.
@@ -170,8 +228,9 @@ pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 /// Rows a check may name.
 pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage"];
 
-/// Metrics a check may name.
-pub const METRICS: [&str; 7] = [
+/// Metrics a check or claim may name. `final_q` (claims only) is the mean target value y over
+/// the last 10 % of training steps (Figures 7b, 8b).
+pub const METRICS: [&str; 8] = [
     "collision_rate",
     "coverage",
     "tracking_success",
@@ -179,6 +238,7 @@ pub const METRICS: [&str; 7] = [
     "convergence_step",
     "steps_to_find",
     "steps_to_track",
+    "final_q",
 ];
 
 #[derive(Debug, thiserror::Error)]
@@ -360,6 +420,34 @@ impl Manifest {
                         format!("[{lo}, {hi}] is not a band"),
                     );
                 }
+            }
+        }
+        for (i, c) in self.claims.iter().enumerate() {
+            if !METRICS.contains(&c.metric.as_str()) {
+                return err(
+                    &format!("claims[{i}].metric"),
+                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
+                );
+            }
+            if c.descending.len() < 2 {
+                return err(
+                    &format!("claims[{i}].descending"),
+                    "an order needs at least two rows".into(),
+                );
+            }
+            if let Some(r) = c.descending.iter().find(|r| !ROWS.contains(&r.as_str())) {
+                return err(
+                    &format!("claims[{i}].descending"),
+                    format!("unknown row `{r}`; expected one of {ROWS:?}"),
+                );
+            }
+        }
+        for (i, s) in self.scripted.iter().enumerate() {
+            if s.episodes == 0 {
+                return err(
+                    &format!("scripted[{i}].episodes"),
+                    "must be positive".into(),
+                );
             }
         }
         Ok(())

@@ -32,6 +32,8 @@ pub mod purpose {
     pub const REPLAY: &str = "train.replay";
     /// TD3's target-policy smoothing noise.
     pub const TARGET_NOISE: &str = "train.target_noise";
+    /// The report's bootstrap resamples over seeds.
+    pub const REPORT_BOOTSTRAP: &str = "report.bootstrap";
 }
 
 /// The 32-byte ChaCha key of (seed, purpose).

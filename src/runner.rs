@@ -200,20 +200,32 @@ pub fn train_and_evaluate(
         actor_info(&trainer),
         spec.env.thrust_max,
     );
+    let metrics = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
+    write_yaml(dir, "metrics.yaml", &metrics)?;
+    Ok(Some(metrics))
+}
+
+/// The metrics of `actor` on `episodes` episodes of `eval_seed` in the world of `spec` (the
+/// same for any `threads`).
+pub fn evaluate_actor(
+    spec: &TrainSpec,
+    actor: &ActorPolicy,
+    episodes: u64,
+    eval_seed: u64,
+    threads: usize,
+) -> Result<Metrics, RunError> {
     let eval = EvalSpec {
         task: spec.task,
         cfg: spec.env,
         max_steps: spec.task.default_max_steps(),
         seed: eval_seed,
         episodes,
-        threads: opts.threads,
+        threads,
         batch: 256,
     };
-    let metrics = Metrics::of(&evaluate(&eval, &|| {
+    Ok(Metrics::of(&evaluate(&eval, &|| {
         Box::new(actor.clone()) as Box<dyn Policy>
-    })?);
-    write_yaml(dir, "metrics.yaml", &metrics)?;
-    Ok(Some(metrics))
+    })?))
 }
 
 fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {

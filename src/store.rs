@@ -12,7 +12,7 @@ use sha2::{Digest, Sha256};
 
 use crate::env::{Env, EnvConfig, Task};
 use crate::eval::{evaluate, EvalSpec, Metrics};
-use crate::manifest::{Manifest, Method, RunSpec, Status};
+use crate::manifest::{Manifest, Method, RunSpec, ScriptedRow, Status};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::rollout::{rollout, trace_csv};
 use crate::runner::{self, RunError, RunOptions};
@@ -116,7 +116,7 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
-    let minutes: f64 = todo.iter().map(|r| estimate_seconds(&r.train)).sum::<f64>() / 60.0;
+    let minutes: f64 = todo.iter().map(|r| estimate_seconds(&r.train)).sum::<f64>() / 60.0 + 0.0;
     eprintln!(
         "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {:.1} min on {} jobs",
         manifest_path.display(),
@@ -127,6 +127,9 @@ pub fn run(
         jobs.max(1)
     );
     let queue = Mutex::new(todo.clone());
+    // Overall progress: runs finished, and the estimate of what is left (queued and running).
+    let started = std::time::Instant::now();
+    let finished = Mutex::new(0usize);
     let failure: Mutex<Option<StoreError>> = Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..jobs.max(1).min(todo.len().max(1)) {
@@ -151,7 +154,23 @@ pub fn run(
                     r.eval_episodes,
                     r.eval_seed,
                 ) {
-                    Ok(_) => eprintln!("made {}", r.name),
+                    Ok(_) => {
+                        let mut done = finished.lock().expect("finished");
+                        *done += 1;
+                        let left: f64 = todo[..todo.len() - *done]
+                            .iter()
+                            .map(|r| estimate_seconds(&r.train))
+                            .sum::<f64>()
+                            / jobs.max(1) as f64;
+                        eprintln!(
+                            "made {} ({} of {}, {:.1} min so far, about {:.1} min left)",
+                            r.name,
+                            *done,
+                            todo.len(),
+                            started.elapsed().as_secs_f64() / 60.0,
+                            left / 60.0
+                        );
+                    }
                     Err(e) => {
                         failure.lock().expect("failure").get_or_insert(e.into());
                     }
@@ -203,6 +222,93 @@ fn derive(
     runs: &[RunSpec],
     profile_dir: &Path,
 ) -> Result<Vec<String>, StoreError> {
+    let mut written = derive_scripted(manifest, runs, profile_dir)?;
+    written.extend(derive_whole_period(
+        manifest_path,
+        manifest,
+        runs,
+        profile_dir,
+    )?);
+    Ok(written)
+}
+
+/// The path under a profile's folder of what is derived for `manifest`: `derived/table7/…`.
+pub fn derived_dir(manifest: &Manifest) -> String {
+    format!(
+        "derived/{}",
+        manifest.reproduces.paper.to_lowercase().replace(' ', "")
+    )
+}
+
+/// The metrics file of a scripted row, relative to the profile's folder.
+pub fn scripted_metrics_path(manifest: &Manifest, row: &ScriptedRow) -> String {
+    format!(
+        "{}/scripted-{}.metrics.yaml",
+        derived_dir(manifest),
+        row.policy.name()
+    )
+}
+
+/// The metrics file of a whole-period method for one seed, relative to the profile's folder.
+pub fn method_metrics_path(manifest: &Manifest, method: Method, seed: u64) -> String {
+    format!(
+        "{}/{}-s{seed}.metrics.yaml",
+        derived_dir(manifest),
+        method.name()
+    )
+}
+
+/// The trace of a whole-period method from a fixed start, relative to the profile's folder.
+pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u64) -> String {
+    let name = scenario.file_stem().unwrap_or_default().to_string_lossy();
+    format!(
+        "{}/{name}-{}-s{seed}.csv",
+        derived_dir(manifest),
+        method.name()
+    )
+}
+
+/// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed. Made
+/// once; a file already there is kept (it depends on nothing that a profile changes).
+fn derive_scripted(
+    manifest: &Manifest,
+    runs: &[RunSpec],
+    profile_dir: &Path,
+) -> Result<Vec<String>, StoreError> {
+    let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
+    let mut written = Vec::new();
+    for row in &manifest.scripted {
+        let rel = scripted_metrics_path(manifest, row);
+        let file = profile_dir.join(&rel);
+        if !file.exists() {
+            let cfg = EnvConfig::default();
+            let spec = EvalSpec {
+                task: row.task,
+                cfg,
+                max_steps: row.task.default_max_steps(),
+                seed: eval_seed,
+                episodes: row.episodes,
+                threads: 2,
+                batch: 256,
+            };
+            let policy = row.policy.spec();
+            let records =
+                evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
+            crate::io::write_yaml(&file, &Metrics::of(&records))
+                .map_err(|e| file_error(&file, e))?;
+            eprintln!("made {rel}");
+        }
+        written.push(rel);
+    }
+    Ok(written)
+}
+
+fn derive_whole_period(
+    manifest_path: &Path,
+    manifest: &Manifest,
+    runs: &[RunSpec],
+    profile_dir: &Path,
+) -> Result<Vec<String>, StoreError> {
     let Some(wp) = &manifest.whole_period else {
         return Ok(Vec::new());
     };
@@ -221,7 +327,6 @@ fn derive(
         )
         .map_err(RunError::from)?)
     };
-    let stem = manifest.reproduces.paper.to_lowercase().replace(' ', "");
     let mut seeds: Vec<u64> = runs.iter().map(|r| r.train.seed).collect();
     seeds.dedup();
     let mut written = Vec::new();
@@ -258,7 +363,7 @@ fn derive(
                 batch: 256,
             };
             let metrics = Metrics::of(&evaluate(&spec, policy.as_ref()).map_err(RunError::from)?);
-            let rel = format!("derived/{stem}/{}-s{seed}.metrics.yaml", method.name());
+            let rel = method_metrics_path(manifest, method, seed);
             let file = profile_dir.join(&rel);
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             written.push(rel);
@@ -273,12 +378,7 @@ fn derive(
                 let mut env = Env::new(s.task, cfg, s.max_steps);
                 env.reset_to(&s.start);
                 let rows = rollout(&mut env, 0, policy().as_mut());
-                let name = path
-                    .file_stem()
-                    .unwrap_or_default()
-                    .to_string_lossy()
-                    .into_owned();
-                let rel = format!("derived/{stem}/{name}-{}-s{seed}.csv", method.name());
+                let rel = trace_path(manifest, scenario, method, seed);
                 let file = profile_dir.join(&rel);
                 crate::io::write_atomic(&file, trace_csv(&rows).as_bytes())
                     .map_err(|e| file_error(&file, e))?;
@@ -350,6 +450,86 @@ pub fn verify(results: &Path) -> Result<Vec<String>, StoreError> {
                         .map(|f| format!("extra: {}", dir.join(f).display())),
                 );
             }
+        }
+    }
+    Ok(problems)
+}
+
+/// The entries in which two locks differ: each run's and derived artifact's hash, and the
+/// manifests' run lists.
+pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
+    let mut diffs = Vec::new();
+    let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
+    names.sort();
+    names.dedup();
+    for name in names {
+        match (golden.runs.get(name), made.runs.get(name)) {
+            (Some(g), Some(m)) => {
+                for (file, want) in &g.artifacts {
+                    if m.artifacts.get(file) != Some(want) {
+                        diffs.push(format!("run {name}: {file} differs"));
+                    }
+                }
+            }
+            (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
+            (None, _) => diffs.push(format!("run {name}: not in the golden lock")),
+        }
+    }
+    let mut rels: Vec<&String> = golden.derived.keys().chain(made.derived.keys()).collect();
+    rels.sort();
+    rels.dedup();
+    for rel in rels {
+        if golden.derived.get(rel) != made.derived.get(rel) {
+            diffs.push(format!("derived {rel} differs"));
+        }
+    }
+    if golden.manifests != made.manifests {
+        diffs.push("the manifests' run lists differ".to_string());
+    }
+    diffs
+}
+
+/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
+pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
+    let lock = read_lock(&profile_dir.join("repro.lock"))?;
+    let mut kernels = Vec::new();
+    for name in lock.runs.keys() {
+        let file = profile_dir.join("runs").join(name).join("provenance.yaml");
+        let text = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        let p: crate::provenance::Provenance =
+            serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
+        kernels.push(p.kernel);
+    }
+    kernels.sort();
+    kernels.dedup();
+    Ok(kernels)
+}
+
+/// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
+/// evaluation episodes, and returns the runs whose metrics differ from their `metrics.yaml`,
+/// byte for byte. Manifest paths are the lock's, relative to the working directory.
+pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreError> {
+    let profile_dir = results.join(profile);
+    let lock = read_lock(&lock_path(results, profile))?;
+    let mut runs: BTreeMap<String, RunSpec> = BTreeMap::new();
+    for manifest in lock.manifests.keys() {
+        let m =
+            Manifest::load(Path::new(manifest)).map_err(|e| file_error(Path::new(manifest), e))?;
+        runs.extend(m.resolve(profile).into_iter().map(|r| (r.name.clone(), r)));
+    }
+    let mut problems = Vec::new();
+    for (name, r) in &runs {
+        let dir = profile_dir.join("runs").join(name);
+        let actor = ActorPolicy::load(&dir.join(runner::ACTOR_FILE)).map_err(RunError::from)?;
+        let metrics = runner::evaluate_actor(&r.train, &actor, r.eval_episodes, r.eval_seed, 2)?;
+        let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
+        let file = dir.join("metrics.yaml");
+        let committed = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        if made != committed {
+            problems.push(format!(
+                "{}: the actor re-evaluated gives other metrics than these",
+                file.display()
+            ));
         }
     }
     Ok(problems)

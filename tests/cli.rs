@@ -466,4 +466,125 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
         );
     }
     ok(&repro(&["verify", "--results", "r"], dir.path()));
+    // The scripted yardsticks of Tables 4, 6, 7 at the paper's episode counts.
+    for (rel, episodes) in [
+        ("derived/table4/scripted-lawnmower.metrics.yaml", 10000),
+        ("derived/table6/scripted-pursuit.metrics.yaml", 10000),
+        (
+            "derived/table7/scripted-two_stage_scripted.metrics.yaml",
+            20000,
+        ),
+    ] {
+        let m = std::fs::read_to_string(dir.path().join("r/smoke").join(rel)).unwrap();
+        assert!(m.contains(&format!("episodes: {episodes}")), "{rel}: {m}");
+    }
+    report_from_the_smoke_store(dir.path(), &exp);
+}
+
+/// `repro report` on a complete smoke store: every table, claim and figure, the same bytes
+/// twice; `repro check` passes, and fails naming the cell once a band excludes it.
+fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
+    let exp = exp.to_string_lossy();
+    let base = [
+        "--results",
+        "r",
+        "--profile",
+        "smoke",
+        "--experiments",
+        &exp,
+    ];
+    let mut args = vec!["report"];
+    args.extend(base);
+    ok(&repro(&args, dir));
+    let smoke = dir.join("r/smoke");
+    let md = std::fs::read_to_string(smoke.join("REPORT.md")).unwrap();
+    for needle in [
+        "## Table 3",
+        "## Table 4",
+        "## Table 5",
+        "## Table 6",
+        "## Table 7",
+        "*lawnmower* (scripted)",
+        "*pursuit* (scripted)",
+        "*two_stage_scripted* (scripted)",
+        "DDPG-3C",
+        "paper 95.12 %",
+        "The paper's claims",
+        "Figure 10 starts the UAV",
+        "## Provenance",
+        "figures/figure7.png",
+        "figures/fig9a.png",
+        "figures/whole-period.gif",
+    ] {
+        assert!(md.contains(needle), "REPORT.md lacks {needle:?}:\n{md}");
+    }
+    let png = std::fs::read(smoke.join("figures/figure8.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let gif = std::fs::read(smoke.join("figures/whole-period.gif")).unwrap();
+    assert_eq!(&gif[..3], b"GIF");
+    let csv = std::fs::read_to_string(smoke.join("tables/table6.csv")).unwrap();
+    assert!(
+        csv.starts_with("row,metric,scripted,paper,mean,low,high"),
+        "{csv}"
+    );
+    assert!(
+        csv.contains("ddpg3c,tracking_success,false,0.9512"),
+        "{csv}"
+    );
+    let seeds = std::fs::read_to_string(smoke.join("tables/table6.seeds.csv")).unwrap();
+    assert!(seeds.contains("ddpg,collision_rate,0,"), "{seeds}");
+    // The same store gives the same bytes.
+    let bytes = |p: &str| std::fs::read(smoke.join(p)).unwrap();
+    let before = (
+        bytes("REPORT.md"),
+        bytes("figures/fig10b.png"),
+        bytes("tables/table7.csv"),
+    );
+    ok(&repro(&args, dir));
+    assert_eq!(
+        before,
+        (
+            bytes("REPORT.md"),
+            bytes("figures/fig10b.png"),
+            bytes("tables/table7.csv")
+        )
+    );
+    let mut check = vec!["check"];
+    check.extend(base);
+    ok(&repro(&check, dir));
+    // A band that excludes our value: `repro check` names table, cell, value and band.
+    let strict = dir.join("strict");
+    std::fs::create_dir_all(strict.join("scenarios")).unwrap();
+    for entry in std::fs::read_dir(&*exp).unwrap() {
+        let p = entry.unwrap().path();
+        if p.is_file() {
+            let text = std::fs::read_to_string(&p).unwrap().replace(
+                "{row: ddpg, metric: collision_rate, paper: 0.0316, bands: {",
+                "{row: ddpg, metric: collision_rate, paper: 0.0316, bands: {smoke: [2.0, 3.0], ",
+            );
+            std::fs::write(strict.join(p.file_name().unwrap()), text).unwrap();
+        }
+    }
+    for entry in std::fs::read_dir(Path::new(&*exp).join("scenarios")).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::copy(&p, strict.join("scenarios").join(p.file_name().unwrap())).unwrap();
+    }
+    let out = repro(
+        &[
+            "check",
+            "--results",
+            "r",
+            "--profile",
+            "smoke",
+            "--experiments",
+            "strict",
+        ],
+        dir,
+    );
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("Table 6") && text.contains("ddpg collision_rate") && text.contains("[2, 3]"),
+        "{text}"
+    );
 }

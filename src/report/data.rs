@@ -1,0 +1,188 @@
+//! Reading the run store: a manifest's runs for one profile, their metrics and curves (polars
+//! reads the CSVs), the derived whole-period and scripted metrics, and provenance. Nothing here
+//! trains or evaluates; what is not in the store is reported missing.
+
+use std::path::{Path, PathBuf};
+
+use polars::prelude::*;
+
+use crate::eval::Metrics;
+use crate::manifest::{Manifest, Method, RunSpec, Status};
+use crate::provenance::Provenance;
+use crate::runner;
+use crate::stats::{ema, Convergence, EMA_S};
+use crate::store;
+
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", file.display())]
+pub struct DataError {
+    pub file: PathBuf,
+    pub message: String,
+}
+
+fn data_error(file: &Path, message: impl std::fmt::Display) -> DataError {
+    DataError {
+        file: file.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+/// Columns of a CSV file, as f64, in the order asked.
+pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataError> {
+    let df = CsvReadOptions::default()
+        .with_has_header(true)
+        .try_into_reader_with_file_path(Some(path.to_path_buf()))
+        .and_then(|r| r.finish())
+        .map_err(|e| data_error(path, e))?;
+    names
+        .iter()
+        .map(|name| {
+            let column = df
+                .column(name)
+                .and_then(|c| c.cast(&DataType::Float64))
+                .map_err(|e| data_error(path, format!("column `{name}`: {e}")))?;
+            let values = column.f64().map_err(|e| data_error(path, e))?;
+            if values.null_count() > 0 {
+                return Err(data_error(path, format!("column `{name}`: empty cell")));
+            }
+            Ok(values.into_no_null_iter().collect())
+        })
+        .collect()
+}
+
+fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
+    let text = std::fs::read_to_string(path).map_err(|e| data_error(path, e))?;
+    serde_yaml::from_str(&text).map_err(|e| data_error(path, e))
+}
+
+/// A smoothed curve: x in env steps, y smoothed with Eq. 19.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub steps: Vec<u64>,
+    pub smoothed: Vec<f64>,
+}
+
+impl Curve {
+    fn read(path: &Path, y: &str) -> Result<Self, DataError> {
+        let cols = read_columns(path, &["step", y])?;
+        Ok(Self {
+            steps: cols[0].iter().map(|&s| s as u64).collect(),
+            smoothed: ema(&cols[1], EMA_S),
+        })
+    }
+
+    /// Mean of the smoothed values at steps past the last 10 % of `total`.
+    pub fn tail_mean(&self, total: u64) -> Option<f64> {
+        let from = total - total / 10;
+        let tail: Vec<f64> = self
+            .steps
+            .iter()
+            .zip(&self.smoothed)
+            .filter(|(&s, _)| s > from)
+            .map(|(_, &y)| y)
+            .collect();
+        (!tail.is_empty()).then(|| tail.iter().sum::<f64>() / tail.len() as f64)
+    }
+}
+
+/// One finished training run, read back.
+#[derive(Clone, Debug)]
+pub struct RunData {
+    pub spec: RunSpec,
+    pub metrics: Metrics,
+    /// Episode returns against env steps (Figures 7a, 8a; Tables 3, 5).
+    pub reward: Curve,
+    /// Mean target value y per 1,000 updates against env steps (Figures 7b, 8b).
+    pub q: Curve,
+    pub provenance: Option<Provenance>,
+}
+
+impl RunData {
+    pub fn convergence(&self) -> Option<Convergence> {
+        Convergence::of(
+            &self.reward.steps,
+            &self.reward.smoothed,
+            self.spec.train.steps,
+        )
+    }
+}
+
+/// What the store holds for one manifest and profile.
+#[derive(Clone, Debug)]
+pub struct ItemData {
+    pub manifest_path: PathBuf,
+    pub manifest: Manifest,
+    /// Finished runs, in manifest order.
+    pub runs: Vec<RunData>,
+    /// Runs the manifest needs that are not finished.
+    pub missing: Vec<String>,
+    /// Whole-period metrics per (method, seed).
+    pub methods: Vec<(Method, u64, Metrics)>,
+    /// Scripted rows: (policy name, metrics).
+    pub scripted: Vec<(String, Metrics)>,
+}
+
+impl ItemData {
+    pub fn load(manifest_path: &Path, profile_dir: &Path, profile: &str) -> Result<Self, Error> {
+        let manifest = Manifest::load(manifest_path)?;
+        let mut runs = Vec::new();
+        let mut missing = Vec::new();
+        let specs = manifest.resolve(profile);
+        for spec in &specs {
+            let dir = profile_dir.join("runs").join(&spec.name);
+            if Status::of(&dir) != Status::Done {
+                missing.push(spec.name.clone());
+                continue;
+            }
+            let provenance = dir.join("provenance.yaml");
+            runs.push(RunData {
+                metrics: read_yaml(&dir.join("metrics.yaml"))?,
+                reward: Curve::read(&dir.join(runner::EPISODES_FILE), "return")?,
+                q: Curve::read(&dir.join(runner::Q_FILE), "mean_y")?,
+                provenance: provenance
+                    .exists()
+                    .then(|| read_yaml(&provenance))
+                    .transpose()?,
+                spec: spec.clone(),
+            });
+        }
+        let mut methods = Vec::new();
+        if let Some(wp) = &manifest.whole_period {
+            let mut seeds: Vec<u64> = specs.iter().map(|r| r.train.seed).collect();
+            seeds.sort_unstable();
+            seeds.dedup();
+            for &method in &wp.methods {
+                for &seed in &seeds {
+                    let file =
+                        profile_dir.join(store::method_metrics_path(&manifest, method, seed));
+                    if file.exists() {
+                        methods.push((method, seed, read_yaml(&file)?));
+                    }
+                }
+            }
+        }
+        let mut scripted = Vec::new();
+        for row in &manifest.scripted {
+            let file = profile_dir.join(store::scripted_metrics_path(&manifest, row));
+            if file.exists() {
+                scripted.push((row.policy.name().to_string(), read_yaml(&file)?));
+            }
+        }
+        Ok(Self {
+            manifest_path: manifest_path.to_path_buf(),
+            manifest,
+            runs,
+            missing,
+            methods,
+            scripted,
+        })
+    }
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error(transparent)]
+    Manifest(#[from] crate::manifest::ManifestError),
+    #[error(transparent)]
+    Data(#[from] DataError),
+}

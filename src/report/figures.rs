@@ -1,0 +1,487 @@
+//! The figures, drawn with plotters into PNG (and one GIF) with an embedded DejaVu Sans font, so
+//! that nothing depends on the machine's fonts:
+//! - Figures 7 and 8: (a) EMA-smoothed episode reward and (b) EMA-smoothed target Q against
+//!   env steps, one line per algorithm, the mean over seeds with a min–max band;
+//! - Figures 9 and 10: the two-stage traces from each fixed start, three snapshots each
+//!   (searching, just after detection, tracking);
+//! - an animation of one whole-period episode.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::{register_font, FontStyle};
+
+use super::data::{read_columns, Curve, DataError, ItemData};
+use crate::env::EnvConfig;
+use crate::manifest::Method;
+use crate::scenario::Scenario;
+use crate::store;
+
+const FONT: &str = "sans-serif";
+
+fn font() {
+    static REGISTER: Once = Once::new();
+    REGISTER.call_once(|| {
+        register_font(FONT, FontStyle::Normal, dejavu::sans::regular())
+            .unwrap_or_else(|_| panic!("the embedded DejaVu Sans font is valid"));
+    });
+}
+
+/// Line colours by algorithm, chosen to stay apart in greyscale (luminance ≈ 0, 0.35, 0.62)
+/// and for colour-blind readers (Okabe–Ito), with TD3 also dashed.
+fn style_of(algorithm: &str) -> (RGBColor, &'static str, bool) {
+    match algorithm {
+        "ddpg" => (RGBColor(0, 0, 0), "DDPG", false),
+        "td3" => (RGBColor(230, 159, 0), "TD3", true),
+        _ => (RGBColor(0, 114, 178), "DDPG-3C", false),
+    }
+}
+
+fn draw_error(file: &Path, e: impl std::fmt::Display) -> DataError {
+    DataError {
+        file: file.to_path_buf(),
+        message: format!("drawing: {e}"),
+    }
+}
+
+/// Draws into a temporary file beside `file` and renames it into place.
+fn atomic_draw(
+    file: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error>>,
+) -> Result<(), DataError> {
+    font();
+    if let Some(dir) = file.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| draw_error(file, e))?;
+    }
+    let ext = file.extension().unwrap_or_default().to_string_lossy();
+    let tmp = file.with_extension(format!("tmp.{ext}"));
+    let result = draw(&tmp)
+        .map_err(|e| draw_error(file, e))
+        .and_then(|()| std::fs::rename(&tmp, file).map_err(|e| draw_error(file, e)));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// A curve's value at each grid step: the last smoothed point at or before it.
+fn sample_at(curve: &Curve, grid: &[f64]) -> Vec<Option<f64>> {
+    let mut i = 0;
+    grid.iter()
+        .map(|&x| {
+            while i < curve.steps.len() && curve.steps[i] as f64 <= x {
+                i += 1;
+            }
+            (i > 0).then(|| curve.smoothed[i - 1])
+        })
+        .collect()
+}
+
+/// One algorithm's line: (step, mean, min, max) over seeds where every seed has a point.
+fn band(curves: &[&Curve], total: u64) -> Vec<(f64, f64, f64, f64)> {
+    let grid: Vec<f64> = (0..=400).map(|i| total as f64 * i as f64 / 400.0).collect();
+    let sampled: Vec<Vec<Option<f64>>> = curves.iter().map(|c| sample_at(c, &grid)).collect();
+    grid.iter()
+        .enumerate()
+        .filter_map(|(g, &x)| {
+            let ys: Option<Vec<f64>> = sampled.iter().map(|s| s[g]).collect();
+            let ys = ys?;
+            let mean = ys.iter().sum::<f64>() / ys.len() as f64;
+            let lo = ys.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            Some((x, mean, lo, hi))
+        })
+        .collect()
+}
+
+type Lines = Vec<(String, Vec<(f64, f64, f64, f64)>)>;
+
+fn curve_panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    caption: &str,
+    y_desc: &str,
+    lines: &Lines,
+    total: u64,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, pts) in lines {
+        for &(_, _, a, b) in pts {
+            lo = lo.min(a);
+            hi = hi.max(b);
+        }
+    }
+    if !lo.is_finite() {
+        (lo, hi) = (0.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-6);
+    let scale = if total >= 1_000_000 { 1e6 } else { 1e3 };
+    let unit = if scale == 1e6 { "M" } else { "k" };
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 24))
+        .margin(12)
+        .x_label_area_size(48)
+        .y_label_area_size(72)
+        .build_cartesian_2d(0.0..total as f64 / scale, (lo - pad)..(hi + pad))?;
+    chart
+        .configure_mesh()
+        .x_desc(format!("env steps ({unit})"))
+        .y_desc(y_desc)
+        .label_style((FONT, 16))
+        .axis_desc_style((FONT, 18))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    for (algorithm, pts) in lines {
+        let (colour, label, dashed) = style_of(algorithm);
+        let mut outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 / scale, p.3)).collect();
+        outline.extend(pts.iter().rev().map(|p| (p.0 / scale, p.2)));
+        chart.draw_series(std::iter::once(Polygon::new(
+            outline,
+            colour.mix(0.18).filled(),
+        )))?;
+        let mean: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 / scale, p.1)).collect();
+        let style = colour.stroke_width(3);
+        let series = if dashed {
+            chart.draw_series(DashedLineSeries::new(mean, 12, 6, style))?
+        } else {
+            chart.draw_series(LineSeries::new(mean, style))?
+        };
+        series.label(label).legend(move |(x, y)| {
+            PathElement::new(vec![(x, y), (x + 28, y)], colour.stroke_width(3))
+        });
+    }
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 18))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::LowerRight)
+        .draw()?;
+    Ok(())
+}
+
+/// Figures 7 and 8: (a) reward and (b) target Q, one PNG with both panels.
+pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> {
+    let mut algorithms: Vec<&str> = item
+        .runs
+        .iter()
+        .map(|r| r.spec.train.algorithm.name())
+        .collect();
+    algorithms.dedup();
+    if algorithms.is_empty() {
+        return Ok(false);
+    }
+    let total = item
+        .runs
+        .iter()
+        .map(|r| r.spec.train.steps)
+        .max()
+        .unwrap_or(1);
+    let lines = |q: bool| -> Lines {
+        algorithms
+            .iter()
+            .map(|&a| {
+                let curves: Vec<&Curve> = item
+                    .runs
+                    .iter()
+                    .filter(|r| r.spec.train.algorithm.name() == a)
+                    .map(|r| if q { &r.q } else { &r.reward })
+                    .collect();
+                (a.to_string(), band(&curves, total))
+            })
+            .collect()
+    };
+    let (reward, q) = (lines(false), lines(true));
+    let seeds = item
+        .runs
+        .iter()
+        .filter(|r| r.spec.train.algorithm.name() == algorithms[0])
+        .count();
+    let task = item.runs[0].spec.train.task.name();
+    let paper = &item.manifest.reproduces.paper;
+    atomic_draw(file, |tmp| {
+        let root = BitMapBackend::new(tmp, (1600, 620)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (top, body) = root.split_vertically(40);
+        top.draw(&Text::new(
+            format!(
+                "{paper}, {task} stage: mean over {seeds} seed(s), band min–max; EMA s = 0.95 (Eq. 19)"
+            ),
+            (16, 10),
+            (FONT, 20),
+        ))?;
+        let panels = body.split_evenly((1, 2));
+        curve_panel(
+            &panels[0],
+            "(a) episode reward",
+            "episode return",
+            &reward,
+            total,
+        )?;
+        curve_panel(&panels[1], "(b) target Q", "mean target value y", &q, total)?;
+        root.present()?;
+        Ok(())
+    })?;
+    Ok(true)
+}
+
+/// A trace of `repro rollout`, the columns a trajectory figure needs.
+struct Trace {
+    uav: Vec<(f64, f64)>,
+    target: Vec<(f64, f64)>,
+    sensed: Vec<bool>,
+    collided: bool,
+}
+
+impl Trace {
+    fn read(path: &Path) -> Result<Self, DataError> {
+        let c = read_columns(
+            path,
+            &[
+                "uav_x",
+                "uav_y",
+                "target_x",
+                "target_y",
+                "target_sensed",
+                "collided",
+            ],
+        )?;
+        Ok(Self {
+            uav: c[0].iter().copied().zip(c[1].iter().copied()).collect(),
+            target: c[2].iter().copied().zip(c[3].iter().copied()).collect(),
+            sensed: c[4].iter().map(|&s| s != 0.0).collect(),
+            collided: c[5].iter().any(|&x| x != 0.0),
+        })
+    }
+
+    /// Three instants: searching, just after detection, tracking (the last step); evenly
+    /// spread when the target is never sensed.
+    fn snapshots(&self) -> [(usize, &'static str); 3] {
+        let last = self.uav.len() - 1;
+        match self.sensed.iter().position(|&s| s) {
+            Some(d) => [
+                (d / 2, "searching"),
+                ((d + 10).min(last), "just after detection"),
+                (last, "tracking"),
+            ],
+            None => [
+                (last / 3, "searching"),
+                (2 * last / 3, "searching (never sensed)"),
+                (last, "end (never sensed)"),
+            ],
+        }
+    }
+}
+
+fn disc(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 72.0;
+            (c.0 + r * a.cos(), c.1 + r * a.sin())
+        })
+        .collect()
+}
+
+/// The arena at step `t` of `trace`: obstacles, both paths so far, the sensor range, the two
+/// bodies.
+fn arena_panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    caption: &str,
+    obstacles: &[(f64, f64)],
+    trace: &Trace,
+    t: usize,
+    cfg: &EnvConfig,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let side = cfg.arena;
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FONT, 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..side, 0.0..side)?;
+    chart
+        .configure_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .disable_mesh()
+        .draw()?;
+    let green = RGBColor(0, 100, 0);
+    for &o in obstacles {
+        chart.draw_series(std::iter::once(Polygon::new(
+            disc(o, cfg.obstacle_radius),
+            green.filled(),
+        )))?;
+    }
+    let red = RGBColor(220, 0, 0);
+    chart
+        .draw_series(LineSeries::new(
+            trace.target[..=t].iter().copied(),
+            red.stroke_width(2),
+        ))?
+        .label("target path")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
+    chart
+        .draw_series(LineSeries::new(
+            trace.uav[..=t].iter().copied(),
+            BLACK.stroke_width(2),
+        ))?
+        .label("UAV path")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            disc(trace.uav[t], cfg.sensor_range),
+            red.stroke_width(1),
+        )))?
+        .label("sensor range")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(1)));
+    chart
+        .draw_series(std::iter::once(Circle::new(
+            trace.uav[t],
+            6,
+            BLACK.filled(),
+        )))?
+        .label("UAV")
+        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+    let blue = RGBColor(0, 60, 220);
+    chart
+        .draw_series(std::iter::once(TriangleMarker::new(
+            trace.target[t],
+            8,
+            blue.filled(),
+        )))?
+        .label("target")
+        .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, blue.filled()));
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()?;
+    Ok(())
+}
+
+/// The fixed starts of a figure and their two-stage traces (training seed: the first).
+fn traces(
+    item: &ItemData,
+    profile_dir: &Path,
+) -> Result<Vec<(String, Scenario, PathBuf)>, DataError> {
+    let Some(seed) = item.runs.first().map(|r| r.spec.train.seed) else {
+        return Ok(Vec::new());
+    };
+    let cfg = EnvConfig::default();
+    let mut out = Vec::new();
+    for s in &item.manifest.scenarios {
+        let path = item.manifest_path.parent().unwrap_or(Path::new("")).join(s);
+        let scenario = Scenario::load(&path, &cfg).map_err(|e| DataError {
+            file: path.clone(),
+            message: e.to_string(),
+        })?;
+        let trace = profile_dir.join(store::trace_path(&item.manifest, s, Method::TwoStage, seed));
+        if trace.exists() {
+            let name = s
+                .file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            out.push((name, scenario, trace));
+        }
+    }
+    Ok(out)
+}
+
+fn centres(s: &Scenario) -> Vec<(f64, f64)> {
+    s.start.obstacles.iter().map(|o| (o.x, o.y)).collect()
+}
+
+/// Figures 9 and 10: per fixed start, one PNG of three snapshots. Returns the files written.
+pub fn trajectories(
+    item: &ItemData,
+    profile_dir: &Path,
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, DataError> {
+    let cfg = EnvConfig::default();
+    let mut written = Vec::new();
+    for (name, scenario, trace_file) in traces(item, profile_dir)? {
+        let trace = Trace::read(&trace_file)?;
+        let file = out_dir.join(format!("{name}.png"));
+        let obstacles = centres(&scenario);
+        atomic_draw(&file, |tmp| {
+            let root = BitMapBackend::new(tmp, (1650, 610)).into_drawing_area();
+            root.fill(&WHITE)?;
+            let (top, body) = root.split_vertically(40);
+            top.draw(&Text::new(
+                format!(
+                    "{} ({name}): two-stage DDPG-3C from the fixed start, {} steps{}",
+                    item.manifest.reproduces.paper,
+                    trace.uav.len() - 1,
+                    if trace.collided {
+                        ", ended by a collision"
+                    } else {
+                        ""
+                    }
+                ),
+                (16, 10),
+                (FONT, 20),
+            ))?;
+            let panels = body.split_evenly((1, 3));
+            for (panel, (t, what)) in panels.iter().zip(trace.snapshots()) {
+                arena_panel(
+                    panel,
+                    &format!("{what}, step {t}"),
+                    &obstacles,
+                    &trace,
+                    t,
+                    &cfg,
+                )?;
+            }
+            root.present()?;
+            Ok(())
+        })?;
+        written.push(file);
+    }
+    Ok(written)
+}
+
+/// One whole-period episode as an animated GIF (every 10th step), the first fixed start of
+/// `item`. Returns the file if it drew one.
+pub fn animation(
+    item: &ItemData,
+    profile_dir: &Path,
+    file: &Path,
+) -> Result<Option<PathBuf>, DataError> {
+    let cfg = EnvConfig::default();
+    let Some((name, scenario, trace_file)) = traces(item, profile_dir)?.into_iter().next() else {
+        return Ok(None);
+    };
+    let trace = Trace::read(&trace_file)?;
+    let obstacles = centres(&scenario);
+    atomic_draw(file, |tmp| {
+        let root = BitMapBackend::gif(tmp, (520, 520), 80)?.into_drawing_area();
+        let last = trace.uav.len() - 1;
+        for t in (0..=last).step_by(10).chain(std::iter::once(last)) {
+            root.fill(&WHITE)?;
+            let stage = if trace.sensed[t] {
+                "tracking"
+            } else {
+                "searching"
+            };
+            arena_panel(
+                &root,
+                &format!("{name}: step {t}, {stage}"),
+                &obstacles,
+                &trace,
+                t,
+                &cfg,
+            )?;
+            root.present()?;
+        }
+        Ok(())
+    })?;
+    Ok(Some(file.to_path_buf()))
+}

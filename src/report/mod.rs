@@ -1,0 +1,514 @@
+//! `repro report` and `repro check`: the paper's tables side by side with ours, the paper's
+//! qualitative claims decided on our runs, its faults, provenance, and the figures.
+//!
+//! The report never trains or evaluates: it reads what `repro run` left in the store
+//! (`data`), computes the cells (`Cell`: the paper's value, ours with a 95 % interval, the
+//! profile's band, the paper's band), and writes markdown and CSV (`render`) and PNG/GIF
+//! (`figures`). The same store gives the same bytes.
+
+pub mod data;
+pub mod figures;
+pub mod render;
+
+use std::path::{Path, PathBuf};
+
+use crate::eval::{Metrics, Rate};
+use crate::manifest::{Manifest, ROWS};
+use crate::stats::{bootstrap_mean, Estimate};
+use data::{ItemData, RunData};
+
+pub use data::Error;
+
+/// How the interval of a value was made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Interval {
+    /// Wilson score interval of the rate over all episodes of all seeds.
+    Wilson,
+    /// Percentile bootstrap of the mean over this many seeds (none when 1).
+    Bootstrap(usize),
+}
+
+/// One number of ours.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Value {
+    pub estimate: Estimate,
+    pub interval: Interval,
+    /// For rates: (count, episodes) summed over seeds.
+    pub counts: Option<(u64, u64)>,
+    /// The value per training seed (`None` for a scripted row, which has no seed).
+    pub per_seed: Vec<(Option<u64>, f64)>,
+}
+
+/// A row's figure for one metric on one source (a run, a method's seed, a scripted row).
+enum Sample {
+    Rate(Rate),
+    Scalar(f64),
+    /// A mean number of steps over the episodes where the event happened (`None`: in none),
+    /// and how often it happened.
+    Steps(Option<f64>, Rate),
+}
+
+/// What one source gives for `metric`. `run` is there for the learned rows, whose curves give
+/// the convergence and Q metrics.
+fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
+    Some(match metric {
+        "collision_rate" => Sample::Rate(m.collisions),
+        "tracking_success" => Sample::Rate(m.tracking_success),
+        "coverage" => Sample::Scalar(m.coverage),
+        "steps_to_find" => Sample::Steps(m.mean_steps_to_find, m.found),
+        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.tracked),
+        "convergence_reward" => Sample::Scalar(run?.convergence()?.reward),
+        "convergence_step" => Sample::Scalar(run?.convergence()?.step as f64),
+        "final_q" => {
+            let run = run?;
+            Sample::Scalar(run.q.tail_mean(run.spec.train.steps)?)
+        }
+        _ => return None,
+    })
+}
+
+/// Pools the samples of a row: rates over all episodes (Wilson), scalars over seeds
+/// (bootstrap, drawn from `stream`).
+fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
+    if samples.is_empty() {
+        return None;
+    }
+    let per_seed: Vec<(Option<u64>, f64)> = samples
+        .iter()
+        .filter_map(|(seed, s)| match s {
+            Sample::Rate(r) => Some((*seed, r.rate)),
+            Sample::Scalar(x) | Sample::Steps(Some(x), _) => Some((*seed, *x)),
+            Sample::Steps(None, _) => None,
+        })
+        .collect();
+    let happened: Vec<&Rate> = samples
+        .iter()
+        .filter_map(|(_, s)| match s {
+            Sample::Steps(_, r) => Some(r),
+            _ => None,
+        })
+        .collect();
+    if !happened.is_empty() {
+        // Steps to find or track: the mean over the seeds where it happened at all, with how
+        // often it happened over all episodes.
+        let counts = Some((
+            happened.iter().map(|r| r.count).sum(),
+            happened.iter().map(|r| r.of).sum(),
+        ));
+        let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
+        let estimate = if xs.is_empty() {
+            Estimate {
+                mean: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            }
+        } else {
+            bootstrap_mean(&xs, stream)
+        };
+        return Some(Value {
+            estimate,
+            interval: Interval::Bootstrap(xs.len()),
+            counts,
+            per_seed,
+        });
+    }
+    let rates: Vec<&Rate> = samples
+        .iter()
+        .filter_map(|(_, s)| match s {
+            Sample::Rate(r) => Some(r),
+            _ => None,
+        })
+        .collect();
+    if rates.len() == samples.len() {
+        let count = rates.iter().map(|r| r.count).sum();
+        let of = rates.iter().map(|r| r.of).sum();
+        let w = Rate::wilson(count, of);
+        return Some(Value {
+            estimate: Estimate {
+                mean: w.rate,
+                low: w.low,
+                high: w.high,
+            },
+            interval: Interval::Wilson,
+            counts: Some((count, of)),
+            per_seed,
+        });
+    }
+    let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
+    Some(Value {
+        estimate: bootstrap_mean(&xs, stream),
+        interval: Interval::Bootstrap(xs.len()),
+        counts: None,
+        per_seed,
+    })
+}
+
+/// A row of a table: a learned algorithm, a whole-period method, or a scripted controller.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub name: String,
+    /// Scripted rows are a yardstick, never one of the paper's rows.
+    pub scripted: bool,
+    pub cells: Vec<Cell>,
+}
+
+/// One cell: the paper's value, ours, and the bands.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cell {
+    pub metric: String,
+    pub paper: Option<f64>,
+    pub ours: Option<Value>,
+    /// The band of the report's profile: the gate.
+    pub band: Option<[f64; 2]>,
+    /// The band of the paper profile: whether ours agrees with the paper.
+    pub paper_band: Option<[f64; 2]>,
+}
+
+/// Where a value lies against a band.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Verdict {
+    Within,
+    Outside,
+    /// The band exists but there is no value: the runs are missing.
+    Missing,
+    /// No band for this cell.
+    Unchecked,
+}
+
+impl Verdict {
+    pub fn of(band: Option<[f64; 2]>, ours: Option<&Value>) -> Self {
+        match (band, ours) {
+            (None, _) => Verdict::Unchecked,
+            (Some(_), None) => Verdict::Missing,
+            (Some([lo, hi]), Some(v)) if (lo..=hi).contains(&v.estimate.mean) => Verdict::Within,
+            (Some(_), Some(_)) => Verdict::Outside,
+        }
+    }
+
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Within => "within",
+            Verdict::Outside => "outside",
+            Verdict::Missing => "missing",
+            Verdict::Unchecked => "unchecked",
+        }
+    }
+}
+
+impl Cell {
+    /// Against the profile's band (what `repro check` gates on).
+    pub fn verdict(&self) -> Verdict {
+        Verdict::of(self.band, self.ours.as_ref())
+    }
+
+    /// Against the paper's band: does the reproduction agree with the paper here?
+    pub fn agreement(&self) -> Verdict {
+        Verdict::of(self.paper_band, self.ours.as_ref())
+    }
+}
+
+/// A paper table, reproduced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Table {
+    /// Index into `Report::items`.
+    pub item: usize,
+    /// The metrics of the columns.
+    pub columns: Vec<String>,
+    pub rows: Vec<Row>,
+}
+
+/// A qualitative claim, decided.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClaimResult {
+    pub item: usize,
+    pub says: String,
+    pub metric: String,
+    /// The rows from the largest claimed to the smallest, with ours.
+    pub order: Vec<(String, Option<Value>)>,
+}
+
+/// How a claim fares on our runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ClaimVerdict {
+    /// The means are in the claimed order and neighbouring intervals do not overlap.
+    Reproduced,
+    /// The means are in the claimed order, but neighbouring intervals overlap.
+    OrderOnly,
+    NotReproduced,
+    NotMeasured,
+}
+
+impl ClaimResult {
+    pub fn verdict(&self) -> ClaimVerdict {
+        let values: Option<Vec<&Value>> = self.order.iter().map(|(_, v)| v.as_ref()).collect();
+        let Some(values) = values else {
+            return ClaimVerdict::NotMeasured;
+        };
+        let pairs: Vec<(&Value, &Value)> = values.windows(2).map(|w| (w[0], w[1])).collect();
+        if !pairs.iter().all(|(a, b)| a.estimate.mean > b.estimate.mean) {
+            return ClaimVerdict::NotReproduced;
+        }
+        if pairs.iter().all(|(a, b)| a.estimate.low > b.estimate.high) {
+            ClaimVerdict::Reproduced
+        } else {
+            ClaimVerdict::OrderOnly
+        }
+    }
+}
+
+/// Everything the report shows for one profile.
+#[derive(Clone, Debug)]
+pub struct Report {
+    pub profile: String,
+    pub items: Vec<ItemData>,
+    pub tables: Vec<Table>,
+    pub claims: Vec<ClaimResult>,
+}
+
+/// The manifests under `experiments`, in name order.
+pub fn manifests(experiments: &Path) -> Result<Vec<PathBuf>, Error> {
+    let read = std::fs::read_dir(experiments).map_err(|e| data::DataError {
+        file: experiments.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut paths: Vec<PathBuf> = read
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .collect();
+    paths.sort();
+    Ok(paths)
+}
+
+/// Tables before figures, each in the paper's numbering.
+fn paper_order(item: &ItemData) -> (bool, u32, String) {
+    let paper = &item.manifest.reproduces.paper;
+    let number = paper
+        .split_whitespace()
+        .nth(1)
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(u32::MAX);
+    (!paper.starts_with("Table"), number, paper.clone())
+}
+
+/// A bootstrap stream per (item, row, metric), stable under adding other items.
+fn stream_of(item: &str, row: &str, metric: &str) -> u64 {
+    use sha2::{Digest, Sha256};
+    let h = Sha256::digest(format!("{item}\0{row}\0{metric}").as_bytes());
+    u64::from_le_bytes(h[..8].try_into().expect("8 bytes"))
+}
+
+impl Report {
+    /// Reads every manifest under `experiments` and what `results/<profile>` holds for it.
+    pub fn build(experiments: &Path, results: &Path, profile: &str) -> Result<Self, Error> {
+        let profile_dir = results.join(profile);
+        let mut items = manifests(experiments)?
+            .iter()
+            .map(|p| ItemData::load(p, &profile_dir, profile))
+            .collect::<Result<Vec<_>, _>>()?;
+        items.sort_by_key(paper_order);
+        let mut tables = Vec::new();
+        let mut claims = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            if item.manifest.reproduces.paper.starts_with("Table") {
+                tables.push(table(i, item, profile));
+            }
+            for c in &item.manifest.claims {
+                claims.push(ClaimResult {
+                    item: i,
+                    says: c.says.clone(),
+                    metric: c.metric.clone(),
+                    order: c
+                        .descending
+                        .iter()
+                        .map(|row| (row.clone(), value(item, row, &c.metric)))
+                        .collect(),
+                });
+            }
+        }
+        Ok(Self {
+            profile: profile.to_string(),
+            items,
+            tables,
+            claims,
+        })
+    }
+
+    /// The checked cells outside their band (or without a value), as lines naming the table,
+    /// the cell, the value and the band.
+    pub fn failures(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for t in &self.tables {
+            let item = &self.items[t.item];
+            for row in &t.rows {
+                for c in &row.cells {
+                    let Some([lo, hi]) = c.band else { continue };
+                    let what = format!(
+                        "{} ({}): {} {}",
+                        item.manifest.reproduces.paper,
+                        item.manifest_path.display(),
+                        row.name,
+                        c.metric
+                    );
+                    match (c.verdict(), &c.ours) {
+                        (Verdict::Outside, Some(v)) => out.push(format!(
+                            "{what} = {} is outside the {} band [{lo}, {hi}]",
+                            v.estimate.mean, self.profile
+                        )),
+                        (Verdict::Missing, _) => out.push(format!(
+                            "{what}: no result (runs missing: {}) for the {} band [{lo}, {hi}]",
+                            item.missing.join(", "),
+                            self.profile
+                        )),
+                        _ => {}
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+/// The learned runs of an algorithm row: those of the first task that lists it.
+fn runs_of<'a>(item: &'a ItemData, algorithm: &str) -> Vec<&'a RunData> {
+    let task = item
+        .manifest
+        .needs
+        .iter()
+        .find(|n| n.algorithms.iter().any(|a| a.name() == algorithm))
+        .map(|n| n.task);
+    item.runs
+        .iter()
+        .filter(|r| Some(r.spec.train.task) == task && r.spec.train.algorithm.name() == algorithm)
+        .collect()
+}
+
+/// Ours for `row` and `metric` in `item`.
+fn value(item: &ItemData, row: &str, metric: &str) -> Option<Value> {
+    let samples: Vec<(Option<u64>, Sample)> =
+        if let Some((_, m)) = item.scripted.iter().find(|(name, _)| name == row) {
+            sample(metric, m, None)
+                .map(|s| (None, s))
+                .into_iter()
+                .collect()
+        } else if item.methods.iter().any(|(m, _, _)| m.name() == row) {
+            item.methods
+                .iter()
+                .filter(|(m, _, _)| m.name() == row)
+                .filter_map(|(_, seed, m)| Some((Some(*seed), sample(metric, m, None)?)))
+                .collect()
+        } else {
+            runs_of(item, row)
+                .into_iter()
+                .filter_map(|r| {
+                    Some((
+                        Some(r.spec.train.seed),
+                        sample(metric, &r.metrics, Some(r))?,
+                    ))
+                })
+                .collect()
+        };
+    pool(
+        samples,
+        stream_of(&item.manifest.reproduces.paper, row, metric),
+    )
+}
+
+/// The rows of a table: its whole-period methods, or else its algorithms; then its scripted
+/// controllers.
+fn row_names(m: &Manifest) -> Vec<(String, bool)> {
+    let mut rows: Vec<String> = match &m.whole_period {
+        Some(wp) => wp.methods.iter().map(|x| x.name().to_string()).collect(),
+        None => m
+            .needs
+            .iter()
+            .flat_map(|n| n.algorithms.iter().map(|a| a.name().to_string()))
+            .collect(),
+    };
+    rows.sort_by_key(|r| ROWS.iter().position(|x| x == r));
+    rows.dedup();
+    let mut out: Vec<(String, bool)> = rows.into_iter().map(|r| (r, false)).collect();
+    out.extend(
+        m.scripted
+            .iter()
+            .map(|s| (s.policy.name().to_string(), true)),
+    );
+    out
+}
+
+fn table(index: usize, item: &ItemData, profile: &str) -> Table {
+    let m = &item.manifest;
+    let mut columns: Vec<String> = Vec::new();
+    for c in &m.checks {
+        if !columns.contains(&c.metric) {
+            columns.push(c.metric.clone());
+        }
+    }
+    let rows = row_names(m)
+        .into_iter()
+        .map(|(name, scripted)| {
+            let cells = columns
+                .iter()
+                .map(|metric| {
+                    let check = m
+                        .checks
+                        .iter()
+                        .find(|c| c.row == name && &c.metric == metric);
+                    Cell {
+                        metric: metric.clone(),
+                        paper: check.map(|c| c.paper),
+                        ours: value(item, &name, metric),
+                        band: check.and_then(|c| c.bands.get(profile).copied()),
+                        paper_band: check.and_then(|c| c.bands.get("paper").copied()),
+                    }
+                })
+                .collect();
+            Row {
+                name,
+                scripted,
+                cells,
+            }
+        })
+        .collect();
+    Table {
+        item: index,
+        columns,
+        rows,
+    }
+}
+
+/// Draws the figures and writes REPORT.md and the tables' CSVs under `results/<profile>/`;
+/// returns the files written, relative to that folder.
+pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
+    let profile_dir = results.join(&report.profile);
+    let figures_dir = profile_dir.join("figures");
+    let mut figures: Vec<String> = Vec::new();
+    let mut animated = false;
+    for item in &report.items {
+        let paper = &item.manifest.reproduces.paper;
+        if !paper.starts_with("Figure") {
+            continue;
+        }
+        let stem = paper.to_lowercase().replace(' ', "");
+        if item.manifest.scenarios.is_empty() {
+            let file = figures_dir.join(format!("{stem}.png"));
+            if figures::training_curves(item, &file)? {
+                figures.push(format!("figures/{stem}.png"));
+            }
+            continue;
+        }
+        for file in figures::trajectories(item, &profile_dir, &figures_dir)? {
+            let name = file.file_name().unwrap_or_default().to_string_lossy();
+            figures.push(format!("figures/{name}"));
+        }
+        if !animated {
+            let file = figures_dir.join("whole-period.gif");
+            if figures::animation(item, &profile_dir, &file)?.is_some() {
+                figures.push("figures/whole-period.gif".to_string());
+                animated = true;
+            }
+        }
+    }
+    let mut written = render::write(report, &profile_dir, &figures)?;
+    written.extend(figures);
+    Ok(written)
+}

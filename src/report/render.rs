@@ -1,0 +1,485 @@
+//! The report as text: `REPORT.md` and one CSV per table (with a second CSV of per-seed
+//! values), written with polars. No timestamps: the same store gives the same bytes.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use polars::prelude::*;
+
+use super::{ClaimVerdict, Interval, Report, Table, Value, Verdict};
+
+/// How a metric's number is written.
+pub fn fmt_metric(metric: &str, x: f64) -> String {
+    match metric {
+        "collision_rate" | "tracking_success" | "coverage" => format!("{:.2} %", 100.0 * x),
+        "convergence_step" => fmt_steps(x),
+        "convergence_reward" => format!("{x:.1}"),
+        _ => format!("{x:.2}"),
+    }
+}
+
+/// Env steps as the paper writes them (~2.8 M).
+pub fn fmt_steps(x: f64) -> String {
+    if x.abs() >= 1e6 {
+        format!("{:.2} M", x / 1e6)
+    } else if x.abs() >= 1e3 {
+        format!("{:.1} k", x / 1e3)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+/// A metric's column heading.
+pub fn heading(metric: &str) -> &'static str {
+    match metric {
+        "collision_rate" => "collision rate",
+        "tracking_success" => "tracking success rate",
+        "coverage" => "coverage rate",
+        "convergence_reward" => "convergence reward",
+        "convergence_step" => "convergence step",
+        "steps_to_find" => "steps to find",
+        "steps_to_track" => "steps to track",
+        "final_q" => "target Q, last 10 % of training",
+        _ => "?",
+    }
+}
+
+fn fmt_value(metric: &str, v: &Value) -> String {
+    let e = &v.estimate;
+    let steps = metric.starts_with("steps_to");
+    if e.mean.is_nan() {
+        let (count, of) = v.counts.unwrap_or_default();
+        return format!("**never** (in {count} / {of} episodes)");
+    }
+    let mut s = format!("**{}**", fmt_metric(metric, e.mean));
+    let interval = match v.interval {
+        Interval::Bootstrap(n) if n < 2 => None,
+        _ => Some(format!(
+            " [{}, {}]",
+            fmt_metric(metric, e.low),
+            fmt_metric(metric, e.high)
+        )),
+    };
+    s.push_str(&interval.unwrap_or_default());
+    match v.counts {
+        Some((count, of)) if steps => {
+            let _ = write!(s, " (in {count} / {of} episodes)");
+        }
+        Some((count, of)) => {
+            let _ = write!(s, " ({count} / {of})");
+        }
+        None => {}
+    }
+    s
+}
+
+fn fmt_wall(seconds: f64) -> String {
+    if seconds < 60.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 3600.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else {
+        format!("{:.2} h", seconds / 3600.0)
+    }
+}
+
+/// A figure's caption in the report.
+fn caption(file: &str) -> String {
+    let name = file
+        .trim_start_matches("figures/")
+        .trim_end_matches(".png")
+        .trim_end_matches(".gif");
+    match name {
+        "figure7" | "figure8" => format!(
+            "{}: (a) episode reward and (b) target Q of DDPG, TD3 and DDPG-3C against env \
+             steps, EMA-smoothed (s = 0.95), mean over seeds with the min–max band.",
+            if name == "figure7" {
+                "Figure 7, search stage"
+            } else {
+                "Figure 8, tracking stage"
+            }
+        ),
+        "whole-period" => "One whole-period episode of the two-stage controller, every 10th \
+                           step (the paper shows videos)."
+            .to_string(),
+        scenario => format!(
+            "Figure {} ({scenario}): the two-stage DDPG-3C controller from the fixed start, \
+             at three instants: searching, just after detection, tracking.",
+            scenario
+                .trim_start_matches("fig")
+                .trim_end_matches(char::is_alphabetic)
+        ),
+    }
+}
+
+fn fmt_band(metric: &str, [lo, hi]: [f64; 2]) -> String {
+    format!("[{}, {}]", fmt_metric(metric, lo), fmt_metric(metric, hi))
+}
+
+fn claim_word(v: ClaimVerdict) -> &'static str {
+    match v {
+        ClaimVerdict::Reproduced => "**reproduced** (intervals apart)",
+        ClaimVerdict::OrderOnly => "**order only** (means in order, intervals overlap)",
+        ClaimVerdict::NotReproduced => "**not reproduced**",
+        ClaimVerdict::NotMeasured => "not measured (runs missing)",
+    }
+}
+
+fn row_label(name: &str, scripted: bool) -> String {
+    let label = match name {
+        "ddpg" => "DDPG",
+        "td3" => "TD3",
+        "ddpg3c" => "DDPG-3C",
+        "two_stage" => "two-stage",
+        "single_stage" => "single-stage",
+        other => other,
+    };
+    if scripted {
+        format!("*{label}* (scripted)")
+    } else {
+        label.to_string()
+    }
+}
+
+fn table_markdown(report: &Report, t: &Table, out: &mut String) {
+    let item = &report.items[t.item];
+    let m = &item.manifest;
+    let stem = item
+        .manifest_path
+        .file_stem()
+        .unwrap_or_default()
+        .to_string_lossy();
+    let _ = writeln!(
+        out,
+        "\n## {} (§{}): {}\n\nManifest [`experiments/{stem}.yaml`](../../experiments/{stem}.yaml); \
+         values as CSV in [`tables/{stem}.csv`](tables/{stem}.csv), per seed in \
+         [`tables/{stem}.seeds.csv`](tables/{stem}.seeds.csv).\n",
+        m.reproduces.paper, m.reproduces.section, m.reproduces.what
+    );
+    let _ = write!(out, "| |");
+    for c in &t.columns {
+        let _ = write!(out, " {} |", heading(c));
+    }
+    let _ = write!(out, "\n|---|");
+    for _ in &t.columns {
+        let _ = write!(out, "---|");
+    }
+    out.push('\n');
+    for row in &t.rows {
+        let _ = write!(out, "| {} |", row_label(&row.name, row.scripted));
+        for c in &row.cells {
+            let mut parts = Vec::new();
+            if let Some(p) = c.paper {
+                parts.push(format!("paper {}", fmt_metric(&c.metric, p)));
+            }
+            parts.push(match &c.ours {
+                Some(v) => format!("ours {}", fmt_value(&c.metric, v)),
+                None => "ours: not run".to_string(),
+            });
+            if let Some(b) = c.band {
+                parts.push(format!(
+                    "{} band {}: {}",
+                    report.profile,
+                    fmt_band(&c.metric, b),
+                    match c.verdict() {
+                        Verdict::Within => "within",
+                        Verdict::Outside => "**OUTSIDE**",
+                        v => v.word(),
+                    }
+                ));
+            }
+            if let (Some(b), false) = (c.paper_band, report.profile == "paper") {
+                parts.push(format!(
+                    "paper band {}: {}",
+                    fmt_band(&c.metric, b),
+                    match c.agreement() {
+                        Verdict::Within => "agrees",
+                        Verdict::Outside => "disagrees",
+                        v => v.word(),
+                    }
+                ));
+            }
+            let _ = write!(out, " {} |", parts.join("<br>"));
+        }
+        out.push('\n');
+    }
+    let seeds: Vec<u64> = {
+        let mut s: Vec<u64> = item.runs.iter().map(|r| r.spec.train.seed).collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    };
+    let episodes = item.runs.first().map(|r| r.spec.eval_episodes);
+    let _ = writeln!(
+        out,
+        "\nOurs: training seeds {seeds:?}, {} evaluation episodes per seed; rates pooled over \
+         all episodes with a Wilson 95 % interval, other figures the mean over seeds with a 95 % \
+         bootstrap interval over seeds (none with one seed).",
+        episodes.map_or("no".to_string(), |e| e.to_string())
+    );
+    if let Some(s) = m.scripted.first() {
+        let _ = writeln!(
+            out,
+            "Scripted rows: {} episodes of the same evaluation seed (a superset of the learned \
+             rows' episodes), a yardstick of what a hand-written controller reaches; they are \
+             not the paper's.",
+            s.episodes
+        );
+    }
+    if !item.missing.is_empty() {
+        let _ = writeln!(
+            out,
+            "\n**Missing runs** (`repro run {}` makes them): {}.",
+            item.manifest_path.display(),
+            item.missing.join(", ")
+        );
+    }
+}
+
+/// REPORT.md.
+pub fn markdown(report: &Report, figures: &[String]) -> String {
+    let mut out = String::new();
+    let cells: Vec<_> = report
+        .tables
+        .iter()
+        .flat_map(|t| t.rows.iter().flat_map(|r| r.cells.iter()))
+        .collect();
+    let count = |f: &dyn Fn(&&super::Cell) -> bool| cells.iter().filter(|c| f(c)).count();
+    let checked = count(&|c| c.band.is_some());
+    let within = count(&|c| c.verdict() == Verdict::Within);
+    let compared = count(&|c| c.paper_band.is_some() && c.ours.is_some());
+    let agree = count(&|c| c.agreement() == Verdict::Within);
+    let claims_ok = report
+        .claims
+        .iter()
+        .filter(|c| {
+            matches!(
+                c.verdict(),
+                ClaimVerdict::Reproduced | ClaimVerdict::OrderOnly
+            )
+        })
+        .count();
+    let _ = writeln!(
+        out,
+        "# Reproduction report: profile `{p}`\n\n\
+         Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
+         Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
+         from `results/{p}/` (it never trains); `repro check --profile {p}` gates on the bands \
+         below.\n\n\
+         - Cells checked against the `{p}` band: **{within} of {checked} within**.\n\
+         - Cells within the paper's band (does the reproduction agree with the paper?): \
+         **{agree} of {compared}**.\n\
+         - The paper's qualitative claims holding on our runs (at least in order): \
+         **{claims_ok} of {}**.",
+        report.claims.len(),
+        p = report.profile
+    );
+    if let Some(why) = report
+        .items
+        .first()
+        .and_then(|i| i.manifest.profiles.get(&report.profile))
+        .and_then(|p| p.why.clone())
+    {
+        let _ = writeln!(out, "\nWhy this profile departs from the paper: {why}");
+    }
+    for t in &report.tables {
+        table_markdown(report, t, &mut out);
+    }
+    let _ = writeln!(
+        out,
+        "\n## The paper's claims, decided on our runs\n\n\
+         A claim orders rows by a metric. *Reproduced*: the means are in the claimed order and \
+         neighbouring 95 % intervals do not overlap; *order only*: the means are in order but \
+         the intervals overlap; *not reproduced*: the means are not in the claimed order.\n\n\
+         | claim | item | ours, in the claimed order (largest first) | verdict |\n|---|---|---|---|"
+    );
+    for c in &report.claims {
+        let item = &report.items[c.item];
+        let order: Vec<String> = c
+            .order
+            .iter()
+            .map(|(row, v)| {
+                let x = v.as_ref().map_or("—".to_string(), |v| {
+                    fmt_metric(&c.metric, v.estimate.mean)
+                });
+                format!("{} {x}", row_label(row, false))
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} ({}) | {} |",
+            c.says,
+            item.manifest.reproduces.paper,
+            order.join(" > "),
+            heading(&c.metric),
+            claim_word(c.verdict())
+        );
+    }
+    if !figures.is_empty() {
+        let _ = writeln!(out, "\n## Figures\n");
+        for f in figures {
+            let _ = writeln!(out, "![{f}]({f})\n\n*{}*\n", caption(f));
+        }
+    }
+    let _ = writeln!(
+        out,
+        "## The paper's faults, and the choices made\n\n\
+         Where the paper is silent, `SPEC.md` (beside the project) fixes the constant; the \
+         project's own choices are in [`docs/CHOICES.md`](../../docs/CHOICES.md).\n"
+    );
+    for item in &report.items {
+        for f in &item.manifest.faults {
+            let _ = writeln!(
+                out,
+                "- **{}** — {}\n  *Choice:* {}",
+                item.manifest.reproduces.paper,
+                f.fault.trim(),
+                f.choice.trim()
+            );
+        }
+    }
+    provenance(report, &mut out);
+    out
+}
+
+fn provenance(report: &Report, out: &mut String) {
+    let _ = writeln!(
+        out,
+        "\n## Provenance\n\n\
+         Per item: its runs' budgets, seeds, the commits and machines that made them, and the \
+         summed training wall time of its runs (a run shared by several items counts in each).\n\n\
+         | item | runs | steps | batch | hidden | warm-up | eval episodes | seeds | commits | CPU / kernel | wall |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|"
+    );
+    for item in &report.items {
+        let runs = &item.runs;
+        let uniq = |f: &dyn Fn(&super::data::RunData) -> String| {
+            let mut v: Vec<String> = runs.iter().map(f).collect();
+            v.sort();
+            v.dedup();
+            v.join(", ")
+        };
+        let wall: f64 = runs
+            .iter()
+            .filter_map(|r| r.provenance.as_ref().map(|p| p.wall_seconds))
+            .sum();
+        let _ = writeln!(
+            out,
+            "| {} | {} of {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            item.manifest.reproduces.paper,
+            runs.len(),
+            runs.len() + item.missing.len(),
+            uniq(&|r| fmt_steps(r.spec.train.steps as f64)),
+            uniq(&|r| r.spec.train.batch.to_string()),
+            uniq(&|r| format!("{:?}", r.spec.train.agent.hidden)),
+            uniq(&|r| r.spec.train.warmup.to_string()),
+            uniq(&|r| r.spec.eval_episodes.to_string()),
+            uniq(&|r| r.spec.train.seed.to_string()),
+            uniq(&|r| r
+                .provenance
+                .as_ref()
+                .and_then(|p| p.git_commit.clone())
+                .unwrap_or_else(|| "?".into())),
+            uniq(&|r| r
+                .provenance
+                .as_ref()
+                .map_or("?".into(), |p| format!("{} / {}", p.cpu_model, p.kernel))),
+            fmt_wall(wall),
+        );
+    }
+}
+
+/// The CSV of a table (one line per cell) and of its per-seed values.
+pub fn table_csv(report: &Report, t: &Table) -> PolarsResult<(String, String)> {
+    let (mut row, mut metric, mut scripted) = (vec![], vec![], vec![]);
+    let (mut paper, mut mean, mut low, mut high) = (vec![], vec![], vec![], vec![]);
+    let (mut interval, mut count, mut of) = (vec![], vec![], vec![]);
+    let (mut band_low, mut band_high, mut verdict) = (vec![], vec![], vec![]);
+    let (mut pb_low, mut pb_high, mut agreement) = (vec![], vec![], vec![]);
+    let (mut s_row, mut s_metric, mut s_seed, mut s_value) = (vec![], vec![], vec![], vec![]);
+    for r in &t.rows {
+        for c in &r.cells {
+            row.push(r.name.clone());
+            metric.push(c.metric.clone());
+            scripted.push(r.scripted);
+            paper.push(c.paper);
+            let v = c.ours.as_ref();
+            mean.push(v.map(|v| v.estimate.mean));
+            low.push(v.map(|v| v.estimate.low));
+            high.push(v.map(|v| v.estimate.high));
+            interval.push(v.map(|v| match v.interval {
+                Interval::Wilson => "wilson".to_string(),
+                Interval::Bootstrap(n) => format!("bootstrap over {n} seeds"),
+            }));
+            count.push(v.and_then(|v| v.counts.map(|c| c.0)));
+            of.push(v.and_then(|v| v.counts.map(|c| c.1)));
+            band_low.push(c.band.map(|b| b[0]));
+            band_high.push(c.band.map(|b| b[1]));
+            verdict.push(c.verdict().word());
+            pb_low.push(c.paper_band.map(|b| b[0]));
+            pb_high.push(c.paper_band.map(|b| b[1]));
+            agreement.push(c.agreement().word());
+            for (seed, x) in v.map_or(&[][..], |v| &v.per_seed[..]) {
+                s_row.push(r.name.clone());
+                s_metric.push(c.metric.clone());
+                s_seed.push(*seed);
+                s_value.push(*x);
+            }
+        }
+    }
+    let band = format!("band_{}", report.profile);
+    let mut cells = df!(
+        "row" => row, "metric" => metric, "scripted" => scripted, "paper" => paper,
+        "mean" => mean, "low" => low, "high" => high, "interval" => interval,
+        "count" => count, "episodes" => of,
+        format!("{band}_low") => band_low, format!("{band}_high") => band_high,
+        "verdict" => verdict, "band_paper_low" => pb_low, "band_paper_high" => pb_high,
+        "agreement_with_paper" => agreement,
+    )?;
+    let mut seeds = df!(
+        "row" => s_row, "metric" => s_metric, "seed" => s_seed, "value" => s_value,
+    )?;
+    Ok((write_csv(&mut cells)?, write_csv(&mut seeds)?))
+}
+
+fn write_csv(df: &mut DataFrame) -> PolarsResult<String> {
+    let mut buf = Vec::new();
+    CsvWriter::new(&mut buf).include_header(true).finish(df)?;
+    Ok(String::from_utf8(buf).expect("polars writes UTF-8"))
+}
+
+/// Writes `REPORT.md` and `tables/*.csv` under `profile_dir`, atomically, and returns the
+/// paths written, relative to it.
+pub fn write(
+    report: &Report,
+    profile_dir: &Path,
+    figures: &[String],
+) -> Result<Vec<String>, super::data::DataError> {
+    let mut written = Vec::new();
+    let put = |rel: &str, text: &str, written: &mut Vec<String>| {
+        let file = profile_dir.join(rel);
+        crate::io::write_atomic(&file, text.as_bytes()).map_err(|e| super::data::DataError {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        written.push(rel.to_string());
+        Ok::<(), super::data::DataError>(())
+    };
+    for t in &report.tables {
+        let item = &report.items[t.item];
+        let stem = item
+            .manifest_path
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned();
+        let (cells, seeds) = table_csv(report, t).map_err(|e| super::data::DataError {
+            file: profile_dir.join("tables"),
+            message: e.to_string(),
+        })?;
+        put(&format!("tables/{stem}.csv"), &cells, &mut written)?;
+        put(&format!("tables/{stem}.seeds.csv"), &seeds, &mut written)?;
+    }
+    put("REPORT.md", &markdown(report, figures), &mut written)?;
+    Ok(written)
+}

@@ -1,0 +1,159 @@
+//! The statistics the report states: Eq. 19's smoothing, SPEC §5's convergence reward and step,
+//! and intervals: a percentile bootstrap over seeds for per-run figures, Wilson (in
+//! `eval::Rate`) for rates over pooled episodes.
+
+use rand::Rng as _;
+
+use crate::rng::Streams;
+
+/// Eq. 19, s = 0.95.
+pub const EMA_S: f64 = 0.95;
+
+/// Eq. 19: y₁ = x₁, yₜ = s·yₜ₋₁ + (1 − s)·xₜ.
+pub fn ema(xs: &[f64], s: f64) -> Vec<f64> {
+    let mut out = Vec::with_capacity(xs.len());
+    for &x in xs {
+        let y = match out.last() {
+            None => x,
+            Some(&prev) => s * prev + (1.0 - s) * x,
+        };
+        out.push(y);
+    }
+    out
+}
+
+/// SPEC §5's convergence of a training curve: `steps[i]` is the env step at which episode `i`
+/// ended, `smoothed[i]` the EMA of the returns, `total` the run's budget in env steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Convergence {
+    /// Mean of the smoothed curve over the last 10 % of the training steps.
+    pub reward: f64,
+    /// The first env step from which the smoothed curve stays within ±5 % of its range
+    /// (max − min) around `reward` until the end: the end step of the first episode of the
+    /// final stretch inside the band; `total` when the last point is outside it.
+    pub step: u64,
+}
+
+impl Convergence {
+    /// `None` when no episode ended in the last 10 % of the budget.
+    pub fn of(steps: &[u64], smoothed: &[f64], total: u64) -> Option<Self> {
+        assert_eq!(steps.len(), smoothed.len(), "one step per point");
+        let tail_from = total - total / 10;
+        let tail: Vec<f64> = steps
+            .iter()
+            .zip(smoothed)
+            .filter(|(&s, _)| s > tail_from)
+            .map(|(_, &y)| y)
+            .collect();
+        if tail.is_empty() {
+            return None;
+        }
+        let reward = tail.iter().sum::<f64>() / tail.len() as f64;
+        let (lo, hi) = smoothed
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &y| {
+                (lo.min(y), hi.max(y))
+            });
+        let half = 0.05 * (hi - lo);
+        // Walk back from the end while the curve is inside the band.
+        let mut first_inside = smoothed.len();
+        while first_inside > 0 && (smoothed[first_inside - 1] - reward).abs() <= half {
+            first_inside -= 1;
+        }
+        let step = steps.get(first_inside).copied().unwrap_or(total);
+        Some(Self { reward, step })
+    }
+}
+
+/// A mean over seeds with a 95 % interval.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    pub mean: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+/// Resamples of the percentile bootstrap.
+pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
+
+/// The mean of `values` (one per seed) with a 95 % percentile-bootstrap interval over seeds,
+/// drawn from stream `stream` of the `report.bootstrap` purpose (seed 0), so that the same
+/// values always give the same interval. One value gives the degenerate interval [x, x]: one
+/// seed says nothing about seed-to-seed spread, and the report says how many seeds it had.
+pub fn bootstrap_mean(values: &[f64], stream: u64) -> Estimate {
+    let n = values.len();
+    let mean = values.iter().sum::<f64>() / n as f64;
+    if n < 2 {
+        return Estimate {
+            mean,
+            low: mean,
+            high: mean,
+        };
+    }
+    let mut rng = Streams::new(0, crate::rng::purpose::REPORT_BOOTSTRAP).get(stream);
+    let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| (0..n).map(|_| values[rng.gen_range(0..n)]).sum::<f64>() / n as f64)
+        .collect();
+    means.sort_by(f64::total_cmp);
+    let at = |q: f64| means[((q * (BOOTSTRAP_RESAMPLES - 1) as f64).round()) as usize];
+    Estimate {
+        mean,
+        low: at(0.025),
+        high: at(0.975),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ema_matches_eq_19_by_hand() {
+        let y = ema(&[10.0, 0.0, 20.0], 0.5);
+        assert_eq!(y, vec![10.0, 5.0, 12.5]);
+        assert!(ema(&[], 0.95).is_empty());
+    }
+
+    fn check_convergence(steps: &[u64], ys: &[f64], total: u64, want: Option<(f64, u64)>) {
+        let got = Convergence::of(steps, ys, total).map(|c| (c.reward, c.step));
+        assert_eq!(got, want, "steps {steps:?} ys {ys:?}");
+    }
+
+    #[test]
+    fn convergence_by_hand() {
+        // Range 100, band ±5 around the tail mean 100 (the last point alone is in the tail):
+        // the curve enters [95, 105] at the point of step 40 and stays.
+        check_convergence(
+            &[10, 20, 30, 40, 100],
+            &[0.0, 50.0, 80.0, 97.0, 100.0],
+            100,
+            Some((100.0, 40)),
+        );
+        // Inside the band from the first point: converged at its step.
+        check_convergence(&[50, 100], &[1.0, 1.0], 100, Some((1.0, 50)));
+        // The last point leaves the band: never converged before the end.
+        check_convergence(&[50, 95, 100], &[0.0, 10.0, 100.0], 100, Some((55.0, 100)));
+        // No episode ended in the last 10 %.
+        check_convergence(&[10, 20], &[1.0, 2.0], 100, None);
+    }
+
+    #[test]
+    fn bootstrap_is_deterministic_and_brackets_the_mean() {
+        let v = [1.0, 2.0, 6.0];
+        let a = bootstrap_mean(&v, 7);
+        assert_eq!(a, bootstrap_mean(&v, 7));
+        assert_eq!(a.mean, 3.0);
+        assert!(
+            a.low >= 1.0 && a.low < 3.0 && a.high > 3.0 && a.high <= 6.0,
+            "{a:?}"
+        );
+        assert_eq!(
+            bootstrap_mean(&[4.0], 0),
+            Estimate {
+                mean: 4.0,
+                low: 4.0,
+                high: 4.0
+            }
+        );
+    }
+}
