@@ -13,6 +13,7 @@ leaves it:
 Say why in the commit that re-blesses (see docs/CHOICES.md).
 """
 import csv
+import math
 import pathlib
 import re
 import sys
@@ -53,7 +54,8 @@ def main(profile):
         for line in text.splitlines(keepends=True):
             m = re.match(r"(\s*- \{row: (\w+), metric: (\w+), paper: [^,]+, bands: \{)(.*)(\}\}\s*)$", line)
             cell = m and cells.get((m.group(2), m.group(3)))
-            if not cell or not cell["mean"]:
+            # No value (runs missing, or an event that never happened): the cell stays unchecked.
+            if not cell or not cell["mean"] or math.isnan(float(cell["mean"])):
                 out.append(line)
                 continue
             lo, hi = band(m.group(3), float(cell["mean"]), float(cell["low"]), float(cell["high"]))

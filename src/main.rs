@@ -106,7 +106,9 @@ enum Command {
     /// Make the training runs a manifest needs under a profile (resuming partial ones, reusing
     /// done ones) and record them with the hashes of their artifacts in RESULTS/PROFILE/repro.lock.
     Run {
-        manifest: PathBuf,
+        /// One or more manifests, made in the order given (all are parsed before any runs).
+        #[arg(required = true)]
+        manifests: Vec<PathBuf>,
         #[arg(long, default_value = "reference")]
         profile: String,
         #[arg(long, default_value = "results")]
@@ -370,20 +372,25 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             }
         }
         Command::Run {
-            manifest,
+            manifests,
             profile,
             results,
             jobs,
         } => {
-            let m = Manifest::load(&manifest)?;
             check_profile(&profile)?;
-            let report = repro::store::run(&manifest, &m, &profile, &results, jobs)?;
-            eprintln!(
-                "{} made, {} reused; lock: {}",
-                report.made.len(),
-                report.reused.len(),
-                repro::store::lock_path(&results, &profile).display()
-            );
+            let loaded = manifests
+                .iter()
+                .map(|p| Manifest::load(p))
+                .collect::<Result<Vec<_>, _>>()?;
+            for (path, m) in manifests.iter().zip(&loaded) {
+                let report = repro::store::run(path, m, &profile, &results, jobs)?;
+                eprintln!(
+                    "{} made, {} reused; lock: {}",
+                    report.made.len(),
+                    report.reused.len(),
+                    repro::store::lock_path(&results, &profile).display()
+                );
+            }
         }
         Command::Report { store, check } => {
             let report = store.report()?;

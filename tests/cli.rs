@@ -558,10 +558,17 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
     for entry in std::fs::read_dir(&*exp).unwrap() {
         let p = entry.unwrap().path();
         if p.is_file() {
-            let text = std::fs::read_to_string(&p).unwrap().replace(
-                "{row: ddpg, metric: collision_rate, paper: 0.0316, bands: {",
-                "{row: ddpg, metric: collision_rate, paper: 0.0316, bands: {smoke: [2.0, 3.0], ",
-            );
+            let text: String = std::fs::read_to_string(&p)
+                .unwrap()
+                .lines()
+                .map(|line| {
+                    if line.contains("{row: ddpg, metric: collision_rate, paper: 0.0316,") {
+                        "  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {smoke: [2.0, 3.0]}}\n".to_string()
+                    } else {
+                        format!("{line}\n")
+                    }
+                })
+                .collect();
             std::fs::write(strict.join(p.file_name().unwrap()), text).unwrap();
         }
     }
