@@ -411,7 +411,16 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
         } => {
             let mut problems = repro::store::verify(&results)?;
             if let Some(profile) = reevaluate {
-                problems.extend(repro::store::reevaluate(&results, &profile)?);
+                let recorded = repro::store::recorded_kernels(&results.join(&profile))?;
+                let here = repro::provenance::kernel().1;
+                if recorded == [here.clone()] {
+                    problems.extend(repro::store::reevaluate(&results, &profile)?);
+                } else {
+                    eprintln!(
+                        "not re-evaluating {profile}: its runs recorded kernel {recorded:?}, this \
+                         machine uses {here}, and evaluations are bit-exact per kernel only"
+                    );
+                }
             }
             for p in &problems {
                 println!("{p}");

@@ -631,6 +631,11 @@ checks:
             (GOOD.replace("hidden: [16, 16]", "hidden: []"), "m.yaml: field `profiles.smoke.training.hidden`"),
             (GOOD.replace("task: tracking", "task: whole_period"), "m.yaml: field `needs[0].task`: whole_period is evaluation only"),
             (format!("{GOOD}whole_period: {{algorithm: ddpg3c, methods: [two_stage]}}\n"), "m.yaml: field `whole_period.methods[0]`: two_stage needs a search run of ddpg3c"),
+            (format!("{GOOD}claims: [{{says: x, metric: speed, descending: [ddpg, td3]}}]\n"), "m.yaml: field `claims[0].metric`: unknown metric `speed`"),
+            (format!("{GOOD}claims: [{{says: x, metric: final_q, descending: [ddpg]}}]\n"), "m.yaml: field `claims[0].descending`: an order needs at least two rows"),
+            (format!("{GOOD}claims: [{{says: x, metric: final_q, descending: [ddpg, sac]}}]\n"), "m.yaml: field `claims[0].descending`: unknown row `sac`"),
+            (format!("{GOOD}scripted: [{{policy: lawnmower, task: search, episodes: 0}}]\n"), "m.yaml: field `scripted[0].episodes`: must be positive"),
+            (format!("{GOOD}scripted: [{{policy: spiral, task: search, episodes: 10}}]\n"), "m.yaml: scripted[0].policy: unknown variant `spiral`"),
         ];
         for (text, expected) in cases {
             let got = check(&text);

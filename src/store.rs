@@ -534,3 +534,57 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
     }
     Ok(problems)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn artifact(sha: &str) -> Artifact {
+        Artifact {
+            sha256: sha.into(),
+            size: 1,
+        }
+    }
+
+    fn lock(actor: &str, derived: &str) -> Lock {
+        let mut l = Lock::default();
+        l.manifests
+            .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
+        l.runs.insert(
+            "run-a".into(),
+            LockedRun {
+                spec_sha256: "s".into(),
+                artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
+            },
+        );
+        l.derived
+            .insert("derived/t/x.yaml".into(), artifact(derived));
+        l
+    }
+
+    #[test]
+    fn compare_locks_names_each_difference() {
+        let golden = lock("aa", "dd");
+        assert!(compare_locks(&golden, &golden.clone()).is_empty());
+        assert_eq!(
+            compare_locks(&golden, &lock("ab", "dd")),
+            ["run run-a: actor.safetensors differs"]
+        );
+        assert_eq!(
+            compare_locks(&golden, &lock("aa", "de")),
+            ["derived derived/t/x.yaml differs"]
+        );
+        let mut extra = golden.clone();
+        extra
+            .runs
+            .insert("run-b".into(), golden.runs["run-a"].clone());
+        assert_eq!(
+            compare_locks(&golden, &extra),
+            ["run run-b: not in the golden lock"]
+        );
+        assert_eq!(
+            compare_locks(&extra, &golden),
+            ["run run-b: only in the golden lock"]
+        );
+    }
+}

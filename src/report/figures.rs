@@ -96,6 +96,11 @@ fn band(curves: &[&Curve], total: u64) -> Vec<(f64, f64, f64, f64)> {
         .collect()
 }
 
+/// A tick label without float noise: 20 for 20.0, 0.3 for 0.30000000000000004.
+fn tick(v: &f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
+}
+
 type Lines = Vec<(String, Vec<(f64, f64, f64, f64)>)>;
 
 fn curve_panel(
@@ -128,6 +133,8 @@ fn curve_panel(
         .configure_mesh()
         .x_desc(format!("env steps ({unit})"))
         .y_desc(y_desc)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style((FONT, 16))
         .axis_desc_style((FONT, 18))
         .light_line_style(RGBColor(235, 235, 235))

@@ -512,3 +512,84 @@ pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
     written.extend(figures);
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(mean: f64, low: f64, high: f64) -> Value {
+        Value {
+            estimate: Estimate { mean, low, high },
+            interval: Interval::Bootstrap(3),
+            counts: None,
+            per_seed: vec![],
+        }
+    }
+
+    #[test]
+    fn verdicts_against_a_band() {
+        let v = value(0.5, 0.4, 0.6);
+        for (band, ours, want) in [
+            (Some([0.4, 0.5]), Some(&v), Verdict::Within),
+            (Some([0.51, 0.9]), Some(&v), Verdict::Outside),
+            (Some([0.0, 1.0]), None, Verdict::Missing),
+            (None, Some(&v), Verdict::Unchecked),
+            (
+                Some([0.0, 1.0]),
+                Some(&value(f64::NAN, 0.0, 0.0)),
+                Verdict::Outside,
+            ),
+        ] {
+            assert_eq!(Verdict::of(band, ours), want, "{band:?}");
+        }
+    }
+
+    #[test]
+    fn claims_by_means_and_intervals() {
+        let claim = |values: Vec<Option<Value>>| ClaimResult {
+            item: 0,
+            says: String::new(),
+            metric: "final_q".into(),
+            order: values
+                .into_iter()
+                .map(|v| ("ddpg".to_string(), v))
+                .collect(),
+        };
+        let apart = claim(vec![Some(value(3.0, 2.5, 3.5)), Some(value(1.0, 0.5, 1.5))]);
+        assert_eq!(apart.verdict(), ClaimVerdict::Reproduced);
+        let overlap = claim(vec![Some(value(3.0, 0.9, 3.5)), Some(value(1.0, 0.5, 1.5))]);
+        assert_eq!(overlap.verdict(), ClaimVerdict::OrderOnly);
+        let wrong = claim(vec![Some(value(1.0, 0.5, 1.5)), Some(value(3.0, 2.5, 3.5))]);
+        assert_eq!(wrong.verdict(), ClaimVerdict::NotReproduced);
+        let tie = claim(vec![Some(value(1.0, 1.0, 1.0)), Some(value(1.0, 1.0, 1.0))]);
+        assert_eq!(tie.verdict(), ClaimVerdict::NotReproduced);
+        let missing = claim(vec![Some(value(1.0, 0.5, 1.5)), None]);
+        assert_eq!(missing.verdict(), ClaimVerdict::NotMeasured);
+    }
+
+    #[test]
+    fn rates_pool_episodes_and_steps_keep_their_counts() {
+        let pooled = pool(
+            vec![
+                (Some(0), Sample::Rate(Rate::wilson(10, 100))),
+                (Some(1), Sample::Rate(Rate::wilson(30, 100))),
+            ],
+            0,
+        )
+        .unwrap();
+        assert_eq!(pooled.counts, Some((40, 200)));
+        assert_eq!(pooled.estimate.mean, 0.2);
+        assert_eq!(pooled.estimate.low, Rate::wilson(40, 200).low);
+        assert_eq!(pooled.per_seed, vec![(Some(0), 0.1), (Some(1), 0.3)]);
+        let steps = pool(
+            vec![
+                (Some(0), Sample::Steps(Some(100.0), Rate::wilson(5, 50))),
+                (Some(1), Sample::Steps(None, Rate::wilson(0, 50))),
+            ],
+            0,
+        )
+        .unwrap();
+        assert_eq!((steps.estimate.mean, steps.counts), (100.0, Some((5, 100))));
+        assert_eq!(steps.interval, Interval::Bootstrap(1));
+    }
+}
