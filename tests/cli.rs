@@ -595,3 +595,61 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
         "{text}"
     );
 }
+
+#[test]
+fn run_killed_and_restarted_gives_the_same_lock() {
+    let dir = tempfile::tempdir().unwrap();
+    let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table6.yaml"]
+        .iter()
+        .collect();
+    // Table 6 with a smoke budget long enough to pass a checkpoint (every 10k steps), and no
+    // scripted row (not what this test is about).
+    let text = std::fs::read_to_string(exp).unwrap();
+    let text = text
+        .replace("training: {steps: 2000,", "training: {steps: 24000,")
+        .split("\nscripted:")
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(dir.path().join("t6.yaml"), text).unwrap();
+    let args = |results: &'static str| {
+        [
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            results,
+            "--jobs",
+            "2",
+        ]
+    };
+    ok(&repro(&args("whole"), dir.path()));
+    // Kill it part-way (wherever the kill lands, the restart must end with the same bytes).
+    let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args(args("killed"))
+        .current_dir(dir.path())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let runs = dir.path().join("killed/smoke/runs");
+    let partial = std::fs::read_dir(&runs)
+        .map(|d| {
+            d.filter(|e| !e.as_ref().unwrap().path().join("metrics.yaml").exists())
+                .count()
+        })
+        .unwrap_or(0);
+    eprintln!("the kill left {partial} runs partial");
+    ok(&repro(&args("killed"), dir.path()));
+    let lock =
+        |r: &str| std::fs::read_to_string(dir.path().join(r).join("smoke/repro.lock")).unwrap();
+    assert_eq!(
+        lock("whole"),
+        lock("killed"),
+        "{partial} runs were left partial by the kill"
+    );
+    ok(&repro(&["verify", "--results", "killed"], dir.path()));
+}
