@@ -259,6 +259,11 @@ pub fn markdown(report: &Report, figures: &[String]) -> String {
             )
         })
         .count();
+    let measured = report
+        .claims
+        .iter()
+        .filter(|c| c.verdict() != ClaimVerdict::NotMeasured)
+        .count();
     let _ = writeln!(
         out,
         "# Reproduction report: profile `{p}`\n\n\
@@ -270,8 +275,8 @@ pub fn markdown(report: &Report, figures: &[String]) -> String {
          - Cells within the paper's band (does the reproduction agree with the paper?): \
          **{agree} of {compared}**.\n\
          - The paper's qualitative claims holding on our runs (at least in order): \
-         **{claims_ok} of {}**.",
-        report.claims.len(),
+         **{claims_ok} of {measured}** decided ({} not measured: runs missing).",
+        report.claims.len() - measured,
         p = report.profile
     );
     if let Some(why) = report
