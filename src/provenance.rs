@@ -9,7 +9,9 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct Provenance {
     pub crate_version: String,
-    /// `git describe --always --dirty` of the working directory, if it is a git checkout.
+    /// `git describe --always --dirty` of the source tree the binary was built from (build.rs),
+    /// if it was a git checkout. Runs made before 2026-12-13's `provenance` fix recorded the
+    /// working directory's describe at run time instead.
     pub git_commit: Option<String>,
     pub rustc: String,
     pub cpu_model: String,
@@ -65,13 +67,9 @@ impl Provenance {
                     .map(|m| m.trim().to_string())
             })
             .unwrap_or_else(|| "unknown".into());
-        let git_commit = std::process::Command::new("git")
-            .args(["describe", "--always", "--dirty"])
-            .output()
-            .ok()
-            .filter(|o| o.status.success())
-            .and_then(|o| String::from_utf8(o.stdout).ok())
-            .map(|s| s.trim().to_string());
+        let git_commit = option_env!("REPRO_GIT_DESCRIBE")
+            .filter(|d| !d.is_empty())
+            .map(str::to_string);
         Self {
             crate_version: env!("CARGO_PKG_VERSION").to_string(),
             git_commit,
