@@ -281,6 +281,48 @@ impl Trace {
     }
 }
 
+/// SPEC §7's colours: obstacles dark green, target blue, target path and sensor range red, UAV
+/// path black.
+const OBSTACLE_GREEN: RGBColor = RGBColor(0, 100, 0);
+const TARGET_BLUE: RGBColor = RGBColor(0, 60, 220);
+const RED_PATH: RGBColor = RGBColor(220, 0, 0);
+
+/// The trajectory figures' legend, one row in pixel coordinates from (x, y), outside the arena
+/// so that it hides nothing.
+fn arena_legend(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    (mut x, y): (i32, i32),
+) -> Result<(), Box<dyn std::error::Error>> {
+    let font = (FONT, 17);
+    let items: [(&str, u8); 6] = [
+        ("UAV path", 0),
+        ("target path", 1),
+        ("sensor range (200 m)", 2),
+        ("UAV", 3),
+        ("target", 4),
+        ("obstacle", 5),
+    ];
+    for (label, kind) in items {
+        match kind {
+            0 => area.draw(&PathElement::new(
+                vec![(x, y), (x + 26, y)],
+                BLACK.stroke_width(3),
+            ))?,
+            1 => area.draw(&PathElement::new(
+                vec![(x, y), (x + 26, y)],
+                RED_PATH.stroke_width(3),
+            ))?,
+            2 => area.draw(&Circle::new((x + 13, y), 9, RED_PATH.stroke_width(1)))?,
+            3 => area.draw(&Circle::new((x + 13, y), 6, BLACK.filled()))?,
+            4 => area.draw(&TriangleMarker::new((x + 13, y), 8, TARGET_BLUE.filled()))?,
+            _ => area.draw(&Circle::new((x + 13, y), 9, OBSTACLE_GREEN.filled()))?,
+        }
+        area.draw(&Text::new(label, (x + 32, y - 9), font))?;
+        x += 32 + 9 * label.len() as i32 + 24;
+    }
+    Ok(())
+}
+
 fn disc(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
     (0..=72)
         .map(|i| {
@@ -317,59 +359,30 @@ fn arena_panel(
         .axis_desc_style((FONT, 15))
         .disable_mesh()
         .draw()?;
-    let green = RGBColor(0, 100, 0);
     for &o in obstacles {
         chart.draw_series(std::iter::once(Polygon::new(
             disc(o, cfg.obstacle_radius),
-            green.filled(),
+            OBSTACLE_GREEN.filled(),
         )))?;
     }
-    let red = RGBColor(220, 0, 0);
-    chart
-        .draw_series(LineSeries::new(
-            trace.target[..=t].iter().copied(),
-            red.stroke_width(2),
-        ))?
-        .label("target path")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(2)));
-    chart
-        .draw_series(LineSeries::new(
-            trace.uav[..=t].iter().copied(),
-            BLACK.stroke_width(2),
-        ))?
-        .label("UAV path")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-    chart
-        .draw_series(std::iter::once(PathElement::new(
-            disc(trace.uav[t], cfg.sensor_range),
-            red.stroke_width(1),
-        )))?
-        .label("sensor range")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], red.stroke_width(1)));
-    chart
-        .draw_series(std::iter::once(Circle::new(
-            trace.uav[t],
-            6,
-            BLACK.filled(),
-        )))?
-        .label("UAV")
-        .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
-    let blue = RGBColor(0, 60, 220);
-    chart
-        .draw_series(std::iter::once(TriangleMarker::new(
-            trace.target[t],
-            8,
-            blue.filled(),
-        )))?
-        .label("target")
-        .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, blue.filled()));
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 13))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()?;
+    chart.draw_series(LineSeries::new(
+        trace.target[..=t].iter().copied(),
+        RED_PATH.stroke_width(2),
+    ))?;
+    chart.draw_series(LineSeries::new(
+        trace.uav[..=t].iter().copied(),
+        BLACK.stroke_width(2),
+    ))?;
+    chart.draw_series(std::iter::once(PathElement::new(
+        disc(trace.uav[t], cfg.sensor_range),
+        RED_PATH.stroke_width(1),
+    )))?;
+    chart.draw_series(std::iter::once(Circle::new(trace.uav[t], 6, BLACK.filled())))?;
+    chart.draw_series(std::iter::once(TriangleMarker::new(
+        trace.target[t],
+        8,
+        TARGET_BLUE.filled(),
+    )))?;
     Ok(())
 }
 
@@ -419,9 +432,10 @@ pub fn trajectories(
         let file = out_dir.join(format!("{name}.png"));
         let obstacles = centres(&scenario);
         atomic_draw(&file, |tmp| {
-            let root = BitMapBackend::new(tmp, (1650, 610)).into_drawing_area();
+            let root = BitMapBackend::new(tmp, (1650, 640)).into_drawing_area();
             root.fill(&WHITE)?;
-            let (top, body) = root.split_vertically(40);
+            let (top, body) = root.split_vertically(70);
+            arena_legend(&top, (16, 52))?;
             top.draw(&Text::new(
                 format!(
                     "{} ({name}): two-stage DDPG-3C from the fixed start, {} steps{}",
