@@ -1,6 +1,26 @@
 #!/usr/bin/env bash
-# Prints every performance figure of the project, one `name: value unit` line each.
+# Prints every performance figure of the project, one `name: value unit` line each; when
+# $PYTHON (default python3) can import torch, also the PyTorch reference of the same updates
+# (scripts/pytorch_update.py) and one `ratio.pytorch.<algo>.b<batch>.t<threads>: R` line per
+# update, R = PyTorch's time / ours (> 1: ours is faster). Arguments filter the figures.
+# BENCH_PROFILE=dev measures with the dev profile's build (no release build needed; the
+# project's crate at opt-level 2 instead of 3).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo bench --bench sim "$@"
-cargo bench --bench update "$@"
+profile=${BENCH_PROFILE:-bench}
+python=${PYTHON:-python3}
+out=$(mktemp)
+trap 'rm -f "$out"' EXIT
+
+cargo bench --profile "$profile" --bench sim -- "$@" | tee -a "$out"
+cargo bench --profile "$profile" --bench update -- "$@" | tee -a "$out"
+if "$python" -c 'import torch' 2>/dev/null; then
+    "$python" scripts/pytorch_update.py "$@" | tee -a "$out"
+    awk -F': ' '
+        $1 ~ /^update\.pytorch\./ { split($2, v, " "); torch[substr($1, 16)] = v[1] }
+        $1 ~ /^update\./ && $1 !~ /pytorch/ { split($2, v, " "); ours[substr($1, 8)] = v[1] }
+        END { for (k in torch) if (k in ours) printf "ratio.pytorch.%s: %.2f\n", k, torch[k] / ours[k] }
+    ' "$out" | sort
+else
+    echo "(no PyTorch reference: $python cannot import torch)"
+fi
