@@ -377,7 +377,11 @@ fn arena_panel(
         disc(trace.uav[t], cfg.sensor_range),
         RED_PATH.stroke_width(1),
     )))?;
-    chart.draw_series(std::iter::once(Circle::new(trace.uav[t], 6, BLACK.filled())))?;
+    chart.draw_series(std::iter::once(Circle::new(
+        trace.uav[t],
+        6,
+        BLACK.filled(),
+    )))?;
     chart.draw_series(std::iter::once(TriangleMarker::new(
         trace.target[t],
         8,
@@ -505,4 +509,30 @@ pub fn animation(
         Ok(())
     })?;
     Ok(Some(file.to_path_buf()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seeds_are_sampled_on_one_grid_and_banded() {
+        let a = Curve {
+            steps: vec![100, 200],
+            smoothed: vec![1.0, 3.0],
+        };
+        let b = Curve {
+            steps: vec![50, 150],
+            smoothed: vec![5.0, 7.0],
+        };
+        // Before a seed's first episode there is no point; after it, its last value holds.
+        assert_eq!(
+            sample_at(&a, &[0.0, 100.0, 150.0, 250.0]),
+            [None, Some(1.0), Some(1.0), Some(3.0)]
+        );
+        let pts = band(&[&a, &b], 400);
+        assert_eq!(pts.first(), Some(&(100.0, 3.0, 1.0, 5.0)));
+        assert_eq!(pts.last(), Some(&(400.0, 5.0, 3.0, 7.0)));
+        assert_eq!(tick(&0.30000000000000004), "0.3");
+    }
 }
