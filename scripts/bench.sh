@@ -4,7 +4,8 @@
 # (scripts/pytorch_update.py) and one `ratio.pytorch.<algo>.b<batch>.t<threads>: R` line per
 # update, R = PyTorch's time / ours (> 1: ours is faster). Arguments filter the figures.
 # BENCH_PROFILE=dev measures with the dev profile's build (no release build needed; the
-# project's crate at opt-level 2 instead of 3).
+# project's crate at opt-level 2 instead of 3). `scripts/sweep_ratio.sh` runs with no filter or
+# with the filter `sweep`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${BENCH_PROFILE:-bench}
@@ -14,6 +15,11 @@ trap 'rm -f "$out"' EXIT
 
 cargo bench --profile "$profile" --bench sim -- "$@" | tee -a "$out"
 cargo bench --profile "$profile" --bench update -- "$@" | tee -a "$out"
+if [ $# -eq 0 ] || [[ " $* " == *" sweep "* ]]; then
+    if [ "$profile" = dev ]; then repro=target/debug/repro; else repro=target/release/repro; fi
+    cargo build --profile "${profile/bench/release}" --bin repro 2>/dev/null
+    REPRO=$repro scripts/sweep_ratio.sh
+fi
 if "$python" -c 'import torch' 2>/dev/null; then
     "$python" scripts/pytorch_update.py "$@" | tee -a "$out"
     awk -F': ' '
