@@ -521,10 +521,15 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
     for (name, r) in &runs {
         let dir = profile_dir.join("runs").join(name);
         let actor = ActorPolicy::load(&dir.join(runner::ACTOR_FILE)).map_err(RunError::from)?;
-        let metrics = runner::evaluate_actor(&r.train, &actor, r.eval_episodes, r.eval_seed, 2)?;
-        let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
         let file = dir.join("metrics.yaml");
         let committed = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        // A run shared by manifests with different evaluation counts was evaluated by the one
+        // that made it: take the count from its metrics.
+        let episodes = serde_yaml::from_str::<Metrics>(&committed)
+            .map_err(|e| file_error(&file, e))?
+            .episodes;
+        let metrics = runner::evaluate_actor(&r.train, &actor, episodes, r.eval_seed, 2)?;
+        let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
         if made != committed {
             problems.push(format!(
                 "{}: the actor re-evaluated gives other metrics than these",
