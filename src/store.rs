@@ -116,6 +116,7 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
+    // `+ 0.0`: an empty sum of f64 is −0.0, which would print as "-0.0 min".
     let minutes: f64 = todo.iter().map(|r| estimate_seconds(&r.train)).sum::<f64>() / 60.0 + 0.0;
     eprintln!(
         "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {:.1} min on {} jobs",
@@ -328,6 +329,8 @@ fn derive_whole_period(
         .map_err(RunError::from)?)
     };
     let mut seeds: Vec<u64> = runs.iter().map(|r| r.train.seed).collect();
+    // Runs come task by task, each over all seeds: sort, or every seed is derived once per task.
+    seeds.sort_unstable();
     seeds.dedup();
     let mut written = Vec::new();
     for seed in seeds {
