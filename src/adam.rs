@@ -4,9 +4,7 @@
 //! t ← t + 1; m ← β₁m + (1 − β₁)g; v ← β₂v + (1 − β₂)g²;
 //! θ ← θ − (lr / (1 − β₁ᵗ)) · m / (√v / √(1 − β₂ᵗ) + ε)
 
-use dfdx::prelude::Gradients;
-
-use crate::nn::{Dev, Mlp};
+use crate::nn::Mlp;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adam {
@@ -41,8 +39,8 @@ impl Adam {
         }
     }
 
-    /// One step on `net` with the gradients of its parameters in `grads`.
-    pub fn step(&mut self, net: &mut Mlp, mut grads: Gradients<f32, Dev>) {
+    /// One step on `net` with the gradients of its parameters, `grads[i]` for `net.params()[i]`.
+    pub fn step(&mut self, net: &mut Mlp, grads: &[Vec<f32>]) {
         self.t += 1;
         let t = self.t as i32;
         let c1 = 1.0 - f64::from(self.beta1).powi(t);
@@ -50,20 +48,14 @@ impl Adam {
         let step_size = (f64::from(self.lr) / c1) as f32;
         let c2_sqrt = c2.sqrt() as f32;
         let (b1, b2, eps) = (self.beta1, self.beta2, self.eps);
-        for ((p, m), v) in net
-            .params_mut()
-            .into_iter()
-            .zip(&mut self.m)
-            .zip(&mut self.v)
-        {
-            let g = p.grad(&mut grads);
-            let mut theta = p.values();
-            for i in 0..theta.len() {
-                m[i] = b1 * m[i] + (1.0 - b1) * g[i];
-                v[i] = b2 * v[i] + (1.0 - b2) * g[i] * g[i];
-                theta[i] -= step_size * m[i] / (v[i].sqrt() / c2_sqrt + eps);
+        let params = net.params_mut().into_iter().zip(grads);
+        for ((p, g), (m, v)) in params.zip(self.m.iter_mut().zip(&mut self.v)) {
+            assert_eq!(p.len(), g.len(), "a gradient per parameter value");
+            for (((theta, g), m), v) in p.values.iter_mut().zip(g).zip(m).zip(v) {
+                *m = b1 * *m + (1.0 - b1) * g;
+                *v = b2 * *v + (1.0 - b2) * g * g;
+                *theta -= step_size * *m / (v.sqrt() / c2_sqrt + eps);
             }
-            p.set_values(&theta);
         }
     }
 }

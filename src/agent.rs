@@ -2,13 +2,11 @@
 //! `AgentConfig`: how many critics, how the target critics are reduced, the policy delay and the
 //! target-policy noise. A fourth variant (five critics, the mean of all, …) is another value.
 
-use dfdx::losses::mse_loss;
-use dfdx::prelude::*;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
-use crate::nn::{Arch, Dev, Matrix, Mlp, Output};
+use crate::nn::{Arch, Mlp, Output, Wants};
 use crate::replay::Batch;
 use crate::rng::{purpose, Rng, Streams};
 
@@ -214,7 +212,6 @@ pub struct UpdateStats {
 pub struct Agent {
     pub cfg: AgentConfig,
     pub obs_dim: usize,
-    pub dev: Dev,
     pub actor: Mlp,
     pub actor_target: Mlp,
     pub critics: Vec<Mlp>,
@@ -229,10 +226,8 @@ impl Agent {
     /// Fresh networks for `obs_dim`-value states, initialized from the (seed, "agent.init")
     /// streams; targets start equal to their networks.
     pub fn new(cfg: AgentConfig, obs_dim: usize, seed: u64) -> Self {
-        let dev = Dev::default();
         let init = Streams::new(seed, purpose::INIT);
         let actor = Mlp::new(
-            &dev,
             Arch {
                 inputs: vec![obs_dim],
                 hidden: cfg.hidden.clone(),
@@ -244,7 +239,6 @@ impl Agent {
         let critics: Vec<Mlp> = (0..cfg.critics)
             .map(|i| {
                 Mlp::new(
-                    &dev,
                     Arch {
                         inputs: vec![obs_dim, 2],
                         hidden: cfg.hidden.clone(),
@@ -266,44 +260,32 @@ impl Agent {
             actor,
             critics,
             obs_dim,
-            dev,
             cfg,
             updates: 0,
         }
     }
 
-    /// `data` as a `[len / cols, cols]` tensor.
-    pub fn matrix(&self, data: &[f32], cols: usize) -> Matrix {
-        self.dev
-            .tensor_from_vec(data.to_vec(), (data.len() / cols, cols))
-    }
-
     /// The deterministic action μ(s) on the tanh scale for a batch of states `[n, obs_dim]`,
     /// returned as `[n, 2]` row-major.
     pub fn act(&self, obs: &[f32]) -> Vec<f32> {
-        self.actor
-            .forward(vec![self.matrix(obs, self.obs_dim)], false)
-            .as_vec()
+        self.actor.forward(&[obs], obs.len() / self.obs_dim)
     }
 
     /// One update on `batch` (SPEC §4, Algorithm 1): the target y, a step of every critic, and
     /// every `policy_delay`-th update a step of the actor and the soft update of all targets.
     /// `noise` drives the target-policy smoothing.
     pub fn update(&mut self, batch: &Batch, noise: &mut Rng) -> UpdateStats {
-        let s = self.matrix(&batch.obs, self.obs_dim); // [n, obs]
-        let a = self.matrix(&batch.action, 2); // [n, 2]
-        let s2 = self.matrix(&batch.next_obs, self.obs_dim); // [n, obs]
-        let a2 = self.target_actions(&s2, noise); // [n, 2]
-        let y = self.targets(batch, &s2, &a2);
+        let a2 = self.target_actions(&batch.next_obs, noise); // [n, 2]
+        let y = self.targets(batch, &a2); // [n]
         let y_mean = y.iter().sum::<f32>() / y.len() as f32;
-        let critic_loss = self.critic_step(&s, &a, &y);
+        let critic_loss = self.critic_step(&batch.obs, &batch.action, &y);
         self.updates += 1;
         let mut actor_loss = None;
         if self
             .updates
             .is_multiple_of(u64::from(self.cfg.policy_delay))
         {
-            actor_loss = Some(self.actor_step(&s));
+            actor_loss = Some(self.actor_step(&batch.obs));
             self.soft_update_targets();
         }
         UpdateStats {
@@ -313,27 +295,27 @@ impl Agent {
         }
     }
 
-    /// a′ = μ′(s′), plus clip(N(0, σ), −c, c) under target-policy smoothing (TD3), clipped to
-    /// [−1, 1].
-    pub fn target_actions(&self, s2: &Matrix, noise: &mut Rng) -> Matrix {
-        let mut a2 = self.actor_target.forward(vec![s2.clone()], false).as_vec();
+    /// a′ = μ′(s′) for the next states `s2` `[n, obs_dim]`, plus clip(N(0, σ), −c, c) under
+    /// target-policy smoothing (TD3), clipped to [−1, 1]. Returns `[n, 2]`.
+    pub fn target_actions(&self, s2: &[f32], noise: &mut Rng) -> Vec<f32> {
+        let mut a2 = self.actor_target.forward(&[s2], s2.len() / self.obs_dim);
         if let Some(TargetNoise { sigma, clip }) = self.cfg.target_noise {
             for x in &mut a2 {
                 let eps: f32 = StandardNormal.sample(noise);
                 *x = (*x + (eps * sigma).clamp(-clip, clip)).clamp(-1.0, 1.0);
             }
         }
-        self.matrix(&a2, 2)
+        a2
     }
 
     /// Eq. 9: y = r + γ(1 − terminated)·reduce(Q′₁(s′, a′), …, Q′ₙ(s′, a′)), where reduce is
     /// the single critic (DDPG), the min (TD3) or the mean of the two lowest (DDPG-3C). A
     /// truncated step bootstraps: only `terminal` masks.
-    pub fn targets(&self, batch: &Batch, s2: &Matrix, a2: &Matrix) -> Vec<f32> {
+    pub fn targets(&self, batch: &Batch, a2: &[f32]) -> Vec<f32> {
         let q_next: Vec<Vec<f32>> = self
             .critic_targets
             .iter()
-            .map(|q| q.forward(vec![s2.clone(), a2.clone()], false).as_vec()) // [n, 1] each
+            .map(|q| q.forward(&[&batch.next_obs, a2], batch.size)) // [n, 1] each
             .collect();
         let mut values = vec![0.0f32; q_next.len()];
         (0..batch.size)
@@ -347,30 +329,54 @@ impl Agent {
 
     /// Eq. 10: L = Σᵢ MSE(Qᵢ(s, a), y). Critic i's parameters appear only in its own term, so
     /// ∇φᵢ L = ∇φᵢ MSE(Qᵢ, y): one backward pass and one Adam step per critic. Returns L.
-    pub fn critic_step(&mut self, s: &Matrix, a: &Matrix, y: &[f32]) -> f32 {
-        let y = self.matrix(y, 1); // [n, 1]
+    pub fn critic_step(&mut self, s: &[f32], a: &[f32], y: &[f32]) -> f32 {
+        let n = y.len();
+        // The mean's factor, as dfdx computes it: (1/n in f64) rounded to f32.
+        let inv_n = (1.0 / n as f64) as f32;
         let mut total = 0.0;
         for (q, opt) in self.critics.iter_mut().zip(&mut self.critic_opts) {
-            let s_taped = s.clone().traced(Gradients::leaky());
-            let pred = q.forward(vec![s_taped, a.clone().retaped()], true); // [n, 1]
-            let loss = mse_loss(pred, y.clone());
-            total += loss.array();
-            opt.step(q, loss.backward());
+            let trace = q.forward_traced(&[s, a], n);
+            let diff: Vec<f32> = trace.output().iter().zip(y).map(|(p, y)| p - y).collect(); // [n]
+                                                                                             // MSE = (Σ diff²)·(1/n); ∂MSE/∂pred = (diff + diff)·(1/n).
+            total += diff.iter().fold(0.0f32, |acc, d| acc + d.powi(2)) * inv_n;
+            let grad: Vec<f32> = diff.iter().map(|d| 0.0 + (d + d) * inv_n).collect();
+            let wants = Wants {
+                params: true,
+                input: None,
+            };
+            let grads = q.backward(&[s, a], &trace, &grad, wants);
+            opt.step(q, &grads.params);
         }
         total
     }
 
     /// Eq. 5: the actor ascends Q₁(s, μ(s)) (the critic `actor_critic`): loss −mean Q₁(s, μ(s)).
-    /// Only the actor steps; the critic is read, never changed. Returns the loss.
-    pub fn actor_step(&mut self, s: &Matrix) -> f32 {
-        let s_taped = s.clone().traced(Gradients::leaky());
-        let mu = self.actor.forward(vec![s_taped], true); // [n, 2]
+    /// Only the actor steps; the critic is read, never changed, and only the gradient of its
+    /// action input is computed. Returns the loss.
+    pub fn actor_step(&mut self, s: &[f32]) -> f32 {
+        let n = s.len() / self.obs_dim;
+        let inv_n = (1.0 / n as f64) as f32;
+        let mu = self.actor.forward_traced(&[s], n); // [n, 2]
         let critic = &self.critics[self.cfg.actor_critic];
-        let q = critic.forward(vec![s.clone().retaped(), mu], false); // [n, 1]
-        let loss = -q.mean();
-        let value = loss.array();
-        self.actor_opt.step(&mut self.actor, loss.backward());
-        value
+        let q = critic.forward_traced(&[s, mu.output()], n); // [n, 1]
+        let loss = -(q.output().iter().fold(0.0f32, |acc, q| acc + q) * inv_n);
+        // ∂(−mean Q)/∂Q = −1/n for every sample.
+        let grad_q = vec![0.0 + -inv_n; n];
+        let to_action = Wants {
+            params: false,
+            input: Some(1),
+        };
+        let grad_mu = critic
+            .backward(&[s, mu.output()], &q, &grad_q, to_action)
+            .input
+            .expect("asked for the action's gradient");
+        let to_params = Wants {
+            params: true,
+            input: None,
+        };
+        let grads = self.actor.backward(&[s], &mu, &grad_mu, to_params);
+        self.actor_opt.step(&mut self.actor, &grads.params);
+        loss
     }
 
     /// Eq. 8 and 12: θ′ ← τθ + (1 − τ)θ′ for the actor and every critic.
@@ -385,13 +391,10 @@ impl Agent {
 
 /// θ′ ← τθ + (1 − τ)θ′, parameter by parameter.
 pub fn soft_update(target: &mut Mlp, source: &Mlp, tau: f32) {
-    let sources: Vec<Vec<f32>> = source.params().iter().map(|(_, p)| p.values()).collect();
-    for (t, theta) in target.params_mut().into_iter().zip(sources) {
-        let mut v = t.values();
-        for (x, s) in v.iter_mut().zip(&theta) {
+    for (t, (_, s)) in target.params_mut().into_iter().zip(source.params()) {
+        for (x, s) in t.values.iter_mut().zip(&s.values) {
             *x = tau * s + (1.0 - tau) * *x;
         }
-        t.set_values(&v);
     }
 }
 
@@ -404,8 +407,7 @@ mod tests {
         let mut params = net.params_mut();
         let last = params.len() - 1;
         for (i, p) in params.iter_mut().enumerate() {
-            let v = if i == last { c } else { 0.0 };
-            p.set_values(&vec![v; p.len()]);
+            p.values.fill(if i == last { c } else { 0.0 });
         }
     }
 
@@ -428,7 +430,7 @@ mod tests {
     }
 
     fn values(net: &Mlp) -> Vec<Vec<f32>> {
-        net.params().iter().map(|(_, p)| p.values()).collect()
+        net.params().iter().map(|(_, p)| p.values.clone()).collect()
     }
 
     #[test]
@@ -446,15 +448,14 @@ mod tests {
             constant(q, c);
         }
         let b = batch(4, 6, 0.0);
-        let s2 = agent.matrix(&b.next_obs, 6);
-        let a2 = agent.target_actions(&s2, &mut Streams::new(0, "n").get(0));
-        let y = agent.targets(&b, &s2, &a2);
+        let a2 = agent.target_actions(&b.next_obs, &mut Streams::new(0, "n").get(0));
+        let y = agent.targets(&b, &a2);
         for (i, yi) in y.iter().enumerate() {
             // r + γ·(−1 + 2)/2
             assert!((yi - (b.reward[i] + 0.99 * 0.5)).abs() < 1e-6, "{yi}");
         }
         // A terminal next state does not bootstrap.
-        let y = agent.targets(&batch(4, 6, 1.0), &s2, &a2);
+        let y = agent.targets(&batch(4, 6, 1.0), &a2);
         assert!(y.iter().zip(&b.reward).all(|(y, r)| (y - r).abs() < 1e-7));
     }
 
@@ -467,19 +468,15 @@ mod tests {
         });
         let mut agent = Agent::new(cfg, 10, 1);
         constant(&mut agent.actor_target, 0.0); // μ′ = tanh(0) = 0
-        let s2 = agent.matrix(&vec![0.3; 64 * 10], 10);
-        let a2 = agent
-            .target_actions(&s2, &mut Streams::new(0, "n").get(0))
-            .as_vec();
+        let s2 = vec![0.3; 64 * 10];
+        let a2 = agent.target_actions(&s2, &mut Streams::new(0, "n").get(0));
         assert!(a2.iter().all(|x| x.abs() <= 0.5));
         assert!(
             a2.iter().filter(|x| x.abs() == 0.5).count() > 50,
             "σ = 10 saturates the clip"
         );
         let ddpg = Agent::new(small(Algorithm::Ddpg), 10, 1);
-        let plain = ddpg
-            .target_actions(&s2, &mut Streams::new(0, "n").get(0))
-            .as_vec();
+        let plain = ddpg.target_actions(&s2, &mut Streams::new(0, "n").get(0));
         assert_eq!(
             plain,
             ddpg.act(&vec![0.3; 64 * 10]),
@@ -533,10 +530,9 @@ mod tests {
     fn an_actor_step_leaves_the_critics_unchanged() {
         let mut agent = Agent::new(small(Algorithm::Ddpg3c), 10, 5);
         let b = batch(16, 10, 0.0);
-        let s = agent.matrix(&b.obs, 10);
         let critics: Vec<_> = agent.critics.iter().map(values).collect();
         let actor = values(&agent.actor);
-        agent.actor_step(&s);
+        agent.actor_step(&b.obs);
         assert_eq!(
             agent.critics.iter().map(values).collect::<Vec<_>>(),
             critics

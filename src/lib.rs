@@ -4,6 +4,8 @@
 
 pub mod adam;
 pub mod agent;
+#[cfg(test)]
+mod dfdx_oracle;
 pub mod env;
 pub mod eval;
 pub mod io;

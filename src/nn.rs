@@ -1,26 +1,27 @@
-//! Multilayer perceptrons on dfdx 0.13 (CPU) with sizes fixed at run time, so that one type
-//! serves the 6- and 10-value states, the 400-300 networks of Table 2 and smaller ones.
+//! Multilayer perceptrons with sizes fixed at run time (the 6- and 10-value states, the 400-300
+//! networks of Table 2 and smaller ones), their forward pass and their backward pass written out.
 //!
 //! A network is a list of dense layers y = x·Wᵀ + b with ReLU between them. The first layer may
 //! take its input in several parts, one weight matrix each, summed: a critic's
 //! Q(s, a) = ReLU(s·W_sᵀ + a·W_aᵀ + b)… is exactly a layer on the concatenation [s, a], without
 //! building it.
 //!
-//! Shapes: a batch of inputs is `[batch, features]`; W is `[out, in]`, b is `[out]`.
+//! Shapes: a batch of inputs is `[rows, features]` row-major; W is `[out, in]`, b is `[out]`.
+//!
+//! # The numbers are dfdx 0.13's
+//! Every operation is the one dfdx 0.13 (CPU) performs for the same network written with its
+//! tensor ops (`x.matmul(W.permute())`, a broadcast bias add, `relu`, `tanh`) and differentiated
+//! by its tape: the same `gemm` calls with the same strides, gradients accumulated into zeroed
+//! buffers, each element-wise step with the same roundings in the same order (`0.0 + f′·g` is
+//! dfdx's `grad += f′·g` on a fresh buffer). The test module `dfdx_oracle` runs the updates both
+//! ways and requires equal bits, so runs made before this module existed still reproduce.
+//! What it does not do is what dfdx computes and throws away: gradients of inputs nobody asks
+//! for, and of the critic's weights while the actor steps through it.
 
-use dfdx::prelude::*;
+use gemm::Parallelism;
 use rand::Rng as _;
 
 use crate::rng::Rng;
-
-/// The device: dfdx's CPU backend. Its matmul is the `gemm` crate, run on the current rayon
-/// pool; it splits only output tiles across threads, so results do not depend on the thread
-/// count.
-pub type Dev = Cpu;
-/// `[rows, cols]` f32 tensor.
-pub type Matrix<T = NoneTape> = Tensor<(usize, usize), f32, Dev, T>;
-/// `[len]` f32 tensor.
-pub type Vector = Tensor<(usize,), f32, Dev>;
 
 /// What follows the last layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -40,7 +41,7 @@ pub struct Arch {
 }
 
 impl Arch {
-    /// Input width of each layer after the first.
+    /// (input width, output width) of every layer.
     fn widths(&self) -> Vec<(usize, usize)> {
         let mut dims = vec![self.inputs.iter().sum::<usize>()];
         dims.extend(&self.hidden);
@@ -49,102 +50,148 @@ impl Arch {
     }
 }
 
-/// A multilayer perceptron. `first` holds one weight matrix per input part; `weights[i]` and
-/// `biases[i]` are layer i (layer 0's weights are `first`).
-#[derive(Clone, Debug)]
+/// One parameter tensor: its shape and its values, row-major.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub dims: Vec<usize>,
+    pub values: Vec<f32>,
+}
+
+impl Param {
+    fn zeros(dims: Vec<usize>) -> Self {
+        let len = dims.iter().product();
+        Self {
+            dims,
+            values: vec![0.0; len],
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+}
+
+/// A dense layer: one weight matrix `[out, part]` per input part (one part after the first
+/// layer) and the bias `[out]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layer {
+    pub weights: Vec<Param>,
+    pub bias: Param,
+}
+
+/// A multilayer perceptron.
+#[derive(Clone, Debug, PartialEq)]
 pub struct Mlp {
     pub arch: Arch,
     pub output: Output,
-    pub first: Vec<Matrix>,
-    pub weights: Vec<Matrix>,
-    pub biases: Vec<Vector>,
+    pub layers: Vec<Layer>,
+}
+
+/// Every layer's output (after its activation) of one forward pass, kept for the backward pass;
+/// the last is the network's output.
+#[derive(Clone, Debug)]
+pub struct Trace {
+    pub rows: usize,
+    pub outputs: Vec<Vec<f32>>,
+}
+
+impl Trace {
+    /// The network's output `[rows, arch.output]`.
+    pub fn output(&self) -> &[f32] {
+        self.outputs.last().expect("at least one layer")
+    }
+}
+
+/// Which gradients a backward pass computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Wants {
+    /// The gradients of every parameter (`Mlp::params` order).
+    pub params: bool,
+    /// The gradient of this input part.
+    pub input: Option<usize>,
+}
+
+/// What a backward pass computed.
+#[derive(Clone, Debug, Default)]
+pub struct Grads {
+    /// One buffer per parameter in `Mlp::params` order; empty unless `Wants::params`.
+    pub params: Vec<Vec<f32>>,
+    /// `[rows, arch.inputs[part]]` for `Wants::input = Some(part)`.
+    pub input: Option<Vec<f32>>,
 }
 
 impl Mlp {
     /// PyTorch's default initialization of `nn.Linear`: weights and biases uniform in
     /// ±1/√fan_in, drawn from `rng` layer by layer, weights row-major then bias.
-    pub fn new(dev: &Dev, arch: Arch, output: Output, rng: &mut Rng) -> Self {
-        let widths = arch.widths();
-        let mut uniform = |n: usize, fan_in: usize| -> Vec<f32> {
+    pub fn new(arch: Arch, output: Output, rng: &mut Rng) -> Self {
+        let mut net = Self::zeros(arch, output);
+        let widths = net.arch.widths();
+        for (layer, &(fan_in, _)) in net.layers.iter_mut().zip(&widths) {
             let bound = 1.0 / (fan_in as f32).sqrt();
-            (0..n).map(|_| rng.gen_range(-bound..bound)).collect()
-        };
-        let fan0 = widths[0].0;
-        let out0 = widths[0].1;
-        let mut first = Vec::new();
-        for &part in &arch.inputs {
-            first.push(dev.tensor_from_vec(uniform(out0 * part, fan0), (out0, part)));
+            for p in layer.weights.iter_mut().chain([&mut layer.bias]) {
+                p.values
+                    .iter_mut()
+                    .for_each(|x| *x = rng.gen_range(-bound..bound));
+            }
         }
-        let mut biases = vec![dev.tensor_from_vec(uniform(out0, fan0), (out0,))];
-        let mut weights = Vec::new();
-        for &(fan_in, out) in &widths[1..] {
-            weights.push(dev.tensor_from_vec(uniform(out * fan_in, fan_in), (out, fan_in)));
-            biases.push(dev.tensor_from_vec(uniform(out, fan_in), (out,)));
-        }
-        Self {
-            arch,
-            output,
-            first,
-            weights,
-            biases,
-        }
+        net
     }
 
     /// A network of the given shape with every parameter 0 (to be loaded into).
-    pub fn zeros(dev: &Dev, arch: Arch, output: Output) -> Self {
+    pub fn zeros(arch: Arch, output: Output) -> Self {
         let widths = arch.widths();
-        let (_, out0) = widths[0];
+        let layers = widths
+            .iter()
+            .enumerate()
+            .map(|(l, &(fan_in, out))| {
+                let parts = if l == 0 {
+                    arch.inputs.clone()
+                } else {
+                    vec![fan_in]
+                };
+                Layer {
+                    weights: parts.iter().map(|&p| Param::zeros(vec![out, p])).collect(),
+                    bias: Param::zeros(vec![out]),
+                }
+            })
+            .collect();
         Self {
-            first: arch
-                .inputs
-                .iter()
-                .map(|&p| dev.zeros_like(&(out0, p)))
-                .collect(),
-            weights: widths[1..]
-                .iter()
-                .map(|&(i, o)| dev.zeros_like(&(o, i)))
-                .collect(),
-            biases: widths.iter().map(|&(_, o)| dev.zeros_like(&(o,))).collect(),
             arch,
             output,
+            layers,
         }
     }
 
     /// Every parameter with its name, in a fixed order: layer by layer, weights then bias.
     /// Names: `l0.weight` (or `l0.weight.0`, `l0.weight.1`, … for a first layer in parts),
     /// `l0.bias`, `l1.weight`, ….
-    pub fn params(&self) -> Vec<(String, &dyn Param)> {
-        let mut out: Vec<(String, &dyn Param)> = Vec::new();
-        let parts = self.first.len();
-        for (i, w) in self.first.iter().enumerate() {
-            let name = if parts == 1 {
-                "l0.weight".to_string()
-            } else {
-                format!("l0.weight.{i}")
-            };
-            out.push((name, w));
-        }
-        out.push(("l0.bias".to_string(), &self.biases[0]));
-        for (k, (w, b)) in self.weights.iter().zip(&self.biases[1..]).enumerate() {
-            out.push((format!("l{}.weight", k + 1), w));
-            out.push((format!("l{}.bias", k + 1), b));
+    pub fn params(&self) -> Vec<(String, &Param)> {
+        let mut out = Vec::new();
+        for (l, layer) in self.layers.iter().enumerate() {
+            let parts = layer.weights.len();
+            for (i, w) in layer.weights.iter().enumerate() {
+                let name = if parts == 1 {
+                    format!("l{l}.weight")
+                } else {
+                    format!("l{l}.weight.{i}")
+                };
+                out.push((name, w));
+            }
+            out.push((format!("l{l}.bias"), &layer.bias));
         }
         out
     }
 
     /// The same parameters as `params`, mutable, in the same order.
-    pub fn params_mut(&mut self) -> Vec<&mut dyn Param> {
-        let mut out: Vec<&mut dyn Param> = Vec::new();
-        let (first_b, rest_b) = self.biases.split_at_mut(1);
-        for w in &mut self.first {
-            out.push(w);
-        }
-        out.push(&mut first_b[0]);
-        for (w, b) in self.weights.iter_mut().zip(rest_b) {
-            out.push(w);
-            out.push(b);
-        }
-        out
+    pub fn params_mut(&mut self) -> Vec<&mut Param> {
+        self.layers
+            .iter_mut()
+            .flat_map(|l| l.weights.iter_mut().chain([&mut l.bias]))
+            .collect()
     }
 
     /// Number of scalar parameters.
@@ -156,94 +203,216 @@ impl Mlp {
         self.len() == 0
     }
 
-    /// Forward through the network with the parameters on the tape of the input (for their
-    /// gradients) or not (`params_taped = false`: the gradient that matters flows to the
-    /// input; dfdx 0.13's backward still computes the weights' gradients, which nobody reads).
-    /// `parts[i]`: `[batch, arch.inputs[i]]`; result `[batch, arch.output]`.
-    pub fn forward<T>(&self, parts: Vec<Matrix<T>>, params_taped: bool) -> Matrix<T>
-    where
-        T: Tape<f32, Dev> + Merge<T> + Merge<NoneTape>,
-    {
+    /// The output `[rows, arch.output]` for the input parts `parts[i]`: `[rows, arch.inputs[i]]`.
+    pub fn forward(&self, parts: &[&[f32]], rows: usize) -> Vec<f32> {
+        let mut x = self.layer_forward(0, parts, rows);
+        for l in 1..self.layers.len() {
+            x = self.layer_forward(l, &[&x], rows);
+        }
+        x
+    }
+
+    /// `forward`, keeping every layer's output for `backward`.
+    pub fn forward_traced(&self, parts: &[&[f32]], rows: usize) -> Trace {
+        let mut outputs = vec![self.layer_forward(0, parts, rows)];
+        for l in 1..self.layers.len() {
+            let x = self.layer_forward(l, &[outputs.last().expect("layer 0")], rows);
+            outputs.push(x);
+        }
+        Trace { rows, outputs }
+    }
+
+    /// Layer `l`: act(Σᵢ xᵢ·Wᵢᵀ + b), act = ReLU inside, `self.output` last.
+    fn layer_forward(&self, l: usize, parts: &[&[f32]], rows: usize) -> Vec<f32> {
+        let layer = &self.layers[l];
         assert_eq!(
             parts.len(),
-            self.first.len(),
-            "one input part per first-layer matrix"
+            layer.weights.len(),
+            "one input part per weight"
         );
-        let tape = |w: &Matrix| -> Matrix<T> {
-            if params_taped {
-                w.retaped::<T>()
+        let out = layer.bias.len();
+        let mut z = vec![0.0f32; rows * out]; // [rows, out]
+        for (i, (x, w)) in parts.iter().zip(&layer.weights).enumerate() {
+            if i == 0 {
+                matmul_by_transpose(x, w, &mut z);
             } else {
-                w.clone().put_tape(T::default())
+                let mut y = vec![0.0f32; rows * out];
+                matmul_by_transpose(x, w, &mut y);
+                z.iter_mut().zip(&y).for_each(|(z, y)| *z += y);
             }
-        };
-        let bias = |b: &Vector, shape: (usize, usize)| -> Matrix<T> {
-            let b = if params_taped {
-                b.retaped::<T>()
+        }
+        let b = &layer.bias.values;
+        let last = l + 1 == self.layers.len();
+        for row in z.chunks_exact_mut(out) {
+            for (x, b) in row.iter_mut().zip(b) {
+                let pre = *x + b;
+                *x = match (last, self.output) {
+                    (false, _) => pre.max(0.0),
+                    (true, Output::Tanh) => pre.tanh(),
+                    (true, Output::Linear) => pre,
+                };
+            }
+        }
+        z
+    }
+
+    /// Back-propagates `grad_out` (∂L/∂output, `[rows, arch.output]`) through the forward pass
+    /// `trace` of the inputs `parts`, computing only what `wants` asks for.
+    pub fn backward(
+        &self,
+        parts: &[&[f32]],
+        trace: &Trace,
+        grad_out: &[f32],
+        wants: Wants,
+    ) -> Grads {
+        let rows = trace.rows;
+        let mut grads = Grads::default();
+        let mut params_rev: Vec<Vec<f32>> = Vec::new(); // filled last layer first
+                                                        // ∂L/∂(this layer's output), after its activation.
+        let mut g = grad_out.to_vec();
+        for l in (0..self.layers.len()).rev() {
+            let layer = &self.layers[l];
+            let out = layer.bias.len();
+            let y = &trace.outputs[l];
+            // ∂L/∂z of z = Σᵢ xᵢ·Wᵢᵀ + b: the activation's derivative, then the sum's (1).
+            for (g, &y) in g.iter_mut().zip(y) {
+                let df = match (l + 1 == self.layers.len(), self.output) {
+                    (false, _) => f32::from(u8::from(y > 0.0)), // ReLU′ = [x > 0] = [y > 0]
+                    (true, Output::Tanh) => 1.0 - y.powi(2),    // tanh′ = 1 − y²
+                    (true, Output::Linear) => 1.0,
+                };
+                *g = 0.0 + (0.0 + df * *g);
+            }
+            let inputs: Vec<&[f32]> = if l == 0 {
+                parts.to_vec()
             } else {
-                b.clone().put_tape(T::default())
+                vec![&trace.outputs[l - 1]]
             };
-            b.broadcast_like::<_, Axis<0>>(&shape)
-        };
-        let mut x: Option<Matrix<T>> = None;
-        for (part, w) in parts.into_iter().zip(&self.first) {
-            // [batch, part] · [part, out0] → [batch, out0]
-            let y = part.matmul(tape(w).permute::<_, Axes2<1, 0>>());
-            x = Some(match x {
-                None => y,
-                Some(acc) => acc + y,
-            });
+            if wants.params {
+                let mut db = vec![0.0f32; out]; // Σ over rows, row by row
+                for row in g.chunks_exact(out) {
+                    db.iter_mut().zip(row).for_each(|(d, g)| *d += g);
+                }
+                params_rev.push(db);
+                for (x, w) in inputs.iter().zip(&layer.weights).rev() {
+                    let mut dw = vec![0.0f32; w.len()];
+                    grad_of_weight(x, &g, rows, &mut dw);
+                    params_rev.push(dw);
+                }
+            }
+            if l == 0 {
+                if let Some(part) = wants.input {
+                    let w = &layer.weights[part];
+                    let mut dx = vec![0.0f32; rows * w.dims[1]];
+                    grad_of_input(&g, w, &mut dx);
+                    grads.input = Some(dx);
+                }
+            } else {
+                let w = &layer.weights[0];
+                let mut dx = vec![0.0f32; rows * w.dims[1]];
+                grad_of_input(&g, w, &mut dx);
+                g = dx;
+            }
         }
-        let mut x = x.expect("at least one input part");
-        let shape = *x.shape();
-        x = x + bias(&self.biases[0], shape);
-        for (w, b) in self.weights.iter().zip(&self.biases[1..]) {
-            x = x.relu();
-            // [batch, in] · [in, out] → [batch, out]
-            x = x.matmul(tape(w).permute::<_, Axes2<1, 0>>());
-            let shape = *x.shape();
-            x = x + bias(b, shape);
-        }
-        match self.output {
-            Output::Tanh => x.tanh(),
-            Output::Linear => x,
-        }
+        params_rev.reverse();
+        grads.params = params_rev;
+        grads
     }
 }
 
-/// A parameter tensor seen as a flat f32 slice, whatever its shape.
-pub trait Param {
-    fn len(&self) -> usize;
-    fn is_empty(&self) -> bool {
-        self.len() == 0
+/// `y = x·Wᵀ` for x `[rows, in]`, W `[out, in]`, y `[rows, out]` (overwritten): dfdx's forward
+/// matmul of `x` by `W.permute()`, whose strides are `[1, in]`.
+fn matmul_by_transpose(x: &[f32], w: &Param, y: &mut [f32]) {
+    let (out, inp) = (w.dims[0], w.dims[1]);
+    let rows = x.len() / inp;
+    matmul(
+        (rows, inp, out),
+        false,
+        x,
+        [inp, 1],
+        &w.values,
+        [1, inp],
+        y,
+        [out, 1],
+    );
+}
+
+/// `dx += g·W` for g `[rows, out]`, W `[out, in]`, dx `[rows, in]`: dfdx's gradient of a
+/// matmul's left operand.
+fn grad_of_input(g: &[f32], w: &Param, dx: &mut [f32]) {
+    let (out, inp) = (w.dims[0], w.dims[1]);
+    let rows = g.len() / out;
+    matmul(
+        (rows, out, inp),
+        true,
+        g,
+        [out, 1],
+        &w.values,
+        [inp, 1],
+        dx,
+        [inp, 1],
+    );
+}
+
+/// `dW += (xᵀ·g)ᵀ` for x `[rows, in]`, g `[rows, out]`, dW `[out, in]`: dfdx's gradient of the
+/// permuted weight, written through the permutation's strides.
+fn grad_of_weight(x: &[f32], g: &[f32], rows: usize, dw: &mut [f32]) {
+    let inp = x.len() / rows;
+    let out = g.len() / rows;
+    matmul(
+        (inp, rows, out),
+        true,
+        x,
+        [1, inp],
+        g,
+        [out, 1],
+        dw,
+        [1, inp],
+    );
+}
+
+/// `c (+)= a·b` for a `[m, k]`, b `[k, n]`, c `[m, n]` given by `[row, column]` strides, with
+/// the arguments dfdx 0.13's `MatMulImpl<f32> for Cpu` passes to `gemm`, on the current rayon
+/// pool. `gemm` splits only output tiles across threads, so the result does not depend on the
+/// thread count.
+#[allow(clippy::too_many_arguments)]
+fn matmul(
+    (m, k, n): (usize, usize, usize),
+    accum: bool,
+    a: &[f32],
+    astr: [usize; 2],
+    b: &[f32],
+    bstr: [usize; 2],
+    c: &mut [f32],
+    cstr: [usize; 2],
+) {
+    let last = |s: [usize; 2], r: usize, c: usize| (r - 1) * s[0] + (c - 1) * s[1];
+    assert!(m > 0 && k > 0 && n > 0);
+    assert!(last(astr, m, k) < a.len() && last(bstr, k, n) < b.len());
+    assert!(last(cstr, m, n) < c.len());
+    // SAFETY: the asserts keep every element the strides reach inside its slice; `c` is
+    // borrowed mutably, so it overlaps neither operand.
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            c.as_mut_ptr(),
+            cstr[1] as isize,
+            cstr[0] as isize,
+            accum,
+            a.as_ptr(),
+            astr[1] as isize,
+            astr[0] as isize,
+            b.as_ptr(),
+            bstr[1] as isize,
+            bstr[0] as isize,
+            if accum { 1.0 } else { 0.0 },
+            1.0,
+            false,
+            false,
+            false,
+            Parallelism::Rayon(rayon::current_num_threads()),
+        );
     }
-    fn dims(&self) -> Vec<usize>;
-    fn values(&self) -> Vec<f32>;
-    fn set_values(&mut self, values: &[f32]);
-    /// This parameter's gradient in `grads`, read in place (zeros when it took no part).
-    fn grad<'g>(&self, grads: &'g mut Gradients<f32, Dev>) -> &'g [f32];
 }
-
-macro_rules! impl_param {
-    ($t:ty) => {
-        impl Param for $t {
-            fn len(&self) -> usize {
-                HasShape::shape(self).num_elements()
-            }
-            fn dims(&self) -> Vec<usize> {
-                HasShape::shape(self).concrete().into_iter().collect()
-            }
-            fn values(&self) -> Vec<f32> {
-                self.as_vec()
-            }
-            fn set_values(&mut self, values: &[f32]) {
-                self.copy_from(values);
-            }
-            fn grad<'g>(&self, grads: &'g mut Gradients<f32, Dev>) -> &'g [f32] {
-                grads.get_or_alloc_mut(self).expect("CPU allocation")
-            }
-        }
-    };
-}
-
-impl_param!(Matrix);
-impl_param!(Vector);

@@ -9,10 +9,8 @@ use std::path::{Path, PathBuf};
 
 use rand::Rng as _;
 
-use dfdx::tensor::TensorFromVec;
-
 use crate::env::{EnvConfig, Observation, StepContext};
-use crate::nn::{Dev, Mlp};
+use crate::nn::Mlp;
 use crate::rng::{purpose, Rng, Streams};
 use crate::scripted::{Lawnmower, Pursuit};
 use crate::weights::{load_actor, ActorInfo, WeightsError};
@@ -186,7 +184,6 @@ pub struct ActorPolicy {
     net: Mlp,
     info: ActorInfo,
     thrust_max: f64,
-    dev: Dev,
 }
 
 impl ActorPolicy {
@@ -195,13 +192,11 @@ impl ActorPolicy {
             net,
             info,
             thrust_max,
-            dev: Dev::default(),
         }
     }
 
     pub fn load(path: &Path) -> Result<Self, WeightsError> {
-        let dev = Dev::default();
-        let (net, info) = load_actor(path, &dev)?;
+        let (net, info) = load_actor(path)?;
         Ok(Self::new(net, info, EnvConfig::default().thrust_max))
     }
 }
@@ -213,8 +208,7 @@ impl Policy for ActorPolicy {
         for o in obs {
             x.extend_from_slice(o.for_task(self.info.task));
         }
-        let input = self.dev.tensor_from_vec(x, (obs.len(), d)); // [n, obs]
-        let a = self.net.forward(vec![input], false).as_vec(); // [n, 2]
+        let a = self.net.forward(&[&x], obs.len()); // [n, obs] → [n, 2]
         for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
             *t = [
                 f64::from(a[0]) * self.thrust_max,

@@ -274,8 +274,8 @@ impl Trainer {
             std::iter::once((&a.actor, &a.actor_opt)).chain(a.critics.iter().zip(&a.critic_opts));
         for (k, (net, opt)) in opts.enumerate() {
             for ((name, p), (m, v)) in net.params().iter().zip(opt.m.iter().zip(&opt.v)) {
-                f.f32(format!("adam{k}/m/{name}"), p.dims(), m);
-                f.f32(format!("adam{k}/v/{name}"), p.dims(), v);
+                f.f32(format!("adam{k}/m/{name}"), p.dims.clone(), m);
+                f.f32(format!("adam{k}/v/{name}"), p.dims.clone(), v);
             }
         }
         let r = &self.replay;
@@ -499,7 +499,7 @@ mod tests {
             .chain(&a.critic_targets);
         for net in nets {
             for (_, p) in net.params() {
-                p.values().iter().for_each(|x| h.update(x.to_le_bytes()));
+                p.values.iter().for_each(|x| h.update(x.to_le_bytes()));
             }
         }
         for opt in std::iter::once(&a.actor_opt).chain(&a.critic_opts) {

@@ -1,6 +1,6 @@
 //! Tensor files in the safetensors format: networks (final actors and critics) and training
-//! checkpoints. Written through `io::write_atomic`; read back with dfdx's `load_safetensor`, which
-//! refuses a tensor of the wrong shape.
+//! checkpoints. Written through `io::write_atomic`; read back checking every tensor's type and
+//! shape against the network it goes into.
 //!
 //! Each file carries one metadata entry, `repro`, a YAML document (a single entry keeps the
 //! header's bytes independent of hash-map order, so equal contents give equal files).
@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use safetensors::tensor::{Dtype, SafeTensors, TensorView};
 
-use crate::nn::{Arch, Dev, Mlp, Output};
+use crate::nn::{Arch, Mlp, Output};
 
 #[derive(Debug, thiserror::Error)]
 pub enum WeightsError {
@@ -64,7 +64,7 @@ impl TensorFile {
     /// Every parameter of `net` under `prefix/`.
     pub fn network(&mut self, prefix: &str, net: &Mlp) {
         for (name, p) in net.params() {
-            self.f32(format!("{prefix}{name}"), p.dims(), &p.values());
+            self.f32(format!("{prefix}{name}"), p.dims.clone(), &p.values);
         }
     }
 
@@ -166,35 +166,29 @@ impl<'a> Loaded<'a> {
         Ok(self.raw(name, Dtype::U8)?.to_vec())
     }
 
-    /// Loads every parameter of `net` from `prefix/…` with dfdx's `load_safetensor`; a tensor of
-    /// another shape is an error naming it.
+    /// Loads every parameter of `net` from `prefix/…`; a missing tensor, or one of another
+    /// type or shape, is an error naming it.
     pub fn load_network(&self, prefix: &str, net: &mut Mlp) -> Result<(), WeightsError> {
         let names: Vec<String> = net.params().into_iter().map(|(n, _)| n).collect();
-        let mut matrices = net.first.iter_mut().chain(net.weights.iter_mut());
-        let mut biases = net.biases.iter_mut();
-        for name in &names {
+        for (name, p) in names.iter().zip(net.params_mut()) {
             let key = format!("{prefix}{name}");
-            let is_bias = name.ends_with(".bias");
-            let result = if is_bias {
-                biases
-                    .next()
-                    .expect("a bias per name")
-                    .load_safetensor(&self.tensors, &key)
-            } else {
-                matrices
-                    .next()
-                    .expect("a matrix per name")
-                    .load_safetensor(&self.tensors, &key)
-            };
-            result.map_err(|e| {
-                let what = match e {
-                    dfdx::tensor::safetensors::Error::MismatchedDimension((found, wanted)) => {
-                        format!("tensor `{key}` has shape {found:?}, the network needs {wanted:?}")
-                    }
-                    other => format!("tensor `{key}`: {other:?}"),
-                };
-                WeightsError::invalid(self.file, what)
-            })?;
+            let values = self.f32(&key)?; // missing or not f32: an error naming it
+            let shape = self
+                .tensors
+                .tensor(&key)
+                .expect("read above")
+                .shape()
+                .to_vec();
+            if shape != p.dims {
+                return Err(WeightsError::invalid(
+                    self.file,
+                    format!(
+                        "tensor `{key}` has shape {shape:?}, the network needs {:?}",
+                        p.dims
+                    ),
+                ));
+            }
+            p.values = values;
         }
         Ok(())
     }
@@ -219,7 +213,7 @@ pub fn save_actor(path: &Path, net: &Mlp, info: &ActorInfo) -> Result<(), Weight
 }
 
 /// Reads an actor written by `save_actor`.
-pub fn load_actor(path: &Path, dev: &Dev) -> Result<(Mlp, ActorInfo), WeightsError> {
+pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
     let bytes = std::fs::read(path).map_err(|source| WeightsError::Io {
         file: path.to_path_buf(),
         source,
@@ -242,7 +236,7 @@ pub fn load_actor(path: &Path, dev: &Dev) -> Result<(Mlp, ActorInfo), WeightsErr
         hidden: info.hidden.clone(),
         output: 2,
     };
-    let mut net = Mlp::zeros(dev, arch, Output::Tanh);
+    let mut net = Mlp::zeros(arch, Output::Tanh);
     loaded.load_network("", &mut net)?;
     Ok((net, info))
 }
@@ -256,13 +250,12 @@ mod tests {
     #[test]
     fn actor_round_trip_and_wrong_shape() {
         let dir = tempfile::tempdir().unwrap();
-        let dev = Dev::default();
         let arch = Arch {
             inputs: vec![10],
             hidden: vec![16, 8],
             output: 2,
         };
-        let net = Mlp::new(&dev, arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
+        let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
         let info = ActorInfo {
             task: Task::Tracking,
             obs_dim: 10,
@@ -270,10 +263,10 @@ mod tests {
         };
         let path = dir.path().join("actor.safetensors");
         save_actor(&path, &net, &info).unwrap();
-        let (back, back_info) = load_actor(&path, &dev).unwrap();
+        let (back, back_info) = load_actor(&path).unwrap();
         assert_eq!(back_info, info);
         for ((_, a), (_, b)) in net.params().iter().zip(back.params()) {
-            assert_eq!(a.values(), b.values());
+            assert_eq!(a.values, b.values);
         }
         // Equal contents, equal bytes.
         let again = dir.path().join("again.safetensors");
@@ -289,13 +282,13 @@ mod tests {
         };
         let bad = dir.path().join("bad.safetensors");
         save_actor(&bad, &net, &lying).unwrap();
-        let err = load_actor(&bad, &dev).err().unwrap().to_string();
+        let err = load_actor(&bad).err().unwrap().to_string();
         assert!(
             err.contains("bad.safetensors: tensor `l0.weight` has shape [16, 10], the network needs [32, 10]"),
             "{err}"
         );
         std::fs::write(&bad, b"not a tensor file").unwrap();
-        assert!(load_actor(&bad, &dev)
+        assert!(load_actor(&bad)
             .err()
             .unwrap()
             .to_string()
