@@ -4,7 +4,9 @@
 //! t ← t + 1; m ← β₁m + (1 − β₁)g; v ← β₂v + (1 − β₂)g²;
 //! θ ← θ − (lr / (1 − β₁ᵗ)) · m / (√v / √(1 − β₂ᵗ) + ε)
 
-use crate::nn::Mlp;
+use rayon::prelude::*;
+
+use crate::nn::{Mlp, CHUNK};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adam {
@@ -51,11 +53,16 @@ impl Adam {
         let params = net.params_mut().into_iter().zip(grads);
         for ((p, g), (m, v)) in params.zip(self.m.iter_mut().zip(&mut self.v)) {
             assert_eq!(p.len(), g.len(), "a gradient per parameter value");
-            for (((theta, g), m), v) in p.values.iter_mut().zip(g).zip(m).zip(v) {
-                *m = b1 * *m + (1.0 - b1) * g;
-                *v = b2 * *v + (1.0 - b2) * g * g;
-                *theta -= step_size * *m / (v.sqrt() / c2_sqrt + eps);
-            }
+            // Element by element, so chunks on several threads give the same bits.
+            let chunks = p.values.par_chunks_mut(CHUNK).zip(g.par_chunks(CHUNK));
+            let moments = m.par_chunks_mut(CHUNK).zip(v.par_chunks_mut(CHUNK));
+            chunks.zip(moments).for_each(|((theta, g), (m, v))| {
+                for (((theta, g), m), v) in theta.iter_mut().zip(g).zip(m).zip(v) {
+                    *m = b1 * *m + (1.0 - b1) * g;
+                    *v = b2 * *v + (1.0 - b2) * g * g;
+                    *theta -= step_size * *m / (v.sqrt() / c2_sqrt + eps);
+                }
+            });
         }
     }
 }

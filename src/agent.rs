@@ -3,10 +3,11 @@
 //! target-policy noise. A fourth variant (five critics, the mean of all, …) is another value.
 
 use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
-use crate::nn::{Arch, Mlp, Output, Wants};
+use crate::nn::{Arch, Mlp, Output, Wants, CHUNK};
 use crate::replay::Batch;
 use crate::rng::{purpose, Rng, Streams};
 
@@ -314,7 +315,7 @@ impl Agent {
     pub fn targets(&self, batch: &Batch, a2: &[f32]) -> Vec<f32> {
         let q_next: Vec<Vec<f32>> = self
             .critic_targets
-            .iter()
+            .par_iter()
             .map(|q| q.forward(&[&batch.next_obs, a2], batch.size)) // [n, 1] each
             .collect();
         let mut values = vec![0.0f32; q_next.len()];
@@ -333,21 +334,25 @@ impl Agent {
         let n = y.len();
         // The mean's factor, as dfdx computes it: (1/n in f64) rounded to f32.
         let inv_n = (1.0 / n as f64) as f32;
-        let mut total = 0.0;
-        for (q, opt) in self.critics.iter_mut().zip(&mut self.critic_opts) {
-            let trace = q.forward_traced(&[s, a], n);
-            let diff: Vec<f32> = trace.output().iter().zip(y).map(|(p, y)| p - y).collect(); // [n]
-                                                                                             // MSE = (Σ diff²)·(1/n); ∂MSE/∂pred = (diff + diff)·(1/n).
-            total += diff.iter().fold(0.0f32, |acc, d| acc + d.powi(2)) * inv_n;
-            let grad: Vec<f32> = diff.iter().map(|d| 0.0 + (d + d) * inv_n).collect();
-            let wants = Wants {
-                params: true,
-                input: None,
-            };
-            let grads = q.backward(&[s, a], &trace, &grad, wants);
-            opt.step(q, &grads.params);
-        }
-        total
+        // The critics are independent: side by side, each loss kept in its critic's place.
+        let critics = self.critics.par_iter_mut().zip(&mut self.critic_opts);
+        let losses: Vec<f32> = critics
+            .map(|(q, opt)| {
+                let trace = q.forward_traced(&[s, a], n);
+                let diff: Vec<f32> = trace.output().iter().zip(y).map(|(p, y)| p - y).collect(); // [n]
+                                                                                                 // MSE = (Σ diff²)·(1/n); ∂MSE/∂pred = (diff + diff)·(1/n).
+                let loss = diff.iter().fold(0.0f32, |acc, d| acc + d.powi(2)) * inv_n;
+                let grad: Vec<f32> = diff.iter().map(|d| 0.0 + (d + d) * inv_n).collect();
+                let wants = Wants {
+                    params: true,
+                    input: None,
+                };
+                let grads = q.backward(&[s, a], &trace, &grad, wants);
+                opt.step(q, &grads.params);
+                loss
+            })
+            .collect();
+        losses.iter().fold(0.0, |total, l| total + l)
     }
 
     /// Eq. 5: the actor ascends Q₁(s, μ(s)) (the critic `actor_critic`): loss −mean Q₁(s, μ(s)).
@@ -392,9 +397,15 @@ impl Agent {
 /// θ′ ← τθ + (1 − τ)θ′, parameter by parameter.
 pub fn soft_update(target: &mut Mlp, source: &Mlp, tau: f32) {
     for (t, (_, s)) in target.params_mut().into_iter().zip(source.params()) {
-        for (x, s) in t.values.iter_mut().zip(&s.values) {
-            *x = tau * s + (1.0 - tau) * *x;
-        }
+        let pairs = t
+            .values
+            .par_chunks_mut(CHUNK)
+            .zip(s.values.par_chunks(CHUNK));
+        pairs.for_each(|(t, s)| {
+            for (x, s) in t.iter_mut().zip(s) {
+                *x = tau * s + (1.0 - tau) * *x;
+            }
+        });
     }
 }
 

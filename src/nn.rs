@@ -20,8 +20,15 @@
 
 use gemm::Parallelism;
 use rand::Rng as _;
+use rayon::prelude::*;
 
 use crate::rng::Rng;
+
+/// Element-wise passes over parameters run on the rayon pool in chunks of this many values;
+/// each element's arithmetic is the same on any number of threads.
+pub const CHUNK: usize = 16 * 1024;
+/// Bias gradients: columns per task.
+const COLUMNS: usize = 64;
 
 /// What follows the last layer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -242,16 +249,11 @@ impl Mlp {
             }
         }
         let b = &layer.bias.values;
-        let last = l + 1 == self.layers.len();
-        for row in z.chunks_exact_mut(out) {
-            for (x, b) in row.iter_mut().zip(b) {
-                let pre = *x + b;
-                *x = match (last, self.output) {
-                    (false, _) => pre.max(0.0),
-                    (true, Output::Tanh) => pre.tanh(),
-                    (true, Output::Linear) => pre,
-                };
-            }
+        // One loop per activation, so that ReLU's vectorizes.
+        match (l + 1 == self.layers.len()).then_some(self.output) {
+            None => add_bias_then(&mut z, b, |x| x.max(0.0)),
+            Some(Output::Tanh) => add_bias_then(&mut z, b, f32::tanh),
+            Some(Output::Linear) => add_bias_then(&mut z, b, |x| x),
         }
         z
     }
@@ -275,49 +277,81 @@ impl Mlp {
             let out = layer.bias.len();
             let y = &trace.outputs[l];
             // ∂L/∂z of z = Σᵢ xᵢ·Wᵢᵀ + b: the activation's derivative, then the sum's (1).
-            for (g, &y) in g.iter_mut().zip(y) {
-                let df = match (l + 1 == self.layers.len(), self.output) {
-                    (false, _) => f32::from(u8::from(y > 0.0)), // ReLU′ = [x > 0] = [y > 0]
-                    (true, Output::Tanh) => 1.0 - y.powi(2),    // tanh′ = 1 − y²
-                    (true, Output::Linear) => 1.0,
-                };
-                *g = 0.0 + (0.0 + df * *g);
-            }
+            let act = (l + 1 == self.layers.len()).then_some(self.output);
+            g.par_chunks_mut(CHUNK)
+                .zip(y.par_chunks(CHUNK))
+                .for_each(|(g, y)| {
+                    for (g, &y) in g.iter_mut().zip(y) {
+                        let df = match act {
+                            None => f32::from(u8::from(y > 0.0)), // ReLU′ = [x > 0] = [y > 0]
+                            Some(Output::Tanh) => 1.0 - y.powi(2), // tanh′ = 1 − y²
+                            Some(Output::Linear) => 1.0,
+                        };
+                        *g = 0.0 + (0.0 + df * *g);
+                    }
+                });
             let inputs: Vec<&[f32]> = if l == 0 {
                 parts.to_vec()
             } else {
                 vec![&trace.outputs[l - 1]]
             };
             if wants.params {
-                let mut db = vec![0.0f32; out]; // Σ over rows, row by row
-                for row in g.chunks_exact(out) {
-                    db.iter_mut().zip(row).for_each(|(d, g)| *d += g);
-                }
+                // ∂L/∂b: Σ over rows, row by row; columns apart on the pool.
+                let mut db = vec![0.0f32; out];
+                db.par_chunks_mut(COLUMNS).enumerate().for_each(|(c, db)| {
+                    for row in g.chunks_exact(out) {
+                        let row = &row[c * COLUMNS..];
+                        db.iter_mut().zip(row).for_each(|(d, g)| *d += g);
+                    }
+                });
                 params_rev.push(db);
-                for (x, w) in inputs.iter().zip(&layer.weights).rev() {
-                    let mut dw = vec![0.0f32; w.len()];
-                    grad_of_weight(x, &g, rows, &mut dw);
-                    params_rev.push(dw);
-                }
             }
+            // ∂L/∂Wᵢ and ∂L/∂(the input below) are independent: side by side.
+            let below = match (l, wants.input) {
+                (0, None) => None,
+                (0, Some(part)) => Some(&layer.weights[part]),
+                _ => Some(&layer.weights[0]),
+            };
+            let (dws, dx) = rayon::join(
+                || {
+                    let pairs = inputs.iter().zip(&layer.weights);
+                    let pairs = pairs.filter(|_| wants.params);
+                    let grad = |(x, w): (&&[f32], &Param)| {
+                        let mut dw = vec![0.0f32; w.len()];
+                        grad_of_weight(x, &g, rows, &mut dw);
+                        dw
+                    };
+                    pairs.map(grad).collect::<Vec<_>>()
+                },
+                || {
+                    below.map(|w| {
+                        let mut dx = vec![0.0f32; rows * w.dims[1]];
+                        grad_of_input(&g, w, &mut dx);
+                        dx
+                    })
+                },
+            );
+            params_rev.extend(dws.into_iter().rev());
             if l == 0 {
-                if let Some(part) = wants.input {
-                    let w = &layer.weights[part];
-                    let mut dx = vec![0.0f32; rows * w.dims[1]];
-                    grad_of_input(&g, w, &mut dx);
-                    grads.input = Some(dx);
-                }
+                grads.input = dx;
             } else {
-                let w = &layer.weights[0];
-                let mut dx = vec![0.0f32; rows * w.dims[1]];
-                grad_of_input(&g, w, &mut dx);
-                g = dx;
+                g = dx.expect("the gradient below");
             }
         }
         params_rev.reverse();
         grads.params = params_rev;
         grads
     }
+}
+
+/// z ← f(z + b) row by row for z `[rows, out]`, b `[out]`, chunks of rows on the pool.
+fn add_bias_then(z: &mut [f32], b: &[f32], f: impl Fn(f32) -> f32 + Sync) {
+    let out = b.len();
+    z.par_chunks_mut(CHUNK.div_ceil(out) * out).for_each(|z| {
+        for row in z.chunks_exact_mut(out) {
+            row.iter_mut().zip(b).for_each(|(x, b)| *x = f(*x + b));
+        }
+    });
 }
 
 /// `y = x·Wᵀ` for x `[rows, in]`, W `[out, in]`, y `[rows, out]` (overwritten): dfdx's forward
