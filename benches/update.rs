@@ -1,5 +1,6 @@
 //! Update throughput of DDPG, TD3 and DDPG-3C (Table 2 networks, 400-300) at batch 256 and
-//! 1024 on one and two threads, the f32 matmul peak of this machine, and the achieved GFLOP/s.
+//! 1024 on one and two threads, the actor's forward at batch 1 and 1024, the f32 matmul peak of
+//! this machine, and the achieved GFLOP/s.
 //! Prints one `name: value unit` line per figure.
 //!
 //! Run: `cargo bench --bench update` (or `scripts/bench.sh`). Arguments filter the figures by
@@ -53,6 +54,25 @@ fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
     })
 }
 
+/// Seconds per actor forward (Table 2 actor, no tape) on `n` states.
+fn time_forward(n: usize, threads: usize) -> f64 {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let agent = Agent::new(Algorithm::Ddpg.config(), OBS, 0);
+        let obs = batch(n).obs;
+        let _ = agent.act(&obs);
+        let reps = (200_000 / n).clamp(20, 20_000);
+        let started = Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(agent.act(std::hint::black_box(&obs)));
+        }
+        started.elapsed().as_secs_f64() / reps as f64
+    })
+}
+
 fn peak(threads: usize) -> f64 {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
@@ -83,6 +103,14 @@ fn main() {
         let name = format!("peak.matmul.t{threads}");
         if wanted(&name) {
             println!("{name}: {:.1} GFLOP/s", peak(threads));
+        }
+    }
+    for n in [1, 1024] {
+        for threads in [1, 2] {
+            let name = format!("forward.actor.b{n}.t{threads}");
+            if wanted(&name) {
+                println!("{name}: {:.1} µs", time_forward(n, threads) * 1e6);
+            }
         }
     }
     for algo in Algorithm::ALL {

@@ -117,8 +117,14 @@ pub fn evaluate(
             .into_iter()
             .map(|range| {
                 s.spawn(move || {
+                    // Each thread is a whole core's worth of work: its policy's matmuls run on
+                    // a one-thread pool of their own rather than queueing on the shared one.
+                    let pool = rayon::ThreadPoolBuilder::new()
+                        .num_threads(1)
+                        .build()
+                        .expect("a one-thread pool");
                     let mut policy = make_policy();
-                    run_range(spec, range, policy.as_mut())
+                    pool.install(|| run_range(spec, range, policy.as_mut()))
                 })
             })
             .collect();
