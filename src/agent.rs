@@ -175,25 +175,30 @@ impl AgentConfig {
 }
 
 impl AgentConfig {
-    /// Floating-point operations of one update on `obs_dim`-value states at `batch`: 2·M·N·K
-    /// per matmul, a backward twice its forward. Target actor and target critics forward; every
-    /// critic forward and backward; every `policy_delay`-th update the actor forward and backward
-    /// through one critic.
+    /// Floating-point operations of the matmuls of one update on `obs_dim`-value states at
+    /// `batch`, 2·M·N·K each, as `nn` computes them: a forward pass costs F (the sum over
+    /// layers); a backward pass the weights' gradients (F) and the gradient of every layer's
+    /// input but the first's (F − F₀), plus the action part of the first layer's for the
+    /// critic the actor steps through. Per update: the target actor and target critics forward,
+    /// every critic forward and backward; every `policy_delay`-th update the actor forward and
+    /// backward and the critic forward and backward to its action input only.
     pub fn update_flops(&self, obs_dim: usize, batch: usize) -> f64 {
-        let layers = |input: usize, output: usize| {
+        let layers = |input: usize, output: usize| -> Vec<f64> {
             let mut dims = vec![input];
             dims.extend(&self.hidden);
             dims.push(output);
             dims.windows(2)
                 .map(|w| 2.0 * (batch * w[0] * w[1]) as f64)
-                .sum::<f64>()
+                .collect()
         };
         let (actor, critic) = (layers(obs_dim, 2), layers(obs_dim + 2, 1));
+        let (a, q): (f64, f64) = (actor.iter().sum(), critic.iter().sum());
+        let (a_below, q_below) = (a - actor[0], q - critic[0]);
+        let to_action = 2.0 * (batch * 2 * self.hidden[0]) as f64;
         let c = self.critics as f64;
-        actor
-            + c * critic
-            + c * 3.0 * critic
-            + 3.0 * (actor + critic) / f64::from(self.policy_delay)
+        let every = a + c * q + c * (q + q + q_below);
+        let actor_step = a + a + a_below + q + q_below + to_action;
+        every + actor_step / f64::from(self.policy_delay)
     }
 }
 

@@ -393,12 +393,12 @@ fn derive_whole_period(
 }
 
 /// A rough time for a training run on one thread of this project's machine: per update a fixed
-/// 0.3 ms plus its FLOPs at 27 GFLOP/s (docs/PERFORMANCE.md, docs/LEARNING.md), per env step
-/// a batch-1 actor forward of ~50 µs.
+/// 0.3 ms plus its FLOPs at 38 GFLOP/s (docs/PERFORMANCE.md), per env step a batch-1 actor
+/// forward and the simulator, ~50 µs.
 pub fn estimate_seconds(spec: &crate::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
-    updates * (3e-4 + flops / 27e9) + spec.steps as f64 * 5e-5
+    updates * (3e-4 + flops / 38e9) + spec.steps as f64 * 5e-5
 }
 
 /// Re-hashes every artifact of every profile's lock under `results`; returns one line per
