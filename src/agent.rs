@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
-use crate::nn::{Arch, Mlp, Output, Wants, CHUNK};
+use crate::nn::{Arch, Mlp, Output, Trace, Wants, CHUNK};
 use crate::replay::Batch;
 use crate::rng::{purpose, Rng, Streams};
 
@@ -281,19 +281,29 @@ impl Agent {
     /// every `policy_delay`-th update a step of the actor and the soft update of all targets.
     /// `noise` drives the target-policy smoothing.
     pub fn update(&mut self, batch: &Batch, noise: &mut Rng) -> UpdateStats {
-        let a2 = self.target_actions(&batch.next_obs, noise); // [n, 2]
-        let y = self.targets(batch, &a2); // [n]
+        let (s, a, n) = (&batch.obs[..], &batch.action[..], batch.size);
+        let actor_steps = (self.updates + 1).is_multiple_of(u64::from(self.cfg.policy_delay));
+        // Three pieces of work that read the same networks and change none, side by side: the
+        // target y, every critic's forward on (s, a), and μ(s) when the actor steps (its
+        // parameters do not change before it does).
+        let this = &*self;
+        let ((y, q_sa), mu) = rayon::join(
+            || {
+                rayon::join(
+                    || this.targets(batch, &this.target_actions(&batch.next_obs, noise)), // [n]
+                    || this.critics_forward(s, a),
+                )
+            },
+            || actor_steps.then(|| this.actor.forward_traced(&[s], n)), // [n, 2]
+        );
         let y_mean = y.iter().sum::<f32>() / y.len() as f32;
-        let critic_loss = self.critic_step(&batch.obs, &batch.action, &y);
+        let critic_loss = self.critic_step(s, a, &q_sa, &y);
         self.updates += 1;
-        let mut actor_loss = None;
-        if self
-            .updates
-            .is_multiple_of(u64::from(self.cfg.policy_delay))
-        {
-            actor_loss = Some(self.actor_step(&batch.obs));
+        let actor_loss = mu.map(|mu| {
+            let loss = self.actor_step(s, &mu);
             self.soft_update_targets();
-        }
+            loss
+        });
         UpdateStats {
             y_mean,
             critic_loss,
@@ -333,26 +343,35 @@ impl Agent {
             .collect()
     }
 
-    /// Eq. 10: L = Σᵢ MSE(Qᵢ(s, a), y). Critic i's parameters appear only in its own term, so
-    /// ∇φᵢ L = ∇φᵢ MSE(Qᵢ, y): one backward pass and one Adam step per critic. Returns L.
-    pub fn critic_step(&mut self, s: &[f32], a: &[f32], y: &[f32]) -> f32 {
+    /// Every critic's forward pass on (s, a), kept for `critic_step`.
+    pub fn critics_forward(&self, s: &[f32], a: &[f32]) -> Vec<Trace> {
+        let n = s.len() / self.obs_dim;
+        self.critics
+            .par_iter()
+            .map(|q| q.forward_traced(&[s, a], n)) // [n, 1] each
+            .collect()
+    }
+
+    /// Eq. 10: L = Σᵢ MSE(Qᵢ(s, a), y), with `q_sa` the critics' forward passes on (s, a).
+    /// Critic i's parameters appear only in its own term, so ∇φᵢ L = ∇φᵢ MSE(Qᵢ, y): one
+    /// backward pass and one Adam step per critic, the critics side by side. Returns L.
+    pub fn critic_step(&mut self, s: &[f32], a: &[f32], q_sa: &[Trace], y: &[f32]) -> f32 {
         let n = y.len();
         // The mean's factor, as dfdx computes it: (1/n in f64) rounded to f32.
         let inv_n = (1.0 / n as f64) as f32;
-        // The critics are independent: side by side, each loss kept in its critic's place.
         let critics = self.critics.par_iter_mut().zip(&mut self.critic_opts);
         let losses: Vec<f32> = critics
-            .map(|(q, opt)| {
-                let trace = q.forward_traced(&[s, a], n);
-                let diff: Vec<f32> = trace.output().iter().zip(y).map(|(p, y)| p - y).collect(); // [n]
-                                                                                                 // MSE = (Σ diff²)·(1/n); ∂MSE/∂pred = (diff + diff)·(1/n).
+            .zip(q_sa)
+            .map(|((q, opt), trace)| {
+                let diff: Vec<f32> = trace.output().iter().zip(y).map(|(p, y)| p - y).collect();
+                // MSE = (Σ diff²)·(1/n); ∂MSE/∂pred = (diff + diff)·(1/n).
                 let loss = diff.iter().fold(0.0f32, |acc, d| acc + d.powi(2)) * inv_n;
                 let grad: Vec<f32> = diff.iter().map(|d| 0.0 + (d + d) * inv_n).collect();
                 let wants = Wants {
                     params: true,
                     input: None,
                 };
-                let grads = q.backward(&[s, a], &trace, &grad, wants);
+                let grads = q.backward(&[s, a], trace, &grad, wants);
                 opt.step(q, &grads.params);
                 loss
             })
@@ -360,13 +379,12 @@ impl Agent {
         losses.iter().fold(0.0, |total, l| total + l)
     }
 
-    /// Eq. 5: the actor ascends Q₁(s, μ(s)) (the critic `actor_critic`): loss −mean Q₁(s, μ(s)).
-    /// Only the actor steps; the critic is read, never changed, and only the gradient of its
-    /// action input is computed. Returns the loss.
-    pub fn actor_step(&mut self, s: &[f32]) -> f32 {
-        let n = s.len() / self.obs_dim;
+    /// Eq. 5: the actor ascends Q₁(s, μ(s)) (the critic `actor_critic`): loss −mean Q₁(s, μ(s)),
+    /// with `mu` the actor's forward pass on s. Only the actor steps; the critic is read, never
+    /// changed, and only the gradient of its action input is computed. Returns the loss.
+    pub fn actor_step(&mut self, s: &[f32], mu: &Trace) -> f32 {
+        let n = mu.rows;
         let inv_n = (1.0 / n as f64) as f32;
-        let mu = self.actor.forward_traced(&[s], n); // [n, 2]
         let critic = &self.critics[self.cfg.actor_critic];
         let q = critic.forward_traced(&[s, mu.output()], n); // [n, 1]
         let loss = -(q.output().iter().fold(0.0f32, |acc, q| acc + q) * inv_n);
@@ -384,7 +402,7 @@ impl Agent {
             params: true,
             input: None,
         };
-        let grads = self.actor.backward(&[s], &mu, &grad_mu, to_params);
+        let grads = self.actor.backward(&[s], mu, &grad_mu, to_params);
         self.actor_opt.step(&mut self.actor, &grads.params);
         loss
     }
@@ -548,7 +566,8 @@ mod tests {
         let b = batch(16, 10, 0.0);
         let critics: Vec<_> = agent.critics.iter().map(values).collect();
         let actor = values(&agent.actor);
-        agent.actor_step(&b.obs);
+        let mu = agent.actor.forward_traced(&[&b.obs], b.size);
+        agent.actor_step(&b.obs, &mu);
         assert_eq!(
             agent.critics.iter().map(values).collect::<Vec<_>>(),
             critics

@@ -237,14 +237,17 @@ impl Mlp {
             layer.weights.len(),
             "one input part per weight"
         );
-        let out = layer.bias.len();
-        let mut z = vec![0.0f32; rows * out]; // [rows, out]
+        let mut z: Vec<f32> = Vec::new(); // [rows, out]
         for (i, (x, w)) in parts.iter().zip(&layer.weights).enumerate() {
+            assert_eq!(
+                x.len(),
+                rows * w.dims[1],
+                "input part {i}: [rows, width] values"
+            );
             if i == 0 {
-                matmul_by_transpose(x, w, &mut z);
+                z = matmul_by_transpose(x, w);
             } else {
-                let mut y = vec![0.0f32; rows * out];
-                matmul_by_transpose(x, w, &mut y);
+                let y = matmul_by_transpose(x, w);
                 z.iter_mut().zip(&y).for_each(|(z, y)| *z += y);
             }
         }
@@ -354,21 +357,33 @@ fn add_bias_then(z: &mut [f32], b: &[f32], f: impl Fn(f32) -> f32 + Sync) {
     });
 }
 
-/// `y = x·Wᵀ` for x `[rows, in]`, W `[out, in]`, y `[rows, out]` (overwritten): dfdx's forward
-/// matmul of `x` by `W.permute()`, whose strides are `[1, in]`.
-fn matmul_by_transpose(x: &[f32], w: &Param, y: &mut [f32]) {
+/// `x·Wᵀ` for x `[rows, in]`, W `[out, in]`, in a new buffer `[rows, out]`: dfdx's forward
+/// matmul of `x` by `W.permute()`, whose strides are `[1, in]`. The buffer starts
+/// uninitialized: without `accum`, gemm writes every element and reads none.
+fn matmul_by_transpose(x: &[f32], w: &Param) -> Vec<f32> {
     let (out, inp) = (w.dims[0], w.dims[1]);
     let rows = x.len() / inp;
-    matmul(
-        (rows, inp, out),
-        false,
-        x,
-        [inp, 1],
-        &w.values,
-        [1, inp],
-        y,
-        [out, 1],
-    );
+    let mut y = Vec::with_capacity(rows * out);
+    let dst = Dst {
+        ptr: y.as_mut_ptr(),
+        len: rows * out,
+        strides: [out, 1],
+    };
+    // SAFETY: `dst` is the vector's own allocation of rows·out values, which gemm writes in
+    // full (contiguous strides, no accumulation) before `set_len` exposes them.
+    unsafe {
+        matmul_into(
+            (rows, inp, out),
+            false,
+            x,
+            [inp, 1],
+            &w.values,
+            [1, inp],
+            dst,
+        );
+        y.set_len(rows * out);
+    }
+    y
 }
 
 /// `dx += g·W` for g `[rows, out]`, W `[out, in]`, dx `[rows, in]`: dfdx's gradient of a
@@ -405,13 +420,11 @@ fn grad_of_weight(x: &[f32], g: &[f32], rows: usize, dw: &mut [f32]) {
     );
 }
 
-/// `c (+)= a·b` for a `[m, k]`, b `[k, n]`, c `[m, n]` given by `[row, column]` strides, with
-/// the arguments dfdx 0.13's `MatMulImpl<f32> for Cpu` passes to `gemm`, on the current rayon
-/// pool. `gemm` splits only output tiles across threads, so the result does not depend on the
-/// thread count.
+/// `c (+)= a·b` for a `[m, k]`, b `[k, n]`, c `[m, n]` (read only with `accum`), each given
+/// by `[row, column]` strides.
 #[allow(clippy::too_many_arguments)]
 fn matmul(
-    (m, k, n): (usize, usize, usize),
+    dims: (usize, usize, usize),
     accum: bool,
     a: &[f32],
     astr: [usize; 2],
@@ -420,18 +433,51 @@ fn matmul(
     c: &mut [f32],
     cstr: [usize; 2],
 ) {
+    let dst = Dst {
+        ptr: c.as_mut_ptr(),
+        len: c.len(),
+        strides: cstr,
+    };
+    // SAFETY: `c` is initialized and borrowed mutably, so it overlaps neither operand.
+    unsafe { matmul_into(dims, accum, a, astr, b, bstr, dst) }
+}
+
+/// A matmul's destination: `len` values at `ptr`, reached through `[row, column]` strides.
+struct Dst {
+    ptr: *mut f32,
+    len: usize,
+    strides: [usize; 2],
+}
+
+/// `matmul` into a raw destination, with the arguments dfdx 0.13's `MatMulImpl<f32> for Cpu`
+/// passes to `gemm`, on the current rayon pool. `gemm` splits only output tiles across
+/// threads, so the result does not depend on the thread count.
+///
+/// # Safety
+/// `c.ptr` is valid for writes of `c.len` values that overlap neither operand, and initialized
+/// when `accum`.
+unsafe fn matmul_into(
+    (m, k, n): (usize, usize, usize),
+    accum: bool,
+    a: &[f32],
+    astr: [usize; 2],
+    b: &[f32],
+    bstr: [usize; 2],
+    c: Dst,
+) {
     let last = |s: [usize; 2], r: usize, c: usize| (r - 1) * s[0] + (c - 1) * s[1];
     assert!(m > 0 && k > 0 && n > 0);
     assert!(last(astr, m, k) < a.len() && last(bstr, k, n) < b.len());
-    assert!(last(cstr, m, n) < c.len());
-    // SAFETY: the asserts keep every element the strides reach inside its slice; `c` is
-    // borrowed mutably, so it overlaps neither operand.
+    assert!(last(c.strides, m, n) < c.len);
+    let cstr = c.strides;
+    // SAFETY: the asserts keep every element the strides reach inside its buffer; the caller
+    // vouches for the destination.
     unsafe {
         gemm::gemm(
             m,
             n,
             k,
-            c.as_mut_ptr(),
+            c.ptr,
             cstr[1] as isize,
             cstr[0] as isize,
             accum,
