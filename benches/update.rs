@@ -1,6 +1,7 @@
 //! Update throughput of DDPG, TD3 and DDPG-3C (Table 2 networks, 400-300) at batch 256 and
 //! 1024 on one and two threads, the actor's forward at batch 1 and 1024, the f32 matmul peak of
-//! this machine, and the achieved GFLOP/s.
+//! this machine, and the achieved GFLOP/s (the matmuls `nn` computes, `update_flops`) and its
+//! share of that peak on as many threads.
 //! Prints one `name: value unit` line per figure.
 //!
 //! Run: `cargo bench --bench update` (or `scripts/bench.sh`). Arguments filter the figures by
@@ -99,10 +100,12 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
+    let mut peaks = [0.0; 3];
     for threads in [1, 2] {
         let name = format!("peak.matmul.t{threads}");
+        peaks[threads] = peak(threads);
         if wanted(&name) {
-            println!("{name}: {:.1} GFLOP/s", peak(threads));
+            println!("{name}: {:.1} GFLOP/s", peaks[threads]);
         }
     }
     for n in [1, 1024] {
@@ -122,10 +125,15 @@ fn main() {
                 }
                 let secs = time_updates(algo, n, threads);
                 println!("{name}: {:.2} ms", secs * 1e3);
+                let gflops = algo.config().update_flops(OBS, n) / secs / 1e9;
                 println!(
-                    "gflops.{}.b{n}.t{threads}: {:.1} GFLOP/s",
+                    "gflops.{}.b{n}.t{threads}: {gflops:.1} GFLOP/s",
+                    algo.name()
+                );
+                println!(
+                    "of_peak.{}.b{n}.t{threads}: {:.0} %",
                     algo.name(),
-                    algo.config().update_flops(OBS, n) / secs / 1e9
+                    100.0 * gflops / peaks[threads]
                 );
             }
         }

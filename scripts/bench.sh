@@ -4,8 +4,8 @@
 # (scripts/pytorch_update.py) and one `ratio.pytorch.<algo>.b<batch>.t<threads>: R` line per
 # update, R = PyTorch's time / ours (> 1: ours is faster). Arguments filter the figures.
 # BENCH_PROFILE=dev measures with the dev profile's build (no release build needed; the
-# project's crate at opt-level 2 instead of 3). `scripts/sweep_ratio.sh` runs with no filter or
-# with the filter `sweep`.
+# project's crate at opt-level 2 instead of 3). The evaluation bench and `scripts/sweep_ratio.sh`
+# run with no filter or with the filter `eval` or `sweep`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile=${BENCH_PROFILE:-bench}
@@ -15,6 +15,9 @@ trap 'rm -f "$out"' EXIT
 
 cargo bench --profile "$profile" --bench sim -- "$@" | tee -a "$out"
 cargo bench --profile "$profile" --bench update -- "$@" | tee -a "$out"
+if [ $# -eq 0 ] || [[ " $* " == *" eval "* ]]; then
+    cargo bench --profile "$profile" --bench eval | tee -a "$out"
+fi
 if [ $# -eq 0 ] || [[ " $* " == *" sweep "* ]]; then
     if [ "$profile" = dev ]; then repro=target/debug/repro; else repro=target/release/repro; fi
     cargo build --profile "${profile/bench/release}" --bin repro 2>/dev/null
