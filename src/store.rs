@@ -161,7 +161,7 @@ pub fn run(
                         let left: f64 = todo[..todo.len() - *done]
                             .iter()
                             .map(|r| estimate_seconds(&r.train))
-                            .sum::<f64>()
+                            .fold(0.0, |a, b| a + b) // an empty `sum` is −0.0
                             / jobs.max(1) as f64;
                         eprintln!(
                             "made {} ({} of {}, {:.1} min so far, about {:.1} min left)",
