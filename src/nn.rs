@@ -272,27 +272,21 @@ impl Mlp {
     ) -> Grads {
         let rows = trace.rows;
         let mut grads = Grads::default();
-        let mut params_rev: Vec<Vec<f32>> = Vec::new(); // filled last layer first
-                                                        // ∂L/∂(this layer's output), after its activation.
+        // One buffer per parameter, filled from the last layer down.
+        let mut params_rev: Vec<Vec<f32>> = Vec::new();
+        // ∂L/∂(this layer's output), after its activation.
         let mut g = grad_out.to_vec();
         for l in (0..self.layers.len()).rev() {
             let layer = &self.layers[l];
             let out = layer.bias.len();
             let y = &trace.outputs[l];
-            // ∂L/∂z of z = Σᵢ xᵢ·Wᵢᵀ + b: the activation's derivative, then the sum's (1).
-            let act = (l + 1 == self.layers.len()).then_some(self.output);
-            g.par_chunks_mut(CHUNK)
-                .zip(y.par_chunks(CHUNK))
-                .for_each(|(g, y)| {
-                    for (g, &y) in g.iter_mut().zip(y) {
-                        let df = match act {
-                            None => f32::from(u8::from(y > 0.0)), // ReLU′ = [x > 0] = [y > 0]
-                            Some(Output::Tanh) => 1.0 - y.powi(2), // tanh′ = 1 − y²
-                            Some(Output::Linear) => 1.0,
-                        };
-                        *g = 0.0 + (0.0 + df * *g);
-                    }
-                });
+            // ∂L/∂z of z = Σᵢ xᵢ·Wᵢᵀ + b: the activation's derivative (from its output y),
+            // then the sum's (1). One loop per activation, as in the forward pass.
+            match (l + 1 == self.layers.len()).then_some(self.output) {
+                None => times_derivative(&mut g, y, |y| f32::from(u8::from(y > 0.0))), // [x > 0]
+                Some(Output::Tanh) => times_derivative(&mut g, y, |y| 1.0 - y.powi(2)),
+                Some(Output::Linear) => times_derivative(&mut g, y, |_| 1.0),
+            }
             let inputs: Vec<&[f32]> = if l == 0 {
                 parts.to_vec()
             } else {
@@ -318,13 +312,16 @@ impl Mlp {
             let (dws, dx) = rayon::join(
                 || {
                     let pairs = inputs.iter().zip(&layer.weights);
-                    let pairs = pairs.filter(|_| wants.params);
                     let grad = |(x, w): (&&[f32], &Param)| {
                         let mut dw = vec![0.0f32; w.len()];
                         grad_of_weight(x, &g, rows, &mut dw);
                         dw
                     };
-                    pairs.map(grad).collect::<Vec<_>>()
+                    if wants.params {
+                        pairs.map(grad).collect()
+                    } else {
+                        Vec::new()
+                    }
                 },
                 || {
                     below.map(|w| {
@@ -355,6 +352,18 @@ fn add_bias_then(z: &mut [f32], b: &[f32], f: impl Fn(f32) -> f32 + Sync) {
             row.iter_mut().zip(b).for_each(|(x, b)| *x = f(*x + b));
         }
     });
+}
+
+/// g ← 0 + (0 + f′(y)·g) element by element, chunks on the pool: dfdx's backward of the
+/// activation (`grad += f′·g` on a zeroed buffer), then of the bias add (`grad += 1·g`).
+fn times_derivative(g: &mut [f32], y: &[f32], df: impl Fn(f32) -> f32 + Sync) {
+    g.par_chunks_mut(CHUNK)
+        .zip(y.par_chunks(CHUNK))
+        .for_each(|(g, y)| {
+            for (g, &y) in g.iter_mut().zip(y) {
+                *g = 0.0 + (0.0 + df(y) * *g);
+            }
+        });
 }
 
 /// `x·Wᵀ` for x `[rows, in]`, W `[out, in]`, in a new buffer `[rows, out]`: dfdx's forward
