@@ -271,6 +271,15 @@ pub struct RunSpec {
     pub eval_seed: u64,
 }
 
+/// The distinct training seeds of `runs`, ascending (a manifest's runs come task by task, each
+/// over all seeds).
+pub fn seeds<'a>(runs: impl IntoIterator<Item = &'a RunSpec>) -> Vec<u64> {
+    let mut seeds: Vec<u64> = runs.into_iter().map(|r| r.train.seed).collect();
+    seeds.sort_unstable();
+    seeds.dedup();
+    seeds
+}
+
 impl Manifest {
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
         let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Read {

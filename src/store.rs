@@ -328,12 +328,8 @@ fn derive_whole_period(
         )
         .map_err(RunError::from)?)
     };
-    let mut seeds: Vec<u64> = runs.iter().map(|r| r.train.seed).collect();
-    // Runs come task by task, each over all seeds: sort, or every seed is derived once per task.
-    seeds.sort_unstable();
-    seeds.dedup();
     let mut written = Vec::new();
-    for seed in seeds {
+    for seed in crate::manifest::seeds(runs) {
         let (episodes, eval_seed) = runs
             .iter()
             .find(|r| r.train.seed == seed)

@@ -148,9 +148,7 @@ impl ItemData {
         }
         let mut methods = Vec::new();
         if let Some(wp) = &manifest.whole_period {
-            let mut seeds: Vec<u64> = specs.iter().map(|r| r.train.seed).collect();
-            seeds.sort_unstable();
-            seeds.dedup();
+            let seeds = crate::manifest::seeds(&specs);
             for &method in &wp.methods {
                 for &seed in &seeds {
                     let file =

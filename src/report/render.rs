@@ -203,12 +203,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         }
         out.push('\n');
     }
-    let seeds: Vec<u64> = {
-        let mut s: Vec<u64> = item.runs.iter().map(|r| r.spec.train.seed).collect();
-        s.sort_unstable();
-        s.dedup();
-        s
-    };
+    let seeds = crate::manifest::seeds(item.runs.iter().map(|r| &r.spec));
     let episodes = item.runs.first().map(|r| r.spec.eval_episodes);
     let _ = writeln!(
         out,
