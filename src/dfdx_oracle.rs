@@ -104,7 +104,8 @@ impl Net {
     }
 }
 
-/// `Agent::update` computed by dfdx (the targets, Adam and the soft update are the agent's own).
+/// `Agent::update` with every network pass through dfdx (the reduction of the target critics,
+/// Adam and the soft update are the agent's own).
 fn update(agent: &mut Agent, batch: &Batch, noise: &mut Rng) -> UpdateStats {
     let dev = Cpu::default();
     let d = agent.obs_dim;
