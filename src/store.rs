@@ -116,8 +116,7 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
-    // `+ 0.0`: an empty sum of f64 is −0.0, which would print as "-0.0 min".
-    let minutes: f64 = todo.iter().map(|r| estimate_seconds(&r.train)).sum::<f64>() / 60.0 + 0.0;
+    let minutes = estimate_all(&todo) / 60.0;
     eprintln!(
         "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {:.1} min on {} jobs",
         manifest_path.display(),
@@ -158,11 +157,7 @@ pub fn run(
                     Ok(_) => {
                         let mut done = finished.lock().expect("finished");
                         *done += 1;
-                        let left: f64 = todo[..todo.len() - *done]
-                            .iter()
-                            .map(|r| estimate_seconds(&r.train))
-                            .fold(0.0, |a, b| a + b) // an empty `sum` is −0.0
-                            / jobs.max(1) as f64;
+                        let left = estimate_all(&todo[..todo.len() - *done]) / jobs.max(1) as f64;
                         eprintln!(
                             "made {} ({} of {}, {:.1} min so far, about {:.1} min left)",
                             r.name,
@@ -395,6 +390,14 @@ pub fn estimate_seconds(spec: &crate::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
     updates * (3e-4 + flops / 38e9) + spec.steps as f64 * 5e-5
+}
+
+/// `estimate_seconds` summed over `runs`; 0.0 for none (an empty float `sum` is −0.0, which
+/// prints as "-0.0 min").
+fn estimate_all(runs: &[&RunSpec]) -> f64 {
+    runs.iter()
+        .map(|r| estimate_seconds(&r.train))
+        .fold(0.0, |a, b| a + b)
 }
 
 /// Re-hashes every artifact of every profile's lock under `results`; returns one line per
