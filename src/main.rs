@@ -50,6 +50,8 @@ enum Command {
         /// Where the trace goes.
         #[arg(long)]
         trace: PathBuf,
+        #[command(flatten)]
+        world: WorldArgs,
     },
     /// Train one algorithm on one task into a directory, resuming from its checkpoint, then
     /// evaluate the final actor.
@@ -126,6 +128,10 @@ enum Command {
         /// the metrics must come out byte for byte as committed.
         #[arg(long, value_name = "PROFILE")]
         reevaluate: Option<String>,
+        /// Pass (with a warning) when this machine's matmul kernel is not the one the runs
+        /// recorded, so that they cannot be re-evaluated bit for bit; without it that is an error.
+        #[arg(long, requires = "reevaluate")]
+        allow_kernel_skip: bool,
     },
     /// Compare a lock made now with a golden one: bit-exact when this machine's matmul kernel
     /// is the one the golden runs recorded; otherwise say so and check the made results against
@@ -166,6 +172,16 @@ enum Command {
         #[arg(long)]
         commands: bool,
     },
+    /// Draw the learning study's curves (scripts/learning_study.sh): per variant of a task, its
+    /// snapshots' evaluation metrics against env steps, as a PNG.
+    PlotStudy {
+        /// The study's CSV (work/study/study.csv).
+        csv: PathBuf,
+        #[arg(long, value_parser = parse_task)]
+        task: Task,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate {
         #[arg(long, value_parser = parse_task)]
@@ -199,6 +215,13 @@ struct WorldArgs {
     /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1: anywhere).
     #[arg(long)]
     target_within: Option<f64>,
+    /// The unit of d in the proximity reward 5/(d + 0.5), m (SPEC §3, an open reading: 1 reads
+    /// metres, the default; 200 sensor ranges; 800 arena sides).
+    #[arg(long)]
+    proximity_unit: Option<f64>,
+    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
+    #[arg(long)]
+    target_offset_range: Option<f64>,
 }
 
 impl WorldArgs {
@@ -206,6 +229,8 @@ impl WorldArgs {
         let mut cfg = EnvConfig::default();
         cfg.dt = self.dt.unwrap_or(cfg.dt);
         cfg.target_spawn_within = self.target_within;
+        cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
+        cfg.target_offset_range = self.target_offset_range;
         cfg.validate()
             .map_err(|(field, msg)| format!("world field `{field}`: {msg}"))?;
         Ok(cfg)
@@ -246,45 +271,48 @@ impl StoreArgs {
     }
 }
 
-/// `repro check`: every failing cell on stdout, and an error when there is one.
+/// `repro check`: every failing cell on stdout (those outside their band, then the tables whose
+/// results are missing), and an error unless cells were checked and all are within.
 fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::error::Error>> {
-    let failures = report.failures();
-    for f in &failures {
-        println!("{f}");
+    let gate = report.gate();
+    let lines: String = gate
+        .outside
+        .iter()
+        .chain(&gate.missing)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    print_piped(&lines)?;
+    let p = &report.profile;
+    if gate.passed() {
+        eprintln!(
+            "every checked cell of profile {p} is within its band ({} cells)",
+            gate.within
+        );
+        return Ok(());
     }
-    if !failures.is_empty() {
-        return Err(format!(
-            "{} checked cells of profile {} are outside their bands",
-            failures.len(),
-            report.profile
-        )
-        .into());
+    if gate.within + gate.outside.len() + gate.missing_cells == 0 {
+        return Err(format!("profile {p}: no manifest has a band for it, nothing to check").into());
     }
-    eprintln!(
-        "every checked cell of profile {} is within its band",
-        report.profile
-    );
-    Ok(())
+    Err(format!(
+        "profile {p}: {} checked cells outside their bands, {} without a result (missing), {} within",
+        gate.outside.len(),
+        gate.missing_cells,
+        gate.within
+    )
+    .into())
 }
 
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprint!("error: {e}");
-            let mut source = e.source();
-            while let Some(s) = source {
-                eprint!(": {s}");
-                source = s.source();
-            }
-            eprintln!();
+            eprintln!("error: {}", repro::io::error_chain(e.as_ref()));
             ExitCode::FAILURE
         }
     }
 }
 
 fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
-    let cfg = EnvConfig::default();
     match cli.command {
         Command::Rollout {
             scenario,
@@ -293,7 +321,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             policy,
             seed,
             trace,
+            world,
         } => {
+            let cfg = world.config()?;
+            policy
+                .check_world(&cfg)
+                .map_err(|e| format!("--policy: {e}"))?;
             let (mut env, episode) = match scenario {
                 Some(path) => {
                     let s = Scenario::load(&path, &cfg)?;
@@ -367,7 +400,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 snapshots,
             };
             match runner::train_and_evaluate(&spec, &out, &opts, eval_episodes, eval_seed)? {
-                Some(m) => print_metrics(task, &m),
+                Some(m) => print_piped(&metrics_text(task, &m))?,
                 None => eprintln!("stopped with a checkpoint in {}", out.display()),
             }
         }
@@ -405,9 +438,18 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             }
         }
         Command::Check { store } => gate(&store.report()?)?,
+        Command::PlotStudy { csv, task, out } => {
+            let n = repro::report::study::study_curves(&csv, task.name(), &out)?;
+            eprintln!(
+                "drew {n} variants of {} into {}",
+                task.name(),
+                out.display()
+            );
+        }
         Command::Verify {
             results,
             reevaluate,
+            allow_kernel_skip,
         } => {
             let mut problems = repro::store::verify(&results)?;
             if let Some(profile) = reevaluate {
@@ -416,15 +458,22 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 if recorded == [here.clone()] {
                     problems.extend(repro::store::reevaluate(&results, &profile)?);
                 } else {
-                    eprintln!(
+                    let why = format!(
                         "not re-evaluating {profile}: its runs recorded kernel {recorded:?}, this \
-                         machine uses {here}, and evaluations are bit-exact per kernel only"
+                         machine's gemm runs {here}, and evaluations are bit-exact per kernel only"
                     );
+                    if !allow_kernel_skip {
+                        return Err(format!("{why} (--allow-kernel-skip passes)").into());
+                    }
+                    eprintln!("warning: {why}");
                 }
             }
-            for p in &problems {
-                println!("{p}");
-            }
+            print_piped(
+                &problems
+                    .iter()
+                    .map(|p| format!("{p}\n"))
+                    .collect::<String>(),
+            )?;
             if !problems.is_empty() {
                 return Err(
                     format!("{} problems under {}", problems.len(), results.display()).into(),
@@ -450,9 +499,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             let recorded = repro::store::recorded_kernels(&golden)?;
             let here = repro::provenance::kernel().1;
             if recorded == [here.clone()] {
-                for d in &diffs {
-                    println!("{d}");
-                }
+                print_piped(&diffs.iter().map(|d| format!("{d}\n")).collect::<String>())?;
                 return Err(format!(
                     "{} entries differ from {} although the kernel ({here}) is the recorded one",
                     diffs.len(),
@@ -513,13 +560,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 }
             }
             if !commands {
-                let todo = runs
+                let todo: Vec<_> = runs
                     .iter()
-                    .filter(|r| Status::of(&root.join(&r.name)) != Status::Done);
-                let seconds: f64 = todo.map(|r| repro::store::estimate_seconds(&r.train)).sum();
+                    .filter(|r| Status::of(&root.join(&r.name)) != Status::Done)
+                    .collect();
                 text += &format!(
-                    "  estimate for the runs still to make: {:.1} min on one job\n",
-                    seconds / 60.0
+                    "  estimate for the runs still to make: {} on one job\n",
+                    repro::store::fmt_duration(repro::store::estimate_all(&todo))
                 );
             }
             print_piped(&text)?;
@@ -535,6 +582,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             world,
         } => {
             let cfg = world.config()?;
+            policy
+                .check_world(&cfg)
+                .map_err(|e| format!("--policy: {e}"))?;
             let spec = EvalSpec {
                 task,
                 cfg,
@@ -547,7 +597,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             let started = std::time::Instant::now();
             let records = evaluate(&spec, &|| policy.build(&cfg, seed))?;
             let m = Metrics::of(&records);
-            print_metrics(task, &m);
+            print_piped(&metrics_text(task, &m))?;
             eprintln!(
                 "{episodes} episodes in {:.2} s",
                 started.elapsed().as_secs_f64()
@@ -580,7 +630,8 @@ fn print_piped(text: &str) -> std::io::Result<()> {
     }
 }
 
-fn print_metrics(task: Task, m: &Metrics) {
+/// The metrics as the lines `repro train` and `repro evaluate` print.
+fn metrics_text(task: Task, m: &Metrics) -> String {
     let pct = |r: &repro::eval::Rate| {
         format!(
             "{} of {} = {:.2} % [{:.2}, {:.2}]",
@@ -591,28 +642,34 @@ fn print_metrics(task: Task, m: &Metrics) {
             100.0 * r.high
         )
     };
-    println!("task            {}", task.name());
-    println!("collisions      {}", pct(&m.collisions));
+    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+    let mut t = format!("task            {}\n", task.name());
+    t += &format!("collisions      {}\n", pct(&m.collisions));
     match task {
-        Task::Search => println!("coverage        {:.2} %", 100.0 * m.coverage),
+        Task::Search => t += &format!("coverage        {:.2} %\n", 100.0 * m.coverage),
         Task::Tracking | Task::SingleStage => {
-            println!("tracking        {}", pct(&m.tracking_success))
+            t += &format!(
+                "tracking        {} (within 20 m at each of the last 50 steps)\n",
+                pct(&m.tracking_success)
+            )
         }
         Task::WholePeriod => {}
     }
     if matches!(task, Task::SingleStage | Task::WholePeriod) {
-        let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
-        println!(
-            "found           {}, mean step {}",
+        t += &format!(
+            "found           {}, mean step {}\n",
             pct(&m.found),
             opt(m.mean_steps_to_find)
         );
-        println!(
-            "tracked         {}, mean step {}",
+    }
+    if task != Task::Search {
+        t += &format!(
+            "reached         {} (within 20 m for 10 consecutive steps), mean step {}\n",
             pct(&m.tracked),
             opt(m.mean_steps_to_track)
         );
     }
-    println!("mean return     {:.2}", m.mean_return);
-    println!("mean length     {:.1}", m.mean_steps);
+    t += &format!("mean return     {:.2}\n", m.mean_return);
+    t += &format!("mean length     {:.1}\n", m.mean_steps);
+    t
 }

@@ -30,6 +30,10 @@ pub struct Manifest {
     pub training: Training,
     /// Evaluation settings of the paper profile; other profiles overlay them.
     pub evaluation: Evaluation,
+    /// Departures from SPEC's world of the paper profile (none by default); other profiles
+    /// overlay them.
+    #[serde(default)]
+    pub world: World,
     /// Training seeds of the paper profile.
     pub seeds: Vec<u64>,
     /// Overlays by profile name: `paper`, `reference`, `smoke`.
@@ -176,6 +180,37 @@ pub struct Training {
     pub replay_capacity: Option<usize>,
 }
 
+/// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
+/// absent fields keep SPEC's values. They are part of every run's spec (and so its name), and
+/// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct World {
+    /// The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an open reading:
+    /// 1 reads metres, 200 sensor ranges, 800 arena sides).
+    pub proximity_unit: Option<f64>,
+    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
+    pub target_offset_range: Option<f64>,
+}
+
+impl World {
+    /// This overlay over `base`, field by field.
+    fn over(&self, base: &World) -> World {
+        World {
+            proximity_unit: self.proximity_unit.or(base.proximity_unit),
+            target_offset_range: self.target_offset_range.or(base.target_offset_range),
+        }
+    }
+
+    /// SPEC's world with these departures.
+    pub fn config(&self) -> EnvConfig {
+        let mut cfg = EnvConfig::default();
+        cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
+        cfg.target_offset_range = self.target_offset_range.or(cfg.target_offset_range);
+        cfg
+    }
+}
+
 /// Evaluation settings.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -194,6 +229,9 @@ pub struct Profile {
     pub training: Training,
     #[serde(default)]
     pub evaluation: Evaluation,
+    /// Departures from SPEC's world.
+    #[serde(default)]
+    pub world: World,
     pub seeds: Option<Vec<u64>>,
     /// Why the profile departs from the paper, where it does.
     pub why: Option<String>,
@@ -243,7 +281,7 @@ pub const METRICS: [&str; 8] = [
 
 #[derive(Debug, thiserror::Error)]
 pub enum ManifestError {
-    #[error("{}: cannot read the manifest: {source}", file.display())]
+    #[error("{}: cannot read the manifest", file.display())]
     Read {
         file: PathBuf,
         source: std::io::Error,
@@ -307,7 +345,7 @@ impl Manifest {
             Scenario::load(&path, &EnvConfig::default()).map_err(|e| ManifestError::Invalid {
                 file: file.to_path_buf(),
                 field: format!("scenarios[{i}]"),
-                message: e.to_string(),
+                message: crate::io::error_chain(&e),
             })?;
         }
         Ok(m)
@@ -351,6 +389,9 @@ impl Manifest {
                     "no seeds: nothing to run".into(),
                 );
             }
+            self.world_config(p)
+                .validate()
+                .map_err(|(f, m)| (format!("profiles.{p}.world.{f}"), m))?;
             for r in &runs {
                 let t = &r.train;
                 if t.steps == 0 || t.batch == 0 || t.steps <= t.warmup {
@@ -462,8 +503,19 @@ impl Manifest {
         Ok(())
     }
 
+    /// The world of `profile`: SPEC's, with the manifest's and the profile's departures.
+    pub fn world_config(&self, profile: &str) -> EnvConfig {
+        let overlay = self
+            .profiles
+            .get(profile)
+            .map(|p| p.world.clone())
+            .unwrap_or_default();
+        overlay.over(&self.world).config()
+    }
+
     /// The runs of `profile`: one per (task, algorithm, seed), in manifest order.
     pub fn resolve(&self, profile: &str) -> Vec<RunSpec> {
+        let env = self.world_config(profile);
         let overlay = self.profiles.get(profile).cloned().unwrap_or_default();
         let pick = |o: &Training, base: &Training| Training {
             steps: o.steps.or(base.steps),
@@ -494,6 +546,7 @@ impl Manifest {
                 let steps = training.steps.unwrap_or(1_000_000);
                 let batch = training.batch.unwrap_or(1024);
                 let mut train = TrainSpec::new(task, algorithm, steps, batch, seed);
+                train.env = env;
                 if let Some(h) = &training.hidden {
                     train.agent.hidden = h.clone();
                 }
@@ -529,8 +582,16 @@ impl RunSpec {
     pub fn command(&self, dir: &Path) -> String {
         let t = &self.train;
         let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
+        let mut world = String::new();
+        let spec_world = EnvConfig::default();
+        if t.env.proximity_unit != spec_world.proximity_unit {
+            world += &format!(" --proximity-unit {}", t.env.proximity_unit);
+        }
+        if let Some(r) = t.env.target_offset_range {
+            world += &format!(" --target-offset-range {r}");
+        }
         format!(
-            "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
+            "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
             t.task.name(),
             t.algorithm.name(),
             t.steps,

@@ -73,7 +73,7 @@ pub struct Replay {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ReplayError {
-    #[error("{}: cannot read the thrust file: {source}", file.display())]
+    #[error("{}: cannot read the thrust file", file.display())]
     Read {
         file: PathBuf,
         source: std::io::Error,
@@ -199,6 +199,23 @@ impl ActorPolicy {
         let (net, info) = load_actor(path)?;
         Ok(Self::new(net, info, EnvConfig::default().thrust_max))
     }
+
+    /// Whether the world `cfg` encodes the observation this actor was trained on: an error
+    /// naming the setting where it does not.
+    pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
+        let trained = self.info.target_offset_range;
+        if self.info.task != crate::env::Task::Search && trained != cfg.target_offset_range {
+            let show =
+                |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
+            return Err(format!(
+                "the actor was trained with d_target normalized by {}, this world normalizes it by {} \
+                 (--target-offset-range)",
+                show(trained),
+                show(cfg.target_offset_range)
+            ));
+        }
+        Ok(())
+    }
 }
 
 impl Policy for ActorPolicy {
@@ -247,11 +264,11 @@ impl PolicySpec {
             "lawnmower" => Self::Lawnmower,
             "two_stage_scripted" => Self::TwoStageScripted,
             path if path.ends_with(".csv") => {
-                Self::Replay(Replay::load(Path::new(path)).map_err(|e| e.to_string())?)
+                Self::Replay(Replay::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?)
             }
-            path if path.ends_with(".safetensors") => {
-                Self::Actor(ActorPolicy::load(Path::new(path)).map_err(|e| e.to_string())?)
-            }
+            path if path.ends_with(".safetensors") => Self::Actor(
+                ActorPolicy::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?,
+            ),
             other => {
                 return Err(format!(
                     "unknown policy `{other}`: expected zero, random, pursuit, lawnmower, \
@@ -262,6 +279,14 @@ impl PolicySpec {
     }
 
     /// A fresh instance; `seed` drives the random policy.
+    /// Whether the policy reads the observations of world `cfg` as it was trained to.
+    pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
+        match self {
+            Self::Actor(a) => a.check_world(cfg),
+            _ => Ok(()),
+        }
+    }
+
     pub fn build(&self, cfg: &EnvConfig, seed: u64) -> Box<dyn Policy> {
         match self {
             Self::Zero => Box::new(Zero),

@@ -1,7 +1,7 @@
 //! Where a result came from: the binary, the machine and the CPU kernel it ran on.
 //!
-//! Bit-exactness holds per kernel: dfdx's matmul (the `gemm` crate) picks its SIMD kernel from
-//! the CPU at run time, and a different kernel may round differently. `kernel` names it.
+//! Bit-exactness holds per kernel: the networks' matmul (the `gemm` crate) picks its SIMD kernel
+//! from the CPU at run time, and a different kernel may round differently. `kernel` names it.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,7 +17,7 @@ pub struct Provenance {
     pub cpu_model: String,
     /// The SIMD features gemm chooses among, as detected.
     pub cpu_features: Vec<String>,
-    /// The matmul kernel those features select: `avx512f`, `fma` (AVX2 + FMA) or `scalar`.
+    /// The matmul kernel gemm runs on those features: `fma`, `avx`, `sse` or `scalar`.
     pub kernel: String,
     pub threads: usize,
     pub wall_seconds: f64,
@@ -25,16 +25,20 @@ pub struct Provenance {
     pub command: Vec<String>,
 }
 
-/// The SIMD features gemm selects its kernel by, and the kernel.
+/// The SIMD features gemm selects its kernel by, and the kernel it selects.
+///
+/// This mirrors `gemm-common` 0.15's `init_gemm_fn`: `fma` if the CPU has FMA, else `avx`,
+/// else `sse`, else `scalar`. Its AVX-512 kernel exists only under gemm's `nightly` feature,
+/// which this project never enables, so a CPU with AVX-512 runs the `fma` kernel.
 pub fn kernel() -> (Vec<String>, String) {
     #[allow(unused_mut)]
     let mut features: Vec<String> = Vec::new();
     #[cfg(target_arch = "x86_64")]
     {
         for (name, on) in [
-            ("sse4.1", std::arch::is_x86_feature_detected!("sse4.1")),
+            ("sse", std::arch::is_x86_feature_detected!("sse")),
+            ("sse2", std::arch::is_x86_feature_detected!("sse2")),
             ("avx", std::arch::is_x86_feature_detected!("avx")),
-            ("avx2", std::arch::is_x86_feature_detected!("avx2")),
             ("fma", std::arch::is_x86_feature_detected!("fma")),
             ("avx512f", std::arch::is_x86_feature_detected!("avx512f")),
         ] {
@@ -44,10 +48,12 @@ pub fn kernel() -> (Vec<String>, String) {
         }
     }
     let has = |f: &str| features.iter().any(|x| x == f);
-    let kernel = if has("avx512f") {
-        "avx512f"
-    } else if has("fma") && has("avx2") {
+    let kernel = if has("fma") {
         "fma"
+    } else if has("avx") {
+        "avx"
+    } else if has("sse") && has("sse2") {
+        "sse"
     } else {
         "scalar"
     };

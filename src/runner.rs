@@ -18,7 +18,7 @@ use crate::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
 pub enum RunError {
     #[error(transparent)]
     Weights(#[from] WeightsError),
-    #[error("{}: {source}", file.display())]
+    #[error("{}", file.display())]
     Io {
         file: PathBuf,
         source: std::io::Error,
@@ -239,6 +239,7 @@ pub fn actor_info(t: &Trainer) -> ActorInfo {
         task: t.spec.task,
         obs_dim: t.spec.task.obs_dim(),
         hidden: t.spec.agent.hidden.clone(),
+        target_offset_range: t.spec.env.target_offset_range,
     }
 }
 

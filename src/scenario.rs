@@ -69,7 +69,7 @@ pub struct Scenario {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{}: cannot read the scenario: {source}", file.display())]
+    #[error("{}: cannot read the scenario", file.display())]
     Read {
         file: PathBuf,
         source: std::io::Error,

@@ -49,12 +49,20 @@ impl Decoder {
         Vec2::new(f64::from(o[2]), f64::from(o[3])) * self.cfg.v_max
     }
 
-    /// An offset reading, or `None` for the (1, 1) sentinel.
+    /// An obstacle offset reading, or `None` for the (1, 1) sentinel.
     fn offset(&self, pair: &[f32]) -> Option<Vec2> {
+        Self::offset_at(pair, self.cfg.sensor_range)
+    }
+
+    /// The target offset reading, or `None` for the (1, 1) sentinel.
+    fn target_offset(&self, pair: &[f32]) -> Option<Vec2> {
+        Self::offset_at(pair, self.cfg.target_offset_range())
+    }
+
+    fn offset_at(pair: &[f32], r: f64) -> Option<Vec2> {
         if pair == [1.0, 1.0] {
             return None;
         }
-        let r = self.cfg.sensor_range;
         Some(Vec2::new(
             (2.0 * f64::from(pair[0]) - 1.0) * r,
             (2.0 * f64::from(pair[1]) - 1.0) * r,
@@ -196,7 +204,7 @@ impl Pursuit {
     fn act_one(&self, o: &[f32]) -> [f64; 2] {
         let dec = &self.dec;
         let v = dec.velocity(o);
-        let v_des = match dec.offset(&o[4..6]) {
+        let v_des = match dec.target_offset(&o[4..6]) {
             // The target is not perceived: hold still.
             None => Vec2::ZERO,
             Some(delta) => {

@@ -116,14 +116,13 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
-    let minutes = estimate_all(&todo) / 60.0;
     eprintln!(
-        "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {:.1} min on {} jobs",
+        "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {} on {} jobs",
         manifest_path.display(),
         runs.len(),
         todo.len(),
         reused.len(),
-        minutes / jobs.clamp(1, todo.len().max(1)) as f64,
+        fmt_duration(estimate_all(&todo) / jobs.clamp(1, todo.len().max(1)) as f64),
         jobs.max(1)
     );
     let queue = Mutex::new(todo.clone());
@@ -159,12 +158,12 @@ pub fn run(
                         *done += 1;
                         let left = estimate_all(&todo[..todo.len() - *done]) / jobs.max(1) as f64;
                         eprintln!(
-                            "made {} ({} of {}, {:.1} min so far, about {:.1} min left)",
+                            "made {} ({} of {}, {} so far, {} left)",
                             r.name,
                             *done,
                             todo.len(),
-                            started.elapsed().as_secs_f64() / 60.0,
-                            left / 60.0
+                            fmt_duration(started.elapsed().as_secs_f64()),
+                            fmt_duration(left)
                         );
                     }
                     Err(e) => {
@@ -194,7 +193,14 @@ pub fn run(
             },
         );
     }
-    for rel in derive(manifest_path, manifest, &runs, &results.join(profile))? {
+    let world = manifest.world_config(profile);
+    for rel in derive(
+        manifest_path,
+        manifest,
+        &runs,
+        &world,
+        &results.join(profile),
+    )? {
         let hash = hash_file(&results.join(profile).join(&rel))?;
         lock.derived.insert(rel, hash);
     }
@@ -211,18 +217,20 @@ pub fn run(
 /// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
 /// `profile_dir`; Figures 9–10: a trace of each of the manifest's scenarios per method and seed,
 /// `derived/<paper item>/<scenario>-<method>-s<seed>.csv`. Returns the paths relative to
-/// `profile_dir`.
+/// `profile_dir`. Everything runs in the profile's world `cfg`.
 fn derive(
     manifest_path: &Path,
     manifest: &Manifest,
     runs: &[RunSpec],
+    cfg: &EnvConfig,
     profile_dir: &Path,
 ) -> Result<Vec<String>, StoreError> {
-    let mut written = derive_scripted(manifest, runs, profile_dir)?;
+    let mut written = derive_scripted(manifest, runs, cfg, profile_dir)?;
     written.extend(derive_whole_period(
         manifest_path,
         manifest,
         runs,
+        cfg,
         profile_dir,
     )?);
     Ok(written)
@@ -264,11 +272,12 @@ pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u6
     )
 }
 
-/// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed. Made
-/// once; a file already there is kept (it depends on nothing that a profile changes).
+/// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed in the
+/// profile's world. Made once; a file already there is kept (it depends on no training run).
 fn derive_scripted(
     manifest: &Manifest,
     runs: &[RunSpec],
+    cfg: &EnvConfig,
     profile_dir: &Path,
 ) -> Result<Vec<String>, StoreError> {
     let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
@@ -277,7 +286,7 @@ fn derive_scripted(
         let rel = scripted_metrics_path(manifest, row);
         let file = profile_dir.join(&rel);
         if !file.exists() {
-            let cfg = EnvConfig::default();
+            let cfg = *cfg;
             let spec = EvalSpec {
                 task: row.task,
                 cfg,
@@ -303,6 +312,7 @@ fn derive_whole_period(
     manifest_path: &Path,
     manifest: &Manifest,
     runs: &[RunSpec],
+    cfg: &EnvConfig,
     profile_dir: &Path,
 ) -> Result<Vec<String>, StoreError> {
     let Some(wp) = &manifest.whole_period else {
@@ -315,13 +325,15 @@ fn derive_whole_period(
                 r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
             })
             .expect("validation guarantees the runs");
-        Ok(ActorPolicy::load(
-            &profile_dir
-                .join("runs")
-                .join(&run.name)
-                .join(runner::ACTOR_FILE),
-        )
-        .map_err(RunError::from)?)
+        let file = profile_dir
+            .join("runs")
+            .join(&run.name)
+            .join(runner::ACTOR_FILE);
+        let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
+        policy
+            .check_world(cfg)
+            .map_err(|message| file_error(&file, message))?;
+        Ok(policy)
     };
     let mut written = Vec::new();
     for seed in crate::manifest::seeds(runs) {
@@ -349,7 +361,7 @@ fn derive_whole_period(
             };
             let spec = EvalSpec {
                 task: Task::WholePeriod,
-                cfg: EnvConfig::default(),
+                cfg: *cfg,
                 max_steps: Task::WholePeriod.default_max_steps(),
                 seed: eval_seed,
                 episodes,
@@ -367,9 +379,8 @@ fn derive_whole_period(
                     .parent()
                     .unwrap_or(Path::new(""))
                     .join(scenario);
-                let cfg = EnvConfig::default();
-                let s = Scenario::load(&path, &cfg).map_err(|e| file_error(&path, e))?;
-                let mut env = Env::new(s.task, cfg, s.max_steps);
+                let s = Scenario::load(&path, cfg).map_err(|e| file_error(&path, e))?;
+                let mut env = Env::new(s.task, *cfg, s.max_steps);
                 env.reset_to(&s.start);
                 let rows = rollout(&mut env, 0, policy().as_mut());
                 let rel = trace_path(manifest, scenario, method, seed);
@@ -386,15 +397,26 @@ fn derive_whole_period(
 /// A rough time for a training run on one thread of this project's machine: per update a fixed
 /// 0.3 ms plus its FLOPs at 38 GFLOP/s (docs/PERFORMANCE.md), per env step a batch-1 actor
 /// forward and the simulator, ~50 µs.
-pub fn estimate_seconds(spec: &crate::train::TrainSpec) -> f64 {
+fn estimate_seconds(spec: &crate::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
     updates * (3e-4 + flops / 38e9) + spec.steps as f64 * 5e-5
 }
 
+/// A duration as a person reads it: "under a minute", "about 12 min", "3 h 05 min", "64 days".
+pub fn fmt_duration(seconds: f64) -> String {
+    let minutes = (seconds.max(0.0) / 60.0).round() as u64;
+    match minutes {
+        0 => "under a minute".to_string(),
+        1..=59 => format!("about {minutes} min"),
+        60..=2879 => format!("{} h {:02} min", minutes / 60, minutes % 60),
+        _ => format!("{:.0} days", minutes as f64 / 1440.0),
+    }
+}
+
 /// `estimate_seconds` summed over `runs`; 0.0 for none (an empty float `sum` is −0.0, which
 /// prints as "-0.0 min").
-fn estimate_all(runs: &[&RunSpec]) -> f64 {
+pub fn estimate_all(runs: &[&RunSpec]) -> f64 {
     runs.iter()
         .map(|r| estimate_seconds(&r.train))
         .fold(0.0, |a, b| a + b)
@@ -545,6 +567,19 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn durations_read_as_a_person_would() {
+        for (seconds, want) in [
+            (-0.0, "under a minute"),
+            (29.0, "under a minute"),
+            (754.0, "about 13 min"),
+            (3600.0 * 3.0 + 300.0, "3 h 05 min"),
+            (92427.1 * 60.0, "64 days"),
+        ] {
+            assert_eq!(fmt_duration(seconds), want, "{seconds} s");
+        }
+    }
 
     fn artifact(sha: &str) -> Artifact {
         Artifact {

@@ -16,7 +16,7 @@ use crate::nn::{Arch, Mlp, Output};
 pub enum WeightsError {
     #[error("{}: {message}", file.display())]
     Invalid { file: PathBuf, message: String },
-    #[error("{}: {source}", file.display())]
+    #[error("{}", file.display())]
     Io {
         file: PathBuf,
         source: std::io::Error,
@@ -202,6 +202,10 @@ pub struct ActorInfo {
     pub task: crate::env::Task,
     pub obs_dim: usize,
     pub hidden: Vec<usize>,
+    /// The range its input d_target was normalized by, m, where it departs from SPEC's sensor
+    /// range (`EnvConfig::target_offset_range`); absent otherwise, as in files made before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_offset_range: Option<f64>,
 }
 
 /// Writes an actor with its description.
@@ -257,6 +261,7 @@ mod tests {
         };
         let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
         let info = ActorInfo {
+            target_offset_range: None,
             task: Task::Tracking,
             obs_dim: 10,
             hidden: vec![16, 8],
@@ -277,6 +282,7 @@ mod tests {
         );
         // A file whose description does not match its tensors.
         let lying = ActorInfo {
+            target_offset_range: None,
             hidden: vec![32, 8],
             ..info
         };

@@ -34,6 +34,11 @@ pub struct EnvConfig {
     /// If set, a random start puts the target at most this far from the UAV, m (SPEC: unset, the
     /// target anywhere). Not applied where the target must start unseen.
     pub target_spawn_within: Option<f64>,
+    /// Tracking and single-stage: the range d_target is normalized by, m, clip(Δ/range, −1, 1)
+    /// per axis (SPEC §2: the sensor range). Unset: the sensor range. Left out of a spec's YAML
+    /// when unset, so that runs made before the field existed keep their names.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_offset_range: Option<f64>,
     /// Side of a coverage cell, m (SPEC: 10, an 80 × 80 grid).
     pub cell: f64,
     /// Search: the per-step cost r_step (Eq. 15; the paper prints "0.1", meant as a cost).
@@ -48,6 +53,12 @@ pub struct EnvConfig {
     pub collision_reward: f64,
     /// Tracking and single-stage: the numerator of r_pro = k / (d + 0.5) (Eq. 17: 5).
     pub proximity_gain: f64,
+    /// Tracking and single-stage: the unit of d in r_pro, m (an open reading, SPEC §3): 1 reads
+    /// d in metres (the literal reading, the default), 200 in sensor ranges, 800 in arena sides.
+    /// Left out of a spec's YAML at its default, so that runs made before the field existed
+    /// keep their names.
+    #[serde(skip_serializing_if = "is_metres")]
+    pub proximity_unit: f64,
     /// Single-stage: r_search, paid once on the first step the target is sensed (Eq. 20: 100).
     pub find_reward: f64,
 }
@@ -68,6 +79,7 @@ impl Default for EnvConfig {
             spawn_clearance: 50.0,
             spawn_speed_max: 5.0,
             target_spawn_within: None,
+            target_offset_range: None,
             cell: 10.0,
             step_cost: 0.1,
             coverage_ratio: 0.001,
@@ -75,12 +87,28 @@ impl Default for EnvConfig {
             complete_reward: 300.0,
             collision_reward: -200.0,
             proximity_gain: 5.0,
+            proximity_unit: 1.0,
             find_reward: 100.0,
         }
     }
 }
 
+/// Whether a proximity unit is the default, metres (serde's `skip_serializing_if` takes a reference).
+fn is_metres(unit: &f64) -> bool {
+    *unit == 1.0
+}
+
 impl EnvConfig {
+    /// r_pro of Eq. 17 and 20 at a UAV–target distance of `d` m: k / (d / unit + 0.5).
+    pub fn proximity_reward(&self, d: f64) -> f64 {
+        self.proximity_gain / (d / self.proximity_unit + 0.5)
+    }
+
+    /// The range d_target is normalized by, m (the sensor range unless set).
+    pub fn target_offset_range(&self) -> f64 {
+        self.target_offset_range.unwrap_or(self.sensor_range)
+    }
+
     /// Cells per side of the coverage grid.
     pub fn grid_side(&self) -> usize {
         (self.arena / self.cell).round() as usize
@@ -98,6 +126,7 @@ impl EnvConfig {
             ("v_max", self.v_max),
             ("sensor_range", self.sensor_range),
             ("cell", self.cell),
+            ("proximity_unit", self.proximity_unit),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -115,12 +144,12 @@ impl EnvConfig {
                 return Err((field, format!("must be a finite number >= 0, got {value}")));
             }
         }
-        if let Some(d) = self.target_spawn_within {
-            if !(d.is_finite() && d > 0.0) {
-                return Err((
-                    "target_spawn_within",
-                    format!("must be a finite number > 0, got {d}"),
-                ));
+        for (field, value) in [
+            ("target_spawn_within", self.target_spawn_within),
+            ("target_offset_range", self.target_offset_range),
+        ] {
+            if let Some(d) = value.filter(|d| !(d.is_finite() && *d > 0.0)) {
+                return Err((field, format!("must be a finite number > 0, got {d}")));
             }
         }
         let side = self.arena / self.cell;

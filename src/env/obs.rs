@@ -35,11 +35,12 @@ pub fn velocity(v: Vec2, cfg: &EnvConfig) -> [f32; 2] {
 }
 
 /// d_target and d_obs: (clip(Δ/range, −1, 1) + 1)/2 per axis, in [0, 1]; nothing sensed: (1, 1).
-pub fn offset(delta: Option<Vec2>, cfg: &EnvConfig) -> [f32; 2] {
+/// `range` is the sensor range for d_obs and `EnvConfig::target_offset_range` for d_target.
+pub fn offset(delta: Option<Vec2>, range: f64) -> [f32; 2] {
     match delta {
         None => [1.0, 1.0],
         Some(d) => {
-            let enc = |x: f64| (((x / cfg.sensor_range).clamp(-1.0, 1.0) + 1.0) / 2.0) as f32;
+            let enc = |x: f64| (((x / range).clamp(-1.0, 1.0) + 1.0) / 2.0) as f32;
             [enc(d.x), enc(d.y)]
         }
     }
@@ -67,9 +68,12 @@ mod tests {
         assert_eq!(position(Vec2::new(200.0, 400.0), &cfg), [-0.5, 0.0]);
         assert_eq!(velocity(Vec2::new(-40.0, 10.0), &cfg), [-1.0, 0.25]);
         // A target 100 m to the left and 50 m above reads (0.25, 0.625).
-        assert_eq!(offset(Some(Vec2::new(-100.0, 50.0)), &cfg), [0.25, 0.625]);
+        let r = cfg.sensor_range;
+        assert_eq!(offset(Some(Vec2::new(-100.0, 50.0)), r), [0.25, 0.625]);
         // Beyond the range an axis saturates (full perception).
-        assert_eq!(offset(Some(Vec2::new(500.0, -300.0)), &cfg), [1.0, 0.0]);
+        assert_eq!(offset(Some(Vec2::new(500.0, -300.0)), r), [1.0, 0.0]);
+        // A finer target range: 25 m to the right reads 0.75 at a 50 m range.
+        assert_eq!(offset(Some(Vec2::new(25.0, 0.0)), 50.0), [0.75, 0.5]);
         assert_eq!(
             target_velocity(Some(Vec2::new(30.0, -20.0)), &cfg),
             [0.875, 0.25]
@@ -80,7 +84,7 @@ mod tests {
     fn sentinels_are_the_papers() {
         let cfg = EnvConfig::default();
         assert_eq!(
-            offset(None, &cfg),
+            offset(None, cfg.sensor_range),
             [1.0, 1.0],
             "distance 1 when nothing is sensed"
         );

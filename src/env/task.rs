@@ -285,8 +285,8 @@ impl Env {
                 let r_complete = if complete { cfg.complete_reward } else { 0.0 };
                 -cfg.step_cost + cfg.coverage_ratio * area + r_complete + collision
             }
-            // Eq. 17–18: R = r_pro + r_collision, r_pro = 5/(d + 0.5).
-            Task::Tracking => cfg.proximity_gain / (d + 0.5) + collision,
+            // Eq. 17–18: R = r_pro + r_collision, r_pro = 5/(d + 0.5), d in `proximity_unit`s.
+            Task::Tracking => cfg.proximity_reward(d) + collision,
             // Eq. 20: R = r_pro + r_search + r_collision; r_search once, on first detection.
             Task::SingleStage => {
                 let r_search = if sensed && !self.found {
@@ -294,7 +294,7 @@ impl Env {
                 } else {
                     0.0
                 };
-                cfg.proximity_gain / (d + 0.5) + r_search + collision
+                cfg.proximity_reward(d) + r_search + collision
             }
             Task::WholePeriod => 0.0,
         };
@@ -322,16 +322,17 @@ impl Env {
         let full = self.task.full_perception();
         let nearest = w.nearest_surface(p, cfg);
         let obstacle_in_range = nearest.distance <= cfg.sensor_range;
-        let d_obs_sensed = obs::offset(obstacle_in_range.then_some(nearest.offset), cfg);
+        let r = cfg.sensor_range;
+        let d_obs_sensed = obs::offset(obstacle_in_range.then_some(nearest.offset), r);
         let d_obs = if full {
-            obs::offset(Some(nearest.offset), cfg)
+            obs::offset(Some(nearest.offset), r)
         } else {
             d_obs_sensed
         };
         let delta = w.target.position - p;
         let sensed = delta.norm() <= cfg.sensor_range;
         let seen = full || sensed;
-        let d_target = obs::offset(seen.then_some(delta), cfg);
+        let d_target = obs::offset(seen.then_some(delta), cfg.target_offset_range());
         let v_target = obs::target_velocity(seen.then_some(w.target.velocity), cfg);
         let pos = obs::position(p, cfg);
         let vel = obs::velocity(v, cfg);

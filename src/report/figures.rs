@@ -19,7 +19,7 @@ use crate::manifest::Method;
 use crate::scenario::Scenario;
 use crate::store;
 
-const FONT: &str = "sans-serif";
+pub(super) const FONT: &str = "sans-serif";
 
 fn font() {
     static REGISTER: Once = Once::new();
@@ -47,7 +47,7 @@ fn draw_error(file: &Path, e: impl std::fmt::Display) -> DataError {
 }
 
 /// Draws into a temporary file beside `file` and renames it into place.
-fn atomic_draw(
+pub(super) fn atomic_draw(
     file: &Path,
     draw: impl FnOnce(&Path) -> Result<(), Box<dyn std::error::Error>>,
 ) -> Result<(), DataError> {
@@ -140,7 +140,7 @@ fn curve_panel(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()?;
     for (algorithm, pts) in lines {
-        let (colour, label, dashed) = style_of(algorithm);
+        let (colour, _, dashed) = style_of(algorithm);
         let mut outline: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 / scale, p.3)).collect();
         outline.extend(pts.iter().rev().map(|p| (p.0 / scale, p.2)));
         chart.draw_series(std::iter::once(Polygon::new(
@@ -149,22 +149,34 @@ fn curve_panel(
         )))?;
         let mean: Vec<(f64, f64)> = pts.iter().map(|p| (p.0 / scale, p.1)).collect();
         let style = colour.stroke_width(3);
-        let series = if dashed {
-            chart.draw_series(DashedLineSeries::new(mean, 12, 6, style))?
+        if dashed {
+            chart.draw_series(DashedLineSeries::new(mean, 12, 6, style))?;
         } else {
-            chart.draw_series(LineSeries::new(mean, style))?
-        };
-        series.label(label).legend(move |(x, y)| {
-            PathElement::new(vec![(x, y), (x + 28, y)], colour.stroke_width(3))
-        });
+            chart.draw_series(LineSeries::new(mean, style))?;
+        }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 18))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()?;
+    Ok(())
+}
+
+/// The algorithms' legend in one row, drawn in the header above the panels, where it covers no
+/// curve.
+fn legend_row(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    algorithms: &[&str],
+    x0: i32,
+) -> Result<(), Box<dyn std::error::Error>> {
+    for (i, a) in algorithms.iter().enumerate() {
+        let (colour, label, dashed) = style_of(a);
+        let x = x0 + 150 * i as i32;
+        let style = colour.stroke_width(3);
+        if dashed {
+            area.draw(&PathElement::new(vec![(x, 20), (x + 12, 20)], style))?;
+            area.draw(&PathElement::new(vec![(x + 20, 20), (x + 32, 20)], style))?;
+        } else {
+            area.draw(&PathElement::new(vec![(x, 20), (x + 32, 20)], style))?;
+        }
+        area.draw(&Text::new(label, (x + 40, 10), (FONT, 20)))?;
+    }
     Ok(())
 }
 
@@ -211,13 +223,17 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
         let root = BitMapBackend::new(tmp, (1600, 620)).into_drawing_area();
         root.fill(&WHITE)?;
         let (top, body) = root.split_vertically(40);
+        let spread = if seeds > 1 {
+            format!("mean over {seeds} seeds, band min–max")
+        } else {
+            "one seed".to_string()
+        };
         top.draw(&Text::new(
-            format!(
-                "{paper}, {task} stage: mean over {seeds} seed(s), band min–max; EMA s = 0.95 (Eq. 19)"
-            ),
+            format!("{paper}, {task} stage: {spread}; EMA s = 0.95 (Eq. 19)"),
             (16, 10),
             (FONT, 20),
         ))?;
+        legend_row(&top, &algorithms, 1120)?;
         let panels = body.split_evenly((1, 2));
         curve_panel(
             &panels[0],

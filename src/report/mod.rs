@@ -9,6 +9,7 @@
 pub mod data;
 pub mod figures;
 pub mod render;
+pub mod study;
 
 use std::path::{Path, PathBuf};
 
@@ -235,7 +236,10 @@ pub enum ClaimVerdict {
     /// The means are in the claimed order, but neighbouring intervals overlap.
     OrderOnly,
     NotReproduced,
+    /// A row has no result: its runs are missing.
     NotMeasured,
+    /// A row's metric is undefined: what it averages never happened (a mean over no episodes).
+    Undefined,
 }
 
 impl ClaimResult {
@@ -244,6 +248,9 @@ impl ClaimResult {
         let Some(values) = values else {
             return ClaimVerdict::NotMeasured;
         };
+        if values.iter().any(|v| v.estimate.mean.is_nan()) {
+            return ClaimVerdict::Undefined;
+        }
         let pairs: Vec<(&Value, &Value)> = values.windows(2).map(|w| (w[0], w[1])).collect();
         if !pairs.iter().all(|(a, b)| a.estimate.mean > b.estimate.mean) {
             return ClaimVerdict::NotReproduced;
@@ -260,6 +267,10 @@ impl ClaimResult {
 #[derive(Clone, Debug)]
 pub struct Report {
     pub profile: String,
+    /// The folder the profile's results are read from and the report is written to.
+    pub profile_dir: PathBuf,
+    /// The folder of the manifests.
+    pub experiments: PathBuf,
     pub items: Vec<ItemData>,
     pub tables: Vec<Table>,
     pub claims: Vec<ClaimResult>,
@@ -327,18 +338,21 @@ impl Report {
         }
         Ok(Self {
             profile: profile.to_string(),
+            profile_dir,
+            experiments: experiments.to_path_buf(),
             items,
             tables,
             claims,
         })
     }
 
-    /// The checked cells outside their band (or without a value), as lines naming the table,
-    /// the cell, the value and the band.
-    pub fn failures(&self) -> Vec<String> {
-        let mut out = Vec::new();
+    /// The checked cells against the profile's bands: those outside, those without a result
+    /// (counted apart: a missing result is never "outside"), and how many were checked.
+    pub fn gate(&self) -> Gate {
+        let mut gate = Gate::default();
         for t in &self.tables {
             let item = &self.items[t.item];
+            let mut missing_here = 0;
             for row in &t.rows {
                 for c in &row.cells {
                     let Some([lo, hi]) = c.band else { continue };
@@ -350,21 +364,50 @@ impl Report {
                         c.metric
                     );
                     match (c.verdict(), &c.ours) {
-                        (Verdict::Outside, Some(v)) => out.push(format!(
+                        (Verdict::Outside, Some(v)) => gate.outside.push(format!(
                             "{what} = {} is outside the {} band [{lo}, {hi}]",
                             v.estimate.mean, self.profile
                         )),
-                        (Verdict::Missing, _) => out.push(format!(
-                            "{what}: no result (runs missing: {}) for the {} band [{lo}, {hi}]",
-                            item.missing.join(", "),
-                            self.profile
-                        )),
-                        _ => {}
+                        (Verdict::Missing, _) => missing_here += 1,
+                        _ => gate.within += 1,
                     }
                 }
             }
+            if missing_here > 0 {
+                gate.missing.push(format!(
+                    "{} ({}): {missing_here} checked cells have no result; runs missing: {}",
+                    item.manifest.reproduces.paper,
+                    item.manifest_path.display(),
+                    if item.missing.is_empty() {
+                        "none (a derived result is missing)".to_string()
+                    } else {
+                        item.missing.join(", ")
+                    }
+                ));
+                gate.missing_cells += missing_here;
+            }
         }
-        out
+        gate
+    }
+}
+
+/// What `repro check` decides: it passes only when at least one cell was checked, none is
+/// outside its band and none lacks its result.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Gate {
+    /// Cells within their band.
+    pub within: usize,
+    /// One line per cell outside its band, naming the table, the cell, the value and the band.
+    pub outside: Vec<String>,
+    /// One line per table with checked cells that have no result, naming the missing runs.
+    pub missing: Vec<String>,
+    /// How many checked cells have no result.
+    pub missing_cells: usize,
+}
+
+impl Gate {
+    pub fn passed(&self) -> bool {
+        self.within > 0 && self.outside.is_empty() && self.missing.is_empty()
     }
 }
 
@@ -565,6 +608,11 @@ mod tests {
         assert_eq!(tie.verdict(), ClaimVerdict::NotReproduced);
         let missing = claim(vec![Some(value(1.0, 0.5, 1.5)), None]);
         assert_eq!(missing.verdict(), ClaimVerdict::NotMeasured);
+        let never = claim(vec![
+            Some(value(f64::NAN, 0.0, 0.0)),
+            Some(value(1.0, 0.5, 1.5)),
+        ]);
+        assert_eq!(never.verdict(), ClaimVerdict::Undefined);
     }
 
     #[test]

@@ -122,6 +122,9 @@ fn claim_word(v: ClaimVerdict) -> &'static str {
         ClaimVerdict::OrderOnly => "**order only** (means in order, intervals overlap)",
         ClaimVerdict::NotReproduced => "**not reproduced**",
         ClaimVerdict::NotMeasured => "not measured (runs missing)",
+        ClaimVerdict::Undefined => {
+            "not measured (undefined: a row's metric never happened in any episode)"
+        }
     }
 }
 
@@ -149,9 +152,10 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         .file_stem()
         .unwrap_or_default()
         .to_string_lossy();
+    let manifest_link = crate::io::relative_path(&report.profile_dir, &item.manifest_path);
     let _ = writeln!(
         out,
-        "\n## {} (§{}): {}\n\nManifest [`experiments/{stem}.yaml`](../../experiments/{stem}.yaml); \
+        "\n## {} (§{}): {}\n\nManifest [`experiments/{stem}.yaml`]({manifest_link}); \
          values as CSV in [`tables/{stem}.csv`](tables/{stem}.csv), per seed in \
          [`tables/{stem}.seeds.csv`](tables/{stem}.seeds.csv).\n",
         m.reproduces.paper, m.reproduces.section, m.reproduces.what
@@ -257,22 +261,28 @@ pub fn markdown(report: &Report, figures: &[String]) -> String {
     let measured = report
         .claims
         .iter()
-        .filter(|c| c.verdict() != ClaimVerdict::NotMeasured)
+        .filter(|c| {
+            !matches!(
+                c.verdict(),
+                ClaimVerdict::NotMeasured | ClaimVerdict::Undefined
+            )
+        })
         .count();
     let _ = writeln!(
         out,
         "# Reproduction report: profile `{p}`\n\n\
          Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
-         from `results/{p}/` (it never trains); `repro check --profile {p}` gates on the bands \
+         from `{source}/` (it never trains); `repro check --profile {p}` gates on the bands \
          below.\n\n\
          - Cells checked against the `{p}` band: **{within} of {checked} within**.\n\
          - Cells within the paper's band (does the reproduction agree with the paper?): \
          **{agree} of {compared}**.\n\
          - The paper's qualitative claims holding on our runs (at least in order): \
-         **{claims_ok} of {measured}** decided ({} not measured: runs missing).",
+         **{claims_ok} of {measured}** decided ({} not measured: runs missing or a metric undefined).",
         report.claims.len() - measured,
-        p = report.profile
+        p = report.profile,
+        source = report.profile_dir.display(),
     );
     if let Some(why) = report
         .items
@@ -325,7 +335,8 @@ pub fn markdown(report: &Report, figures: &[String]) -> String {
         out,
         "## The paper's faults, and the choices made\n\n\
          Where the paper is silent, `SPEC.md` (beside the project) fixes the constant; the \
-         project's own choices are in [`docs/CHOICES.md`](../../docs/CHOICES.md).\n"
+         project's own choices are in [`docs/CHOICES.md`]({choices}).\n",
+        choices = crate::io::relative_path(&report.profile_dir, &docs_choices(report)),
     );
     for item in &report.items {
         for f in &item.manifest.faults {
@@ -389,8 +400,17 @@ fn provenance(report: &Report, out: &mut String) {
     }
 }
 
+/// `docs/CHOICES.md` of the project whose manifests the report read.
+fn docs_choices(report: &Report) -> std::path::PathBuf {
+    let experiments = std::path::absolute(&report.experiments).unwrap_or_default();
+    experiments
+        .parent()
+        .unwrap_or(Path::new("/"))
+        .join("docs/CHOICES.md")
+}
+
 /// The CSV of a table (one line per cell) and of its per-seed values.
-pub fn table_csv(report: &Report, t: &Table) -> PolarsResult<(String, String)> {
+pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
     let (mut row, mut metric, mut scripted) = (vec![], vec![], vec![]);
     let (mut paper, mut mean, mut low, mut high) = (vec![], vec![], vec![], vec![]);
     let (mut interval, mut count, mut of) = (vec![], vec![], vec![]);
@@ -427,13 +447,14 @@ pub fn table_csv(report: &Report, t: &Table) -> PolarsResult<(String, String)> {
             }
         }
     }
-    let band = format!("band_{}", report.profile);
+    // The profile's band under a fixed name (the profile is the report's), so that the paper
+    // profile's band and the paper's band never share a column name.
     let mut cells = df!(
         "row" => row, "metric" => metric, "scripted" => scripted, "paper" => paper,
         "mean" => mean, "low" => low, "high" => high, "interval" => interval,
         "count" => count, "episodes" => of,
-        format!("{band}_low") => band_low, format!("{band}_high") => band_high,
-        "verdict" => verdict, "band_paper_low" => pb_low, "band_paper_high" => pb_high,
+        "profile_band_low" => band_low, "profile_band_high" => band_high,
+        "verdict" => verdict, "paper_band_low" => pb_low, "paper_band_high" => pb_high,
         "agreement_with_paper" => agreement,
     )?;
     let mut seeds = df!(
@@ -473,7 +494,7 @@ pub fn write(
             .unwrap_or_default()
             .to_string_lossy()
             .into_owned();
-        let (cells, seeds) = table_csv(report, t).map_err(|e| super::data::DataError {
+        let (cells, seeds) = table_csv(t).map_err(|e| super::data::DataError {
             file: profile_dir.join("tables"),
             message: e.to_string(),
         })?;

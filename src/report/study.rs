@@ -1,0 +1,212 @@
+//! The learning study's figure (`scripts/learning_study.sh`, docs/LEARNING.md): per variant, the
+//! evaluation metrics of its snapshots against env steps. Read from the study's CSV, one row per
+//! (variant, snapshot); drawn with plotters like the paper's figures.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use plotters::prelude::*;
+use polars::prelude::*;
+
+use super::data::DataError;
+use super::figures::{atomic_draw, FONT};
+
+/// One variant's points: env steps and the value of each panel's metric there.
+type Series = BTreeMap<String, Vec<(f64, [f64; 3])>>;
+
+/// The panels of a task: (CSV column, title).
+fn panels(task: &str) -> [(&'static str, &'static str); 3] {
+    if task == "search" {
+        [
+            ("coverage", "coverage rate"),
+            ("collision_rate", "collision rate"),
+            ("mean_return", "mean return"),
+        ]
+    } else {
+        [
+            (
+                "tracking_success",
+                "tracking success (last 50 steps within 20 m)",
+            ),
+            ("reached", "reached (within 20 m for 10 steps)"),
+            ("collision_rate", "collision rate"),
+        ]
+    }
+}
+
+fn read(csv: &Path, task: &str) -> Result<Series, DataError> {
+    let error = |e: PolarsError| DataError {
+        file: csv.to_path_buf(),
+        message: e.to_string(),
+    };
+    let df = CsvReadOptions::default()
+        .with_has_header(true)
+        .with_infer_schema_length(None)
+        .try_into_reader_with_file_path(Some(csv.to_path_buf()))
+        .and_then(|r| r.finish())
+        .map_err(error)?;
+    let text = |name: &str| -> Result<Vec<String>, DataError> {
+        let c = df.column(name).map_err(error)?;
+        let c = c.cast(&DataType::String).map_err(error)?;
+        let c = c.str().map_err(error)?;
+        Ok((0..c.len())
+            .map(|i| c.get(i).unwrap_or_default().to_string())
+            .collect())
+    };
+    let number = |name: &str| -> Result<Vec<f64>, DataError> {
+        let c = df.column(name).map_err(error)?;
+        let c = c.cast(&DataType::Float64).map_err(error)?;
+        let c = c.f64().map_err(error)?;
+        Ok((0..c.len()).map(|i| c.get(i).unwrap_or(f64::NAN)).collect())
+    };
+    let (variants, tasks, steps) = (text("variant")?, text("task")?, number("steps")?);
+    let [a, b, c] = panels(task).map(|(column, _)| number(column));
+    let (a, b, c) = (a?, b?, c?);
+    let mut series = Series::new();
+    for i in 0..variants.len() {
+        if tasks[i] == task {
+            series
+                .entry(variants[i].clone())
+                .or_default()
+                .push((steps[i], [a[i], b[i], c[i]]));
+        }
+    }
+    for points in series.values_mut() {
+        points.sort_by(|p, q| p.0.total_cmp(&q.0));
+    }
+    Ok(series)
+}
+
+/// A colour per variant, Okabe–Ito first, then darker greys.
+fn colour(i: usize) -> RGBColor {
+    const PALETTE: [RGBColor; 8] = [
+        RGBColor(0, 114, 178),
+        RGBColor(230, 159, 0),
+        RGBColor(0, 158, 115),
+        RGBColor(204, 121, 167),
+        RGBColor(86, 180, 233),
+        RGBColor(213, 94, 0),
+        RGBColor(240, 228, 66),
+        RGBColor(0, 0, 0),
+    ];
+    PALETTE
+        .get(i)
+        .copied()
+        .unwrap_or(RGBColor((i * 37 % 160) as u8, (i * 61 % 160) as u8, 90))
+}
+
+/// Draws the variants of `task` in `csv` into `out` (PNG): one panel per metric against env
+/// steps, one line per variant. Returns how many variants it drew.
+pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataError> {
+    let series = read(csv, task)?;
+    if series.is_empty() {
+        return Err(DataError {
+            file: csv.to_path_buf(),
+            message: format!("no rows of task {task}"),
+        });
+    }
+    let max_step = series
+        .values()
+        .flat_map(|p| p.iter().map(|q| q.0))
+        .fold(1.0, f64::max);
+    atomic_draw(out, |tmp| {
+        let root = BitMapBackend::new(tmp, (1800, 640)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (top, body) = root.split_vertically(40);
+        top.draw(&Text::new(
+            format!(
+                "Learning study, {task}: each snapshot evaluated on the same 1,000 episodes \
+                 (evaluation seed 0)"
+            ),
+            (16, 10),
+            (FONT, 20),
+        ))?;
+        let (plots, legend) = body.split_vertically(520);
+        let areas = plots.split_evenly((1, 3));
+        for (k, (area, (column, title))) in areas.iter().zip(panels(task)).enumerate() {
+            let rate = column != "mean_return";
+            let values = series.values().flat_map(|p| p.iter().map(|q| q.1[k]));
+            let (lo, hi) = values
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                });
+            let (lo, hi) = if rate {
+                (0.0, 100.0)
+            } else if lo.is_finite() {
+                (
+                    lo - 0.05 * (hi - lo).max(1.0),
+                    hi + 0.05 * (hi - lo).max(1.0),
+                )
+            } else {
+                (0.0, 1.0)
+            };
+            let mut chart = ChartBuilder::on(area)
+                .caption(title, (FONT, 20))
+                .margin(12)
+                .x_label_area_size(44)
+                .y_label_area_size(64)
+                .build_cartesian_2d(0.0..max_step / 1e3, lo..hi)?;
+            chart
+                .configure_mesh()
+                .x_desc("env steps (k)")
+                .y_desc(if rate { "% of episodes" } else { "return" })
+                .label_style((FONT, 15))
+                .axis_desc_style((FONT, 16))
+                .light_line_style(RGBColor(235, 235, 235))
+                .draw()?;
+            for (i, points) in series.values().enumerate() {
+                let scale = if rate { 100.0 } else { 1.0 };
+                let line: Vec<(f64, f64)> = points
+                    .iter()
+                    .filter(|p| p.1[k].is_finite())
+                    .map(|p| (p.0 / 1e3, p.1[k] * scale))
+                    .collect();
+                let style = colour(i).stroke_width(3);
+                chart.draw_series(LineSeries::new(line.clone(), style))?;
+                chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, colour(i).filled())))?;
+            }
+        }
+        // The legend: one entry per variant, in rows under the panels.
+        for (i, name) in series.keys().enumerate() {
+            let (col, row) = ((i % 4) as i32, (i / 4) as i32);
+            let (x, y) = (24 + col * 440, 10 + row * 24);
+            legend.draw(&PathElement::new(
+                vec![(x, y + 9), (x + 32, y + 9)],
+                colour(i).stroke_width(4),
+            ))?;
+            legend.draw(&Text::new(name.clone(), (x + 40, y), (FONT, 17)))?;
+        }
+        root.present()?;
+        Ok(())
+    })?;
+    Ok(series.len())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn draws_each_variant_of_a_task() {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("study.csv");
+        std::fs::write(
+            &csv,
+            "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return,wall_s\n\
+             a,tracking,td3,64-64,0,,100,0.2,0.0,0.1,0.9,0.4,-10.5,60\n\
+             a,tracking,td3,64-64,0,,200,0.1,0.3,0.6,0.9,0.4,50.0,60\n\
+             b,tracking,td3,64-64,0,--proximity-unit_200,100,0.3,0.1,0.2,0.9,0.4,20.0,60\n\
+             c,search,ddpg3c,64-64,0,,100,0.1,,,,0.7,300.0,60\n",
+        )
+        .unwrap();
+        let out = dir.path().join("tracking.png");
+        assert_eq!(study_curves(&csv, "tracking", &out).unwrap(), 2);
+        assert!(std::fs::metadata(&out).unwrap().len() > 1000);
+        assert_eq!(
+            study_curves(&csv, "search", &dir.path().join("s.png")).unwrap(),
+            1
+        );
+        assert!(study_curves(&csv, "single_stage", &dir.path().join("x.png")).is_err());
+    }
+}
