@@ -22,6 +22,7 @@ csv=$out/study.csv
 [ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return,wall_s" > "$csv"
 
 one() {
+  set -euo pipefail
   local name=$1 task=$2 algorithm=$3 hidden=$4 seed=$5 steps=$6
   shift 6
   local flags="$*" dir="$out/$name"

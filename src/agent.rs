@@ -128,11 +128,18 @@ impl Algorithm {
     }
 }
 
+/// The widest hidden layer a run may ask for: 4096² weights are 64 MiB of f32, and every
+/// network is held four times (parameters, target, two Adam moments). A wider request is an
+/// error before anything is allocated.
+pub const MAX_WIDTH: usize = 4096;
+/// The deepest network a run may ask for.
+pub const MAX_DEPTH: usize = 16;
+
 impl AgentConfig {
     /// Checks the combination; the error names the field.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        if self.critics == 0 {
-            return Err(("critics", "must be at least 1".into()));
+        if self.critics == 0 || self.critics > 16 {
+            return Err(("critics", format!("must be 1 to 16, got {}", self.critics)));
         }
         match self.reduce {
             Reduce::Single if self.critics != 1 => {
@@ -169,6 +176,23 @@ impl AgentConfig {
                 "hidden",
                 "needs at least one layer, each wider than 0".into(),
             ));
+        }
+        if self.hidden.len() > MAX_DEPTH {
+            return Err((
+                "hidden",
+                format!("{} layers; at most {MAX_DEPTH}", self.hidden.len()),
+            ));
+        }
+        if let Some(&w) = self.hidden.iter().find(|&&w| w > MAX_WIDTH) {
+            return Err((
+                "hidden",
+                format!("a layer of {w} is wider than the {MAX_WIDTH} this project allows"),
+            ));
+        }
+        for (field, lr) in [("lr_actor", self.lr_actor), ("lr_critic", self.lr_critic)] {
+            if !(lr.is_finite() && lr > 0.0) {
+                return Err((field, format!("must be a finite number > 0, got {lr}")));
+            }
         }
         Ok(())
     }

@@ -101,11 +101,39 @@ pub struct EvalSpec {
     pub batch: usize,
 }
 
+/// The most episodes one evaluation may run (the paper's largest count is 20,000).
+pub const MAX_EPISODES: u64 = 10_000_000;
+
+/// Why an evaluation gives no metrics.
+#[derive(Debug, thiserror::Error)]
+pub enum EvalError {
+    #[error(transparent)]
+    Spawn(#[from] SpawnError),
+    /// A thrust that is not a finite number: a non-finite weight or input, never a metric.
+    #[error(
+        "the policy's thrust in episode {episode} is not finite ({thrust:?}): \
+         a non-finite weight or observation"
+    )]
+    NonFinite { episode: u64, thrust: [f64; 2] },
+    #[error("{0} episodes: must be 1 to {MAX_EPISODES}")]
+    Episodes(u64),
+}
+
+/// Whether `episodes` is a count an evaluation can run.
+pub fn check_episodes(episodes: u64) -> Result<(), EvalError> {
+    if (1..=MAX_EPISODES).contains(&episodes) {
+        Ok(())
+    } else {
+        Err(EvalError::Episodes(episodes))
+    }
+}
+
 /// Runs `spec.episodes` episodes; `make_policy` builds one policy per thread.
 pub fn evaluate(
     spec: &EvalSpec,
     make_policy: &(dyn Fn() -> Box<dyn Policy> + Sync),
-) -> Result<Vec<EpisodeRecord>, SpawnError> {
+) -> Result<Vec<EpisodeRecord>, EvalError> {
+    check_episodes(spec.episodes)?;
     let threads = spec.threads.max(1) as u64;
     let per = spec.episodes.div_ceil(threads);
     let ranges: Vec<_> = (0..threads)
@@ -142,7 +170,7 @@ fn run_range(
     spec: &EvalSpec,
     range: std::ops::Range<u64>,
     policy: &mut dyn Policy,
-) -> Result<Vec<EpisodeRecord>, SpawnError> {
+) -> Result<Vec<EpisodeRecord>, EvalError> {
     let slots = spec.batch.clamp(1, (range.end - range.start) as usize);
     let first = range.start;
     let mut venv = VecEnv::new(
@@ -160,6 +188,18 @@ fn run_range(
     while !venv.finished() {
         venv.observe(&mut obs);
         policy.act(venv.contexts(), &obs, &mut thrust);
+        let bad = venv
+            .contexts()
+            .iter()
+            .zip(&thrust)
+            .find(|(c, t)| c.episode.is_some() && !(t[0].is_finite() && t[1].is_finite()));
+        if let Some((c, t)) = bad {
+            let episode = c.episode.unwrap_or(first);
+            return Err(EvalError::NonFinite {
+                episode,
+                thrust: *t,
+            });
+        }
         venv.step(&thrust, |episode, out, _| {
             let slot = &mut tallies[(episode - first) as usize];
             let tally = slot.get_or_insert_with(|| Tally::new(episode));

@@ -66,8 +66,8 @@ enum Command {
         steps: u64,
         #[arg(long, default_value_t = 256)]
         batch: usize,
-        /// Hidden widths of actor and critics, comma-separated (Table 2: 400,300).
-        #[arg(long, default_value = "400,300", value_delimiter = ',')]
+        /// Hidden widths of actor and critics, comma-separated (Table 2: 400,300); given once.
+        #[arg(long, default_value = "400,300", value_delimiter = ',', action = clap::ArgAction::Set)]
         hidden: Vec<usize>,
         /// Env steps of uniform random actions before learning starts.
         #[arg(long, default_value_t = 10_000)]
@@ -102,6 +102,10 @@ enum Command {
         /// Override σ of the exploration noise (SPEC §4: 0.1).
         #[arg(long)]
         exploration_sigma: Option<f32>,
+        /// Store rewards in the replay times this factor, so the critics learn Q in scaled
+        /// units (SPEC: 1).
+        #[arg(long)]
+        reward_scale: Option<f32>,
         #[command(flatten)]
         world: WorldArgs,
     },
@@ -237,6 +241,27 @@ impl WorldArgs {
     }
 }
 
+/// The `repro train` flag that sets a spec field, for errors (`target_spawn_within` is
+/// `--target-within`); a field without a flag is named as a field.
+fn flag_of(field: &str) -> String {
+    match field {
+        "target_spawn_within" => "--target-within".to_string(),
+        "steps"
+        | "batch"
+        | "hidden"
+        | "warmup"
+        | "replay_capacity"
+        | "gamma"
+        | "exploration_sigma"
+        | "dt"
+        | "proximity_unit"
+        | "target_offset_range" => {
+            format!("--{}", field.replace('_', "-"))
+        }
+        other => format!("spec field `{other}`"),
+    }
+}
+
 fn parse_task(s: &str) -> Result<Task, String> {
     Task::ALL
         .into_iter()
@@ -324,9 +349,6 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             world,
         } => {
             let cfg = world.config()?;
-            policy
-                .check_world(&cfg)
-                .map_err(|e| format!("--policy: {e}"))?;
             let (mut env, episode) = match scenario {
                 Some(path) => {
                     let s = Scenario::load(&path, &cfg)?;
@@ -342,7 +364,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                     (env, episode)
                 }
             };
+            policy
+                .check(env.task(), &cfg)
+                .map_err(|e| format!("--policy: {e}"))?;
             let rows = rollout(&mut env, episode, policy.build(&cfg, seed).as_mut());
+            if env.task() == Task::WholePeriod {
+                eprintln!("whole_period has no reward: the trace's reward column is 0 throughout");
+            }
             repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
                 .map_err(|e| format!("{}: {e}", trace.display()))?;
             let last = rows.last().expect("a trace has its start row");
@@ -380,6 +408,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             snapshots,
             gamma,
             exploration_sigma,
+            reward_scale,
             world,
         } => {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
@@ -388,10 +417,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             spec.replay_capacity = replay_capacity;
             spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
             spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
+            spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
             spec.env = world.config()?;
-            spec.agent
-                .validate()
-                .map_err(|(field, msg)| format!("--{field}: {msg}"))?;
+            spec.validate()
+                .map_err(|(field, msg)| format!("{}: {msg}", flag_of(&field)))?;
+            repro::eval::check_episodes(eval_episodes)
+                .map_err(|e| format!("--eval-episodes: {e}"))?;
             let opts = RunOptions {
                 threads,
                 checkpoint_every,
@@ -583,8 +614,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
         } => {
             let cfg = world.config()?;
             policy
-                .check_world(&cfg)
+                .check(task, &cfg)
                 .map_err(|e| format!("--policy: {e}"))?;
+            repro::eval::check_episodes(episodes).map_err(|e| format!("--episodes: {e}"))?;
             let spec = EvalSpec {
                 task,
                 cfg,

@@ -178,6 +178,8 @@ pub struct Training {
     pub warmup: Option<u64>,
     /// Replay capacity.
     pub replay_capacity: Option<usize>,
+    /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
+    pub reward_scale: Option<f32>,
 }
 
 /// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
@@ -393,31 +395,22 @@ impl Manifest {
                 .validate()
                 .map_err(|(f, m)| (format!("profiles.{p}.world.{f}"), m))?;
             for r in &runs {
-                let t = &r.train;
-                if t.steps == 0 || t.batch == 0 || t.steps <= t.warmup {
-                    return err(
-                        &format!("profiles.{p}.training"),
-                        format!(
-                            "steps ({}) must exceed warmup ({}) and batch ({}) must be positive",
-                            t.steps, t.warmup, t.batch
-                        ),
-                    );
-                }
-                if t.replay_capacity == 0 {
-                    return err(
-                        &format!("profiles.{p}.training.replay_capacity"),
-                        "must be positive".into(),
-                    );
-                }
-                t.agent
+                r.train
                     .validate()
                     .map_err(|(f, m)| (format!("profiles.{p}.training.{f}"), m))?;
-                if r.eval_episodes == 0 {
-                    return err(
-                        &format!("profiles.{p}.evaluation.episodes"),
-                        "must be positive".into(),
-                    );
-                }
+                crate::eval::check_episodes(r.eval_episodes)
+                    .map_err(|e| (format!("profiles.{p}.evaluation.episodes"), e.to_string()))?;
+            }
+            let mut names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
+            names.sort_unstable();
+            if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+                return err(
+                    &format!("profiles.{p}"),
+                    format!(
+                        "run {} is listed twice (a seed or an algorithm repeated)",
+                        w[0]
+                    ),
+                );
             }
         }
         if let Some(wp) = &self.whole_period {
@@ -493,12 +486,8 @@ impl Manifest {
             }
         }
         for (i, s) in self.scripted.iter().enumerate() {
-            if s.episodes == 0 {
-                return err(
-                    &format!("scripted[{i}].episodes"),
-                    "must be positive".into(),
-                );
-            }
+            crate::eval::check_episodes(s.episodes)
+                .map_err(|e| (format!("scripted[{i}].episodes"), e.to_string()))?;
         }
         Ok(())
     }
@@ -523,6 +512,7 @@ impl Manifest {
             hidden: o.hidden.clone().or_else(|| base.hidden.clone()),
             warmup: o.warmup.or(base.warmup),
             replay_capacity: o.replay_capacity.or(base.replay_capacity),
+            reward_scale: o.reward_scale.or(base.reward_scale),
         };
         let training = pick(&overlay.training, &self.training);
         let episodes = overlay
@@ -552,6 +542,7 @@ impl Manifest {
                 }
                 train.warmup = training.warmup.unwrap_or(train.warmup);
                 train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
+                train.reward_scale = training.reward_scale.unwrap_or(train.reward_scale);
                 runs.push(RunSpec::new(train, episodes, eval_seed));
             }
         }
@@ -589,6 +580,9 @@ impl RunSpec {
         }
         if let Some(r) = t.env.target_offset_range {
             world += &format!(" --target-offset-range {r}");
+        }
+        if t.reward_scale != 1.0 {
+            world += &format!(" --reward-scale {}", t.reward_scale);
         }
         format!(
             "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",

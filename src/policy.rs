@@ -279,12 +279,23 @@ impl PolicySpec {
     }
 
     /// A fresh instance; `seed` drives the random policy.
-    /// Whether the policy reads the observations of world `cfg` as it was trained to.
-    pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
-        match self {
-            Self::Actor(a) => a.check_world(cfg),
-            _ => Ok(()),
+    /// Whether the policy can act on `task` in world `cfg`: an actor on the task it was trained
+    /// on (or on the whole period, which reads both stages' states), reading its observations
+    /// as it was trained to.
+    pub fn check(&self, task: crate::env::Task, cfg: &EnvConfig) -> Result<(), String> {
+        let Self::Actor(a) = self else {
+            return Ok(());
+        };
+        let trained = a.info.task;
+        if task != trained && task != crate::env::Task::WholePeriod {
+            return Err(format!(
+                "the actor was trained on {}; evaluate it on {} or whole_period, not {}",
+                trained.name(),
+                trained.name(),
+                task.name()
+            ));
         }
+        a.check_world(cfg)
     }
 
     pub fn build(&self, cfg: &EnvConfig, seed: u64) -> Box<dyn Policy> {

@@ -27,6 +27,8 @@ pub enum RunError {
     Threads { threads: usize, message: String },
     #[error(transparent)]
     Spawn(#[from] SpawnError),
+    #[error(transparent)]
+    Eval(#[from] crate::eval::EvalError),
 }
 
 fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {

@@ -38,6 +38,12 @@ pub struct TrainSpec {
     pub warmup: u64,
     /// σ of the Gaussian exploration noise on the tanh scale.
     pub exploration_sigma: f32,
+    /// The factor rewards are stored in the replay with, so the critics learn Q in scaled units
+    /// (1: SPEC; a departure, docs/CHOICES.md). Episode returns and the logged target Q stay in
+    /// the env's units. Left out of a spec's YAML at 1, so that runs made before the field
+    /// existed keep their names.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub reward_scale: f32,
     pub replay_capacity: usize,
     pub seed: u64,
 }
@@ -55,9 +61,105 @@ impl TrainSpec {
             batch,
             warmup: 10_000,
             exploration_sigma: 0.1,
+            reward_scale: 1.0,
             replay_capacity: 1_000_000,
             seed,
         }
+    }
+}
+
+fn one() -> f32 {
+    1.0
+}
+
+fn is_one(x: &f32) -> bool {
+    *x == 1.0
+}
+
+/// The largest mini-batch a run may ask for.
+pub const MAX_BATCH: usize = 65_536;
+/// The most memory the replay buffer may take, bytes (the machines have 24 GiB).
+pub const MAX_REPLAY_BYTES: usize = 8 << 30;
+/// The smallest `target_spawn_within`, m: a smaller disc around the UAV is too rare a draw in
+/// the arena for the spawner's rejection sampling.
+pub const MIN_TARGET_SPAWN_WITHIN: f64 = 20.0;
+
+impl TrainSpec {
+    /// Whether the spec describes a run that can be made and that updates its networks; the
+    /// error names the field. `repro train` and manifests both call it, so they accept the same
+    /// specs.
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        self.agent.validate().map_err(|(f, m)| (f.to_string(), m))?;
+        self.env.validate().map_err(|(f, m)| (f.to_string(), m))?;
+        if self.steps == 0 {
+            return err("steps", "must be positive".into());
+        }
+        if self.warmup >= self.steps {
+            return err(
+                "warmup",
+                format!(
+                    "{} warm-up steps leave none of the {} to learn in",
+                    self.warmup, self.steps
+                ),
+            );
+        }
+        if self.batch == 0 || self.batch > MAX_BATCH {
+            return err(
+                "batch",
+                format!("must be 1 to {MAX_BATCH}, got {}", self.batch),
+            );
+        }
+        if self.replay_capacity == 0 {
+            return err("replay_capacity", "must be positive".into());
+        }
+        let filled = self.replay_capacity.min(self.steps as usize);
+        if self.batch as u64 > self.steps || self.batch > self.replay_capacity {
+            return err(
+                "batch",
+                format!(
+                    "a batch of {} never fits a replay of {filled} transitions: no update would run",
+                    self.batch
+                ),
+            );
+        }
+        let row = 4 * (2 * self.task.obs_dim() + 5);
+        if filled.saturating_mul(row) > MAX_REPLAY_BYTES {
+            return err(
+                "replay_capacity",
+                format!(
+                    "{filled} transitions take {} GiB; at most {} GiB",
+                    filled.saturating_mul(row) >> 30,
+                    MAX_REPLAY_BYTES >> 30
+                ),
+            );
+        }
+        let sigma = self.exploration_sigma;
+        if !(sigma.is_finite() && sigma >= 0.0) {
+            return err(
+                "exploration_sigma",
+                format!("must be a finite number >= 0, got {sigma}"),
+            );
+        }
+        let scale = self.reward_scale;
+        if !(scale.is_finite() && scale > 0.0) {
+            return err(
+                "reward_scale",
+                format!("must be a finite number > 0, got {scale}"),
+            );
+        }
+        if self.max_steps == 0 {
+            return err("max_steps", "must be positive".into());
+        }
+        if let Some(r) = self.env.target_spawn_within {
+            if r < MIN_TARGET_SPAWN_WITHIN {
+                return err(
+                    "target_spawn_within",
+                    format!("{r} m is too close to draw; at least {MIN_TARGET_SPAWN_WITHIN} m"),
+                );
+            }
+        }
+        Ok(())
     }
 }
 
@@ -194,7 +296,7 @@ impl Trainer {
         self.replay.push(Transition {
             obs: &self.obs,
             action,
-            reward: out.reward as f32,
+            reward: (out.reward * f64::from(spec.reward_scale)) as f32,
             next_obs: &next,
             terminated: out.terminated,
             truncated: out.truncated,
@@ -204,7 +306,8 @@ impl Trainer {
         if self.step > spec.warmup && self.replay.len >= spec.batch {
             let batch = self.replay.sample(spec.batch, &mut self.sample);
             let stats = self.agent.update(&batch, &mut self.noise);
-            self.q_sum += f64::from(stats.y_mean);
+            // The target Q in the env's reward units (the critics learn it scaled).
+            self.q_sum += f64::from(stats.y_mean) / f64::from(self.spec.reward_scale);
             self.q_count += 1;
             if self.q_count == Q_BLOCK {
                 self.close_q_block();
