@@ -67,6 +67,7 @@ fn main() {
         task: Task::Tracking,
         obs_dim: Task::Tracking.obs_dim(),
         hidden,
+        target_offset_range: None,
     };
     let thrust_max = EnvConfig::default().thrust_max;
     report(

@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # The learning study of issue 12: which reading of Eq. 17's distance, which budget and which
 # settings make the agents learn tracking and search on this machine. Each variant is one
-# `repro train` with snapshots; every snapshot (and the final actor) is evaluated on the same
-# 1,000 episodes (evaluation seed 0) and becomes one row of work/study/study.csv. Variants run
-# two at a time, one thread each; a stopped study resumes every run from its checkpoint and
-# skips the rows already measured.
+# `repro train` with nine snapshots; every snapshot and the final actor are evaluated on the same
+# 1,000 episodes (evaluation seed 0) and become rows of work/study/study.csv. Two workers, one
+# thread each, take the variants in file order; each reads the file afresh when it is free, so
+# variants may be added or reordered while the study runs. A stopped study resumes every run
+# from its checkpoint and skips the rows already measured.
 #
 #   scripts/learning_study.sh [VARIANTS_FILE]
 #
 # VARIANTS_FILE (default scripts/learning_study.variants) has one variant a line:
 #   name task algorithm hidden seed steps [extra repro-train flags …]
-# `repro plot-study work/study/study.csv docs/learning-study.png` draws the curves.
+# Then `repro plot-study work/study/study.csv --task tracking --out docs/learning-tracking.png`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 variants=${1:-scripts/learning_study.variants}
@@ -20,9 +21,10 @@ out=work/study
 mkdir -p "$out"
 csv=$out/study.csv
 [ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return,wall_s" > "$csv"
+# Claims of an earlier, stopped study: their runs resume.
+rm -rf "$out"/*.claim
 
 one() {
-  set -euo pipefail
   local name=$1 task=$2 algorithm=$3 hidden=$4 seed=$5 steps=$6
   shift 6
   local flags="$*" dir="$out/$name"
@@ -34,15 +36,16 @@ one() {
     --hidden "$hidden" --seed "$seed" --threads 1 --out "$dir" --eval-episodes 1000 \
     --snapshots "$(IFS=,; echo "${snaps[*]}")" $flags > "$dir.log" 2>&1
   local wall=$(( SECONDS - started ))
-  local world_flags
-  world_flags=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
+  # The evaluation world: the world flags of the training command.
+  local world
+  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
   for at in "${snaps[@]}" "$steps"; do
     local actor="$dir/actor-$at.safetensors"
     [ "$at" = "$steps" ] && actor="$dir/actor.safetensors"
     grep -q "^$name,.*,$at," "$csv" && continue
     # shellcheck disable=SC2086
     "$bin" evaluate --task "$task" --policy "$actor" --episodes 1000 --seed 0 --threads 1 \
-      --out "$dir/eval-$at.yaml" $world_flags > /dev/null
+      --out "$dir/eval-$at.yaml" $world > /dev/null
     python3 - "$dir/eval-$at.yaml" "$name,$task,$algorithm,${hidden/,/-},$seed,${flags// /_},$at" "$wall" >> "$csv" <<'PY'
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
@@ -51,10 +54,25 @@ print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate(
                 rate("found"), f"{m['coverage']:.4f}", f"{m['mean_return']:.2f}", sys.argv[3]]))
 PY
   done
+  touch "$dir.done"
   echo "done: $name (${wall} s)"
 }
-export -f one
-export bin out csv
 
-grep -v '^\s*\(#\|$\)' "$variants" | xargs -P 2 -L 1 bash -c 'one "$@"' _
+worker() {
+  while true; do
+    local line="" name
+    while read -r candidate; do
+      name=${candidate%% *}
+      [ -e "$out/$name.done" ] && continue
+      mkdir "$out/$name.claim" 2> /dev/null || continue
+      line=$candidate
+      break
+    done < <(grep -v '^\s*\(#\|$\)' "$variants")
+    [ -n "$line" ] || return 0
+    # shellcheck disable=SC2086 # a variant line is words
+    one $line
+  done
+}
+
+worker & worker & wait
 column -s, -t < "$csv"

@@ -135,6 +135,23 @@ pub const MAX_WIDTH: usize = 4096;
 /// The deepest network a run may ask for.
 pub const MAX_DEPTH: usize = 16;
 
+/// Whether hidden widths describe a network this project builds: 1 to `MAX_DEPTH` layers, each
+/// 1 to `MAX_WIDTH` wide (checked before anything is allocated).
+pub fn check_hidden(hidden: &[usize]) -> Result<(), String> {
+    if hidden.is_empty() || hidden.contains(&0) {
+        return Err("needs at least one layer, each wider than 0".into());
+    }
+    if hidden.len() > MAX_DEPTH {
+        return Err(format!("{} layers; at most {MAX_DEPTH}", hidden.len()));
+    }
+    if let Some(&w) = hidden.iter().find(|&&w| w > MAX_WIDTH) {
+        return Err(format!(
+            "a layer of {w} is wider than the {MAX_WIDTH} this project allows"
+        ));
+    }
+    Ok(())
+}
+
 impl AgentConfig {
     /// Checks the combination; the error names the field.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
@@ -171,24 +188,7 @@ impl AgentConfig {
         if !(self.tau > 0.0 && self.tau <= 1.0) {
             return Err(("tau", format!("must be in (0, 1], got {}", self.tau)));
         }
-        if self.hidden.is_empty() || self.hidden.contains(&0) {
-            return Err((
-                "hidden",
-                "needs at least one layer, each wider than 0".into(),
-            ));
-        }
-        if self.hidden.len() > MAX_DEPTH {
-            return Err((
-                "hidden",
-                format!("{} layers; at most {MAX_DEPTH}", self.hidden.len()),
-            ));
-        }
-        if let Some(&w) = self.hidden.iter().find(|&&w| w > MAX_WIDTH) {
-            return Err((
-                "hidden",
-                format!("a layer of {w} is wider than the {MAX_WIDTH} this project allows"),
-            ));
-        }
+        check_hidden(&self.hidden).map_err(|m| ("hidden", m))?;
         for (field, lr) in [("lr_actor", self.lr_actor), ("lr_critic", self.lr_critic)] {
             if !(lr.is_finite() && lr > 0.0) {
                 return Err((field, format!("must be a finite number > 0, got {lr}")));

@@ -42,6 +42,75 @@ pub fn error_chain(e: &dyn std::error::Error) -> String {
     text
 }
 
+/// A fresh folder under the system's temporary directory, removed with everything in it when
+/// the value is dropped: scratch space for tests (the `tempfile` crate's `tempdir`, without the
+/// features it switches on in shared dependencies, which made `cargo test` rebuild polars).
+pub struct TempDir {
+    path: std::path::PathBuf,
+}
+
+impl TempDir {
+    pub fn new() -> Self {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static NEXT: AtomicU64 = AtomicU64::new(0);
+        loop {
+            let n = NEXT.fetch_add(1, Ordering::Relaxed);
+            let path = std::env::temp_dir().join(format!("repro-{}-{n}", std::process::id()));
+            match std::fs::create_dir(&path) {
+                Ok(()) => return Self { path },
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => panic!("cannot create {}: {e}", path.display()),
+            }
+        }
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Default for TempDir {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.path);
+    }
+}
+
+/// The largest YAML text the project reads (manifests, scenarios, file metadata), bytes.
+pub const MAX_YAML_BYTES: usize = 1 << 20;
+/// The deepest nesting of `[` and `{` a YAML text may have.
+pub const MAX_YAML_DEPTH: usize = 64;
+
+/// Refuses a YAML text too large or too deeply nested to be parsed quickly, before parsing
+/// (a parser's cost can grow with the square of the depth).
+pub fn check_yaml_size(text: &str) -> Result<(), String> {
+    if text.len() > MAX_YAML_BYTES {
+        return Err(format!(
+            "{} bytes of YAML; at most {MAX_YAML_BYTES}",
+            text.len()
+        ));
+    }
+    let mut depth = 0usize;
+    for b in text.bytes() {
+        match b {
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_YAML_DEPTH {
+                    return Err(format!("YAML nested deeper than {MAX_YAML_DEPTH} levels"));
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// The path of `to` relative to the directory `from`, with `/` separators (for a Markdown
 /// link). Both are made absolute, resolving links through their longest existing ancestor, so
 /// either may not exist yet.
@@ -86,6 +155,45 @@ fn resolved(path: &Path) -> std::path::PathBuf {
     }
 }
 
+/// Whether files can be written in `dir` (created if missing): a probe file is written and
+/// removed, so that work whose results could not be saved is refused before it starts.
+pub fn check_writable(dir: &Path) -> std::io::Result<()> {
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
+    std::fs::create_dir_all(dir)?;
+    let probe = dir.join(format!(".write-probe.{}.tmp", std::process::id()));
+    std::fs::write(&probe, b"")?;
+    std::fs::remove_file(&probe)
+}
+
+/// Removes the temporary files `write_atomic` left in `dir` when its writer was killed: those
+/// named `.NAME.PID.tmp` whose process no longer runs. Where processes cannot be looked up
+/// (no `/proc`), nothing is removed.
+pub fn remove_stale_temps(dir: &Path) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(listing) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in listing.filter_map(|e| e.ok()) {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else {
+            continue;
+        };
+        let Some(pid) = stem.rsplit('.').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        let alive = pid == std::process::id() || Path::new(&format!("/proc/{pid}")).exists();
+        if !alive {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
 /// Writes `value` as YAML to `path`, atomically.
 pub fn write_yaml<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Result<()> {
     let text = serde_yaml::to_string(value).map_err(std::io::Error::other)?;
@@ -98,7 +206,7 @@ mod tests {
 
     #[test]
     fn relative_paths_between_folders() {
-        let root = tempfile::tempdir().unwrap();
+        let root = crate::io::TempDir::new();
         let r = root.path();
         std::fs::create_dir_all(r.join("experiments")).unwrap();
         for (from, to, want) in [

@@ -122,6 +122,13 @@ enum Command {
         /// Runs made side by side, one thread each (results do not depend on it).
         #[arg(long, default_value_t = 2)]
         jobs: usize,
+        /// Make again a finished run whose artifacts no longer match the lock (without it,
+        /// such a run is an error naming the file).
+        #[arg(long)]
+        remake: bool,
+        /// Start without asking even when the estimate exceeds two hours.
+        #[arg(long)]
+        yes: bool,
     },
     /// Re-hash every artifact against the lock files under RESULTS; exit status 1 on any
     /// mismatch, missing or extra file.
@@ -229,14 +236,14 @@ struct WorldArgs {
 }
 
 impl WorldArgs {
-    fn config(&self) -> Result<EnvConfig, String> {
+    fn config(&self) -> Result<EnvConfig, Box<dyn Error>> {
         let mut cfg = EnvConfig::default();
         cfg.dt = self.dt.unwrap_or(cfg.dt);
         cfg.target_spawn_within = self.target_within;
         cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
         cfg.target_offset_range = self.target_offset_range;
         cfg.validate()
-            .map_err(|(field, msg)| format!("world field `{field}`: {msg}"))?;
+            .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
         Ok(cfg)
     }
 }
@@ -253,6 +260,7 @@ fn flag_of(field: &str) -> String {
         | "replay_capacity"
         | "gamma"
         | "exploration_sigma"
+        | "reward_scale"
         | "dt"
         | "proximity_unit"
         | "target_offset_range" => {
@@ -291,8 +299,13 @@ struct StoreArgs {
 }
 
 impl StoreArgs {
-    fn report(&self) -> Result<repro::report::Report, repro::report::Error> {
-        repro::report::Report::build(&self.experiments, &self.results, &self.profile)
+    fn report(&self) -> Result<repro::report::Report, Box<dyn Error>> {
+        check_profile(&self.profile)?;
+        Ok(repro::report::Report::build(
+            &self.experiments,
+            &self.results,
+            &self.profile,
+        )?)
     }
 }
 
@@ -327,12 +340,41 @@ fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::error::Error>
     .into())
 }
 
+/// A bad flag, field or input file: exit status 2, as clap's own usage errors.
+#[derive(Debug)]
+struct Usage(String);
+
+impl std::fmt::Display for Usage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl Error for Usage {}
+
+/// `message` as a usage error.
+fn usage(message: impl Into<String>) -> Box<dyn Error> {
+    Box::new(Usage(message.into()))
+}
+
+/// 2 for bad input (a flag, a manifest, a scenario), 1 for anything else.
+fn exit_code(e: &(dyn Error + 'static)) -> u8 {
+    let bad_input = e.is::<Usage>()
+        || e.is::<repro::manifest::ManifestError>()
+        || e.is::<repro::scenario::ScenarioError>();
+    if bad_input {
+        2
+    } else {
+        1
+    }
+}
+
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {}", repro::io::error_chain(e.as_ref()));
-            ExitCode::FAILURE
+            ExitCode::from(exit_code(e.as_ref()))
         }
     }
 }
@@ -366,7 +408,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             };
             policy
                 .check(env.task(), &cfg)
-                .map_err(|e| format!("--policy: {e}"))?;
+                .map_err(|e| usage(format!("--policy: {e}")))?;
             let rows = rollout(&mut env, episode, policy.build(&cfg, seed).as_mut());
             if env.task() == Task::WholePeriod {
                 eprintln!("whole_period has no reward: the trace's reward column is 0 throughout");
@@ -420,9 +462,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
             spec.env = world.config()?;
             spec.validate()
-                .map_err(|(field, msg)| format!("{}: {msg}", flag_of(&field)))?;
+                .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
             repro::eval::check_episodes(eval_episodes)
-                .map_err(|e| format!("--eval-episodes: {e}"))?;
+                .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
             let opts = RunOptions {
                 threads,
                 checkpoint_every,
@@ -440,14 +482,17 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             profile,
             results,
             jobs,
+            remake,
+            yes,
         } => {
             check_profile(&profile)?;
             let loaded = manifests
                 .iter()
                 .map(|p| Manifest::load(p))
                 .collect::<Result<Vec<_>, _>>()?;
+            confirm_work(&loaded, &profile, &results, jobs, yes)?;
             for (path, m) in manifests.iter().zip(&loaded) {
-                let report = repro::store::run(path, m, &profile, &results, jobs)?;
+                let report = repro::store::run(path, m, &profile, &results, jobs, remake)?;
                 eprintln!(
                     "{} made, {} reused; lock: {}",
                     report.made.len(),
@@ -484,6 +529,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
         } => {
             let mut problems = repro::store::verify(&results)?;
             if let Some(profile) = reevaluate {
+                check_profile(&profile)?;
                 let recorded = repro::store::recorded_kernels(&results.join(&profile))?;
                 let here = repro::provenance::kernel().1;
                 if recorded == [here.clone()] {
@@ -517,7 +563,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             made,
             experiments,
         } => {
-            let read = |dir: &Path| repro::store::read_lock(&dir.join("repro.lock"));
+            let read = |dir: &Path| repro::store::load_lock(&dir.join("repro.lock"));
             let diffs = repro::store::compare_locks(&read(&golden)?, &read(&made)?);
             if diffs.is_empty() {
                 eprintln!(
@@ -560,14 +606,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             results,
             commands,
         } => {
+            check_profile(&profile)?;
             let m = Manifest::load(&manifest)?;
-            if !repro::manifest::PROFILES.contains(&profile.as_str()) {
-                return Err(format!(
-                    "--profile {profile}: expected one of {:?}",
-                    repro::manifest::PROFILES
-                )
-                .into());
-            }
             let runs = m.resolve(&profile);
             let root = results.join(&profile).join("runs");
             let mut text = String::new();
@@ -615,8 +655,14 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             let cfg = world.config()?;
             policy
                 .check(task, &cfg)
-                .map_err(|e| format!("--policy: {e}"))?;
-            repro::eval::check_episodes(episodes).map_err(|e| format!("--episodes: {e}"))?;
+                .map_err(|e| usage(format!("--policy: {e}")))?;
+            repro::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
+            if let Some(out) = &out {
+                let dir = out.parent().unwrap_or(Path::new("."));
+                repro::io::check_writable(dir).map_err(|e| {
+                    usage(format!("--out {}: cannot write there: {e}", out.display()))
+                })?;
+            }
             let spec = EvalSpec {
                 task,
                 cfg,
@@ -642,14 +688,59 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
     Ok(())
 }
 
-fn check_profile(profile: &str) -> Result<(), String> {
+/// Work beyond this many seconds starts only when the user agrees (or passes `--yes`).
+const ASK_ABOVE_SECONDS: f64 = 2.0 * 3600.0;
+
+/// Asks before `repro run` starts more than two hours of training: on a terminal, a question;
+/// elsewhere, an error unless `--yes` says so.
+fn confirm_work(
+    manifests: &[Manifest],
+    profile: &str,
+    results: &Path,
+    jobs: usize,
+    yes: bool,
+) -> Result<(), Box<dyn Error>> {
+    let root = results.join(profile).join("runs");
+    let mut todo: Vec<repro::manifest::RunSpec> = manifests
+        .iter()
+        .flat_map(|m| m.resolve(profile))
+        .filter(|r| Status::of(&root.join(&r.name)) != Status::Done)
+        .collect();
+    todo.sort_by(|a, b| a.name.cmp(&b.name));
+    todo.dedup_by(|a, b| a.name == b.name);
+    let refs: Vec<&repro::manifest::RunSpec> = todo.iter().collect();
+    let seconds = repro::store::estimate_all(&refs) / jobs.clamp(1, todo.len().max(1)) as f64;
+    if yes || seconds <= ASK_ABOVE_SECONDS {
+        return Ok(());
+    }
+    let what = format!(
+        "{} runs to make, {} on {} jobs by the estimate",
+        todo.len(),
+        repro::store::fmt_duration(seconds),
+        jobs.max(1)
+    );
+    use std::io::IsTerminal as _;
+    if !std::io::stdin().is_terminal() {
+        return Err(usage(format!("{what}: pass --yes to start it")));
+    }
+    eprint!("{what}. Start? [y/N] ");
+    let mut answer = String::new();
+    std::io::stdin().read_line(&mut answer)?;
+    if matches!(answer.trim(), "y" | "Y" | "yes") {
+        Ok(())
+    } else {
+        Err(usage(format!("{what}: not started")))
+    }
+}
+
+fn check_profile(profile: &str) -> Result<(), Box<dyn Error>> {
     if repro::manifest::PROFILES.contains(&profile) {
         Ok(())
     } else {
-        Err(format!(
+        Err(usage(format!(
             "--profile {profile}: expected one of {:?}",
             repro::manifest::PROFILES
-        ))
+        )))
     }
 }
 

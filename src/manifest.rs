@@ -332,6 +332,10 @@ impl Manifest {
     /// Parses and validates `text`; `file` names it in errors, and scenario paths are relative
     /// to its directory.
     pub fn parse(text: &str, file: &Path) -> Result<Self, ManifestError> {
+        crate::io::check_yaml_size(text).map_err(|message| ManifestError::Parse {
+            file: file.to_path_buf(),
+            message,
+        })?;
         let m: Manifest = serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
             file: file.to_path_buf(),
             message: e.to_string(),
@@ -596,8 +600,19 @@ impl RunSpec {
             t.seed,
             self.eval_episodes,
             self.eval_seed,
-            dir.display()
+            sh_quote(&dir.to_string_lossy())
         )
+    }
+}
+
+/// `word` as one POSIX shell word: as it is if it holds only characters no shell treats
+/// specially, else single-quoted (a `'` inside becomes `'\''`).
+pub fn sh_quote(word: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "_./-=:,+@%".contains(c);
+    if !word.is_empty() && word.chars().all(plain) {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
     }
 }
 
@@ -683,6 +698,37 @@ checks:
     }
 
     #[test]
+    fn shell_words_are_quoted_only_where_needed() {
+        for (word, want) in [
+            ("results/smoke/runs/x-1", "results/smoke/runs/x-1"),
+            ("my results", "'my results'"),
+            ("out;touch PWNED #", "'out;touch PWNED #'"),
+            ("it's", "'it'\\''s'"),
+            ("", "''"),
+        ] {
+            assert_eq!(sh_quote(word), want, "{word}");
+        }
+    }
+
+    #[test]
+    fn a_world_overlay_reaches_every_run_and_its_name() {
+        let text = GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 200}}");
+        let m = Manifest::parse(&text, Path::new("m.yaml")).unwrap();
+        let base = Manifest::parse(GOOD, Path::new("m.yaml")).unwrap();
+        let (runs, before) = (m.resolve("smoke"), base.resolve("smoke"));
+        assert!(runs.iter().all(|r| r.train.env.proximity_unit == 200.0));
+        assert!(runs.iter().zip(&before).all(|(a, b)| a.name != b.name));
+        assert_eq!(
+            m.resolve("reference"),
+            base.resolve("reference"),
+            "only smoke departs"
+        );
+        assert!(runs[0]
+            .command(Path::new("d"))
+            .contains(" --proximity-unit 200 "));
+    }
+
+    #[test]
     fn bad_manifests_name_the_field() {
         let cases = [
             (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 2]\nseed: 3"), "m.yaml: unknown field `seed`"),
@@ -691,14 +737,16 @@ checks:
             (GOOD.replace("  smoke:", "  quick:"), "m.yaml: field `profiles.quick`: unknown profile"),
             (GOOD.replace("metric: collision_rate", "metric: colision_rate"), "m.yaml: field `checks[0].metric`: unknown metric `colision_rate`"),
             (GOOD.replace("[0.0089, 0.0289]", "[0.3, 0.1]"), "m.yaml: field `checks[0].bands.paper`: [0.3, 0.1] is not a band"),
-            (GOOD.replace("warmup: 500", "warmup: 5000"), "m.yaml: field `profiles.smoke.training`: steps (2000) must exceed warmup (5000)"),
+            (GOOD.replace("warmup: 500", "warmup: 5000"), "m.yaml: field `profiles.smoke.training.warmup`: 5000 warm-up steps leave none of the 2000 to learn in"),
             (GOOD.replace("hidden: [16, 16]", "hidden: []"), "m.yaml: field `profiles.smoke.training.hidden`"),
             (GOOD.replace("task: tracking", "task: whole_period"), "m.yaml: field `needs[0].task`: whole_period is evaluation only"),
             (format!("{GOOD}whole_period: {{algorithm: ddpg3c, methods: [two_stage]}}\n"), "m.yaml: field `whole_period.methods[0]`: two_stage needs a search run of ddpg3c"),
             (format!("{GOOD}claims: [{{says: x, metric: speed, descending: [ddpg, td3]}}]\n"), "m.yaml: field `claims[0].metric`: unknown metric `speed`"),
             (format!("{GOOD}claims: [{{says: x, metric: final_q, descending: [ddpg]}}]\n"), "m.yaml: field `claims[0].descending`: an order needs at least two rows"),
             (format!("{GOOD}claims: [{{says: x, metric: final_q, descending: [ddpg, sac]}}]\n"), "m.yaml: field `claims[0].descending`: unknown row `sac`"),
-            (format!("{GOOD}scripted: [{{policy: lawnmower, task: search, episodes: 0}}]\n"), "m.yaml: field `scripted[0].episodes`: must be positive"),
+            (format!("{GOOD}scripted: [{{policy: lawnmower, task: search, episodes: 0}}]\n"), "m.yaml: field `scripted[0].episodes`: 0 episodes: must be 1 to 10000000"),
+            (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 0]"), "m.yaml: field `profiles.paper`: run tracking-ddpg-s0-"),
+            (GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 0}}"), "m.yaml: field `profiles.smoke.world.proximity_unit`: must be a finite number > 0"),
             (format!("{GOOD}scripted: [{{policy: spiral, task: search, episodes: 10}}]\n"), "m.yaml: scripted[0].policy: unknown variant `spiral`"),
         ];
         for (text, expected) in cases {
@@ -710,7 +758,7 @@ checks:
 
     #[test]
     fn an_impossible_scenario_is_refused_with_its_field() {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::io::TempDir::new();
         std::fs::write(
             dir.path().join("bad.yaml"),
             "task: whole_period\nuav: {position: [700, 700]}\ntarget: {position: [1, 1], heading: 0}\nobstacles: [[700, 700]]\n",

@@ -85,7 +85,9 @@ impl Provenance {
             kernel,
             threads,
             wall_seconds,
-            command: std::env::args().collect(),
+            command: std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect(),
         }
     }
 }

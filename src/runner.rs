@@ -29,6 +29,11 @@ pub enum RunError {
     Spawn(#[from] SpawnError),
     #[error(transparent)]
     Eval(#[from] crate::eval::EvalError),
+    #[error(
+        "{}: the folder holds a finished run of another spec; choose another folder or remove it",
+        file.display()
+    )]
+    OtherSpec { file: PathBuf },
 }
 
 fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -78,6 +83,9 @@ fn train_in_pool(
     opts: &RunOptions,
 ) -> Result<Option<Trainer>, RunError> {
     let ckpt = checkpoint_path(dir);
+    for d in [dir, ckpt.parent().unwrap_or(dir)] {
+        crate::io::remove_stale_temps(d);
+    }
     let mut trainer = match std::fs::read(&ckpt) {
         Ok(bytes) => Trainer::resume(spec.clone(), &ckpt, &bytes)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
@@ -185,6 +193,31 @@ pub fn train_and_evaluate(
     episodes: u64,
     eval_seed: u64,
 ) -> Result<Option<Metrics>, RunError> {
+    // A finished run is never overwritten: the same spec is done already, another is refused.
+    let spec_file = dir.join("spec.yaml");
+    if let Ok(made) = std::fs::read_to_string(&spec_file) {
+        let wanted = serde_yaml::to_string(spec).expect("a training spec serializes");
+        if made != wanted {
+            return Err(RunError::OtherSpec { file: spec_file });
+        }
+    }
+    if crate::manifest::Status::of(dir) == crate::manifest::Status::Done {
+        let metrics = dir.join("metrics.yaml");
+        let made: Option<Metrics> = std::fs::read_to_string(&metrics)
+            .ok()
+            .and_then(|text| serde_yaml::from_str(&text).ok());
+        match made {
+            Some(m) if m.episodes == episodes => return Ok(Some(m)),
+            // Done, evaluated on another count: evaluate again, never retrain.
+            Some(_) => {
+                let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
+                let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
+                write_yaml(dir, "metrics.yaml", &m)?;
+                return Ok(Some(m));
+            }
+            None => {}
+        }
+    }
     let started = Instant::now();
     let Some(trainer) = train(spec, dir, opts)? else {
         return Ok(None);

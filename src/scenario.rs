@@ -97,6 +97,10 @@ impl Scenario {
 
     /// Parses and validates `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &Path, cfg: &EnvConfig) -> Result<Self, ScenarioError> {
+        crate::io::check_yaml_size(text).map_err(|message| ScenarioError::Parse {
+            file: file.to_path_buf(),
+            message,
+        })?;
         let raw: ScenarioFile = serde_yaml::from_str(text).map_err(|e| ScenarioError::Parse {
             file: file.to_path_buf(),
             message: e.to_string(),

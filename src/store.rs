@@ -83,16 +83,112 @@ pub fn hash_file(path: &Path) -> Result<Artifact, StoreError> {
     })
 }
 
+/// The advisory lock file of a profile: `repro run` holds it while it makes and records runs.
+pub const STORE_LOCK: &str = ".store-lock";
+
 pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
     results.join(profile).join("repro.lock")
 }
 
+/// A lock that must exist: a missing one is an error (nothing locked is nothing to compare).
+pub fn load_lock(path: &Path) -> Result<Lock, StoreError> {
+    if !path.is_file() {
+        return Err(file_error(path, "no such lock"));
+    }
+    read_lock(path)
+}
+
+/// The lock at `path`, or an empty one where none was written yet.
 pub fn read_lock(path: &Path) -> Result<Lock, StoreError> {
     match std::fs::read_to_string(path) {
         Ok(text) => serde_yaml::from_str(&text).map_err(|e| file_error(path, e)),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Lock::default()),
         Err(e) => Err(file_error(path, e)),
     }
+}
+
+/// A profile's advisory lock, held while the value lives (the OS drops it if the process dies).
+pub struct ProfileLock {
+    _file: std::fs::File,
+}
+
+/// Takes the advisory lock of `profile_dir`, waiting (and saying for whom) while another
+/// process holds it, so that two `repro run`s on one store never train the same run twice or
+/// lose each other's entries in `repro.lock`.
+pub fn lock_profile(profile_dir: &Path) -> Result<ProfileLock, StoreError> {
+    use std::io::Write as _;
+    std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
+    let path = profile_dir.join(STORE_LOCK);
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| file_error(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            eprintln!(
+                "{}: another repro holds this profile ({}); waiting for it to finish",
+                profile_dir.display(),
+                holder.trim()
+            );
+            file.lock().map_err(|e| file_error(&path, e))?;
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(file_error(&path, e)),
+    }
+    let holder = format!(
+        "pid {}: {}\n",
+        std::process::id(),
+        std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    file.set_len(0)
+        .and_then(|()| file.write_all(holder.as_bytes()))
+        .map_err(|e| file_error(&path, e))?;
+    Ok(ProfileLock { _file: file })
+}
+
+/// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
+/// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
+/// run the lock does not know (copied in from a cluster) is taken as it is.
+fn check_reused(
+    runs: &[RunSpec],
+    root: &Path,
+    lock: &Lock,
+    remake: bool,
+) -> Result<(), StoreError> {
+    for r in runs {
+        let dir = root.join(&r.name);
+        let Some(locked) = lock.runs.get(&r.name) else {
+            continue;
+        };
+        if Status::of(&dir) != Status::Done {
+            continue;
+        }
+        for (file, want) in &locked.artifacts {
+            let Some(problem) = check_artifact(&dir.join(file), want)? else {
+                continue;
+            };
+            if !remake {
+                return Err(file_error(
+                    &dir.join(file),
+                    format!(
+                        "not reused: {problem}; restore it, or pass --remake to make run {} again",
+                        r.name
+                    ),
+                ));
+            }
+            eprintln!("remaking {}: {problem}", r.name);
+            std::fs::remove_dir_all(&dir).map_err(|e| file_error(&dir, e))?;
+            break;
+        }
+    }
+    Ok(())
 }
 
 /// What `run` did.
@@ -110,9 +206,23 @@ pub fn run(
     profile: &str,
     results: &Path,
     jobs: usize,
+    remake: bool,
 ) -> Result<RunReport, StoreError> {
+    let _held = lock_profile(&results.join(profile))?;
+    // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
+    let profile_dir = results.join(profile);
+    crate::io::remove_stale_temps(&profile_dir);
+    for rel in names_in(&profile_dir.join("derived")) {
+        crate::io::remove_stale_temps(&profile_dir.join("derived").join(rel));
+    }
     let runs = manifest.resolve(profile);
     let root = results.join(profile).join("runs");
+    check_reused(
+        &runs,
+        &root,
+        &read_lock(&lock_path(results, profile))?,
+        remake,
+    )?;
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
         .iter()
         .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
@@ -422,59 +532,158 @@ pub fn estimate_all(runs: &[&RunSpec]) -> f64 {
         .fold(0.0, |a, b| a + b)
 }
 
-/// Re-hashes every artifact of every profile's lock under `results`; returns one line per
-/// mismatch, missing file or file the lock does not know.
+/// What may sit at a profile's top level beside what the lock lists: the report's outputs (not
+/// locked: `repro report` remakes them from the locked artifacts) and the store's advisory lock.
+const PROFILE_ENTRIES: [&str; 8] = [
+    "repro.lock",
+    ".report-staging",
+    "runs",
+    "derived",
+    "REPORT.md",
+    "tables",
+    "figures",
+    STORE_LOCK,
+];
+
+/// Every file under `dir`, relative to it, sorted; none if it does not exist.
+fn files_under(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(listing) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in listing.filter_map(|e| e.ok()) {
+            let path = e.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if let Ok(rel) = path.strip_prefix(dir) {
+                out.push(rel.to_string_lossy().into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The entries of a folder by name, sorted; none if it does not exist.
+fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|l| {
+            l.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Checks one file against its locked hash: a line for a missing or mismatching file.
+fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, StoreError> {
+    if !path.is_file() {
+        return Ok(Some(format!("missing: {}", path.display())));
+    }
+    let got = hash_file(path)?;
+    Ok((&got != want).then(|| {
+        format!(
+            "mismatch: {} has sha256 {} ({} bytes), the lock says {} ({} bytes)",
+            path.display(),
+            got.sha256,
+            got.size,
+            want.sha256,
+            want.size
+        )
+    }))
+}
+
+/// Re-hashes one profile's artifacts against its lock: one line per missing or mismatching
+/// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
+/// the profile's top level), and per run whose spec does not hash to its locked id and name.
+pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
+    let lock_file = profile_dir.join("repro.lock");
+    if !lock_file.is_file() {
+        return Err(file_error(
+            &lock_file,
+            "no lock: nothing here has been made by `repro run`",
+        ));
+    }
+    let lock = read_lock(&lock_file)?;
+    let mut problems = Vec::new();
+    for name in names_in(profile_dir) {
+        if !PROFILE_ENTRIES.contains(&name.as_str()) {
+            problems.push(format!("extra: {}", profile_dir.join(name).display()));
+        }
+    }
+    let derived = profile_dir.join("derived");
+    for rel in files_under(&derived) {
+        if !lock.derived.contains_key(&format!("derived/{rel}")) {
+            problems.push(format!("extra: {}", derived.join(rel).display()));
+        }
+    }
+    for (rel, want) in &lock.derived {
+        problems.extend(check_artifact(&profile_dir.join(rel), want)?);
+    }
+    let runs = profile_dir.join("runs");
+    for name in names_in(&runs) {
+        if !lock.runs.contains_key(&name) {
+            problems.push(format!(
+                "extra: {} (a run the lock does not list)",
+                runs.join(name).display()
+            ));
+        }
+    }
+    for (name, run) in &lock.runs {
+        let dir = runs.join(name);
+        for (file, want) in &run.artifacts {
+            problems.extend(check_artifact(&dir.join(file), want)?);
+        }
+        for f in files_under(&dir) {
+            if !run.artifacts.contains_key(&f) && f != "provenance.yaml" {
+                problems.push(format!("extra: {}", dir.join(f).display()));
+            }
+        }
+        // The run's identity: its spec hashes to the locked id, which its name ends with.
+        let spec = dir.join("spec.yaml");
+        if let Ok(bytes) = std::fs::read(&spec) {
+            let id = format!("{:x}", Sha256::digest(&bytes));
+            if id != run.spec_sha256
+                || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
+            {
+                problems.push(format!(
+                    "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
+                    spec.display(),
+                    run.spec_sha256
+                ));
+            }
+        }
+    }
+    Ok(problems)
+}
+
+/// `verify_profile` for every profile under `results` that has a lock; a profile folder with
+/// runs but no lock is a problem too, and a results folder with no lock at all is an error
+/// (nothing verified is not a pass).
 pub fn verify(results: &Path) -> Result<Vec<String>, StoreError> {
     let mut problems = Vec::new();
-    let entries = std::fs::read_dir(results).map_err(|e| file_error(results, e))?;
-    let mut profiles: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-    profiles.sort();
-    for profile in profiles.iter().filter(|p| p.join("repro.lock").is_file()) {
-        let lock_file = profile.join("repro.lock");
-        let lock = read_lock(&lock_file)?;
-        for (rel, want) in &lock.derived {
-            let path = profile.join(rel);
-            if !path.is_file() {
-                problems.push(format!("missing: {}", path.display()));
-            } else if &hash_file(&path)? != want {
-                problems.push(format!("mismatch: {}", path.display()));
-            }
+    let mut verified = 0;
+    for name in names_in(results) {
+        let profile = results.join(&name);
+        if profile.join("repro.lock").is_file() {
+            problems.extend(verify_profile(&profile)?);
+            verified += 1;
+        } else if profile.join("runs").is_dir() {
+            problems.push(format!(
+                "unlocked: {} holds runs but no repro.lock",
+                profile.display()
+            ));
         }
-        for (name, run) in &lock.runs {
-            let dir = profile.join("runs").join(name);
-            for (file, want) in &run.artifacts {
-                let path = dir.join(file);
-                if !path.is_file() {
-                    problems.push(format!("missing: {}", path.display()));
-                    continue;
-                }
-                let got = hash_file(&path)?;
-                if &got != want {
-                    problems.push(format!(
-                        "mismatch: {} has sha256 {} ({} bytes), the lock says {} ({} bytes)",
-                        path.display(),
-                        got.sha256,
-                        got.size,
-                        want.sha256,
-                        want.size
-                    ));
-                }
-            }
-            if let Ok(listing) = std::fs::read_dir(&dir) {
-                let mut extra: Vec<String> = listing
-                    .filter_map(|e| e.ok())
-                    .filter(|e| e.path().is_file())
-                    .map(|e| e.file_name().to_string_lossy().into_owned())
-                    .filter(|f| !run.artifacts.contains_key(f) && f != "provenance.yaml")
-                    .collect();
-                extra.sort();
-                problems.extend(
-                    extra
-                        .into_iter()
-                        .map(|f| format!("extra: {}", dir.join(f).display())),
-                );
-            }
-        }
+    }
+    if verified == 0 {
+        return Err(file_error(
+            results,
+            "no profile here has a repro.lock: nothing to verify",
+        ));
     }
     Ok(problems)
 }
@@ -515,7 +724,7 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
 
 /// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
 pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
-    let lock = read_lock(&profile_dir.join("repro.lock"))?;
+    let lock = load_lock(&profile_dir.join("repro.lock"))?;
     let mut kernels = Vec::new();
     for name in lock.runs.keys() {
         let file = profile_dir.join("runs").join(name).join("provenance.yaml");
@@ -534,12 +743,22 @@ pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
 /// byte for byte. Manifest paths are the lock's, relative to the working directory.
 pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreError> {
     let profile_dir = results.join(profile);
-    let lock = read_lock(&lock_path(results, profile))?;
+    let lock_file = lock_path(results, profile);
+    if !lock_file.is_file() {
+        return Err(file_error(&lock_file, "no lock: nothing to re-evaluate"));
+    }
+    let lock = read_lock(&lock_file)?;
     let mut runs: BTreeMap<String, RunSpec> = BTreeMap::new();
     for manifest in lock.manifests.keys() {
         let m =
             Manifest::load(Path::new(manifest)).map_err(|e| file_error(Path::new(manifest), e))?;
         runs.extend(m.resolve(profile).into_iter().map(|r| (r.name.clone(), r)));
+    }
+    if runs.is_empty() {
+        return Err(file_error(
+            &lock_file,
+            "its manifests need no runs: nothing to re-evaluate",
+        ));
     }
     let mut problems = Vec::new();
     for (name, r) in &runs {

@@ -115,11 +115,15 @@ impl<'a> Loaded<'a> {
         })
     }
 
-    /// The `repro` metadata entry.
+    /// The `repro` metadata entry (YAML, bounded in size and depth before anyone parses it).
     pub fn metadata(&self) -> Result<&str, WeightsError> {
-        self.metadata
+        let text = self
+            .metadata
             .as_deref()
-            .ok_or_else(|| WeightsError::invalid(self.file, "no `repro` metadata entry"))
+            .ok_or_else(|| WeightsError::invalid(self.file, "no `repro` metadata entry"))?;
+        crate::io::check_yaml_size(text)
+            .map_err(|m| WeightsError::invalid(self.file, format!("metadata: {m}")))?;
+        Ok(text)
     }
 
     fn raw(&self, name: &str, dtype: Dtype) -> Result<&[u8], WeightsError> {
@@ -225,6 +229,8 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
     let loaded = Loaded::parse(path, &bytes)?;
     let info: ActorInfo = serde_yaml::from_str(loaded.metadata()?)
         .map_err(|e| WeightsError::invalid(path, format!("metadata: {e}")))?;
+    crate::agent::check_hidden(&info.hidden)
+        .map_err(|m| WeightsError::invalid(path, format!("metadata: hidden: {m}")))?;
     if info.obs_dim != info.task.obs_dim() {
         return Err(WeightsError::invalid(
             path,
@@ -253,7 +259,7 @@ mod tests {
 
     #[test]
     fn actor_round_trip_and_wrong_shape() {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::io::TempDir::new();
         let arch = Arch {
             inputs: vec![10],
             hidden: vec![16, 8],

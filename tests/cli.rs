@@ -38,7 +38,7 @@ fn read_trace(path: &Path) -> Vec<Vec<String>> {
 
 #[test]
 fn rollout_writes_the_trace_format() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let trace = dir.path().join("fig9a.csv");
     ok(&repro(
         &[
@@ -92,7 +92,7 @@ fn rollout_writes_the_trace_format() {
 
 #[test]
 fn thrust_file_rows_repeat_and_are_clipped() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     std::fs::write(
         dir.path().join("f.csv"),
         "force_x,force_y\n1000,-1000\n0,50\n",
@@ -123,7 +123,7 @@ fn thrust_file_rows_repeat_and_are_clipped() {
 
 #[test]
 fn same_command_same_bytes() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     for name in ["a.csv", "b.csv"] {
         ok(&repro(
             &[
@@ -149,7 +149,7 @@ fn same_command_same_bytes() {
 
 #[test]
 fn figure_10_as_printed_is_refused_by_field() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let out = repro(
         &[
             "rollout",
@@ -175,7 +175,7 @@ fn figure_10_as_printed_is_refused_by_field() {
 
 #[test]
 fn every_committed_scenario_but_the_faulty_one_runs() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     for name in [
         "fig9a.yaml",
         "fig9b.yaml",
@@ -200,7 +200,7 @@ fn every_committed_scenario_but_the_faulty_one_runs() {
 
 #[test]
 fn evaluate_writes_metrics() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let out = ok(&repro(
         &[
             "evaluate",
@@ -227,7 +227,7 @@ fn evaluate_writes_metrics() {
 
 #[test]
 fn train_stopped_and_resumed_gives_the_same_bytes() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let args = |out: &str| -> Vec<String> {
         [
             "train",
@@ -298,7 +298,7 @@ fn train_stopped_and_resumed_gives_the_same_bytes() {
 
 #[test]
 fn plan_commands_make_the_runs_the_manifest_names() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let manifest: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table7.yaml"]
         .iter()
         .collect();
@@ -356,7 +356,7 @@ fn plan_commands_make_the_runs_the_manifest_names() {
 
 #[test]
 fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let exp = |name: &str| -> String {
         let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", name]
             .iter()
@@ -419,7 +419,7 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
 
 #[test]
 fn every_manifest_plans_and_runs_its_smoke_profile() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments"].iter().collect();
     let mut manifests: Vec<PathBuf> = std::fs::read_dir(&exp)
         .unwrap()
@@ -598,7 +598,7 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
 
 #[test]
 fn run_killed_and_restarted_gives_the_same_lock() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = repro::io::TempDir::new();
     let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table6.yaml"]
         .iter()
         .collect();
@@ -652,4 +652,396 @@ fn run_killed_and_restarted_gives_the_same_lock() {
         "{partial} runs were left partial by the kill"
     );
     ok(&repro(&["verify", "--results", "killed"], dir.path()));
+}
+
+/// The files under `dir` with their bytes, to show that a refused command changed nothing.
+fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let bytes = std::fs::read(&p).unwrap();
+                out.push((p, bytes));
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// Bad input, each as a user could type it: refused with exit status 2 and a message naming
+/// the flag or field, and nothing in the folder changed. Every case is counted, so the table
+/// cannot pass by running nothing.
+#[test]
+fn bad_input_is_refused_by_name_and_changes_nothing() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    let train = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = [
+            "train",
+            "--task",
+            "search",
+            "--algorithm",
+            "td3",
+            "--steps",
+            "3000",
+            "--warmup",
+            "500",
+            "--batch",
+            "32",
+            "--hidden",
+            "8,8",
+            "--out",
+            "t",
+            "--eval-episodes",
+            "10",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        for pair in extra.chunks(2) {
+            match a.iter().position(|x| x == pair[0]) {
+                Some(i) => a[i + 1] = pair[1].to_string(),
+                None => a.extend(pair.iter().map(|s| s.to_string())),
+            }
+        }
+        a
+    };
+    let evaluate = |extra: &[&str]| -> Vec<String> {
+        let mut a: Vec<String> = ["evaluate", "--task", "tracking", "--policy", "pursuit"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a
+    };
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            evaluate(&["--episodes", "18446744073709551615"]),
+            "--episodes",
+        ),
+        (evaluate(&["--episodes", "0"]), "--episodes"),
+        (train(&["--replay-capacity", "0"]), "--replay-capacity"),
+        (train(&["--batch", "0"]), "--batch"),
+        (train(&["--batch", "100000000000"]), "--batch"),
+        (train(&["--batch", "5000"]), "--batch"),
+        (train(&["--steps", "0"]), "--steps"),
+        (train(&["--warmup", "3000"]), "--warmup"),
+        (train(&["--hidden", "100000,100000"]), "--hidden"),
+        (
+            train(&["--exploration-sigma", "NaN"]),
+            "--exploration-sigma",
+        ),
+        (train(&["--gamma", "NaN"]), "--gamma"),
+        (train(&["--target-within", "1"]), "--target-within"),
+        (train(&["--eval-episodes", "0"]), "--eval-episodes"),
+        (train(&["--proximity-unit", "0"]), "--proximity-unit"),
+        (train(&["--reward-scale", "0"]), "--reward-scale"),
+        (
+            [train(&[]), vec!["--hidden".into(), "32".into()]].concat(),
+            "--hidden",
+        ),
+        (
+            ["check", "--profile", "nonexistent"]
+                .map(String::from)
+                .to_vec(),
+            "--profile",
+        ),
+        (
+            ["report", "--profile", "nonexistent"]
+                .map(String::from)
+                .to_vec(),
+            "--profile",
+        ),
+    ];
+    let before = snapshot(d);
+    for (args, names) in &cases {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = repro(&args, d);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(names), "{args:?} should name {names}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(snapshot(d), before, "{args:?} changed files");
+    }
+    assert_eq!(cases.len(), 18);
+}
+
+/// Manifests a user could get wrong: refused with exit status 2 naming the file and field.
+#[test]
+fn bad_manifests_are_refused_by_field() {
+    let dir = repro::io::TempDir::new();
+    let table6 = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
+    )
+    .unwrap();
+    let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    let cases = [
+        (
+            table6.replace("seeds: [0, 1, 2]", "seeds: [0, 0]"),
+            "listed twice",
+        ),
+        (
+            table6.replace(
+                "algorithms: [ddpg, td3, ddpg3c]",
+                "algorithms: [ddpg, ddpg]",
+            ),
+            "listed twice",
+        ),
+        (
+            table6.replace(
+                "evaluation: {episodes: 10000, seed: 0}",
+                "evaluation: {episodes: 18446744073709551615, seed: 0}",
+            ),
+            "evaluation.episodes",
+        ),
+        (
+            table6.replace("hidden: [400, 300]", "hidden: [100000, 100000]"),
+            "training.hidden",
+        ),
+        (
+            table6.replace("seeds: [0, 1, 2]", &format!("seeds: {deep}")),
+            "nested deeper",
+        ),
+    ];
+    for (i, (text, names)) in cases.iter().enumerate() {
+        assert_ne!(text, &table6, "case {i} changed the manifest");
+        let file = format!("m{i}.yaml");
+        std::fs::write(dir.path().join(&file), text).unwrap();
+        let started = std::time::Instant::now();
+        let out = repro(&["plan", &file, "--profile", "smoke"], dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "case {i}: {err}");
+        assert!(
+            err.contains(&file) && err.contains(names),
+            "case {i}: {err}"
+        );
+        assert!(
+            started.elapsed().as_secs() < 5,
+            "case {i} took {:?}",
+            started.elapsed()
+        );
+    }
+}
+
+/// `repro plan --commands` quotes what a shell would read otherwise: a results folder named to
+/// inject a command makes the command's folder that name, and runs nothing else.
+#[test]
+fn plan_commands_are_quoted_for_the_shell() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    let out = ok(&repro(
+        &[
+            "plan",
+            &exp.to_string_lossy(),
+            "--profile",
+            "smoke",
+            "--results",
+            "out;touch PWNED #'x",
+            "--commands",
+        ],
+        dir.path(),
+    ))
+    .stdout
+    .clone();
+    let text = String::from_utf8(out).unwrap();
+    assert!(
+        text.contains("--out 'out;touch PWNED #'\\''x/smoke/runs/"),
+        "{text}"
+    );
+    // The shell reads the quoted word back as the folder.
+    let first = text.lines().next().unwrap();
+    let word = first.split(" --out ").nth(1).unwrap();
+    let echoed = Command::new("sh")
+        .args(["-c", &format!("printf %s {word}")])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&echoed.stdout).starts_with("out;touch PWNED #'x/smoke/runs/"));
+    assert!(!dir.path().join("PWNED").exists());
+}
+
+/// Nothing vacuous passes: verify on an empty folder, compare-lock on missing folders,
+/// re-evaluating a profile with no lock.
+#[test]
+fn nothing_to_check_is_an_error() {
+    let dir = repro::io::TempDir::new();
+    std::fs::create_dir(dir.path().join("empty")).unwrap();
+    for args in [
+        vec!["verify", "--results", "empty"],
+        vec!["compare-lock", "nowhere", "neither"],
+        vec!["verify", "--results", "empty", "--reevaluate", "smoke"],
+    ] {
+        let out = repro(&args, dir.path());
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(err.contains("lock"), "{args:?}: {err}");
+    }
+}
+
+/// A committed store edited by hand: `verify`, `run`, `report` and `check` each refuse, naming
+/// the file; `run --remake` makes the edited run again.
+#[test]
+fn a_tampered_store_is_refused_by_every_reader() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let table6 = exp.join("table6.yaml").to_string_lossy().into_owned();
+    let exp = exp.to_string_lossy().into_owned();
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "run",
+            table6.as_str(),
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+        ];
+        a.extend(extra);
+        repro(&a, dir.path())
+    };
+    ok(&run(&[]));
+    let smoke = dir.path().join("r/smoke");
+    let runs = smoke.join("runs");
+    let first = std::fs::read_dir(&runs)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let metrics = first.join("metrics.yaml");
+    let original = std::fs::read_to_string(&metrics).unwrap();
+    std::fs::write(&metrics, original.replacen("rate: ", "rate: 0.0", 1)).unwrap();
+    let name = metrics.to_string_lossy().into_owned();
+    let report_args = [
+        "report",
+        "--profile",
+        "smoke",
+        "--results",
+        "r",
+        "--experiments",
+        &exp,
+    ];
+    let check_args = [
+        "check",
+        "--profile",
+        "smoke",
+        "--results",
+        "r",
+        "--experiments",
+        &exp,
+    ];
+    for (what, out) in [
+        ("verify", repro(&["verify", "--results", "r"], dir.path())),
+        ("run", run(&[])),
+        ("report", repro(&report_args, dir.path())),
+        ("check", repro(&check_args, dir.path())),
+    ] {
+        let text = format!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            !out.status.success(),
+            "{what} passed a tampered store: {text}"
+        );
+        assert!(
+            text.contains(&name) || text.contains("metrics.yaml"),
+            "{what}: {text}"
+        );
+    }
+    assert!(
+        !smoke.join("REPORT.md").exists(),
+        "a refused report wrote nothing"
+    );
+    // An added file and a deleted one are named too.
+    std::fs::write(smoke.join("derived/extra.csv"), "x").unwrap();
+    std::fs::remove_file(first.join("q.csv")).unwrap();
+    let out = repro(&["verify", "--results", "r"], dir.path());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("extra: ") && text.contains("extra.csv"),
+        "{text}"
+    );
+    assert!(
+        text.contains("missing: ") && text.contains("q.csv"),
+        "{text}"
+    );
+    std::fs::remove_file(smoke.join("derived/extra.csv")).unwrap();
+    // --remake makes the run again, with the bytes it had.
+    ok(&run(&["--remake"]));
+    assert_eq!(std::fs::read_to_string(&metrics).unwrap(), original);
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
+/// Two `repro run`s on one store at once, with manifests that share runs: the second waits for
+/// the first (saying so), reuses what it made, and the lock lists both manifests.
+#[test]
+fn concurrent_runs_on_one_store_lose_nothing() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let spawn = |manifest: &str| {
+        Command::new(env!("CARGO_BIN_EXE_repro"))
+            .args([
+                "run",
+                &exp.join(manifest).to_string_lossy(),
+                "--profile",
+                "smoke",
+                "--results",
+                "r",
+            ])
+            .current_dir(dir.path())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let first = spawn("table6.yaml");
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let second = spawn("fig8.yaml");
+    let outs: Vec<Output> = [first, second]
+        .into_iter()
+        .map(|c| c.wait_with_output().unwrap())
+        .collect();
+    let errs: Vec<String> = outs
+        .iter()
+        .map(|o| String::from_utf8_lossy(&o.stderr).into_owned())
+        .collect();
+    assert!(outs.iter().all(|o| o.status.success()), "{errs:?}");
+    assert!(
+        errs.iter().any(|e| e.contains("3 to make")) && errs.iter().any(|e| e.contains("3 reused")),
+        "one made the shared runs, the other reused them: {errs:?}"
+    );
+    let lock = std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap();
+    assert!(
+        lock.contains("table6.yaml") && lock.contains("fig8.yaml"),
+        "{lock}"
+    );
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
+/// More than two hours of work does not start unasked: without a terminal, an error telling the
+/// estimate and `--yes`.
+#[test]
+fn long_work_needs_a_yes() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    let out = repro(
+        &[
+            "run",
+            &exp.to_string_lossy(),
+            "--profile",
+            "paper",
+            "--results",
+            "r",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("days") && err.contains("--yes"), "{err}");
+    assert!(!dir.path().join("r").exists(), "nothing started");
 }

@@ -46,6 +46,7 @@ fn each_algorithm_beats_zero_and_random() {
             task: Task::Search,
             obs_dim: Task::Search.obs_dim(),
             hidden: spec.agent.hidden.clone(),
+            target_offset_range: None,
         };
         let actor = ActorPolicy::new(trainer.agent.actor.clone(), info, cfg.thrust_max);
         let learned =

@@ -290,6 +290,41 @@ pub fn manifests(experiments: &Path) -> Result<Vec<PathBuf>, Error> {
     Ok(paths)
 }
 
+/// The report reads only what the lock vouches for: a store that does not match its lock, or
+/// runs without a lock, are refused (an empty store is fine: everything shows as missing).
+fn check_store(profile_dir: &Path) -> Result<(), Error> {
+    let lock = profile_dir.join("repro.lock");
+    let refuse = |message: String| {
+        Err(Error::Data(data::DataError {
+            file: lock.clone(),
+            message,
+        }))
+    };
+    if !lock.is_file() {
+        let runs = profile_dir.join("runs");
+        let any = std::fs::read_dir(&runs).is_ok_and(|mut l| l.next().is_some());
+        if any {
+            return refuse(format!(
+                "{} holds runs but there is no lock; `repro run` locks them",
+                runs.display()
+            ));
+        }
+        return Ok(());
+    }
+    let problems = crate::store::verify_profile(profile_dir).map_err(|e| data::DataError {
+        file: lock.clone(),
+        message: e.to_string(),
+    })?;
+    match problems.first() {
+        None => Ok(()),
+        Some(first) => refuse(format!(
+            "the store does not match its lock ({} problems, `repro verify` lists them), \
+             first {first}",
+            problems.len()
+        )),
+    }
+}
+
 /// Tables before figures, each in the paper's numbering.
 fn paper_order(item: &ItemData) -> (bool, u32, String) {
     let paper = &item.manifest.reproduces.paper;
@@ -312,6 +347,7 @@ impl Report {
     /// Reads every manifest under `experiments` and what `results/<profile>` holds for it.
     pub fn build(experiments: &Path, results: &Path, profile: &str) -> Result<Self, Error> {
         let profile_dir = results.join(profile);
+        check_store(&profile_dir)?;
         let mut items = manifests(experiments)?
             .iter()
             .map(|p| ItemData::load(p, &profile_dir, profile))
@@ -520,10 +556,41 @@ fn table(index: usize, item: &ItemData, profile: &str) -> Table {
 }
 
 /// Draws the figures and writes REPORT.md and the tables' CSVs under `results/<profile>/`;
-/// returns the files written, relative to that folder.
+/// returns the files written, relative to that folder. Everything is made in a staging folder
+/// first and moved into place only when all of it was made, so a failed report leaves the
+/// previous one whole.
 pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
     let profile_dir = results.join(&report.profile);
-    let figures_dir = profile_dir.join("figures");
+    let staging = profile_dir.join(".report-staging");
+    let staged_error = |e: std::io::Error| data::DataError {
+        file: staging.clone(),
+        message: e.to_string(),
+    };
+    if staging.exists() {
+        std::fs::remove_dir_all(&staging).map_err(staged_error)?;
+    }
+    let written = stage(report, &profile_dir, &staging);
+    let written = match written {
+        Ok(w) => w,
+        Err(e) => {
+            let _ = std::fs::remove_dir_all(&staging);
+            return Err(e);
+        }
+    };
+    for rel in &written {
+        let to = profile_dir.join(rel);
+        if let Some(dir) = to.parent() {
+            std::fs::create_dir_all(dir).map_err(staged_error)?;
+        }
+        std::fs::rename(staging.join(rel), &to).map_err(staged_error)?;
+    }
+    std::fs::remove_dir_all(&staging).map_err(staged_error)?;
+    Ok(written)
+}
+
+/// Makes the report of `profile_dir`'s store under `staging`.
+fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<String>, Error> {
+    let figures_dir = staging.join("figures");
     let mut figures: Vec<String> = Vec::new();
     let mut animated = false;
     for item in &report.items {
@@ -539,19 +606,19 @@ pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
             }
             continue;
         }
-        for file in figures::trajectories(item, &profile_dir, &figures_dir)? {
+        for file in figures::trajectories(item, profile_dir, &figures_dir)? {
             let name = file.file_name().unwrap_or_default().to_string_lossy();
             figures.push(format!("figures/{name}"));
         }
         if !animated {
             let file = figures_dir.join("whole-period.gif");
-            if figures::animation(item, &profile_dir, &file)?.is_some() {
+            if figures::animation(item, profile_dir, &file)?.is_some() {
                 figures.push("figures/whole-period.gif".to_string());
                 animated = true;
             }
         }
     }
-    let mut written = render::write(report, &profile_dir, &figures)?;
+    let mut written = render::write(report, staging, &figures)?;
     written.extend(figures);
     Ok(written)
 }

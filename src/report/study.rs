@@ -189,7 +189,7 @@ mod tests {
 
     #[test]
     fn draws_each_variant_of_a_task() {
-        let dir = tempfile::tempdir().unwrap();
+        let dir = crate::io::TempDir::new();
         let csv = dir.path().join("study.csv");
         std::fs::write(
             &csv,
