@@ -785,10 +785,33 @@ checks:
         cases.push(GOOD.replace("7000000", "99999999999999999999999"));
         cases.push(format!("{}{}", "[".repeat(200), "]".repeat(200)));
         cases.push("{a: {b: {c: {d: {e: {f: [[[[1]]]]}}}}}}".into());
-        for text in cases {
-            if let Err(e) = Manifest::parse(&text, Path::new("m.yaml")) {
-                assert!(e.to_string().starts_with("m.yaml: "), "{e}");
+        let mut refused = 0;
+        for text in &cases {
+            if let Err(e) = Manifest::parse(text, Path::new("m.yaml")) {
+                // Beyond the file: a field, a position, or what is wrong with the whole text.
+                let e = e.to_string();
+                let says_where = [
+                    "field `",
+                    "line ",
+                    "nested deeper",
+                    "missing field",
+                    "invalid type",
+                    "EOF",
+                ]
+                .iter()
+                .any(|w| e.contains(w));
+                assert!(says_where, "{e}");
+                refused += 1;
+            } else {
+                // Only a text that still names every profile parses (`smoke:` with nothing after
+                // it is an empty overlay, as `smoke: {}`).
+                assert!(text.contains("  smoke:"), "accepted: {text}");
             }
         }
+        assert!(
+            refused > cases.len() * 9 / 10,
+            "{refused} of {} refused",
+            cases.len()
+        );
     }
 }

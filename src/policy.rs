@@ -227,10 +227,7 @@ impl Policy for ActorPolicy {
         }
         let a = self.net.forward(&[&x], obs.len()); // [n, obs] → [n, 2]
         for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
-            *t = [
-                f64::from(a[0]) * self.thrust_max,
-                f64::from(a[1]) * self.thrust_max,
-            ];
+            *t = crate::env::obs::thrust([a[0], a[1]], self.thrust_max);
         }
     }
 }

@@ -10,8 +10,7 @@ use serde::{Deserialize, Serialize};
 pub struct Provenance {
     pub crate_version: String,
     /// `git describe --always --dirty` of the source tree the binary was built from (build.rs),
-    /// if it was a git checkout. Runs made before 2026-12-13's `provenance` fix recorded the
-    /// working directory's describe at run time instead.
+    /// if it was a git checkout.
     pub git_commit: Option<String>,
     pub rustc: String,
     pub cpu_model: String,

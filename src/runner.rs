@@ -46,7 +46,7 @@ fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 /// How a run is driven.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
-    /// Threads of the dfdx matmul (a rayon pool of this size).
+    /// Threads of the networks' matmuls (a rayon pool of this size).
     pub threads: usize,
     /// Take a checkpoint at the first episode start after every this many env steps.
     pub checkpoint_every: u64,

@@ -368,10 +368,28 @@ obstacles: [[200, 200], [400, 400]]
         }
         cases.push(format!("{}{}", "[".repeat(500), "]".repeat(500)));
         cases.push("obstacles: {a: {b: {c: {d: [[[[[[1]]]]]]}}}}".into());
-        for text in cases {
-            if let Err(e) = Scenario::parse(&text, Path::new("s.yaml"), &EnvConfig::default()) {
-                assert!(e.to_string().starts_with("s.yaml: "), "{e}");
+        let mut refused = 0;
+        for text in &cases {
+            if let Err(e) = Scenario::parse(text, Path::new("s.yaml"), &EnvConfig::default()) {
+                let e = e.to_string();
+                let says_where = [
+                    "field `",
+                    "line ",
+                    "nested deeper",
+                    "missing field",
+                    "invalid type",
+                    "EOF",
+                ]
+                .iter()
+                .any(|w| e.contains(w));
+                assert!(e.starts_with("s.yaml: ") && says_where, "{e}");
+                refused += 1;
             }
         }
+        assert!(
+            refused > cases.len() / 2,
+            "{refused} of {} refused",
+            cases.len()
+        );
     }
 }

@@ -14,6 +14,7 @@
 //!   at full speed, lets such a reading bound its speed in every direction (braking at the full
 //!   F_max/m). The pursuit does not: it would lose a target that runs along a wall.
 
+use crate::env::obs::layout;
 use crate::env::{EnvConfig, Observation, StepContext, Vec2};
 use crate::policy::Policy;
 
@@ -39,14 +40,16 @@ struct Decoder {
 impl Decoder {
     fn position(&self, o: &[f32]) -> Vec2 {
         let l = self.cfg.arena;
+        let p = &o[layout::POSITION];
         Vec2::new(
-            (f64::from(o[0]) + 1.0) * l / 2.0,
-            (f64::from(o[1]) + 1.0) * l / 2.0,
+            (f64::from(p[0]) + 1.0) * l / 2.0,
+            (f64::from(p[1]) + 1.0) * l / 2.0,
         )
     }
 
     fn velocity(&self, o: &[f32]) -> Vec2 {
-        Vec2::new(f64::from(o[2]), f64::from(o[3])) * self.cfg.v_max
+        let v = &o[layout::VELOCITY];
+        Vec2::new(f64::from(v[0]), f64::from(v[1])) * self.cfg.v_max
     }
 
     /// An obstacle offset reading, or `None` for the (1, 1) sentinel.
@@ -204,11 +207,11 @@ impl Pursuit {
     fn act_one(&self, o: &[f32]) -> [f64; 2] {
         let dec = &self.dec;
         let v = dec.velocity(o);
-        let v_des = match dec.target_offset(&o[4..6]) {
+        let v_des = match dec.target_offset(&o[layout::TARGET_OFFSET]) {
             // The target is not perceived: hold still.
             None => Vec2::ZERO,
             Some(delta) => {
-                let v_t = dec.target_velocity(&o[6..8]);
+                let v_t = dec.target_velocity(&o[layout::TARGET_VELOCITY]);
                 // v_des = v_t + k·(Δ + v_t·τ)
                 dec.clip_velocity(v_t + (delta + v_t * PURSUIT_LOOKAHEAD) * PURSUIT_GAIN)
             }
@@ -217,7 +220,7 @@ impl Pursuit {
             v_des,
             dec.position(o),
             v,
-            dec.offset(&o[8..10]),
+            dec.offset(&o[layout::TRACKING_OBSTACLE]),
             None,
             false,
         );
@@ -326,7 +329,7 @@ impl Lawnmower {
             v_des,
             p,
             v,
-            dec.offset(&o[4..6]),
+            dec.offset(&o[layout::SEARCH_OBSTACLE]),
             Some(&mut sweep.detour),
             true,
         );
@@ -407,6 +410,38 @@ mod tests {
         // A wall reading from (30, 500) is the foot of the perpendicular on x = 0.
         assert!(dec.is_wall(Vec2::new(-30.0, 0.0), Vec2::new(30.0, 500.0)));
         assert!(!dec.is_wall(Vec2::new(-30.0, 0.0), Vec2::new(300.0, 500.0)));
+    }
+
+    proptest::proptest! {
+        /// Encoding a state with `env::obs` and decoding it gives it back (to f32 precision),
+        /// for any reading within the ranges the encodings do not clip.
+        #[test]
+        fn decoding_inverts_encoding(
+            x in 0.0f64..800.0, y in 0.0f64..800.0,
+            vx in -40.0f64..40.0, vy in -40.0f64..40.0,
+            dx in -199.0f64..199.0, dy in -199.0f64..199.0,
+            tx in -40.0f64..40.0, ty in -40.0f64..40.0,
+            range in proptest::sample::select(vec![None, Some(50.0), Some(120.0)]),
+        ) {
+            use crate::env::obs;
+            let cfg = EnvConfig { target_offset_range: range, ..EnvConfig::default() };
+            let dec = Decoder { cfg };
+            let mut o = [0.0f32; crate::env::obs::TRACKING_DIM];
+            let r = cfg.target_offset_range();
+            let (dx, dy) = (dx * r / 200.0, dy * r / 200.0);
+            o[layout::POSITION].copy_from_slice(&obs::position(Vec2::new(x, y), &cfg));
+            o[layout::VELOCITY].copy_from_slice(&obs::velocity(Vec2::new(vx, vy), &cfg));
+            o[layout::TARGET_OFFSET].copy_from_slice(&obs::offset(Some(Vec2::new(dx, dy)), r));
+            o[layout::TARGET_VELOCITY]
+                .copy_from_slice(&obs::target_velocity(Some(Vec2::new(tx, ty)), &cfg));
+            let close = |a: Vec2, b: Vec2, scale: f64| (a - b).norm() <= 1e-6 * scale;
+            proptest::prop_assert!(close(dec.position(&o), Vec2::new(x, y), 800.0));
+            proptest::prop_assert!(close(dec.velocity(&o), Vec2::new(vx, vy), 40.0));
+            let back = dec.target_offset(&o[layout::TARGET_OFFSET]).unwrap();
+            proptest::prop_assert!(close(back, Vec2::new(dx, dy), r), "{back:?}");
+            let v_t = dec.target_velocity(&o[layout::TARGET_VELOCITY]);
+            proptest::prop_assert!(close(v_t, Vec2::new(tx, ty), 40.0));
+        }
     }
 
     #[test]

@@ -288,10 +288,9 @@ impl Trainer {
             };
             [noisy(mu[0]), noisy(mu[1])]
         };
-        let f = spec.env.thrust_max;
         let out = self
             .env
-            .step([f64::from(action[0]) * f, f64::from(action[1]) * f]);
+            .step(crate::env::obs::thrust(action, spec.env.thrust_max));
         let next = self.env.observe().for_task(spec.task).to_vec();
         self.replay.push(Transition {
             obs: &self.obs,

@@ -217,12 +217,25 @@ fn evaluate_writes_metrics() {
     ))
     .stdout
     .clone();
-    assert!(String::from_utf8_lossy(&out).contains("tracking"));
     let yaml = std::fs::read_to_string(dir.path().join("m.yaml")).unwrap();
     assert!(
         yaml.contains("episodes: 50") && yaml.contains("tracking_success:"),
         "{yaml}"
     );
+    // What it prints is what it wrote: the collision and success counts of the YAML.
+    let count = |key: &str| {
+        let after = yaml.split(&format!("{key}:\n  count: ")).nth(1).unwrap();
+        after.lines().next().unwrap().to_string()
+    };
+    let text = String::from_utf8_lossy(&out);
+    for (line, key) in [
+        ("collisions", "collisions"),
+        ("tracking", "tracking_success"),
+    ] {
+        let want = format!("{} of 50 =", count(key));
+        let shown = text.lines().find(|l| l.starts_with(line)).unwrap();
+        assert!(shown.contains(&want), "{shown} should say {want}");
+    }
 }
 
 #[test]
@@ -625,24 +638,36 @@ fn run_killed_and_restarted_gives_the_same_lock() {
         ]
     };
     ok(&repro(&args("whole"), dir.path()));
-    // Kill it part-way (wherever the kill lands, the restart must end with the same bytes).
+    // Kill it once a run has written its first checkpoint and before it finished: a partial
+    // run is left, which the restart must resume to the same bytes.
     let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
         .args(args("killed"))
         .current_dir(dir.path())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let runs = dir.path().join("killed/smoke/runs");
+    let checkpointed = || {
+        std::fs::read_dir(&runs).into_iter().flatten().any(|e| {
+            let d = e.unwrap().path();
+            d.join("scratch/checkpoint.safetensors").exists() && !d.join("metrics.yaml").exists()
+        })
+    };
+    let started = std::time::Instant::now();
+    while !checkpointed() {
+        assert!(
+            started.elapsed().as_secs() < 120,
+            "no checkpoint was written"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
     child.kill().unwrap();
     child.wait().unwrap();
-    let runs = dir.path().join("killed/smoke/runs");
     let partial = std::fs::read_dir(&runs)
-        .map(|d| {
-            d.filter(|e| !e.as_ref().unwrap().path().join("metrics.yaml").exists())
-                .count()
-        })
-        .unwrap_or(0);
-    eprintln!("the kill left {partial} runs partial");
+        .unwrap()
+        .filter(|e| !e.as_ref().unwrap().path().join("metrics.yaml").exists())
+        .count();
+    assert!(partial >= 1, "the kill left no partial run");
     ok(&repro(&args("killed"), dir.path()));
     let lock =
         |r: &str| std::fs::read_to_string(dir.path().join(r).join("smoke/repro.lock")).unwrap();
@@ -1044,4 +1069,81 @@ fn long_work_needs_a_yes() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("days") && err.contains("--yes"), "{err}");
     assert!(!dir.path().join("r").exists(), "nothing started");
+}
+
+/// Every profile reports, also on an empty store: what is missing shows as missing, and
+/// `check` counts it apart from what is outside its band.
+#[test]
+fn the_paper_profile_reports_on_an_empty_store() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let exp = exp.to_string_lossy();
+    let args = [
+        "--profile",
+        "paper",
+        "--results",
+        "empty",
+        "--experiments",
+        &exp,
+    ];
+    ok(&repro(&[&["report"][..], &args].concat(), dir.path()));
+    let md = std::fs::read_to_string(dir.path().join("empty/paper/REPORT.md")).unwrap();
+    assert!(md.contains("missing"), "{md}");
+    let out = repro(&[&["check"][..], &args].concat(), dir.path());
+    let err = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("0 checked cells outside their bands"), "{err}");
+    assert!(err.contains("without a result (missing)"), "{err}");
+    assert!(!stdout.contains("outside"), "{stdout}");
+    // One line per table, each run named once.
+    assert!(stdout.lines().count() <= 5, "{stdout}");
+}
+
+/// A report written under another results folder links to files that exist from there, and
+/// says where it was read from.
+#[test]
+fn a_report_elsewhere_links_to_what_exists() {
+    let dir = repro::io::TempDir::new();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let exp = root.join("experiments").to_string_lossy().into_owned();
+    ok(&repro(
+        &[
+            "run",
+            &format!("{exp}/table6.yaml"),
+            "--profile",
+            "smoke",
+            "--results",
+            "work/first-run",
+        ],
+        dir.path(),
+    ));
+    ok(&repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "work/first-run",
+            "--experiments",
+            &exp,
+        ],
+        dir.path(),
+    ));
+    let profile = dir.path().join("work/first-run/smoke");
+    let md = std::fs::read_to_string(profile.join("REPORT.md")).unwrap();
+    assert!(md.contains("from `work/first-run/smoke/`"), "{md}");
+    let mut links = 0;
+    for piece in md.split("](").skip(1) {
+        let target = piece.split(')').next().unwrap();
+        if target.starts_with("http") {
+            continue;
+        }
+        assert!(
+            profile.join(target).exists(),
+            "{target} does not resolve from {profile:?}"
+        );
+        links += 1;
+    }
+    assert!(links > 10, "{links} links checked");
 }

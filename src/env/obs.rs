@@ -9,6 +9,25 @@ pub const SEARCH_DIM: usize = 6;
 /// Length of the tracking and single-stage state [p_UAV, v_UAV, d_target, v_target, d_obs] (Eq. 2).
 pub const TRACKING_DIM: usize = 10;
 
+/// Where each entry lies in a state vector (Table 1), as Gymnasium declares its spaces: every
+/// reader of an observation indexes through these ranges, never through bare numbers.
+pub mod layout {
+    use std::ops::Range;
+
+    /// p_UAV, both states.
+    pub const POSITION: Range<usize> = 0..2;
+    /// v_UAV, both states.
+    pub const VELOCITY: Range<usize> = 2..4;
+    /// d_obs of the search state.
+    pub const SEARCH_OBSTACLE: Range<usize> = 4..6;
+    /// d_target of the tracking state.
+    pub const TARGET_OFFSET: Range<usize> = 4..6;
+    /// v_target of the tracking state.
+    pub const TARGET_VELOCITY: Range<usize> = 6..8;
+    /// d_obs of the tracking state.
+    pub const TRACKING_OBSTACLE: Range<usize> = 8..10;
+}
+
 /// Both stage states of one world at one instant, so that a controller can switch per step.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Observation {
@@ -46,6 +65,14 @@ pub fn offset(delta: Option<Vec2>, range: f64) -> [f32; 2] {
     }
 }
 
+/// The action space (SPEC §2): an actor's tanh output a in [−1, 1]² is the thrust a·F_max, N.
+pub fn thrust(action: [f32; 2], thrust_max: f64) -> [f64; 2] {
+    [
+        f64::from(action[0]) * thrust_max,
+        f64::from(action[1]) * thrust_max,
+    ]
+}
+
 /// v_target: (v/v_max + 1)/2 per axis, in [0, 1]; nothing sensed: (0, 0).
 pub fn target_velocity(v: Option<Vec2>, cfg: &EnvConfig) -> [f32; 2] {
     match v {
@@ -78,6 +105,27 @@ mod tests {
             target_velocity(Some(Vec2::new(30.0, -20.0)), &cfg),
             [0.875, 0.25]
         );
+    }
+
+    #[test]
+    fn the_layout_covers_each_state_once() {
+        use layout::*;
+        let search = [POSITION, VELOCITY, SEARCH_OBSTACLE];
+        let tracking = [
+            POSITION,
+            VELOCITY,
+            TARGET_OFFSET,
+            TARGET_VELOCITY,
+            TRACKING_OBSTACLE,
+        ];
+        for (ranges, dim) in [(&search[..], SEARCH_DIM), (&tracking[..], TRACKING_DIM)] {
+            let mut next = 0;
+            for r in ranges {
+                assert_eq!(r.start, next, "{r:?}");
+                next = r.end;
+            }
+            assert_eq!(next, dim);
+        }
     }
 
     #[test]

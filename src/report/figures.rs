@@ -97,7 +97,7 @@ fn band(curves: &[&Curve], total: u64) -> Vec<(f64, f64, f64, f64)> {
 }
 
 /// A tick label without float noise: 20 for 20.0, 0.3 for 0.30000000000000004.
-fn tick(v: &f64) -> String {
+pub(super) fn tick(v: &f64) -> String {
     format!("{}", (v * 1e6).round() / 1e6)
 }
 

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use polars::prelude::*;
 
 use super::data::DataError;
-use super::figures::{atomic_draw, FONT};
+use super::figures::{atomic_draw, tick, FONT};
 
 /// One variant's points: env steps and the value of each panel's metric there.
 type Series = BTreeMap<String, Vec<(f64, [f64; 3])>>;
@@ -151,6 +151,8 @@ pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataErr
                 .configure_mesh()
                 .x_desc("env steps (k)")
                 .y_desc(if rate { "% of episodes" } else { "return" })
+                .x_label_formatter(&tick)
+                .y_label_formatter(&tick)
                 .label_style((FONT, 15))
                 .axis_desc_style((FONT, 16))
                 .light_line_style(RGBColor(235, 235, 235))
