@@ -9,6 +9,10 @@ mod dfdx_oracle;
 pub mod env;
 pub mod eval;
 pub mod io;
+#[cfg(test)]
+mod layers;
+pub mod layout;
+pub mod lock;
 pub mod manifest;
 pub mod nn;
 pub mod policy;

@@ -9,7 +9,8 @@ use clap::{Parser, Subcommand};
 use repro::agent::Algorithm;
 use repro::env::{Env, EnvConfig, EpisodeStarts, Task};
 use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::manifest::{Manifest, Status};
+use repro::layout::Status;
+use repro::manifest::Manifest;
 use repro::policy::PolicySpec;
 use repro::rollout::{rollout, trace_csv};
 use repro::runner::{self, RunOptions};
@@ -497,7 +498,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                     "{} made, {} reused; lock: {}",
                     report.made.len(),
                     report.reused.len(),
-                    repro::store::lock_path(&results, &profile).display()
+                    repro::layout::lock_path(&results, &profile).display()
                 );
             }
         }
@@ -527,10 +528,10 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             reevaluate,
             allow_kernel_skip,
         } => {
-            let mut problems = repro::store::verify(&results)?;
+            let mut problems = repro::lock::verify(&results)?;
             if let Some(profile) = reevaluate {
                 check_profile(&profile)?;
-                let recorded = repro::store::recorded_kernels(&results.join(&profile))?;
+                let recorded = repro::lock::recorded_kernels(&results.join(&profile))?;
                 let here = repro::provenance::kernel().1;
                 if recorded == [here.clone()] {
                     problems.extend(repro::store::reevaluate(&results, &profile)?);
@@ -563,8 +564,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             made,
             experiments,
         } => {
-            let read = |dir: &Path| repro::store::load_lock(&dir.join("repro.lock"));
-            let diffs = repro::store::compare_locks(&read(&golden)?, &read(&made)?);
+            let read = |dir: &Path| repro::lock::load_lock(&dir.join("repro.lock"));
+            let diffs = repro::lock::compare_locks(&read(&golden)?, &read(&made)?);
             if diffs.is_empty() {
                 eprintln!(
                     "{} and {} lock the same bytes",
@@ -573,7 +574,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 );
                 return Ok(());
             }
-            let recorded = repro::store::recorded_kernels(&golden)?;
+            let recorded = repro::lock::recorded_kernels(&golden)?;
             let here = repro::provenance::kernel().1;
             if recorded == [here.clone()] {
                 print_piped(&diffs.iter().map(|d| format!("{d}\n")).collect::<String>())?;

@@ -622,37 +622,6 @@ pub fn run_id(spec: &TrainSpec) -> String {
     format!("{:x}", Sha256::digest(canonical.as_bytes()))
 }
 
-/// Whether a run directory holds a finished run, a checkpoint, or nothing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    Done,
-    Partial,
-    Missing,
-}
-
-impl Status {
-    pub fn of(dir: &Path) -> Self {
-        let done = ["actor.safetensors", "spec.yaml", "metrics.yaml"]
-            .iter()
-            .all(|f| dir.join(f).is_file());
-        if done {
-            Status::Done
-        } else if crate::runner::checkpoint_path(dir).is_file() {
-            Status::Partial
-        } else {
-            Status::Missing
-        }
-    }
-
-    pub fn label(self) -> &'static str {
-        match self {
-            Status::Done => "done",
-            Status::Partial => "partial (resumes from its checkpoint)",
-            Status::Missing => "missing",
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

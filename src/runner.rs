@@ -9,6 +9,10 @@ use std::time::Instant;
 
 use crate::env::SpawnError;
 use crate::eval::{evaluate, EvalSpec, Metrics};
+use crate::layout::{
+    checkpoint_path, Status, ACTOR_FILE, CRITICS_FILE, EPISODES_FILE, METRICS_FILE,
+    PROVENANCE_FILE, Q_FILE, SPEC_FILE,
+};
 use crate::policy::{ActorPolicy, Policy};
 use crate::provenance::Provenance;
 use crate::train::{Curves, TrainSpec, Trainer};
@@ -57,11 +61,6 @@ pub struct RunOptions {
     /// Save the actor as `actor-<step>.safetensors` when these env steps are done (a run of a
     /// smaller budget with the same seed ends with exactly that actor).
     pub snapshots: Vec<u64>,
-}
-
-/// Where the checkpoint of a run directory is.
-pub fn checkpoint_path(dir: &Path) -> PathBuf {
-    dir.join("scratch").join("checkpoint.safetensors")
 }
 
 /// Trains `spec` in `dir`. Returns the trainer when the budget is spent (or `None` when it
@@ -153,10 +152,6 @@ fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
 }
 
 /// The files a finished run leaves in its directory.
-pub const ACTOR_FILE: &str = "actor.safetensors";
-pub const CRITICS_FILE: &str = "critics.safetensors";
-pub const EPISODES_FILE: &str = "episodes.csv";
-pub const Q_FILE: &str = "q.csv";
 
 /// Writes the final actor, the critics and the curves of a finished run into `dir`.
 pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
@@ -194,15 +189,15 @@ pub fn train_and_evaluate(
     eval_seed: u64,
 ) -> Result<Option<Metrics>, RunError> {
     // A finished run is never overwritten: the same spec is done already, another is refused.
-    let spec_file = dir.join("spec.yaml");
+    let spec_file = dir.join(SPEC_FILE);
     if let Ok(made) = std::fs::read_to_string(&spec_file) {
         let wanted = serde_yaml::to_string(spec).expect("a training spec serializes");
         if made != wanted {
             return Err(RunError::OtherSpec { file: spec_file });
         }
     }
-    if crate::manifest::Status::of(dir) == crate::manifest::Status::Done {
-        let metrics = dir.join("metrics.yaml");
+    if Status::of(dir) == Status::Done {
+        let metrics = dir.join(METRICS_FILE);
         let made: Option<Metrics> = std::fs::read_to_string(&metrics)
             .ok()
             .and_then(|text| serde_yaml::from_str(&text).ok());
@@ -212,7 +207,7 @@ pub fn train_and_evaluate(
             Some(_) => {
                 let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
                 let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
-                write_yaml(dir, "metrics.yaml", &m)?;
+                write_yaml(dir, METRICS_FILE, &m)?;
                 return Ok(Some(m));
             }
             None => {}
@@ -224,19 +219,15 @@ pub fn train_and_evaluate(
     };
     write_results(&trainer, dir)?;
     let wall = started.elapsed().as_secs_f64();
-    write_yaml(dir, "spec.yaml", spec)?;
-    write_yaml(
-        dir,
-        "provenance.yaml",
-        &Provenance::here(opts.threads, wall),
-    )?;
+    write_yaml(dir, SPEC_FILE, spec)?;
+    write_yaml(dir, PROVENANCE_FILE, &Provenance::here(opts.threads, wall))?;
     let actor = ActorPolicy::new(
         trainer.agent.actor.clone(),
         actor_info(&trainer),
         spec.env.thrust_max,
     );
     let metrics = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
-    write_yaml(dir, "metrics.yaml", &metrics)?;
+    write_yaml(dir, METRICS_FILE, &metrics)?;
     Ok(Some(metrics))
 }
 

@@ -1,68 +1,34 @@
-//! The result store: `results/<profile>/runs/<name>/` per run and `results/<profile>/repro.lock`,
-//! which lists each manifest's runs and the sha256 and size of every artifact (DVC's `dvc.lock`
-//! is the model). `run` makes what a manifest is missing, reusing what is done; `verify`
-//! re-hashes everything against the lock.
+//! Making a manifest's results: the runs it needs under a profile (a queue over `jobs`
+//! threads, reusing what is done and matches the lock), what is derived from them (Table 7's
+//! whole-period metrics, Figures 9–10's traces, the scripted yardsticks), the lock recorded
+//! under the profile's advisory lock, run-time estimates, and the re-evaluation of committed
+//! actors. The lock itself is `lock`; every path is `layout`'s.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
-
 use crate::env::{Env, EnvConfig, Task};
 use crate::eval::{evaluate, EvalSpec, Metrics};
-use crate::manifest::{Manifest, Method, RunSpec, ScriptedRow, Status};
+use crate::layout::{
+    lock_path, method_metrics_path, scripted_metrics_path, trace_path, Status, ACTOR_FILE,
+    ARTIFACTS, METRICS_FILE,
+};
+use crate::lock::{
+    check_artifact, hash_file, lock_profile, names_in, read_lock, Lock, LockError, LockedRun,
+};
+use crate::manifest::{Manifest, Method, RunSpec};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::rollout::{rollout, trace_csv};
 use crate::runner::{self, RunError, RunOptions};
 use crate::scenario::Scenario;
 
-/// The lock file of a profile.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Lock {
-    /// Manifest path (as given) → the runs it needs.
-    pub manifests: BTreeMap<String, Vec<String>>,
-    /// Run name → its artifacts.
-    pub runs: BTreeMap<String, LockedRun>,
-    /// Artifacts derived from several runs (Table 7's whole-period metrics), by path under the
-    /// profile's folder.
-    #[serde(default)]
-    pub derived: BTreeMap<String, Artifact>,
-}
-
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LockedRun {
-    /// sha256 of the canonical training spec (the name ends with its first 12 hex).
-    pub spec_sha256: String,
-    /// File name → hash and size. `provenance.yaml` is left out: its wall time differs from one
-    /// making of the run to the next (verify does not count it as an extra file).
-    pub artifacts: BTreeMap<String, Artifact>,
-}
-
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Artifact {
-    pub sha256: String,
-    pub size: u64,
-}
-
-/// The artifacts a finished run is made of, all hashed.
-pub const ARTIFACTS: [&str; 6] = [
-    runner::ACTOR_FILE,
-    runner::CRITICS_FILE,
-    runner::EPISODES_FILE,
-    runner::Q_FILE,
-    "metrics.yaml",
-    "spec.yaml",
-];
-
 #[derive(Debug, thiserror::Error)]
 pub enum StoreError {
     #[error(transparent)]
     Run(#[from] RunError),
+    #[error(transparent)]
+    Lock(#[from] LockError),
     #[error("{}: {message}", file.display())]
     File { file: PathBuf, message: String },
 }
@@ -72,85 +38,6 @@ fn file_error(file: &Path, message: impl std::fmt::Display) -> StoreError {
         file: file.to_path_buf(),
         message: message.to_string(),
     }
-}
-
-/// sha256 and size of a file.
-pub fn hash_file(path: &Path) -> Result<Artifact, StoreError> {
-    let bytes = std::fs::read(path).map_err(|e| file_error(path, e))?;
-    Ok(Artifact {
-        sha256: format!("{:x}", Sha256::digest(&bytes)),
-        size: bytes.len() as u64,
-    })
-}
-
-/// The advisory lock file of a profile: `repro run` holds it while it makes and records runs.
-pub const STORE_LOCK: &str = ".store-lock";
-
-pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
-    results.join(profile).join("repro.lock")
-}
-
-/// A lock that must exist: a missing one is an error (nothing locked is nothing to compare).
-pub fn load_lock(path: &Path) -> Result<Lock, StoreError> {
-    if !path.is_file() {
-        return Err(file_error(path, "no such lock"));
-    }
-    read_lock(path)
-}
-
-/// The lock at `path`, or an empty one where none was written yet.
-pub fn read_lock(path: &Path) -> Result<Lock, StoreError> {
-    match std::fs::read_to_string(path) {
-        Ok(text) => serde_yaml::from_str(&text).map_err(|e| file_error(path, e)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Lock::default()),
-        Err(e) => Err(file_error(path, e)),
-    }
-}
-
-/// A profile's advisory lock, held while the value lives (the OS drops it if the process dies).
-pub struct ProfileLock {
-    _file: std::fs::File,
-}
-
-/// Takes the advisory lock of `profile_dir`, waiting (and saying for whom) while another
-/// process holds it, so that two `repro run`s on one store never train the same run twice or
-/// lose each other's entries in `repro.lock`.
-pub fn lock_profile(profile_dir: &Path) -> Result<ProfileLock, StoreError> {
-    use std::io::Write as _;
-    std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
-    let path = profile_dir.join(STORE_LOCK);
-    let mut file = std::fs::OpenOptions::new()
-        .read(true)
-        .write(true)
-        .create(true)
-        .truncate(false)
-        .open(&path)
-        .map_err(|e| file_error(&path, e))?;
-    match file.try_lock() {
-        Ok(()) => {}
-        Err(std::fs::TryLockError::WouldBlock) => {
-            let holder = std::fs::read_to_string(&path).unwrap_or_default();
-            eprintln!(
-                "{}: another repro holds this profile ({}); waiting for it to finish",
-                profile_dir.display(),
-                holder.trim()
-            );
-            file.lock().map_err(|e| file_error(&path, e))?;
-        }
-        Err(std::fs::TryLockError::Error(e)) => return Err(file_error(&path, e)),
-    }
-    let holder = format!(
-        "pid {}: {}\n",
-        std::process::id(),
-        std::env::args_os()
-            .map(|a| a.to_string_lossy().into_owned())
-            .collect::<Vec<_>>()
-            .join(" ")
-    );
-    file.set_len(0)
-        .and_then(|()| file.write_all(holder.as_bytes()))
-        .map_err(|e| file_error(&path, e))?;
-    Ok(ProfileLock { _file: file })
 }
 
 /// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
@@ -346,42 +233,6 @@ fn derive(
     Ok(written)
 }
 
-/// The path under a profile's folder of what is derived for `manifest`: `derived/table7/…`.
-pub fn derived_dir(manifest: &Manifest) -> String {
-    format!(
-        "derived/{}",
-        manifest.reproduces.paper.to_lowercase().replace(' ', "")
-    )
-}
-
-/// The metrics file of a scripted row, relative to the profile's folder.
-pub fn scripted_metrics_path(manifest: &Manifest, row: &ScriptedRow) -> String {
-    format!(
-        "{}/scripted-{}.metrics.yaml",
-        derived_dir(manifest),
-        row.policy.name()
-    )
-}
-
-/// The metrics file of a whole-period method for one seed, relative to the profile's folder.
-pub fn method_metrics_path(manifest: &Manifest, method: Method, seed: u64) -> String {
-    format!(
-        "{}/{}-s{seed}.metrics.yaml",
-        derived_dir(manifest),
-        method.name()
-    )
-}
-
-/// The trace of a whole-period method from a fixed start, relative to the profile's folder.
-pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u64) -> String {
-    let name = scenario.file_stem().unwrap_or_default().to_string_lossy();
-    format!(
-        "{}/{name}-{}-s{seed}.csv",
-        derived_dir(manifest),
-        method.name()
-    )
-}
-
 /// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed in the
 /// profile's world. Made once; a file already there is kept (it depends on no training run).
 fn derive_scripted(
@@ -435,10 +286,7 @@ fn derive_whole_period(
                 r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
             })
             .expect("validation guarantees the runs");
-        let file = profile_dir
-            .join("runs")
-            .join(&run.name)
-            .join(runner::ACTOR_FILE);
+        let file = profile_dir.join("runs").join(&run.name).join(ACTOR_FILE);
         let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
         policy
             .check_world(cfg)
@@ -532,212 +380,6 @@ pub fn estimate_all(runs: &[&RunSpec]) -> f64 {
         .fold(0.0, |a, b| a + b)
 }
 
-/// What may sit at a profile's top level beside what the lock lists: the report's outputs (not
-/// locked: `repro report` remakes them from the locked artifacts) and the store's advisory lock.
-const PROFILE_ENTRIES: [&str; 8] = [
-    "repro.lock",
-    ".report-staging",
-    "runs",
-    "derived",
-    "REPORT.md",
-    "tables",
-    "figures",
-    STORE_LOCK,
-];
-
-/// Every file under `dir`, relative to it, sorted; none if it does not exist.
-fn files_under(dir: &Path) -> Vec<String> {
-    let mut out = Vec::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        let Ok(listing) = std::fs::read_dir(&d) else {
-            continue;
-        };
-        for e in listing.filter_map(|e| e.ok()) {
-            let path = e.path();
-            if path.is_dir() {
-                stack.push(path);
-            } else if let Ok(rel) = path.strip_prefix(dir) {
-                out.push(rel.to_string_lossy().into_owned());
-            }
-        }
-    }
-    out.sort();
-    out
-}
-
-/// The entries of a folder by name, sorted; none if it does not exist.
-fn names_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|l| {
-            l.filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .collect()
-        })
-        .unwrap_or_default();
-    names.sort();
-    names
-}
-
-/// Checks one file against its locked hash: a line for a missing or mismatching file.
-fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, StoreError> {
-    if !path.is_file() {
-        return Ok(Some(format!("missing: {}", path.display())));
-    }
-    let got = hash_file(path)?;
-    Ok((&got != want).then(|| {
-        format!(
-            "mismatch: {} has sha256 {} ({} bytes), the lock says {} ({} bytes)",
-            path.display(),
-            got.sha256,
-            got.size,
-            want.sha256,
-            want.size
-        )
-    }))
-}
-
-/// Re-hashes one profile's artifacts against its lock: one line per missing or mismatching
-/// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
-/// the profile's top level), and per run whose spec does not hash to its locked id and name.
-pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
-    let lock_file = profile_dir.join("repro.lock");
-    if !lock_file.is_file() {
-        return Err(file_error(
-            &lock_file,
-            "no lock: nothing here has been made by `repro run`",
-        ));
-    }
-    let lock = read_lock(&lock_file)?;
-    let mut problems = Vec::new();
-    for name in names_in(profile_dir) {
-        if !PROFILE_ENTRIES.contains(&name.as_str()) {
-            problems.push(format!("extra: {}", profile_dir.join(name).display()));
-        }
-    }
-    let derived = profile_dir.join("derived");
-    for rel in files_under(&derived) {
-        if !lock.derived.contains_key(&format!("derived/{rel}")) {
-            problems.push(format!("extra: {}", derived.join(rel).display()));
-        }
-    }
-    for (rel, want) in &lock.derived {
-        problems.extend(check_artifact(&profile_dir.join(rel), want)?);
-    }
-    let runs = profile_dir.join("runs");
-    for name in names_in(&runs) {
-        if !lock.runs.contains_key(&name) {
-            problems.push(format!(
-                "extra: {} (a run the lock does not list)",
-                runs.join(name).display()
-            ));
-        }
-    }
-    for (name, run) in &lock.runs {
-        let dir = runs.join(name);
-        for (file, want) in &run.artifacts {
-            problems.extend(check_artifact(&dir.join(file), want)?);
-        }
-        for f in files_under(&dir) {
-            if !run.artifacts.contains_key(&f) && f != "provenance.yaml" {
-                problems.push(format!("extra: {}", dir.join(f).display()));
-            }
-        }
-        // The run's identity: its spec hashes to the locked id, which its name ends with.
-        let spec = dir.join("spec.yaml");
-        if let Ok(bytes) = std::fs::read(&spec) {
-            let id = format!("{:x}", Sha256::digest(&bytes));
-            if id != run.spec_sha256
-                || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
-            {
-                problems.push(format!(
-                    "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
-                    spec.display(),
-                    run.spec_sha256
-                ));
-            }
-        }
-    }
-    Ok(problems)
-}
-
-/// `verify_profile` for every profile under `results` that has a lock; a profile folder with
-/// runs but no lock is a problem too, and a results folder with no lock at all is an error
-/// (nothing verified is not a pass).
-pub fn verify(results: &Path) -> Result<Vec<String>, StoreError> {
-    let mut problems = Vec::new();
-    let mut verified = 0;
-    for name in names_in(results) {
-        let profile = results.join(&name);
-        if profile.join("repro.lock").is_file() {
-            problems.extend(verify_profile(&profile)?);
-            verified += 1;
-        } else if profile.join("runs").is_dir() {
-            problems.push(format!(
-                "unlocked: {} holds runs but no repro.lock",
-                profile.display()
-            ));
-        }
-    }
-    if verified == 0 {
-        return Err(file_error(
-            results,
-            "no profile here has a repro.lock: nothing to verify",
-        ));
-    }
-    Ok(problems)
-}
-
-/// The entries in which two locks differ: each run's and derived artifact's hash, and the
-/// manifests' run lists.
-pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
-    let mut diffs = Vec::new();
-    let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
-    names.sort();
-    names.dedup();
-    for name in names {
-        match (golden.runs.get(name), made.runs.get(name)) {
-            (Some(g), Some(m)) => {
-                for (file, want) in &g.artifacts {
-                    if m.artifacts.get(file) != Some(want) {
-                        diffs.push(format!("run {name}: {file} differs"));
-                    }
-                }
-            }
-            (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
-            (None, _) => diffs.push(format!("run {name}: not in the golden lock")),
-        }
-    }
-    let mut rels: Vec<&String> = golden.derived.keys().chain(made.derived.keys()).collect();
-    rels.sort();
-    rels.dedup();
-    for rel in rels {
-        if golden.derived.get(rel) != made.derived.get(rel) {
-            diffs.push(format!("derived {rel} differs"));
-        }
-    }
-    if golden.manifests != made.manifests {
-        diffs.push("the manifests' run lists differ".to_string());
-    }
-    diffs
-}
-
-/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
-pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, StoreError> {
-    let lock = load_lock(&profile_dir.join("repro.lock"))?;
-    let mut kernels = Vec::new();
-    for name in lock.runs.keys() {
-        let file = profile_dir.join("runs").join(name).join("provenance.yaml");
-        let text = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
-        let p: crate::provenance::Provenance =
-            serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
-        kernels.push(p.kernel);
-    }
-    kernels.sort();
-    kernels.dedup();
-    Ok(kernels)
-}
-
 /// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
 /// evaluation episodes, and returns the runs whose metrics differ from their `metrics.yaml`,
 /// byte for byte. Manifest paths are the lock's, relative to the working directory.
@@ -763,8 +405,8 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
     let mut problems = Vec::new();
     for (name, r) in &runs {
         let dir = profile_dir.join("runs").join(name);
-        let actor = ActorPolicy::load(&dir.join(runner::ACTOR_FILE)).map_err(RunError::from)?;
-        let file = dir.join("metrics.yaml");
+        let actor = ActorPolicy::load(&dir.join(ACTOR_FILE)).map_err(RunError::from)?;
+        let file = dir.join(METRICS_FILE);
         let committed = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
         // A run shared by manifests with different evaluation counts was evaluated by the one
         // that made it: take the count from its metrics.
@@ -798,54 +440,5 @@ mod tests {
         ] {
             assert_eq!(fmt_duration(seconds), want, "{seconds} s");
         }
-    }
-
-    fn artifact(sha: &str) -> Artifact {
-        Artifact {
-            sha256: sha.into(),
-            size: 1,
-        }
-    }
-
-    fn lock(actor: &str, derived: &str) -> Lock {
-        let mut l = Lock::default();
-        l.manifests
-            .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
-        l.runs.insert(
-            "run-a".into(),
-            LockedRun {
-                spec_sha256: "s".into(),
-                artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
-            },
-        );
-        l.derived
-            .insert("derived/t/x.yaml".into(), artifact(derived));
-        l
-    }
-
-    #[test]
-    fn compare_locks_names_each_difference() {
-        let golden = lock("aa", "dd");
-        assert!(compare_locks(&golden, &golden.clone()).is_empty());
-        assert_eq!(
-            compare_locks(&golden, &lock("ab", "dd")),
-            ["run run-a: actor.safetensors differs"]
-        );
-        assert_eq!(
-            compare_locks(&golden, &lock("aa", "de")),
-            ["derived derived/t/x.yaml differs"]
-        );
-        let mut extra = golden.clone();
-        extra
-            .runs
-            .insert("run-b".into(), golden.runs["run-a"].clone());
-        assert_eq!(
-            compare_locks(&golden, &extra),
-            ["run run-b: not in the golden lock"]
-        );
-        assert_eq!(
-            compare_locks(&extra, &golden),
-            ["run run-b: only in the golden lock"]
-        );
     }
 }

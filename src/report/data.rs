@@ -7,11 +7,10 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 
 use crate::eval::Metrics;
-use crate::manifest::{Manifest, Method, RunSpec, Status};
+use crate::layout::{self, Status, EPISODES_FILE, METRICS_FILE, PROVENANCE_FILE, Q_FILE};
+use crate::manifest::{Manifest, Method, RunSpec};
 use crate::provenance::Provenance;
-use crate::runner;
 use crate::stats::{ema, Convergence, EMA_S};
-use crate::store;
 
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {message}", file.display())]
@@ -134,11 +133,11 @@ impl ItemData {
                 missing.push(spec.name.clone());
                 continue;
             }
-            let provenance = dir.join("provenance.yaml");
+            let provenance = dir.join(PROVENANCE_FILE);
             runs.push(RunData {
-                metrics: read_yaml(&dir.join("metrics.yaml"))?,
-                reward: Curve::read(&dir.join(runner::EPISODES_FILE), "return")?,
-                q: Curve::read(&dir.join(runner::Q_FILE), "mean_y")?,
+                metrics: read_yaml(&dir.join(METRICS_FILE))?,
+                reward: Curve::read(&dir.join(EPISODES_FILE), "return")?,
+                q: Curve::read(&dir.join(Q_FILE), "mean_y")?,
                 provenance: provenance
                     .exists()
                     .then(|| read_yaml(&provenance))
@@ -152,7 +151,7 @@ impl ItemData {
             for &method in &wp.methods {
                 for &seed in &seeds {
                     let file =
-                        profile_dir.join(store::method_metrics_path(&manifest, method, seed));
+                        profile_dir.join(layout::method_metrics_path(&manifest, method, seed));
                     if file.exists() {
                         methods.push((method, seed, read_yaml(&file)?));
                     }
@@ -161,7 +160,7 @@ impl ItemData {
         }
         let mut scripted = Vec::new();
         for row in &manifest.scripted {
-            let file = profile_dir.join(store::scripted_metrics_path(&manifest, row));
+            let file = profile_dir.join(layout::scripted_metrics_path(&manifest, row));
             if file.exists() {
                 scripted.push((row.policy.name().to_string(), read_yaml(&file)?));
             }

@@ -15,9 +15,9 @@ use plotters::style::{register_font, FontStyle};
 
 use super::data::{read_columns, Curve, DataError, ItemData};
 use crate::env::EnvConfig;
+use crate::layout;
 use crate::manifest::Method;
 use crate::scenario::Scenario;
-use crate::store;
 
 pub(super) const FONT: &str = "sans-serif";
 
@@ -422,7 +422,12 @@ fn traces(
             file: path.clone(),
             message: e.to_string(),
         })?;
-        let trace = profile_dir.join(store::trace_path(&item.manifest, s, Method::TwoStage, seed));
+        let trace = profile_dir.join(layout::trace_path(
+            &item.manifest,
+            s,
+            Method::TwoStage,
+            seed,
+        ));
         if trace.exists() {
             let name = s
                 .file_stem()

@@ -311,7 +311,7 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
         }
         return Ok(());
     }
-    let problems = crate::store::verify_profile(profile_dir).map_err(|e| data::DataError {
+    let problems = crate::lock::verify_profile(profile_dir).map_err(|e| data::DataError {
         file: lock.clone(),
         message: e.to_string(),
     })?;

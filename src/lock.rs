@@ -1,0 +1,377 @@
+//! The lock of a profile (`results/<profile>/repro.lock`, DVC's `dvc.lock` is the model): each
+//! manifest's runs and the sha256 and size of every artifact; the advisory lock that keeps two
+//! writers apart; `verify`, which re-hashes a store against its lock; and the comparison of two
+//! locks that CI's golden check uses. Nothing here trains or evaluates.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::layout::{PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK};
+
+/// The lock file of a profile.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Lock {
+    /// Manifest path (as given) → the runs it needs.
+    pub manifests: BTreeMap<String, Vec<String>>,
+    /// Run name → its artifacts.
+    pub runs: BTreeMap<String, LockedRun>,
+    /// Artifacts derived from several runs (Table 7's whole-period metrics), by path under the
+    /// profile's folder.
+    #[serde(default)]
+    pub derived: BTreeMap<String, Artifact>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LockedRun {
+    /// sha256 of the canonical training spec (the name ends with its first 12 hex).
+    pub spec_sha256: String,
+    /// File name → hash and size. `provenance.yaml` is left out: its wall time differs from one
+    /// making of the run to the next (verify does not count it as an extra file).
+    pub artifacts: BTreeMap<String, Artifact>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Artifact {
+    pub sha256: String,
+    pub size: u64,
+}
+
+/// A file of the store that cannot be read, parsed or trusted.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {message}", file.display())]
+pub struct LockError {
+    pub file: PathBuf,
+    pub message: String,
+}
+
+fn file_error(file: &Path, message: impl std::fmt::Display) -> LockError {
+    LockError {
+        file: file.to_path_buf(),
+        message: message.to_string(),
+    }
+}
+
+/// sha256 and size of a file.
+pub fn hash_file(path: &Path) -> Result<Artifact, LockError> {
+    let bytes = std::fs::read(path).map_err(|e| file_error(path, e))?;
+    Ok(Artifact {
+        sha256: format!("{:x}", Sha256::digest(&bytes)),
+        size: bytes.len() as u64,
+    })
+}
+
+/// A lock that must exist: a missing one is an error (nothing locked is nothing to compare).
+pub fn load_lock(path: &Path) -> Result<Lock, LockError> {
+    if !path.is_file() {
+        return Err(file_error(path, "no such lock"));
+    }
+    read_lock(path)
+}
+
+/// The lock at `path`, or an empty one where none was written yet.
+pub fn read_lock(path: &Path) -> Result<Lock, LockError> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_yaml::from_str(&text).map_err(|e| file_error(path, e)),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Lock::default()),
+        Err(e) => Err(file_error(path, e)),
+    }
+}
+
+/// A profile's advisory lock, held while the value lives (the OS drops it if the process dies).
+pub struct ProfileLock {
+    _file: std::fs::File,
+}
+
+/// Takes the advisory lock of `profile_dir`, waiting (and saying for whom) while another
+/// process holds it, so that two `repro run`s on one store never train the same run twice or
+/// lose each other's entries in `repro.lock`.
+pub fn lock_profile(profile_dir: &Path) -> Result<ProfileLock, LockError> {
+    use std::io::Write as _;
+    std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
+    let path = profile_dir.join(STORE_LOCK);
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(&path)
+        .map_err(|e| file_error(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            eprintln!(
+                "{}: another repro holds this profile ({}); waiting for it to finish",
+                profile_dir.display(),
+                holder.trim()
+            );
+            file.lock().map_err(|e| file_error(&path, e))?;
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(file_error(&path, e)),
+    }
+    let holder = format!(
+        "pid {}: {}\n",
+        std::process::id(),
+        std::env::args_os()
+            .map(|a| a.to_string_lossy().into_owned())
+            .collect::<Vec<_>>()
+            .join(" ")
+    );
+    file.set_len(0)
+        .and_then(|()| file.write_all(holder.as_bytes()))
+        .map_err(|e| file_error(&path, e))?;
+    Ok(ProfileLock { _file: file })
+}
+
+/// Every file under `dir`, relative to it, sorted; none if it does not exist.
+fn files_under(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(listing) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in listing.filter_map(|e| e.ok()) {
+            let path = e.path();
+            if path.is_dir() {
+                stack.push(path);
+            } else if let Ok(rel) = path.strip_prefix(dir) {
+                out.push(rel.to_string_lossy().into_owned());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The entries of a folder by name, sorted; none if it does not exist.
+pub(crate) fn names_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|l| {
+            l.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Checks one file against its locked hash: a line for a missing or mismatching file.
+pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, LockError> {
+    if !path.is_file() {
+        return Ok(Some(format!("missing: {}", path.display())));
+    }
+    let got = hash_file(path)?;
+    Ok((&got != want).then(|| {
+        format!(
+            "mismatch: {} has sha256 {} ({} bytes), the lock says {} ({} bytes)",
+            path.display(),
+            got.sha256,
+            got.size,
+            want.sha256,
+            want.size
+        )
+    }))
+}
+
+/// Re-hashes one profile's artifacts against its lock: one line per missing or mismatching
+/// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
+/// the profile's top level), and per run whose spec does not hash to its locked id and name.
+pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+    let lock_file = profile_dir.join("repro.lock");
+    if !lock_file.is_file() {
+        return Err(file_error(
+            &lock_file,
+            "no lock: nothing here has been made by `repro run`",
+        ));
+    }
+    let lock = read_lock(&lock_file)?;
+    let mut problems = Vec::new();
+    for name in names_in(profile_dir) {
+        if !PROFILE_ENTRIES.contains(&name.as_str()) {
+            problems.push(format!("extra: {}", profile_dir.join(name).display()));
+        }
+    }
+    let derived = profile_dir.join("derived");
+    for rel in files_under(&derived) {
+        if !lock.derived.contains_key(&format!("derived/{rel}")) {
+            problems.push(format!("extra: {}", derived.join(rel).display()));
+        }
+    }
+    for (rel, want) in &lock.derived {
+        problems.extend(check_artifact(&profile_dir.join(rel), want)?);
+    }
+    let runs = profile_dir.join("runs");
+    for name in names_in(&runs) {
+        if !lock.runs.contains_key(&name) {
+            problems.push(format!(
+                "extra: {} (a run the lock does not list)",
+                runs.join(name).display()
+            ));
+        }
+    }
+    for (name, run) in &lock.runs {
+        let dir = runs.join(name);
+        for (file, want) in &run.artifacts {
+            problems.extend(check_artifact(&dir.join(file), want)?);
+        }
+        for f in files_under(&dir) {
+            if !run.artifacts.contains_key(&f) && f != PROVENANCE_FILE {
+                problems.push(format!("extra: {}", dir.join(f).display()));
+            }
+        }
+        // The run's identity: its spec hashes to the locked id, which its name ends with.
+        let spec = dir.join(SPEC_FILE);
+        if let Ok(bytes) = std::fs::read(&spec) {
+            let id = format!("{:x}", Sha256::digest(&bytes));
+            if id != run.spec_sha256
+                || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
+            {
+                problems.push(format!(
+                    "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
+                    spec.display(),
+                    run.spec_sha256
+                ));
+            }
+        }
+    }
+    Ok(problems)
+}
+
+/// `verify_profile` for every profile under `results` that has a lock; a profile folder with
+/// runs but no lock is a problem too, and a results folder with no lock at all is an error
+/// (nothing verified is not a pass).
+pub fn verify(results: &Path) -> Result<Vec<String>, LockError> {
+    let mut problems = Vec::new();
+    let mut verified = 0;
+    for name in names_in(results) {
+        let profile = results.join(&name);
+        if profile.join("repro.lock").is_file() {
+            problems.extend(verify_profile(&profile)?);
+            verified += 1;
+        } else if profile.join("runs").is_dir() {
+            problems.push(format!(
+                "unlocked: {} holds runs but no repro.lock",
+                profile.display()
+            ));
+        }
+    }
+    if verified == 0 {
+        return Err(file_error(
+            results,
+            "no profile here has a repro.lock: nothing to verify",
+        ));
+    }
+    Ok(problems)
+}
+
+/// The entries in which two locks differ: each run's and derived artifact's hash, and the
+/// manifests' run lists.
+pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
+    let mut diffs = Vec::new();
+    let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
+    names.sort();
+    names.dedup();
+    for name in names {
+        match (golden.runs.get(name), made.runs.get(name)) {
+            (Some(g), Some(m)) => {
+                for (file, want) in &g.artifacts {
+                    if m.artifacts.get(file) != Some(want) {
+                        diffs.push(format!("run {name}: {file} differs"));
+                    }
+                }
+            }
+            (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
+            (None, _) => diffs.push(format!("run {name}: not in the golden lock")),
+        }
+    }
+    let mut rels: Vec<&String> = golden.derived.keys().chain(made.derived.keys()).collect();
+    rels.sort();
+    rels.dedup();
+    for rel in rels {
+        if golden.derived.get(rel) != made.derived.get(rel) {
+            diffs.push(format!("derived {rel} differs"));
+        }
+    }
+    if golden.manifests != made.manifests {
+        diffs.push("the manifests' run lists differ".to_string());
+    }
+    diffs
+}
+
+/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
+pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+    let lock = load_lock(&profile_dir.join("repro.lock"))?;
+    let mut kernels = Vec::new();
+    for name in lock.runs.keys() {
+        let file = profile_dir.join("runs").join(name).join(PROVENANCE_FILE);
+        let text = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        let p: crate::provenance::Provenance =
+            serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
+        kernels.push(p.kernel);
+    }
+    kernels.sort();
+    kernels.dedup();
+    Ok(kernels)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn artifact(sha: &str) -> Artifact {
+        Artifact {
+            sha256: sha.into(),
+            size: 1,
+        }
+    }
+
+    fn lock(actor: &str, derived: &str) -> Lock {
+        let mut l = Lock::default();
+        l.manifests
+            .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
+        l.runs.insert(
+            "run-a".into(),
+            LockedRun {
+                spec_sha256: "s".into(),
+                artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
+            },
+        );
+        l.derived
+            .insert("derived/t/x.yaml".into(), artifact(derived));
+        l
+    }
+
+    #[test]
+    fn compare_locks_names_each_difference() {
+        let golden = lock("aa", "dd");
+        assert!(compare_locks(&golden, &golden.clone()).is_empty());
+        assert_eq!(
+            compare_locks(&golden, &lock("ab", "dd")),
+            ["run run-a: actor.safetensors differs"]
+        );
+        assert_eq!(
+            compare_locks(&golden, &lock("aa", "de")),
+            ["derived derived/t/x.yaml differs"]
+        );
+        let mut extra = golden.clone();
+        extra
+            .runs
+            .insert("run-b".into(), golden.runs["run-a"].clone());
+        assert_eq!(
+            compare_locks(&golden, &extra),
+            ["run run-b: not in the golden lock"]
+        );
+        assert_eq!(
+            compare_locks(&extra, &golden),
+            ["run run-b: only in the golden lock"]
+        );
+    }
+}
