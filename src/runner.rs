@@ -151,8 +151,6 @@ fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
     )
 }
 
-/// The files a finished run leaves in its directory.
-
 /// Writes the final actor, the critics and the curves of a finished run into `dir`.
 pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
     let info = actor_info(t);
