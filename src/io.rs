@@ -200,6 +200,22 @@ pub fn write_yaml<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Resul
     write_atomic(path, text.as_bytes())
 }
 
+/// Whether a parse error says where the input is wrong: a field, a line, or what is wrong with
+/// the whole text (for the tests of mangled inputs).
+#[cfg(test)]
+pub(crate) fn names_a_place(message: &str) -> bool {
+    [
+        "field `",
+        "line ",
+        "nested deeper",
+        "missing field",
+        "invalid type",
+        "EOF",
+    ]
+    .iter()
+    .any(|w| message.contains(w))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -759,16 +759,7 @@ checks:
             if let Err(e) = Manifest::parse(text, Path::new("m.yaml")) {
                 // Beyond the file: a field, a position, or what is wrong with the whole text.
                 let e = e.to_string();
-                let says_where = [
-                    "field `",
-                    "line ",
-                    "nested deeper",
-                    "missing field",
-                    "invalid type",
-                    "EOF",
-                ]
-                .iter()
-                .any(|w| e.contains(w));
+                let says_where = crate::io::names_a_place(&e);
                 assert!(says_where, "{e}");
                 refused += 1;
             } else {

@@ -372,16 +372,7 @@ obstacles: [[200, 200], [400, 400]]
         for text in &cases {
             if let Err(e) = Scenario::parse(text, Path::new("s.yaml"), &EnvConfig::default()) {
                 let e = e.to_string();
-                let says_where = [
-                    "field `",
-                    "line ",
-                    "nested deeper",
-                    "missing field",
-                    "invalid type",
-                    "EOF",
-                ]
-                .iter()
-                .any(|w| e.contains(w));
+                let says_where = crate::io::names_a_place(&e);
                 assert!(e.starts_with("s.yaml: ") && says_where, "{e}");
                 refused += 1;
             }
