@@ -15,7 +15,7 @@ use repro::policy::PolicySpec;
 use repro::rollout::{rollout, trace_csv};
 use repro::runner::{self, RunOptions};
 use repro::scenario::Scenario;
-use repro::train::TrainSpec;
+use repro::train::{defaults, TrainSpec};
 
 #[derive(Parser)]
 #[command(
@@ -63,18 +63,19 @@ enum Command {
         #[arg(long, value_parser = parse_algorithm)]
         algorithm: Algorithm,
         /// Budget in env steps.
-        #[arg(long, default_value_t = 100_000)]
+        #[arg(long, default_value_t = defaults::STEPS)]
         steps: u64,
-        #[arg(long, default_value_t = 256)]
+        /// Mini-batch (Table 2: 1024).
+        #[arg(long, default_value_t = defaults::BATCH)]
         batch: usize,
-        /// Hidden widths of actor and critics, comma-separated (Table 2: 400,300); given once.
-        #[arg(long, default_value = "400,300", value_delimiter = ',', action = clap::ArgAction::Set)]
-        hidden: Vec<usize>,
+        /// Hidden widths of actor and critics, comma-separated, given once (Table 2: 400,300).
+        #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
+        hidden: Option<Vec<usize>>,
         /// Env steps of uniform random actions before learning starts.
-        #[arg(long, default_value_t = 10_000)]
+        #[arg(long, default_value_t = defaults::WARMUP)]
         warmup: u64,
         /// Replay capacity in transitions (SPEC §4: 1,000,000).
-        #[arg(long, default_value_t = 1_000_000)]
+        #[arg(long, default_value_t = defaults::REPLAY_CAPACITY)]
         replay_capacity: usize,
         #[arg(long, default_value_t = 0)]
         seed: u64,
@@ -83,7 +84,7 @@ enum Command {
         threads: usize,
         #[arg(long)]
         out: PathBuf,
-        #[arg(long, default_value_t = 1000)]
+        #[arg(long, default_value_t = defaults::EVAL_EPISODES)]
         eval_episodes: u64,
         /// The evaluation seed (fixes the evaluation episodes).
         #[arg(long, default_value_t = 0)]
@@ -455,7 +456,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
             world,
         } => {
             let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
-            spec.agent.hidden = hidden;
+            spec.agent.hidden = hidden.unwrap_or(spec.agent.hidden);
             spec.warmup = warmup;
             spec.replay_capacity = replay_capacity;
             spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);

@@ -16,7 +16,7 @@ use sha2::{Digest, Sha256};
 use crate::agent::Algorithm;
 use crate::env::{EnvConfig, Task};
 use crate::scenario::Scenario;
-use crate::train::TrainSpec;
+use crate::train::{defaults, TrainSpec};
 
 /// A manifest as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -523,7 +523,7 @@ impl Manifest {
             .evaluation
             .episodes
             .or(self.evaluation.episodes)
-            .unwrap_or(1000);
+            .unwrap_or(defaults::EVAL_EPISODES);
         let eval_seed = overlay
             .evaluation
             .seed
@@ -537,8 +537,8 @@ impl Manifest {
             .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
         for (task, algorithm) in pairs {
             for &seed in &seeds {
-                let steps = training.steps.unwrap_or(1_000_000);
-                let batch = training.batch.unwrap_or(1024);
+                let steps = training.steps.unwrap_or(defaults::STEPS);
+                let batch = training.batch.unwrap_or(defaults::BATCH);
                 let mut train = TrainSpec::new(task, algorithm, steps, batch, seed);
                 train.env = env;
                 if let Some(h) = &training.hidden {

@@ -48,6 +48,23 @@ pub struct TrainSpec {
     pub seed: u64,
 }
 
+/// SPEC §4's values where a spec, a manifest or `repro train` leaves a setting out: one place
+/// for every default (the networks' sizes and the algorithms' constants are `Algorithm::config`).
+pub mod defaults {
+    /// Env steps of a run (the paper's budgets are 2.8–7 M; a profile sets its own).
+    pub const STEPS: u64 = 1_000_000;
+    /// Mini-batch (Table 2).
+    pub const BATCH: usize = 1024;
+    /// Env steps of uniform random actions before learning.
+    pub const WARMUP: u64 = 10_000;
+    /// σ of the Gaussian exploration noise on the tanh scale.
+    pub const EXPLORATION_SIGMA: f32 = 0.1;
+    /// Replay capacity, transitions.
+    pub const REPLAY_CAPACITY: usize = 1_000_000;
+    /// Episodes an actor is evaluated on after training.
+    pub const EVAL_EPISODES: u64 = 1000;
+}
+
 impl TrainSpec {
     /// SPEC §4 defaults for `algorithm` on `task` with the given budget, batch and seed.
     pub fn new(task: Task, algorithm: Algorithm, steps: u64, batch: usize, seed: u64) -> Self {
@@ -59,10 +76,10 @@ impl TrainSpec {
             max_steps: task.default_max_steps(),
             steps,
             batch,
-            warmup: 10_000,
-            exploration_sigma: 0.1,
+            warmup: defaults::WARMUP,
+            exploration_sigma: defaults::EXPLORATION_SIGMA,
             reward_scale: 1.0,
-            replay_capacity: 1_000_000,
+            replay_capacity: defaults::REPLAY_CAPACITY,
             seed,
         }
     }
