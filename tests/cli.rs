@@ -1147,3 +1147,28 @@ fn a_report_elsewhere_links_to_what_exists() {
     }
     assert!(links > 10, "{links} links checked");
 }
+
+/// A reader that stops early (`repro evaluate … | head -1`) is not an error: no panic, exit 0.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    let dir = repro::io::TempDir::new();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args([
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "pursuit",
+            "--episodes",
+            "20",
+        ])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success() && !err.contains("panicked"), "{err}");
+}
