@@ -26,6 +26,8 @@ for name, snaps in variants.items():
             continue
         print(
             f"| {name} | {r['algorithm']} | {r['seed']} | {settings} | {label} | {int(r['steps']) // 1000}k "
-            f"| {pct(r['collision_rate'])} | {pct(r['tracking_success'])} | {pct(r['reached'])} "
+            f"| {pct(r['collision_rate'])} "
+            f"| {pct(r['tracking_success']) if task != 'search' else ''} "
+            f"| {pct(r['reached']) if task != 'search' else ''} "
             f"| {pct(r['coverage']) if task == 'search' else ''} |"
         )

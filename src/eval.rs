@@ -303,6 +303,7 @@ impl Metrics {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::env::StepContext;
     use crate::policy::Random;
 
     #[test]
@@ -349,6 +350,41 @@ mod tests {
         assert!(r.tracked, "close over the last 50 steps");
         assert_eq!(r.steps, 60);
         assert_eq!(r.episode_return, 60.0);
+    }
+
+    /// A policy whose thrust is not a number from the third step of episode 4 on.
+    struct NanFrom;
+
+    impl Policy for NanFrom {
+        fn act(&mut self, ctx: &[StepContext], _: &[Observation], thrust: &mut [[f64; 2]]) {
+            for (c, t) in ctx.iter().zip(thrust) {
+                let bad = c.episode == Some(4) && c.step >= 2;
+                *t = if bad { [f64::NAN, 0.0] } else { [10.0, -10.0] };
+            }
+        }
+    }
+
+    #[test]
+    fn a_non_finite_thrust_is_an_error_not_a_metric() {
+        let spec = EvalSpec {
+            task: Task::Tracking,
+            cfg: EnvConfig::default(),
+            max_steps: 20,
+            seed: 0,
+            episodes: 8,
+            threads: 2,
+            batch: 3,
+        };
+        match evaluate(&spec, &|| Box::new(NanFrom) as Box<dyn Policy>) {
+            Err(EvalError::NonFinite { episode: 4, .. }) => {}
+            other => panic!("{other:?}"),
+        }
+        for episodes in [0, MAX_EPISODES + 1, u64::MAX] {
+            let r = evaluate(&EvalSpec { episodes, ..spec }, &|| {
+                Box::new(Random::new(1, 400.0)) as Box<dyn Policy>
+            });
+            assert!(matches!(r, Err(EvalError::Episodes(e)) if e == episodes));
+        }
     }
 
     #[test]

@@ -221,6 +221,22 @@ mod tests {
     use super::*;
 
     #[test]
+    fn stale_temp_files_of_dead_writers_go() {
+        let dir = TempDir::new();
+        let d = dir.path();
+        // PIDs above the kernel's limit (2^22) never run; this process's own file stays.
+        let dead = d.join(".checkpoint.safetensors.4999999.tmp");
+        let mine = d.join(format!(".metrics.yaml.{}.tmp", std::process::id()));
+        let other = d.join("notes.4999999.tmp");
+        for f in [&dead, &mine, &other] {
+            std::fs::write(f, b"x").unwrap();
+        }
+        remove_stale_temps(d);
+        assert!(!dead.exists());
+        assert!(mine.exists() && other.exists());
+    }
+
+    #[test]
     fn relative_paths_between_folders() {
         let root = crate::io::TempDir::new();
         let r = root.path();

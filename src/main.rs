@@ -467,6 +467,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn Error>> {
                 .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
             repro::eval::check_episodes(eval_episodes)
                 .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
+            repro::io::check_writable(&out)
+                .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
             let opts = RunOptions {
                 threads,
                 checkpoint_every,

@@ -1172,3 +1172,56 @@ fn a_closed_pipe_ends_quietly() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success() && !err.contains("panicked"), "{err}");
 }
+
+/// `repro train --out` never overwrites a finished run of another spec, refuses a folder it
+/// cannot write before it trains, and on its own finished run does no work again.
+#[test]
+fn train_keeps_what_a_folder_holds() {
+    let dir = repro::io::TempDir::new();
+    let train = |steps: &str, out: &str| {
+        repro(
+            &[
+                "train",
+                "--task",
+                "search",
+                "--algorithm",
+                "td3",
+                "--steps",
+                steps,
+                "--warmup",
+                "500",
+                "--batch",
+                "32",
+                "--hidden",
+                "8,8",
+                "--out",
+                out,
+                "--eval-episodes",
+                "10",
+            ],
+            dir.path(),
+        )
+    };
+    ok(&train("1500", "t"));
+    let before = snapshot(&dir.path().join("t"));
+    let again = ok(&train("1500", "t")).stdout.clone();
+    assert!(String::from_utf8_lossy(&again).contains("collisions"));
+    assert_eq!(
+        snapshot(&dir.path().join("t")),
+        before,
+        "done already: nothing remade"
+    );
+    let other = train("1600", "t");
+    let err = String::from_utf8_lossy(&other.stderr);
+    assert_eq!(other.status.code(), Some(1), "{err}");
+    assert!(err.contains("another spec"), "{err}");
+    assert_eq!(snapshot(&dir.path().join("t")), before);
+    std::fs::write(dir.path().join("file"), "x").unwrap();
+    let unwritable = train("1500", "file/run");
+    let err = String::from_utf8_lossy(&unwritable.stderr);
+    assert_eq!(unwritable.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--out") && err.contains("cannot write"),
+        "{err}"
+    );
+}
