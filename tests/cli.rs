@@ -1225,3 +1225,36 @@ fn train_keeps_what_a_folder_holds() {
         "{err}"
     );
 }
+
+/// Paths that are not UTF-8 work end to end (they panicked after training before).
+#[cfg(unix)]
+#[test]
+fn paths_need_not_be_utf8() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = repro::io::TempDir::new();
+    let results = std::ffi::OsStr::from_bytes(b"r\xff");
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    for args in [
+        vec![
+            "run".as_ref(),
+            exp.as_os_str(),
+            "--profile".as_ref(),
+            "smoke".as_ref(),
+        ],
+        vec!["verify".as_ref()],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_repro"))
+            .args(args)
+            .arg("--results")
+            .arg(results)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert!(dir.path().join(results).join("smoke/repro.lock").is_file());
+}
