@@ -19,8 +19,9 @@ bin=${REPRO:-target/release/repro}
 [ -x "$bin" ] || cargo build --release --quiet
 out=work/study
 mkdir -p "$out"
+# The table of every evaluated snapshot; copy it to results/study/ to commit it.
 csv=$out/study.csv
-[ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return,wall_s" > "$csv"
+[ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return" > "$csv"
 # Claims of an earlier, stopped study: their runs resume.
 rm -rf "$out"/*.claim
 
@@ -30,12 +31,10 @@ one() {
   local flags="$*" dir="$out/$name"
   local every=$(( steps / 10 )) snaps=()
   for k in 1 2 3 4 5 6 7 8 9; do snaps+=("$(( k * every ))"); done
-  local started=$SECONDS
   # shellcheck disable=SC2086 # the extra flags are words
   "$bin" train --task "$task" --algorithm "$algorithm" --steps "$steps" --batch 256 \
     --hidden "$hidden" --seed "$seed" --threads 1 --out "$dir" --eval-episodes 1000 \
     --snapshots "$(IFS=,; echo "${snaps[*]}")" $flags > "$dir.log" 2>&1
-  local wall=$(( SECONDS - started ))
   # The evaluation world: the world flags of the training command.
   local world
   world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
@@ -46,16 +45,16 @@ one() {
     # shellcheck disable=SC2086
     "$bin" evaluate --task "$task" --policy "$actor" --episodes 1000 --seed 0 --threads 1 \
       --out "$dir/eval-$at.yaml" $world > /dev/null
-    python3 - "$dir/eval-$at.yaml" "$name,$task,$algorithm,${hidden/,/-},$seed,${flags// /_},$at" "$wall" >> "$csv" <<'PY'
+    python3 - "$dir/eval-$at.yaml" "$name,$task,$algorithm,${hidden/,/-},$seed,${flags// /_},$at" >> "$csv" <<'PY'
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
 rate = lambda k: f"{m[k]['rate']:.4f}" if k in m else ""
 print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("tracked"),
-                rate("found"), f"{m['coverage']:.4f}", f"{m['mean_return']:.2f}", sys.argv[3]]))
+                rate("found"), f"{m['coverage']:.4f}", f"{m['mean_return']:.2f}"]))
 PY
   done
   touch "$dir.done"
-  echo "done: $name (${wall} s)"
+  echo "done: $name"
 }
 
 worker() {
