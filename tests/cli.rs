@@ -985,18 +985,36 @@ fn a_tampered_store_is_refused_by_every_reader() {
     );
     // An added file and a deleted one are named too.
     std::fs::write(smoke.join("derived/extra.csv"), "x").unwrap();
+    std::fs::write(smoke.join("notes.txt"), "x").unwrap();
+    std::fs::create_dir_all(first.join("scratch")).unwrap();
+    std::fs::write(first.join("scratch/left.bin"), "x").unwrap();
+    std::fs::create_dir_all(runs.join("search-ddpg-s9-000000000000")).unwrap();
     std::fs::remove_file(first.join("q.csv")).unwrap();
+    let lock_file = smoke.join("repro.lock");
+    let lock = std::fs::read_to_string(&lock_file).unwrap();
+    let id = lock.split("spec_sha256: ").nth(1).unwrap()[..64].to_string();
+    std::fs::write(&lock_file, lock.replacen(&id, &"0".repeat(64), 1)).unwrap();
     let out = repro(&["verify", "--results", "r"], dir.path());
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("extra: ") && text.contains("extra.csv"),
-        "{text}"
-    );
-    assert!(
-        text.contains("missing: ") && text.contains("q.csv"),
-        "{text}"
-    );
+    for (kind, file) in [
+        ("extra: ", "extra.csv"),
+        ("extra: ", "notes.txt"),
+        ("extra: ", "scratch/left.bin"),
+        ("extra: ", "search-ddpg-s9-000000000000"),
+        ("missing: ", "q.csv"),
+        ("mismatch: ", "spec.yaml hashes to spec id"),
+    ] {
+        assert!(
+            text.lines()
+                .any(|l| l.starts_with(kind) && l.contains(file)),
+            "{kind}{file}: {text}"
+        );
+    }
+    std::fs::write(&lock_file, lock).unwrap();
     std::fs::remove_file(smoke.join("derived/extra.csv")).unwrap();
+    std::fs::remove_file(smoke.join("notes.txt")).unwrap();
+    std::fs::remove_dir_all(first.join("scratch")).unwrap();
+    std::fs::remove_dir_all(runs.join("search-ddpg-s9-000000000000")).unwrap();
     // --remake makes the run again, with the bytes it had.
     ok(&run(&["--remake"]));
     assert_eq!(std::fs::read_to_string(&metrics).unwrap(), original);
@@ -1257,4 +1275,75 @@ fn paths_need_not_be_utf8() {
         );
     }
     assert!(dir.path().join(results).join("smoke/repro.lock").is_file());
+}
+
+/// Actor files are checked before they act: on another task, with non-finite weights, or with
+/// metadata asking for a network too large to allocate.
+#[test]
+fn actor_files_are_checked_before_they_act() {
+    let dir = repro::io::TempDir::new();
+    ok(&repro(
+        &[
+            "train",
+            "--task",
+            "search",
+            "--algorithm",
+            "td3",
+            "--steps",
+            "1500",
+            "--warmup",
+            "500",
+            "--batch",
+            "32",
+            "--hidden",
+            "8,8",
+            "--out",
+            "t",
+            "--eval-episodes",
+            "10",
+        ],
+        dir.path(),
+    ));
+    let evaluate = |task: &str, actor: &str| {
+        repro(
+            &[
+                "evaluate",
+                "--task",
+                task,
+                "--policy",
+                actor,
+                "--episodes",
+                "10",
+            ],
+            dir.path(),
+        )
+    };
+    let expect = |out: Output, code: i32, says: &str| {
+        let err = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(out.status.code(), Some(code), "{err}");
+        assert!(
+            err.contains(says) && !err.contains("panicked"),
+            "{says}: {err}"
+        );
+    };
+    expect(
+        evaluate("tracking", "t/actor.safetensors"),
+        2,
+        "trained on search",
+    );
+    // safetensors: an 8-byte header length, the JSON header, then the tensors' bytes.
+    let bytes = std::fs::read(dir.path().join("t/actor.safetensors")).unwrap();
+    let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+    let mut nan = bytes.clone();
+    nan[8 + n..].fill(0xff);
+    std::fs::write(dir.path().join("nan.safetensors"), nan).unwrap();
+    expect(evaluate("search", "nan.safetensors"), 1, "not finite");
+    let header = std::str::from_utf8(&bytes[8..8 + n]).unwrap();
+    let huge = header.replace("- 8\\n- 8", "- 100000\\n- 100000");
+    assert_ne!(huge, header, "the metadata names the hidden widths");
+    let mut file = (huge.len() as u64).to_le_bytes().to_vec();
+    file.extend_from_slice(huge.as_bytes());
+    file.extend_from_slice(&bytes[8 + n..]);
+    std::fs::write(dir.path().join("huge.safetensors"), file).unwrap();
+    expect(evaluate("search", "huge.safetensors"), 2, "hidden");
 }
