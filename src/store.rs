@@ -11,7 +11,7 @@ use std::sync::Mutex;
 use crate::env::{Env, EnvConfig, Task};
 use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::layout::{
-    lock_path, method_metrics_path, scripted_metrics_path, trace_path, Status, ACTOR_FILE,
+    self, lock_path, method_metrics_path, scripted_metrics_path, trace_path, Status, ACTOR_FILE,
     ARTIFACTS, METRICS_FILE,
 };
 use crate::lock::{
@@ -95,15 +95,15 @@ pub fn run(
     jobs: usize,
     remake: bool,
 ) -> Result<RunReport, StoreError> {
-    let _held = lock_profile(&results.join(profile))?;
-    // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
     let profile_dir = results.join(profile);
+    let _held = lock_profile(&profile_dir)?;
+    // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
     crate::io::remove_stale_temps(&profile_dir);
     for rel in names_in(&profile_dir.join("derived")) {
         crate::io::remove_stale_temps(&profile_dir.join("derived").join(rel));
     }
     let runs = manifest.resolve(profile);
-    let root = results.join(profile).join("runs");
+    let root = layout::runs_dir(results, profile);
     check_reused(
         &runs,
         &root,
@@ -191,14 +191,8 @@ pub fn run(
         );
     }
     let world = manifest.world_config(profile);
-    for rel in derive(
-        manifest_path,
-        manifest,
-        &runs,
-        &world,
-        &results.join(profile),
-    )? {
-        let hash = hash_file(&results.join(profile).join(&rel))?;
+    for rel in derive(manifest_path, manifest, &runs, &world, &profile_dir)? {
+        let hash = hash_file(&profile_dir.join(&rel))?;
         lock.derived.insert(rel, hash);
     }
     lock.manifests

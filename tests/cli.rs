@@ -27,6 +27,37 @@ fn ok(out: &Output) -> &Output {
     out
 }
 
+/// `repro train` of a tiny search run (8-8 networks, a few seconds) into `out`.
+fn tiny_train(steps: &str, out: &str) -> Vec<String> {
+    [
+        "train",
+        "--task",
+        "search",
+        "--algorithm",
+        "td3",
+        "--steps",
+        steps,
+        "--warmup",
+        "500",
+        "--batch",
+        "32",
+        "--hidden",
+        "8,8",
+        "--out",
+        out,
+        "--eval-episodes",
+        "10",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// `repro` with owned arguments.
+fn repro_args(args: &[String], dir: &Path) -> Output {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    repro(&args, dir)
+}
+
 /// The trace's rows as fields, header first.
 fn read_trace(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
@@ -706,28 +737,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
     let dir = repro::io::TempDir::new();
     let d = dir.path();
     let train = |extra: &[&str]| -> Vec<String> {
-        let mut a: Vec<String> = [
-            "train",
-            "--task",
-            "search",
-            "--algorithm",
-            "td3",
-            "--steps",
-            "3000",
-            "--warmup",
-            "500",
-            "--batch",
-            "32",
-            "--hidden",
-            "8,8",
-            "--out",
-            "t",
-            "--eval-episodes",
-            "10",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+        let mut a = tiny_train("3000", "t");
         for pair in extra.chunks(2) {
             match a.iter().position(|x| x == pair[0]) {
                 Some(i) => a[i + 1] = pair[1].to_string(),
@@ -785,8 +795,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
     ];
     let before = snapshot(d);
     for (args, names) in &cases {
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
-        let out = repro(&args, d);
+        let out = repro_args(args, d);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(names), "{args:?} should name {names}: {err}");
@@ -1196,30 +1205,7 @@ fn a_closed_pipe_ends_quietly() {
 #[test]
 fn train_keeps_what_a_folder_holds() {
     let dir = repro::io::TempDir::new();
-    let train = |steps: &str, out: &str| {
-        repro(
-            &[
-                "train",
-                "--task",
-                "search",
-                "--algorithm",
-                "td3",
-                "--steps",
-                steps,
-                "--warmup",
-                "500",
-                "--batch",
-                "32",
-                "--hidden",
-                "8,8",
-                "--out",
-                out,
-                "--eval-episodes",
-                "10",
-            ],
-            dir.path(),
-        )
-    };
+    let train = |steps: &str, out: &str| repro_args(&tiny_train(steps, out), dir.path());
     ok(&train("1500", "t"));
     let before = snapshot(&dir.path().join("t"));
     let again = ok(&train("1500", "t")).stdout.clone();
@@ -1282,28 +1268,7 @@ fn paths_need_not_be_utf8() {
 #[test]
 fn actor_files_are_checked_before_they_act() {
     let dir = repro::io::TempDir::new();
-    ok(&repro(
-        &[
-            "train",
-            "--task",
-            "search",
-            "--algorithm",
-            "td3",
-            "--steps",
-            "1500",
-            "--warmup",
-            "500",
-            "--batch",
-            "32",
-            "--hidden",
-            "8,8",
-            "--out",
-            "t",
-            "--eval-episodes",
-            "10",
-        ],
-        dir.path(),
-    ));
+    ok(&repro_args(&tiny_train("1500", "t"), dir.path()));
     let evaluate = |task: &str, actor: &str| {
         repro(
             &[
