@@ -16,10 +16,10 @@ use std::time::Instant;
 
 use repro::env::{EnvConfig, Task};
 use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::nn::{Arch, Mlp, Output};
+use repro::learn::nn::{Arch, Mlp, Output};
+use repro::learn::weights::ActorInfo;
 use repro::policy::{ActorPolicy, Policy};
 use repro::rng::Streams;
-use repro::weights::ActorInfo;
 
 const EPISODES: u64 = 10_000;
 

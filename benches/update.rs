@@ -10,8 +10,8 @@
 use std::time::Instant;
 
 use dfdx::prelude::*;
-use repro::agent::{Agent, Algorithm};
-use repro::replay::Batch;
+use repro::learn::agent::{Agent, Algorithm};
+use repro::learn::replay::Batch;
 use repro::rng::Streams;
 
 const OBS: usize = 10;

@@ -49,7 +49,7 @@ one() {
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
 rate = lambda k: f"{m[k]['rate']:.4f}" if k in m else ""
-print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("tracked"),
+print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("reached"),
                 rate("found"), f"{m['coverage']:.4f}", f"{m['mean_return']:.2f}"]))
 PY
   done

@@ -391,9 +391,9 @@ fn plan_commands_make_the_runs_the_manifest_names() {
             .join("spec.yaml"),
     )
     .unwrap();
-    let spec: repro::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
+    let spec: repro::learn::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
     assert!(
-        name.ends_with(&repro::manifest::run_id(&spec)[..12]),
+        name.ends_with(&repro::experiment::manifest::run_id(&spec)[..12]),
         "{name}"
     );
 }
@@ -1096,6 +1096,73 @@ fn long_work_needs_a_yes() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("days") && err.contains("--yes"), "{err}");
     assert!(!dir.path().join("r").exists(), "nothing started");
+}
+
+/// `repro run --jobs 2` draws a bar per running job on a terminal (here a pseudo-terminal made by
+/// `script`) and prints plain lines in a log, each run's start, evaluation and end.
+#[test]
+fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    // Table 6's smoke profile, long enough that every run reports a few times.
+    let text = std::fs::read_to_string(exp).unwrap();
+    let text = text
+        .replace("training: {steps: 2000,", "training: {steps: 6000,")
+        .split("\nscripted:")
+        .next()
+        .unwrap()
+        .to_string();
+    std::fs::write(dir.path().join("t6.yaml"), text).unwrap();
+    let command = |results: &str| {
+        format!(
+            "{} run t6.yaml --profile smoke --results {results} --jobs 2",
+            env!("CARGO_BIN_EXE_repro")
+        )
+    };
+    let tty = Command::new("script")
+        .args(["-q", "-e", "-c", &command("tty"), "/dev/null"])
+        .current_dir(dir.path())
+        .output()
+        .expect("script (util-linux) makes a pseudo-terminal");
+    let shown = String::from_utf8_lossy(&tty.stdout);
+    assert!(tty.status.success(), "{shown}");
+    for part in [
+        "\u{1b}[",
+        "tracking-td3-s0-",
+        "/6000 steps",
+        "ETA 0:00:",
+        "made tracking-",
+    ] {
+        assert!(shown.contains(part), "{part:?} not in {shown:?}");
+    }
+    let log = ok(&repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "log",
+            "--jobs",
+            "2",
+        ],
+        dir.path(),
+    ))
+    .stderr
+    .clone();
+    let log = String::from_utf8_lossy(&log);
+    assert!(!log.contains('\u{1b}'), "no escapes in a log: {log}");
+    for run in ["ddpg", "td3", "ddpg3c"] {
+        let name = format!("tracking-{run}-s0-");
+        for line in [": training, 6000 steps", ": evaluating on 50 episodes"] {
+            assert!(
+                log.lines()
+                    .any(|l| l.starts_with(&name) && l.ends_with(line)),
+                "{name}…{line} not in {log}"
+            );
+        }
+    }
+    assert_eq!(log.matches(" of 3; left: ").count(), 3, "{log}");
 }
 
 /// Every profile reports, also on an empty store: what is missing shows as missing, and

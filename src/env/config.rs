@@ -104,6 +104,20 @@ impl EnvConfig {
         self.proximity_gain / (d / self.proximity_unit + 0.5)
     }
 
+    /// This world as a run of `task` sees it: the settings `task` never reads are put back to
+    /// SPEC's values, so that a run's spec (and name) holds only what can change it. Search
+    /// neither observes d_target nor earns r_pro, so a profile that departs in those trains
+    /// the same search runs as one that does not.
+    pub fn for_task(&self, task: super::Task) -> EnvConfig {
+        let mut cfg = *self;
+        if task == super::Task::Search {
+            let spec = EnvConfig::default();
+            cfg.proximity_unit = spec.proximity_unit;
+            cfg.target_offset_range = spec.target_offset_range;
+        }
+        cfg
+    }
+
     /// The range d_target is normalized by, m (the sensor range unless set).
     pub fn target_offset_range(&self) -> f64 {
         self.target_offset_range.unwrap_or(self.sensor_range)

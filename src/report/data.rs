@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 
 use crate::eval::Metrics;
-use crate::layout::{self, Status, EPISODES_FILE, METRICS_FILE, PROVENANCE_FILE, Q_FILE};
-use crate::manifest::{Manifest, Method, RunSpec};
+use crate::experiment::manifest::{Manifest, Method, RunSpec};
 use crate::provenance::Provenance;
 use crate::stats::{ema, Convergence, EMA_S};
+use crate::store::layout::{self, Status, EPISODES_FILE, METRICS_FILE, PROVENANCE_FILE, Q_FILE};
 
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {message}", file.display())]
@@ -128,7 +128,9 @@ impl ItemData {
         let mut missing = Vec::new();
         let specs = manifest.resolve(profile);
         for spec in &specs {
-            let dir = profile_dir.join("runs").join(&spec.name);
+            let dir = profile_dir
+                .join(crate::store::layout::RUNS_DIR)
+                .join(&spec.name);
             if Status::of(&dir) != Status::Done {
                 missing.push(spec.name.clone());
                 continue;
@@ -147,7 +149,7 @@ impl ItemData {
         }
         let mut methods = Vec::new();
         if let Some(wp) = &manifest.whole_period {
-            let seeds = crate::manifest::seeds(&specs);
+            let seeds = crate::experiment::manifest::seeds(&specs);
             for &method in &wp.methods {
                 for &seed in &seeds {
                     let file =
@@ -179,7 +181,7 @@ impl ItemData {
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error(transparent)]
-    Manifest(#[from] crate::manifest::ManifestError),
+    Manifest(#[from] crate::experiment::manifest::ManifestError),
     #[error(transparent)]
     Data(#[from] DataError),
 }

@@ -15,9 +15,9 @@ use plotters::style::{register_font, FontStyle};
 
 use super::data::{read_columns, Curve, DataError, ItemData};
 use crate::env::EnvConfig;
-use crate::layout;
-use crate::manifest::Method;
-use crate::scenario::Scenario;
+use crate::experiment::manifest::Method;
+use crate::experiment::scenario::Scenario;
+use crate::store::layout;
 
 pub(super) const FONT: &str = "sans-serif";
 
@@ -250,14 +250,14 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
 }
 
 /// A trace of `repro rollout`, the columns a trajectory figure needs.
-struct Trace {
+struct Trajectory {
     uav: Vec<(f64, f64)>,
     target: Vec<(f64, f64)>,
     sensed: Vec<bool>,
     collided: bool,
 }
 
-impl Trace {
+impl Trajectory {
     fn read(path: &Path) -> Result<Self, DataError> {
         let c = read_columns(
             path,
@@ -354,7 +354,7 @@ fn arena_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
     caption: &str,
     obstacles: &[(f64, f64)],
-    trace: &Trace,
+    trace: &Trajectory,
     t: usize,
     cfg: &EnvConfig,
 ) -> Result<(), Box<dyn std::error::Error>> {
@@ -453,7 +453,7 @@ pub fn trajectories(
     let cfg = EnvConfig::default();
     let mut written = Vec::new();
     for (name, scenario, trace_file) in traces(item, profile_dir)? {
-        let trace = Trace::read(&trace_file)?;
+        let trace = Trajectory::read(&trace_file)?;
         let file = out_dir.join(format!("{name}.png"));
         let obstacles = centres(&scenario);
         atomic_draw(&file, |tmp| {
@@ -505,7 +505,7 @@ pub fn animation(
     let Some((name, scenario, trace_file)) = traces(item, profile_dir)?.into_iter().next() else {
         return Ok(None);
     };
-    let trace = Trace::read(&trace_file)?;
+    let trace = Trajectory::read(&trace_file)?;
     let obstacles = centres(&scenario);
     atomic_draw(file, |tmp| {
         let root = BitMapBackend::gif(tmp, (520, 520), 80)?.into_drawing_area();

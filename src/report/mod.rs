@@ -14,7 +14,7 @@ pub mod study;
 use std::path::{Path, PathBuf};
 
 use crate::eval::{Metrics, Rate};
-use crate::manifest::{Manifest, ROWS};
+use crate::experiment::manifest::{Manifest, ROWS};
 use crate::stats::{bootstrap_mean, Estimate};
 use data::{ItemData, RunData};
 
@@ -57,7 +57,7 @@ fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
         "tracking_success" => Sample::Rate(m.tracking_success),
         "coverage" => Sample::Scalar(m.coverage),
         "steps_to_find" => Sample::Steps(m.mean_steps_to_find, m.found),
-        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.tracked),
+        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.reached),
         "convergence_reward" => Sample::Scalar(run?.convergence()?.reward),
         "convergence_step" => Sample::Scalar(run?.convergence()?.step as f64),
         "final_q" => {
@@ -293,7 +293,7 @@ pub fn manifests(experiments: &Path) -> Result<Vec<PathBuf>, Error> {
 /// The report reads only what the lock vouches for: a store that does not match its lock, or
 /// runs without a lock, are refused (an empty store is fine: everything shows as missing).
 fn check_store(profile_dir: &Path) -> Result<(), Error> {
-    let lock = profile_dir.join("repro.lock");
+    let lock = profile_dir.join(crate::store::layout::LOCK_FILE);
     let refuse = |message: String| {
         Err(Error::Data(data::DataError {
             file: lock.clone(),
@@ -301,7 +301,7 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
         }))
     };
     if !lock.is_file() {
-        let runs = profile_dir.join("runs");
+        let runs = profile_dir.join(crate::store::layout::RUNS_DIR);
         let any = std::fs::read_dir(&runs).is_ok_and(|mut l| l.next().is_some());
         if any {
             return refuse(format!(
@@ -311,10 +311,11 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
         }
         return Ok(());
     }
-    let problems = crate::lock::verify_profile(profile_dir).map_err(|e| data::DataError {
-        file: lock.clone(),
-        message: e.to_string(),
-    })?;
+    let problems =
+        crate::store::lock::verify_profile(profile_dir).map_err(|e| data::DataError {
+            file: lock.clone(),
+            message: e.to_string(),
+        })?;
     match problems.first() {
         None => Ok(()),
         Some(first) => refuse(format!(
@@ -590,7 +591,7 @@ pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
 
 /// Makes the report of `profile_dir`'s store under `staging`.
 fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<String>, Error> {
-    let figures_dir = staging.join("figures");
+    let figures_dir = staging.join(crate::store::layout::FIGURES_DIR);
     let mut figures: Vec<String> = Vec::new();
     let mut animated = false;
     for item in &report.items {

@@ -207,7 +207,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         }
         out.push('\n');
     }
-    let seeds = crate::manifest::seeds(item.runs.iter().map(|r| &r.spec));
+    let seeds = crate::experiment::manifest::seeds(item.runs.iter().map(|r| &r.spec));
     let episodes = item.runs.first().map(|r| r.spec.eval_episodes);
     let _ = writeln!(
         out,
@@ -495,12 +495,16 @@ pub fn write(
             .to_string_lossy()
             .into_owned();
         let (cells, seeds) = table_csv(t).map_err(|e| super::data::DataError {
-            file: profile_dir.join("tables"),
+            file: profile_dir.join(crate::store::layout::TABLES_DIR),
             message: e.to_string(),
         })?;
         put(&format!("tables/{stem}.csv"), &cells, &mut written)?;
         put(&format!("tables/{stem}.seeds.csv"), &seeds, &mut written)?;
     }
-    put("REPORT.md", &markdown(report, figures), &mut written)?;
+    put(
+        crate::store::layout::REPORT_FILE,
+        &markdown(report, figures),
+        &mut written,
+    )?;
     Ok(written)
 }

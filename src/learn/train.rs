@@ -9,12 +9,13 @@ use rand::Rng as _;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
-use crate::agent::{Agent, AgentConfig, Algorithm};
 use crate::env::{Env, EnvConfig, EpisodeStarts, Task};
-use crate::nn::Mlp;
-use crate::replay::{Replay, Transition};
+use crate::learn::agent::{Agent, AgentConfig, Algorithm};
+use crate::learn::replay::{Replay, Transition};
 use crate::rng::{purpose, Rng, Streams};
-use crate::weights::{Loaded, TensorFile, WeightsError};
+
+mod checkpoint;
+pub use checkpoint::checkpoint_steps;
 
 /// Updates averaged into one point of the target-Q curve.
 pub const Q_BLOCK: u64 = 1000;
@@ -210,22 +211,6 @@ pub struct Curves {
     pub q: Vec<QPoint>,
 }
 
-/// Counters and generator positions: with the networks, optimizers and replay, the whole state.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Counters {
-    step: u64,
-    episode: u64,
-    updates: u64,
-    adam_t: Vec<u64>,
-    replay_len: usize,
-    replay_next: usize,
-    q_sum: f64,
-    q_count: u64,
-    /// Word positions of the explore, replay and target-noise streams (decimal u128).
-    rng_words: Vec<String>,
-}
-
 pub struct Trainer {
     pub spec: TrainSpec,
     pub agent: Agent,
@@ -369,230 +354,6 @@ impl Trainer {
             between(self);
         }
     }
-
-    /// The whole state as a safetensors checkpoint. Only at an episode start: the env is then
-    /// a pure function of the episode index and needs no saving.
-    pub fn checkpoint(&self) -> Vec<u8> {
-        assert!(
-            self.at_episode_start(),
-            "checkpoints are taken at episode starts"
-        );
-        let mut f = TensorFile::default();
-        let a = &self.agent;
-        let nets = std::iter::once(("actor/", &a.actor))
-            .chain(std::iter::once(("actor_target/", &a.actor_target)));
-        for (prefix, net) in nets {
-            f.network(prefix, net);
-        }
-        for (i, (q, t)) in a.critics.iter().zip(&a.critic_targets).enumerate() {
-            f.network(&format!("critic{i}/"), q);
-            f.network(&format!("critic_target{i}/"), t);
-        }
-        // Optimizer k: 0 the actor's, 1 + i critic i's.
-        let opts =
-            std::iter::once((&a.actor, &a.actor_opt)).chain(a.critics.iter().zip(&a.critic_opts));
-        for (k, (net, opt)) in opts.enumerate() {
-            for ((name, p), (m, v)) in net.params().iter().zip(opt.m.iter().zip(&opt.v)) {
-                f.f32(format!("adam{k}/m/{name}"), p.dims.clone(), m);
-                f.f32(format!("adam{k}/v/{name}"), p.dims.clone(), v);
-            }
-        }
-        let r = &self.replay;
-        let (n, d) = (r.len, r.obs_dim);
-        f.f32("replay/obs", vec![n, d], &r.obs[..n * d]);
-        f.f32("replay/next_obs", vec![n, d], &r.next_obs[..n * d]);
-        f.f32("replay/action", vec![n, 2], &r.action[..n * 2]);
-        f.f32("replay/reward", vec![n], &r.reward[..n]);
-        f.u8("replay/terminated", &r.terminated[..n]);
-        f.u8("replay/truncated", &r.truncated[..n]);
-        let e = &self.curves.episodes;
-        f.u64(
-            "curves/episode_step",
-            &e.iter().map(|p| p.step).collect::<Vec<_>>(),
-        );
-        f.f64(
-            "curves/episode_return",
-            &e.iter().map(|p| p.episode_return).collect::<Vec<_>>(),
-        );
-        f.u64(
-            "curves/episode_length",
-            &e.iter().map(|p| u64::from(p.length)).collect::<Vec<_>>(),
-        );
-        f.u8(
-            "curves/episode_collided",
-            &e.iter().map(|p| u8::from(p.collided)).collect::<Vec<_>>(),
-        );
-        f.f64(
-            "curves/episode_coverage",
-            &e.iter().map(|p| p.coverage).collect::<Vec<_>>(),
-        );
-        f.f64(
-            "curves/episode_distance",
-            &e.iter().map(|p| p.final_distance).collect::<Vec<_>>(),
-        );
-        let q = &self.curves.q;
-        f.u64(
-            "curves/q_step",
-            &q.iter().map(|p| p.step).collect::<Vec<_>>(),
-        );
-        f.u64(
-            "curves/q_updates",
-            &q.iter().map(|p| p.updates).collect::<Vec<_>>(),
-        );
-        f.f64(
-            "curves/q_mean_y",
-            &q.iter().map(|p| p.mean_y).collect::<Vec<_>>(),
-        );
-        let counters = Counters {
-            step: self.step,
-            episode: self.episode,
-            updates: a.updates,
-            adam_t: std::iter::once(a.actor_opt.t)
-                .chain(a.critic_opts.iter().map(|o| o.t))
-                .collect(),
-            replay_len: r.len,
-            replay_next: r.next,
-            q_sum: self.q_sum,
-            q_count: self.q_count,
-            rng_words: [&self.explore, &self.sample, &self.noise]
-                .iter()
-                .map(|g| g.get_word_pos().to_string())
-                .collect(),
-        };
-        let meta = serde_yaml::to_string(&(&self.spec, &counters)).expect("serializable");
-        f.to_bytes(&meta)
-    }
-
-    /// Continues from `bytes`, a checkpoint of a run of `spec`; `file` names it in errors.
-    pub fn resume(
-        spec: TrainSpec,
-        file: &std::path::Path,
-        bytes: &[u8],
-    ) -> Result<Self, WeightsError> {
-        let loaded = Loaded::parse(file, bytes)?;
-        let (saved, c): (TrainSpec, Counters) = serde_yaml::from_str(loaded.metadata()?)
-            .map_err(|e| WeightsError::invalid(file, format!("checkpoint metadata: {e}")))?;
-        if saved != spec {
-            return Err(WeightsError::invalid(
-                file,
-                "the checkpoint belongs to another training spec",
-            ));
-        }
-        let mut t = Trainer::new(spec);
-        let bad = |m: &str| WeightsError::invalid(file, m.to_string());
-        let a = &mut t.agent;
-        loaded.load_network("actor/", &mut a.actor)?;
-        loaded.load_network("actor_target/", &mut a.actor_target)?;
-        for (i, (q, tq)) in a.critics.iter_mut().zip(&mut a.critic_targets).enumerate() {
-            loaded.load_network(&format!("critic{i}/"), q)?;
-            loaded.load_network(&format!("critic_target{i}/"), tq)?;
-        }
-        if c.adam_t.len() != 1 + a.critic_opts.len() || c.rng_words.len() != 3 {
-            return Err(bad("checkpoint counters do not match the agent"));
-        }
-        let opts = std::iter::once((&a.actor, &mut a.actor_opt))
-            .chain(a.critics.iter().zip(a.critic_opts.iter_mut()));
-        for (k, (net, opt)) in opts.enumerate() {
-            opt.t = c.adam_t[k];
-            let names: Vec<String> = net.params().into_iter().map(|(n, _)| n).collect();
-            for (j, name) in names.iter().enumerate() {
-                opt.m[j] = loaded.f32(&format!("adam{k}/m/{name}"))?;
-                opt.v[j] = loaded.f32(&format!("adam{k}/v/{name}"))?;
-                if opt.m[j].len() != net_len(net, j) || opt.v[j].len() != net_len(net, j) {
-                    return Err(bad("Adam moments of the wrong size"));
-                }
-            }
-        }
-        a.updates = c.updates;
-        let r = &mut t.replay;
-        let (n, d) = (c.replay_len, r.obs_dim);
-        if n > r.capacity || c.replay_next >= r.capacity.max(1) {
-            return Err(bad("replay larger than its capacity"));
-        }
-        let put = |dst: &mut [f32], src: Vec<f32>| -> Result<(), WeightsError> {
-            if src.len() != dst.len() {
-                return Err(bad("replay column of the wrong length"));
-            }
-            dst.copy_from_slice(&src);
-            Ok(())
-        };
-        put(&mut r.obs[..n * d], loaded.f32("replay/obs")?)?;
-        put(&mut r.next_obs[..n * d], loaded.f32("replay/next_obs")?)?;
-        put(&mut r.action[..n * 2], loaded.f32("replay/action")?)?;
-        put(&mut r.reward[..n], loaded.f32("replay/reward")?)?;
-        let term = loaded.u8("replay/terminated")?;
-        let trunc = loaded.u8("replay/truncated")?;
-        if term.len() != n || trunc.len() != n {
-            return Err(bad("replay flags of the wrong length"));
-        }
-        r.terminated[..n].copy_from_slice(&term);
-        r.truncated[..n].copy_from_slice(&trunc);
-        r.len = n;
-        r.next = c.replay_next;
-        let steps = loaded.u64("curves/episode_step")?;
-        let returns = loaded.f64("curves/episode_return")?;
-        let lengths = loaded.u64("curves/episode_length")?;
-        let collided = loaded.u8("curves/episode_collided")?;
-        let coverage = loaded.f64("curves/episode_coverage")?;
-        let distance = loaded.f64("curves/episode_distance")?;
-        let k = steps.len();
-        if [
-            returns.len(),
-            lengths.len(),
-            collided.len(),
-            coverage.len(),
-            distance.len(),
-        ]
-        .iter()
-        .any(|&l| l != k)
-        {
-            return Err(bad("episode curve columns of unequal length"));
-        }
-        t.curves.episodes = (0..k)
-            .map(|i| EpisodePoint {
-                step: steps[i],
-                episode_return: returns[i],
-                length: lengths[i] as u32,
-                collided: collided[i] != 0,
-                coverage: coverage[i],
-                final_distance: distance[i],
-            })
-            .collect();
-        let (qs, qu, qy) = (
-            loaded.u64("curves/q_step")?,
-            loaded.u64("curves/q_updates")?,
-            loaded.f64("curves/q_mean_y")?,
-        );
-        if qu.len() != qs.len() || qy.len() != qs.len() {
-            return Err(bad("Q curve columns of unequal length"));
-        }
-        t.curves.q = (0..qs.len())
-            .map(|i| QPoint {
-                step: qs[i],
-                updates: qu[i],
-                mean_y: qy[i],
-            })
-            .collect();
-        for (g, w) in [&mut t.explore, &mut t.sample, &mut t.noise]
-            .into_iter()
-            .zip(&c.rng_words)
-        {
-            g.set_word_pos(w.parse().map_err(|_| bad("bad generator position"))?);
-        }
-        t.step = c.step;
-        t.episode = c.episode;
-        t.q_sum = c.q_sum;
-        t.q_count = c.q_count;
-        t.starts
-            .reset(&mut t.env, t.episode)
-            .map_err(|e| bad(&e.to_string()))?;
-        t.obs = t.env.observe().for_task(t.spec.task).to_vec();
-        Ok(t)
-    }
-}
-
-fn net_len(net: &Mlp, j: usize) -> usize {
-    net.params()[j].1.len()
 }
 
 #[cfg(test)]

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 
 use safetensors::tensor::{Dtype, SafeTensors, TensorView};
 
-use crate::nn::{Arch, Mlp, Output};
+use crate::learn::nn::{Arch, Mlp, Output};
 
 #[derive(Debug, thiserror::Error)]
 pub enum WeightsError {
@@ -96,6 +96,23 @@ pub struct Loaded<'a> {
     pub file: &'a Path,
     pub tensors: SafeTensors<'a>,
     metadata: Option<String>,
+}
+
+/// The `repro` metadata entry of the safetensors file at `path`, read from its header alone
+/// (the tensors after it are never read); `None` if there is no such file or entry.
+pub fn header_metadata(path: &Path) -> Option<String> {
+    use std::io::Read as _;
+    let mut file = std::fs::File::open(path).ok()?;
+    let mut len = [0u8; 8];
+    file.read_exact(&mut len).ok()?;
+    // safetensors bounds its header at 100 MB; ours are a few KB.
+    let n = usize::try_from(u64::from_le_bytes(len))
+        .ok()?
+        .min(100_000_000);
+    let mut header = len.to_vec();
+    file.take(n as u64).read_to_end(&mut header).ok()?;
+    let (_, meta) = SafeTensors::read_metadata(&header).ok()?;
+    meta.metadata().as_ref()?.get("repro").cloned()
 }
 
 impl<'a> Loaded<'a> {
@@ -229,7 +246,7 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
     let loaded = Loaded::parse(path, &bytes)?;
     let info: ActorInfo = serde_yaml::from_str(loaded.metadata()?)
         .map_err(|e| WeightsError::invalid(path, format!("metadata: {e}")))?;
-    crate::agent::check_hidden(&info.hidden)
+    crate::learn::agent::check_hidden(&info.hidden)
         .map_err(|m| WeightsError::invalid(path, format!("metadata: hidden: {m}")))?;
     if info.obs_dim != info.task.obs_dim() {
         return Err(WeightsError::invalid(

@@ -8,6 +8,11 @@ use serde::{Deserialize, Serialize};
 use crate::env::{EnvConfig, Observation, SpawnError, StepOutcome, Task, VecEnv};
 use crate::policy::Policy;
 
+pub mod metrics;
+pub mod rollout;
+
+pub use metrics::{Metrics, Rate};
+
 /// Tracking counts as close within this distance, m (SPEC §5: 20).
 pub const TRACK_DISTANCE: f64 = 20.0;
 /// Tracking success: close at each of the episode's last this-many steps (SPEC §5: 50).
@@ -25,8 +30,8 @@ pub struct EpisodeRecord {
     pub collided: bool,
     /// Covered fraction at the end.
     pub coverage: f64,
-    /// No collision and within 20 m at each of the last 50 steps.
-    pub tracked: bool,
+    /// No collision and within 20 m at each of the last 50 steps (Table 6's success).
+    pub tracking_success: bool,
     /// First step (counting actions from 1) at which the target is sensed.
     pub steps_to_find: Option<u32>,
     /// First step from which the target stays within 20 m for 10 consecutive steps.
@@ -41,7 +46,7 @@ impl EpisodeRecord {
             episode_return: 0.0,
             collided: false,
             coverage: 0.0,
-            tracked: false,
+            tracking_success: false,
             steps_to_find: None,
             steps_to_track: None,
         }
@@ -82,7 +87,7 @@ impl Tally {
             r.steps_to_track = Some(r.steps + 1 - TRACK_WINDOW);
         }
         if out.done() {
-            r.tracked = !r.collided && self.close_run >= SUCCESS_WINDOW;
+            r.tracking_success = !r.collided && self.close_run >= SUCCESS_WINDOW;
         }
     }
 }
@@ -212,94 +217,6 @@ fn run_range(
     Ok(records)
 }
 
-/// A rate over episodes with its Wilson 95 % interval.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Rate {
-    pub count: u64,
-    pub of: u64,
-    pub rate: f64,
-    pub low: f64,
-    pub high: f64,
-}
-
-impl Rate {
-    /// Wilson score interval at z = 1.96.
-    pub fn wilson(count: u64, of: u64) -> Self {
-        if of == 0 {
-            return Self {
-                count,
-                of,
-                rate: f64::NAN,
-                low: f64::NAN,
-                high: f64::NAN,
-            };
-        }
-        let z = 1.959_963_984_540_054_f64;
-        let n = of as f64;
-        let p = count as f64 / n;
-        let denom = 1.0 + z * z / n;
-        let centre = (p + z * z / (2.0 * n)) / denom;
-        let half = z * (p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt() / denom;
-        Self {
-            count,
-            of,
-            rate: p,
-            // Exact at the ends, where rounding would leave a hair off 0 or 1.
-            low: if count == 0 { 0.0 } else { centre - half },
-            high: if count == of { 1.0 } else { centre + half },
-        }
-    }
-}
-
-/// The SPEC §5 metrics of a set of episodes.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Metrics {
-    pub episodes: u64,
-    /// Episodes ending in collision (Tables 4, 6, 7).
-    pub collisions: Rate,
-    /// Mean final covered fraction (Table 4).
-    pub coverage: f64,
-    /// No collision and within 20 m over the last 50 steps (Table 6).
-    pub tracking_success: Rate,
-    /// Episodes in which the target was sensed at all, and the mean step of first detection
-    /// over those (Table 7).
-    pub found: Rate,
-    pub mean_steps_to_find: Option<f64>,
-    /// Episodes in which the UAV came within 20 m for 10 steps, and the mean first such step
-    /// over those (Table 7).
-    pub tracked: Rate,
-    pub mean_steps_to_track: Option<f64>,
-    pub mean_return: f64,
-    pub mean_steps: f64,
-}
-
-fn mean(xs: impl Iterator<Item = f64>) -> Option<f64> {
-    let (n, sum) = xs.fold((0u64, 0.0), |(n, s), x| (n + 1, s + x));
-    (n > 0).then(|| sum / n as f64)
-}
-
-impl Metrics {
-    pub fn of(records: &[EpisodeRecord]) -> Self {
-        let n = records.len() as u64;
-        let count =
-            |f: &dyn Fn(&EpisodeRecord) -> bool| records.iter().filter(|r| f(r)).count() as u64;
-        let find = records.iter().filter_map(|r| r.steps_to_find);
-        let track = records.iter().filter_map(|r| r.steps_to_track);
-        Self {
-            episodes: n,
-            collisions: Rate::wilson(count(&|r| r.collided), n),
-            coverage: mean(records.iter().map(|r| r.coverage)).unwrap_or(f64::NAN),
-            tracking_success: Rate::wilson(count(&|r| r.tracked), n),
-            found: Rate::wilson(count(&|r| r.steps_to_find.is_some()), n),
-            mean_steps_to_find: mean(find.map(f64::from)),
-            tracked: Rate::wilson(count(&|r| r.steps_to_track.is_some()), n),
-            mean_steps_to_track: mean(track.map(f64::from)),
-            mean_return: mean(records.iter().map(|r| r.episode_return)).unwrap_or(f64::NAN),
-            mean_steps: mean(records.iter().map(|r| f64::from(r.steps))).unwrap_or(f64::NAN),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -347,7 +264,7 @@ mod tests {
         let r = t.record;
         assert_eq!(r.steps_to_find, Some(5));
         assert_eq!(r.steps_to_track, Some(9));
-        assert!(r.tracked, "close over the last 50 steps");
+        assert!(r.tracking_success, "close over the last 50 steps");
         assert_eq!(r.steps, 60);
         assert_eq!(r.episode_return, 60.0);
     }

@@ -6,9 +6,9 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::adam::Adam;
-use crate::nn::{Arch, Mlp, Output, Trace, Wants, CHUNK};
-use crate::replay::Batch;
+use crate::learn::adam::Adam;
+use crate::learn::nn::{Activations, Arch, Mlp, Output, Wants, CHUNK};
+use crate::learn::replay::Batch;
 use crate::rng::{purpose, Rng, Streams};
 
 /// How the target critics' values are reduced to one per sample in the target y (Eq. 9).
@@ -368,7 +368,7 @@ impl Agent {
     }
 
     /// Every critic's forward pass on (s, a), kept for `critic_step`.
-    pub fn critics_forward(&self, s: &[f32], a: &[f32]) -> Vec<Trace> {
+    pub fn critics_forward(&self, s: &[f32], a: &[f32]) -> Vec<Activations> {
         let n = s.len() / self.obs_dim;
         self.critics
             .par_iter()
@@ -379,7 +379,7 @@ impl Agent {
     /// Eq. 10: L = Σᵢ MSE(Qᵢ(s, a), y), with `q_sa` the critics' forward passes on (s, a).
     /// Critic i's parameters appear only in its own term, so ∇φᵢ L = ∇φᵢ MSE(Qᵢ, y): one
     /// backward pass and one Adam step per critic, the critics side by side. Returns L.
-    pub fn critic_step(&mut self, s: &[f32], a: &[f32], q_sa: &[Trace], y: &[f32]) -> f32 {
+    pub fn critic_step(&mut self, s: &[f32], a: &[f32], q_sa: &[Activations], y: &[f32]) -> f32 {
         let n = y.len();
         // The mean's factor, as dfdx computes it: (1/n in f64) rounded to f32.
         let inv_n = (1.0 / n as f64) as f32;
@@ -406,7 +406,7 @@ impl Agent {
     /// Eq. 5: the actor ascends Q₁(s, μ(s)) (the critic `actor_critic`): loss −mean Q₁(s, μ(s)),
     /// with `mu` the actor's forward pass on s. Only the actor steps; the critic is read, never
     /// changed, and only the gradient of its action input is computed. Returns the loss.
-    pub fn actor_step(&mut self, s: &[f32], mu: &Trace) -> f32 {
+    pub fn actor_step(&mut self, s: &[f32], mu: &Activations) -> f32 {
         let n = mu.rows;
         let inv_n = (1.0 / n as f64) as f32;
         let critic = &self.critics[self.cfg.actor_critic];

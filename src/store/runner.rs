@@ -3,20 +3,20 @@
 //! directory's `scratch/` folder, which results never include.
 
 use std::fmt::Write as _;
-use std::io::IsTerminal as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::env::SpawnError;
 use crate::eval::{evaluate, EvalSpec, Metrics};
-use crate::layout::{
+use crate::learn::train::{Curves, TrainSpec, Trainer};
+use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
+use crate::policy::{ActorPolicy, Policy};
+use crate::progress::{Event, Sink};
+use crate::provenance::Provenance;
+use crate::store::layout::{
     checkpoint_path, Status, ACTOR_FILE, CRITICS_FILE, EPISODES_FILE, METRICS_FILE,
     PROVENANCE_FILE, Q_FILE, SPEC_FILE,
 };
-use crate::policy::{ActorPolicy, Policy};
-use crate::provenance::Provenance;
-use crate::train::{Curves, TrainSpec, Trainer};
-use crate::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -48,7 +48,7 @@ fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
 }
 
 /// How a run is driven.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone)]
 pub struct RunOptions {
     /// Threads of the networks' matmuls (a rayon pool of this size).
     pub threads: usize,
@@ -56,11 +56,25 @@ pub struct RunOptions {
     pub checkpoint_every: u64,
     /// Stop (after a checkpoint) once this many env steps are done; `None` runs to the end.
     pub stop_after: Option<u64>,
-    /// Progress line on a terminal.
-    pub progress: bool,
+    /// Where the run reports how far it is, and the name it reports under.
+    pub progress: Sink,
+    pub label: String,
     /// Save the actor as `actor-<step>.safetensors` when these env steps are done (a run of a
     /// smaller budget with the same seed ends with exactly that actor).
     pub snapshots: Vec<u64>,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        Self {
+            threads: 1,
+            checkpoint_every: 10_000,
+            stop_after: None,
+            progress: crate::progress::silent(),
+            label: String::new(),
+            snapshots: Vec::new(),
+        }
+    }
 }
 
 /// Trains `spec` in `dir`. Returns the trainer when the budget is spent (or `None` when it
@@ -90,9 +104,12 @@ fn train_in_pool(
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
         Err(e) => return Err(io_error(&ckpt)(e)),
     };
-    let show = opts.progress && std::io::stderr().is_terminal();
-    let started = Instant::now();
-    let first_step = trainer.steps();
+    let report = |event: Event| (opts.progress)(&event);
+    report(Event::Started {
+        run: opts.label.clone(),
+        from: trainer.steps(),
+        total: spec.steps,
+    });
     let mut last_shown = Instant::now();
     let mut next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
     while !trainer.done() {
@@ -100,14 +117,11 @@ fn train_in_pool(
         if opts.snapshots.contains(&trainer.steps()) {
             let file = dir.join(format!("actor-{}.safetensors", trainer.steps()));
             save_actor(&file, &trainer.agent.actor, &actor_info(&trainer))?;
-            if opts.progress {
-                eprintln!(
-                    "snapshot at step {}: {} ({:.1} s since this process started training)",
-                    trainer.steps(),
-                    file.display(),
-                    started.elapsed().as_secs_f64()
-                );
-            }
+            report(Event::Snapshot {
+                run: opts.label.clone(),
+                steps: trainer.steps(),
+                file: file.display().to_string(),
+            });
         }
         let stop = opts.stop_after.is_some_and(|s| trainer.steps() >= s);
         if trainer.at_episode_start() && (trainer.steps() >= next_ckpt || stop) && !trainer.done() {
@@ -117,21 +131,27 @@ fn train_in_pool(
                 return Ok(None);
             }
         }
-        if show && last_shown.elapsed().as_secs_f64() >= 1.0 {
+        if last_shown.elapsed().as_secs_f64() >= 1.0 || trainer.done() {
             last_shown = Instant::now();
-            eprint!("\r{}", progress_line(&trainer, first_step, started));
+            report(Event::Trained {
+                run: opts.label.clone(),
+                steps: trainer.steps(),
+                total: spec.steps,
+                recent_return: recent_return(&trainer),
+            });
         }
-    }
-    if show {
-        eprintln!("\r{}", progress_line(&trainer, first_step, started));
     }
     Ok(Some(trainer))
 }
 
-fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
-    let done = t.steps();
-    let rate = (done - first_step) as f64 / started.elapsed().as_secs_f64().max(1e-9);
-    let eta = (t.spec.steps - done) as f64 / rate.max(1e-9);
+/// The env steps a run in `dir` has done by its checkpoint, read from the checkpoint's header
+/// alone (the replay buffer after it may be hundreds of MB); `None` without one.
+pub fn checkpoint_steps(dir: &Path) -> Option<u64> {
+    crate::learn::train::checkpoint_steps(&checkpoint_path(dir))
+}
+
+/// The mean return of the last 20 episodes (NaN before the first ends).
+fn recent_return(t: &Trainer) -> f64 {
     let recent: Vec<f64> = t
         .curves
         .episodes
@@ -140,15 +160,7 @@ fn progress_line(t: &Trainer, first_step: u64, started: Instant) -> String {
         .take(20)
         .map(|e| e.episode_return)
         .collect();
-    let mean = recent.iter().sum::<f64>() / recent.len().max(1) as f64;
-    format!(
-        "{} {} step {done}/{} ({:.0} %), {rate:.0} steps/s, ETA {:.0} s, recent return {mean:.1}   ",
-        t.spec.task.name(),
-        t.spec.algorithm.name(),
-        t.spec.steps,
-        100.0 * done as f64 / t.spec.steps as f64,
-        eta
-    )
+    recent.iter().sum::<f64>() / recent.len() as f64
 }
 
 /// Writes the final actor, the critics and the curves of a finished run into `dir`.
@@ -199,17 +211,15 @@ pub fn train_and_evaluate(
         let made: Option<Metrics> = std::fs::read_to_string(&metrics)
             .ok()
             .and_then(|text| serde_yaml::from_str(&text).ok());
-        match made {
-            Some(m) if m.episodes == episodes => return Ok(Some(m)),
-            // Done, evaluated on another count: evaluate again, never retrain.
-            Some(_) => {
-                let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
-                let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
-                write_yaml(dir, METRICS_FILE, &m)?;
-                return Ok(Some(m));
-            }
-            None => {}
+        if let Some(m) = made.filter(|m| m.episodes == episodes) {
+            return Ok(Some(m));
         }
+        // Done, its metrics of another episode count (or unreadable, as those of an older
+        // schema): evaluate again, never retrain.
+        let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
+        let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
+        write_yaml(dir, METRICS_FILE, &m)?;
+        return Ok(Some(m));
     }
     let started = Instant::now();
     let Some(trainer) = train(spec, dir, opts)? else {
@@ -224,6 +234,10 @@ pub fn train_and_evaluate(
         actor_info(&trainer),
         spec.env.thrust_max,
     );
+    (opts.progress)(&Event::Evaluating {
+        run: opts.label.clone(),
+        episodes,
+    });
     let metrics = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
     write_yaml(dir, METRICS_FILE, &metrics)?;
     Ok(Some(metrics))

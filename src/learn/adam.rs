@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use crate::nn::{Mlp, CHUNK};
+use crate::learn::nn::{Mlp, CHUNK};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Adam {

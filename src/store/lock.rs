@@ -9,12 +9,25 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::layout::{PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK};
+use crate::progress::{Event, Sink};
+use crate::store::layout::{PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK};
+
+/// The schema of the lock files this binary writes. 1: the fields below without `schema`
+/// (read as they are); 2: with it. A lock of a later schema is refused.
+pub const LOCK_SCHEMA: u32 = 2;
+
+/// Locks written before the schema was recorded.
+fn schema_1() -> u32 {
+    1
+}
 
 /// The lock file of a profile.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Lock {
+    /// The schema this lock is written in (`LOCK_SCHEMA`).
+    #[serde(default = "schema_1")]
+    pub schema: u32,
     /// Manifest path (as given) → the runs it needs.
     pub manifests: BTreeMap<String, Vec<String>>,
     /// Run name → its artifacts.
@@ -23,6 +36,17 @@ pub struct Lock {
     /// profile's folder.
     #[serde(default)]
     pub derived: BTreeMap<String, Artifact>,
+}
+
+impl Default for Lock {
+    fn default() -> Self {
+        Self {
+            schema: LOCK_SCHEMA,
+            manifests: BTreeMap::new(),
+            runs: BTreeMap::new(),
+            derived: BTreeMap::new(),
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -74,13 +98,34 @@ pub fn load_lock(path: &Path) -> Result<Lock, LockError> {
     read_lock(path)
 }
 
-/// The lock at `path`, or an empty one where none was written yet.
+/// The lock at `path`, or an empty one where none was written yet. A lock of an older schema
+/// is read into this one (and written back in it); one of a newer schema is refused.
 pub fn read_lock(path: &Path) -> Result<Lock, LockError> {
-    match std::fs::read_to_string(path) {
-        Ok(text) => serde_yaml::from_str(&text).map_err(|e| file_error(path, e)),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Lock::default()),
-        Err(e) => Err(file_error(path, e)),
+    let text = match std::fs::read_to_string(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
+        Err(e) => return Err(file_error(path, e)),
+    };
+    crate::io::check_yaml_size(&text).map_err(|m| file_error(path, m))?;
+    // The schema first, so that a newer lock is named as such, not as unknown fields.
+    #[derive(Deserialize)]
+    struct Schema {
+        #[serde(default = "schema_1")]
+        schema: u32,
     }
+    let schema = serde_yaml::from_str::<Schema>(&text).map_or(1, |s| s.schema);
+    if schema > LOCK_SCHEMA {
+        return Err(file_error(
+            path,
+            format!(
+                "lock schema {schema}, written by a newer repro; this one reads schemas 1 to \
+                 {LOCK_SCHEMA}"
+            ),
+        ));
+    }
+    let mut lock: Lock = serde_yaml::from_str(&text).map_err(|e| file_error(path, e))?;
+    lock.schema = LOCK_SCHEMA;
+    Ok(lock)
 }
 
 /// A profile's advisory lock, held while the value lives (the OS drops it if the process dies).
@@ -91,7 +136,7 @@ pub struct ProfileLock {
 /// Takes the advisory lock of `profile_dir`, waiting (and saying for whom) while another
 /// process holds it, so that two `repro run`s on one store never train the same run twice or
 /// lose each other's entries in `repro.lock`.
-pub fn lock_profile(profile_dir: &Path) -> Result<ProfileLock, LockError> {
+pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, LockError> {
     use std::io::Write as _;
     std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
     let path = profile_dir.join(STORE_LOCK);
@@ -106,11 +151,11 @@ pub fn lock_profile(profile_dir: &Path) -> Result<ProfileLock, LockError> {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
             let holder = std::fs::read_to_string(&path).unwrap_or_default();
-            eprintln!(
+            progress(&Event::Note(format!(
                 "{}: another repro holds this profile ({}); waiting for it to finish",
                 profile_dir.display(),
                 holder.trim()
-            );
+            )));
             file.lock().map_err(|e| file_error(&path, e))?;
         }
         Err(std::fs::TryLockError::Error(e)) => return Err(file_error(&path, e)),
@@ -185,7 +230,7 @@ pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<Stri
 /// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
 /// the profile's top level), and per run whose spec does not hash to its locked id and name.
 pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
-    let lock_file = profile_dir.join("repro.lock");
+    let lock_file = profile_dir.join(crate::store::layout::LOCK_FILE);
     if !lock_file.is_file() {
         return Err(file_error(
             &lock_file,
@@ -199,7 +244,7 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
             problems.push(format!("extra: {}", profile_dir.join(name).display()));
         }
     }
-    let derived = profile_dir.join("derived");
+    let derived = profile_dir.join(crate::store::layout::DERIVED_DIR);
     for rel in files_under(&derived) {
         if !lock.derived.contains_key(&format!("derived/{rel}")) {
             problems.push(format!("extra: {}", derived.join(rel).display()));
@@ -208,7 +253,7 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
     for (rel, want) in &lock.derived {
         problems.extend(check_artifact(&profile_dir.join(rel), want)?);
     }
-    let runs = profile_dir.join("runs");
+    let runs = profile_dir.join(crate::store::layout::RUNS_DIR);
     for name in names_in(&runs) {
         if !lock.runs.contains_key(&name) {
             problems.push(format!(
@@ -253,10 +298,10 @@ pub fn verify(results: &Path) -> Result<Vec<String>, LockError> {
     let mut verified = 0;
     for name in names_in(results) {
         let profile = results.join(&name);
-        if profile.join("repro.lock").is_file() {
+        if profile.join(crate::store::layout::LOCK_FILE).is_file() {
             problems.extend(verify_profile(&profile)?);
             verified += 1;
-        } else if profile.join("runs").is_dir() {
+        } else if profile.join(crate::store::layout::RUNS_DIR).is_dir() {
             problems.push(format!(
                 "unlocked: {} holds runs but no repro.lock",
                 profile.display()
@@ -308,10 +353,13 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
 
 /// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
 pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
-    let lock = load_lock(&profile_dir.join("repro.lock"))?;
+    let lock = load_lock(&profile_dir.join(crate::store::layout::LOCK_FILE))?;
     let mut kernels = Vec::new();
     for name in lock.runs.keys() {
-        let file = profile_dir.join("runs").join(name).join(PROVENANCE_FILE);
+        let file = profile_dir
+            .join(crate::store::layout::RUNS_DIR)
+            .join(name)
+            .join(PROVENANCE_FILE);
         let text = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
         let p: crate::provenance::Provenance =
             serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
@@ -372,6 +420,26 @@ mod tests {
         assert_eq!(
             compare_locks(&extra, &golden),
             ["run run-b: only in the golden lock"]
+        );
+    }
+
+    #[test]
+    fn an_older_lock_is_read_and_a_newer_one_refused() {
+        let dir = crate::io::TempDir::new();
+        let file = dir.path().join("repro.lock");
+        let now = serde_yaml::to_string(&lock("a", "d")).unwrap();
+        assert!(
+            now.starts_with(&format!("schema: {LOCK_SCHEMA}\n")),
+            "{now}"
+        );
+        let old = now.replace(&format!("schema: {LOCK_SCHEMA}\n"), "");
+        std::fs::write(&file, &old).unwrap();
+        assert_eq!(read_lock(&file).unwrap(), lock("a", "d"));
+        std::fs::write(&file, now.replace("schema: 2", "schema: 3")).unwrap();
+        let err = read_lock(&file).unwrap_err().to_string();
+        assert!(
+            err.ends_with("repro.lock: lock schema 3, written by a newer repro; this one reads schemas 1 to 2"),
+            "{err}"
         );
     }
 }

@@ -101,12 +101,12 @@ pub struct Mlp {
 /// Every layer's output (after its activation) of one forward pass, kept for the backward pass;
 /// the last is the network's output.
 #[derive(Clone, Debug)]
-pub struct Trace {
+pub struct Activations {
     pub rows: usize,
     pub outputs: Vec<Vec<f32>>,
 }
 
-impl Trace {
+impl Activations {
     /// The network's output `[rows, arch.output]`.
     pub fn output(&self) -> &[f32] {
         self.outputs.last().expect("at least one layer")
@@ -220,13 +220,13 @@ impl Mlp {
     }
 
     /// `forward`, keeping every layer's output for `backward`.
-    pub fn forward_traced(&self, parts: &[&[f32]], rows: usize) -> Trace {
+    pub fn forward_traced(&self, parts: &[&[f32]], rows: usize) -> Activations {
         let mut outputs = vec![self.layer_forward(0, parts, rows)];
         for l in 1..self.layers.len() {
             let x = self.layer_forward(l, &[outputs.last().expect("layer 0")], rows);
             outputs.push(x);
         }
-        Trace { rows, outputs }
+        Activations { rows, outputs }
     }
 
     /// Layer `l`: act(Σᵢ xᵢ·Wᵢᵀ + b), act = ReLU inside, `self.output` last.
@@ -266,7 +266,7 @@ impl Mlp {
     pub fn backward(
         &self,
         parts: &[&[f32]],
-        trace: &Trace,
+        trace: &Activations,
         grad_out: &[f32],
         wants: Wants,
     ) -> Grads {

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::manifest::{Manifest, Method, ScriptedRow};
+use crate::experiment::manifest::{Manifest, Method, ScriptedRow};
 
 /// A run's final actor.
 pub const ACTOR_FILE: &str = "actor.safetensors";
@@ -68,28 +68,41 @@ impl Status {
     }
 }
 
+/// The folder of a profile's runs, one folder per run inside.
+pub const RUNS_DIR: &str = "runs";
+
 /// The folder of a profile's runs.
 pub fn runs_dir(results: &Path, profile: &str) -> PathBuf {
-    results.join(profile).join("runs")
+    results.join(profile).join(RUNS_DIR)
 }
 
 /// The advisory lock file of a profile: `repro run` holds it while it makes and records runs.
 pub const STORE_LOCK: &str = ".store-lock";
 
+/// The lock of a profile: every run and derived file with the hashes of its artifacts.
+pub const LOCK_FILE: &str = "repro.lock";
+
 pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
-    results.join(profile).join("repro.lock")
+    results.join(profile).join(LOCK_FILE)
 }
+
+/// The folder of what is derived from a profile's runs (Table 7, Figures 9–10, scripted rows).
+pub const DERIVED_DIR: &str = "derived";
+/// The report's outputs in a profile's folder.
+pub const REPORT_FILE: &str = "REPORT.md";
+pub const TABLES_DIR: &str = "tables";
+pub const FIGURES_DIR: &str = "figures";
 
 /// What may sit at a profile's top level beside what the lock lists: the report's outputs (not
 /// locked: `repro report` remakes them from the locked artifacts) and the store's advisory lock.
 pub const PROFILE_ENTRIES: [&str; 8] = [
-    "repro.lock",
+    LOCK_FILE,
     REPORT_STAGING,
-    "runs",
-    "derived",
-    "REPORT.md",
-    "tables",
-    "figures",
+    RUNS_DIR,
+    DERIVED_DIR,
+    REPORT_FILE,
+    TABLES_DIR,
+    FIGURES_DIR,
     STORE_LOCK,
 ];
 
@@ -99,7 +112,7 @@ pub const REPORT_STAGING: &str = ".report-staging";
 /// The path under a profile's folder of what is derived for `manifest`: `derived/table7/…`.
 pub fn derived_dir(manifest: &Manifest) -> String {
     format!(
-        "derived/{}",
+        "{DERIVED_DIR}/{}",
         manifest.reproduces.paper.to_lowercase().replace(' ', "")
     )
 }

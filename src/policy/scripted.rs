@@ -393,7 +393,7 @@ mod tests {
         assert!(lawnmower.coverage > 0.85, "{lawnmower:?}");
         let two_stage = metrics(Task::WholePeriod, "two_stage_scripted", 400);
         assert!(
-            two_stage.found.rate > 0.8 && two_stage.tracked.rate > 0.8,
+            two_stage.found.rate > 0.8 && two_stage.reached.rate > 0.8,
             "{two_stage:?}"
         );
     }

@@ -13,10 +13,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::agent::Algorithm;
 use crate::env::{EnvConfig, Task};
-use crate::scenario::Scenario;
-use crate::train::{defaults, TrainSpec};
+use crate::experiment::scenario::Scenario;
+use crate::learn::agent::Algorithm;
+use crate::learn::train::{defaults, TrainSpec};
 
 /// A manifest as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -168,8 +168,9 @@ pub struct Reproduces {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Training {
-    /// Budget in env steps.
-    pub steps: Option<u64>,
+    /// Budget in env steps: one for every task, or one per task (`{search: 200000, tracking:
+    /// 400000}`), which must then name every task the manifest needs.
+    pub steps: Option<Budget>,
     /// Mini-batch size.
     pub batch: Option<usize>,
     /// Hidden widths of actor and critics.
@@ -180,6 +181,24 @@ pub struct Training {
     pub replay_capacity: Option<usize>,
     /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
     pub reward_scale: Option<f32>,
+}
+
+/// A training budget in env steps.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Budget {
+    All(u64),
+    ByTask(BTreeMap<Task, u64>),
+}
+
+impl Budget {
+    /// The budget of a `task` run; `None` where a per-task budget does not name it.
+    pub fn of(&self, task: Task) -> Option<u64> {
+        match self {
+            Budget::All(steps) => Some(*steps),
+            Budget::ByTask(by_task) => by_task.get(&task).copied(),
+        }
+    }
 }
 
 /// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
@@ -388,6 +407,21 @@ impl Manifest {
             if !self.profiles.contains_key(p) {
                 return err("profiles", format!("defines no `{p}` profile"));
             }
+            if let Some(Budget::ByTask(by_task)) = self.training_of(p).steps {
+                let field = format!("profiles.{p}.training.steps");
+                if let Some(n) = self.needs.iter().find(|n| !by_task.contains_key(&n.task)) {
+                    return err(
+                        &field,
+                        format!("names no budget for task {}", n.task.name()),
+                    );
+                }
+                if let Some(t) = by_task
+                    .keys()
+                    .find(|t| self.needs.iter().all(|n| n.task != **t))
+                {
+                    return err(&field, format!("task {} is not in `needs`", t.name()));
+                }
+            }
             let runs = self.resolve(p);
             if runs.is_empty() {
                 return err(
@@ -506,19 +540,29 @@ impl Manifest {
         overlay.over(&self.world).config()
     }
 
+    /// The training settings of `profile`: the profile's over the manifest's, field by field.
+    fn training_of(&self, profile: &str) -> Training {
+        let base = &self.training;
+        let o = self
+            .profiles
+            .get(profile)
+            .map(|p| p.training.clone())
+            .unwrap_or_default();
+        Training {
+            steps: o.steps.or_else(|| base.steps.clone()),
+            batch: o.batch.or(base.batch),
+            hidden: o.hidden.or_else(|| base.hidden.clone()),
+            warmup: o.warmup.or(base.warmup),
+            replay_capacity: o.replay_capacity.or(base.replay_capacity),
+            reward_scale: o.reward_scale.or(base.reward_scale),
+        }
+    }
+
     /// The runs of `profile`: one per (task, algorithm, seed), in manifest order.
     pub fn resolve(&self, profile: &str) -> Vec<RunSpec> {
         let env = self.world_config(profile);
         let overlay = self.profiles.get(profile).cloned().unwrap_or_default();
-        let pick = |o: &Training, base: &Training| Training {
-            steps: o.steps.or(base.steps),
-            batch: o.batch.or(base.batch),
-            hidden: o.hidden.clone().or_else(|| base.hidden.clone()),
-            warmup: o.warmup.or(base.warmup),
-            replay_capacity: o.replay_capacity.or(base.replay_capacity),
-            reward_scale: o.reward_scale.or(base.reward_scale),
-        };
-        let training = pick(&overlay.training, &self.training);
+        let training = self.training_of(profile);
         let episodes = overlay
             .evaluation
             .episodes
@@ -537,10 +581,14 @@ impl Manifest {
             .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
         for (task, algorithm) in pairs {
             for &seed in &seeds {
-                let steps = training.steps.unwrap_or(defaults::STEPS);
+                let steps = training
+                    .steps
+                    .as_ref()
+                    .map_or(Some(defaults::STEPS), |b| b.of(task));
                 let batch = training.batch.unwrap_or(defaults::BATCH);
-                let mut train = TrainSpec::new(task, algorithm, steps, batch, seed);
-                train.env = env;
+                // A per-task budget that leaves `task` out is refused by `validate`.
+                let mut train = TrainSpec::new(task, algorithm, steps.unwrap_or(0), batch, seed);
+                train.env = env.for_task(task);
                 if let Some(h) = &training.hidden {
                     train.agent.hidden = h.clone();
                 }
@@ -695,6 +743,40 @@ checks:
         assert!(runs[0]
             .command(Path::new("d"))
             .contains(" --proximity-unit 200 "));
+    }
+
+    #[test]
+    fn a_budget_per_task_gives_each_task_its_steps_and_search_ignores_tracking_settings() {
+        let two_tasks = GOOD.replace(
+            "needs: [{task: tracking,",
+            "needs: [{task: search, algorithms: [td3]}, {task: tracking,",
+        );
+        let by_task = two_tasks.replace(
+            "seeds: [0]}",
+            "seeds: [0], world: {proximity_unit: 200, target_offset_range: 50}}",
+        );
+        let by_task = by_task.replace(
+            "training: {steps: 2000,",
+            "training: {steps: {search: 2000, tracking: 3000},",
+        );
+        let m = Manifest::parse(&by_task, Path::new("m.yaml")).unwrap();
+        let base = Manifest::parse(&two_tasks, Path::new("m.yaml")).unwrap();
+        let (runs, before) = (m.resolve("smoke"), base.resolve("smoke"));
+        let steps: Vec<(Task, u64)> = runs.iter().map(|r| (r.train.task, r.train.steps)).collect();
+        assert_eq!(steps[0], (Task::Search, 2000));
+        assert!(steps[1..].iter().all(|s| *s == (Task::Tracking, 3000)));
+        // Search reads neither departure: its run is the one of SPEC's world, name and all.
+        assert_eq!(runs[0], before[0]);
+        assert_eq!(runs[1].train.env.target_offset_range, Some(50.0));
+        assert_ne!(runs[1].name, before[1].name);
+        let missing = by_task.replace("{search: 2000, tracking: 3000}", "{search: 2000}");
+        assert!(check(&missing).contains(
+            "m.yaml: field `profiles.smoke.training.steps`: names no budget for task tracking"
+        ));
+        let extra = by_task.replace("tracking: 3000}", "tracking: 3000, single_stage: 9}");
+        assert!(check(&extra).contains(
+            "m.yaml: field `profiles.smoke.training.steps`: task single_stage is not in `needs`"
+        ));
     }
 
     #[test]

@@ -7,9 +7,9 @@ use dfdx::losses::mse_loss;
 use dfdx::prelude::*;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::agent::{Agent, AgentConfig, Algorithm, TargetNoise, UpdateStats};
-use crate::nn::{Arch, Mlp, Output};
-use crate::replay::Batch;
+use crate::learn::agent::{Agent, AgentConfig, Algorithm, TargetNoise, UpdateStats};
+use crate::learn::nn::{Arch, Mlp, Output};
+use crate::learn::replay::Batch;
 use crate::rng::{Rng, Streams};
 
 type Matrix<T = NoneTape> = Tensor<(usize, usize), f32, Cpu, T>;

@@ -9,11 +9,15 @@ use std::path::{Path, PathBuf};
 
 use rand::Rng as _;
 
-use crate::env::{EnvConfig, Observation, StepContext};
-use crate::nn::Mlp;
+use crate::env::{Observation, StepContext};
 use crate::rng::{purpose, Rng, Streams};
-use crate::scripted::{Lawnmower, Pursuit};
-use crate::weights::{load_actor, ActorInfo, WeightsError};
+
+pub mod actor;
+pub mod scripted;
+pub mod spec;
+
+pub use actor::ActorPolicy;
+pub use spec::PolicySpec;
 
 pub trait Policy: Send {
     /// Writes one thrust row (N) per world into `thrust`. Rows whose context has no episode are
@@ -67,12 +71,12 @@ impl Policy for Random {
 /// Thrusts read from a CSV file with the header `force_x,force_y` (N), one row per step, used in
 /// order and repeated from the first row when they run out.
 #[derive(Clone)]
-pub struct Replay {
+pub struct Thrusts {
     rows: Vec<[f64; 2]>,
 }
 
 #[derive(Debug, thiserror::Error)]
-pub enum ReplayError {
+pub enum ThrustsError {
     #[error("{}: cannot read the thrust file", file.display())]
     Read {
         file: PathBuf,
@@ -86,17 +90,17 @@ pub enum ReplayError {
     },
 }
 
-impl Replay {
-    pub fn load(path: &Path) -> Result<Self, ReplayError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ReplayError::Read {
+impl Thrusts {
+    pub fn load(path: &Path) -> Result<Self, ThrustsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ThrustsError::Read {
             file: path.to_path_buf(),
             source,
         })?;
         Self::parse(&text, path)
     }
 
-    pub fn parse(text: &str, file: &Path) -> Result<Self, ReplayError> {
-        let err = |line: usize, message: String| ReplayError::Format {
+    pub fn parse(text: &str, file: &Path) -> Result<Self, ThrustsError> {
+        let err = |line: usize, message: String| ThrustsError::Format {
             file: file.to_path_buf(),
             line,
             message,
@@ -137,7 +141,7 @@ impl Replay {
     }
 }
 
-impl Policy for Replay {
+impl Policy for Thrusts {
     fn act(&mut self, ctx: &[StepContext], _: &[Observation], thrust: &mut [[f64; 2]]) {
         for (c, t) in ctx.iter().zip(thrust) {
             *t = self.rows[c.step as usize % self.rows.len()];
@@ -177,140 +181,6 @@ impl Policy for TwoStage {
     }
 }
 
-/// A trained actor acting deterministically: thrust = μ(s)·F_max, one batched forward for all
-/// worlds. It reads the state of the task it was trained on (search: 6 values; otherwise 10).
-#[derive(Clone)]
-pub struct ActorPolicy {
-    net: Mlp,
-    info: ActorInfo,
-    thrust_max: f64,
-}
-
-impl ActorPolicy {
-    pub fn new(net: Mlp, info: ActorInfo, thrust_max: f64) -> Self {
-        Self {
-            net,
-            info,
-            thrust_max,
-        }
-    }
-
-    pub fn load(path: &Path) -> Result<Self, WeightsError> {
-        let (net, info) = load_actor(path)?;
-        Ok(Self::new(net, info, EnvConfig::default().thrust_max))
-    }
-
-    /// Whether the world `cfg` encodes the observation this actor was trained on: an error
-    /// naming the setting where it does not.
-    pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
-        let trained = self.info.target_offset_range;
-        if self.info.task != crate::env::Task::Search && trained != cfg.target_offset_range {
-            let show =
-                |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
-            return Err(format!(
-                "the actor was trained with d_target normalized by {}, this world normalizes it by {} \
-                 (--target-offset-range)",
-                show(trained),
-                show(cfg.target_offset_range)
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl Policy for ActorPolicy {
-    fn act(&mut self, _: &[StepContext], obs: &[Observation], thrust: &mut [[f64; 2]]) {
-        let d = self.info.obs_dim;
-        let mut x = Vec::with_capacity(obs.len() * d);
-        for o in obs {
-            x.extend_from_slice(o.for_task(self.info.task));
-        }
-        let a = self.net.forward(&[&x], obs.len()); // [n, obs] → [n, 2]
-        for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
-            *t = crate::env::obs::thrust([a[0], a[1]], self.thrust_max);
-        }
-    }
-}
-
-/// A policy named on the command line or in a manifest.
-#[derive(Clone)]
-pub enum PolicySpec {
-    Zero,
-    /// Uniform thrust, seeded.
-    Random,
-    /// Scripted tracking controller (`scripted::Pursuit`).
-    Pursuit,
-    /// Scripted search controller (`scripted::Lawnmower`).
-    Lawnmower,
-    /// Lawnmower until the target is sensed, pursuit while it is.
-    TwoStageScripted,
-    /// Thrust rows from a CSV file.
-    Replay(Replay),
-    /// A trained actor (a `.safetensors` file written by training).
-    Actor(ActorPolicy),
-}
-
-impl PolicySpec {
-    /// `zero`, `random`, `pursuit`, `lawnmower`, `two_stage_scripted`, or a path to a `.csv`
-    /// thrust file.
-    pub fn parse(s: &str) -> Result<Self, String> {
-        Ok(match s {
-            "zero" => Self::Zero,
-            "random" => Self::Random,
-            "pursuit" => Self::Pursuit,
-            "lawnmower" => Self::Lawnmower,
-            "two_stage_scripted" => Self::TwoStageScripted,
-            path if path.ends_with(".csv") => {
-                Self::Replay(Replay::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?)
-            }
-            path if path.ends_with(".safetensors") => Self::Actor(
-                ActorPolicy::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?,
-            ),
-            other => {
-                return Err(format!(
-                    "unknown policy `{other}`: expected zero, random, pursuit, lawnmower, \
-                     two_stage_scripted, a .csv file of thrusts or a .safetensors actor"
-                ))
-            }
-        })
-    }
-
-    /// A fresh instance; `seed` drives the random policy.
-    /// Whether the policy can act on `task` in world `cfg`: an actor on the task it was trained
-    /// on (or on the whole period, which reads both stages' states), reading its observations
-    /// as it was trained to.
-    pub fn check(&self, task: crate::env::Task, cfg: &EnvConfig) -> Result<(), String> {
-        let Self::Actor(a) = self else {
-            return Ok(());
-        };
-        let trained = a.info.task;
-        if task != trained && task != crate::env::Task::WholePeriod {
-            return Err(format!(
-                "the actor was trained on {}; evaluate it on {} or whole_period, not {}",
-                trained.name(),
-                trained.name(),
-                task.name()
-            ));
-        }
-        a.check_world(cfg)
-    }
-
-    pub fn build(&self, cfg: &EnvConfig, seed: u64) -> Box<dyn Policy> {
-        match self {
-            Self::Zero => Box::new(Zero),
-            Self::Random => Box::new(Random::new(seed, cfg.thrust_max)),
-            Self::Pursuit => Box::new(Pursuit::new(*cfg)),
-            Self::Lawnmower => Box::new(Lawnmower::new(*cfg)),
-            Self::TwoStageScripted => Box::new(TwoStage::new(
-                Box::new(Lawnmower::new(*cfg)),
-                Box::new(Pursuit::new(*cfg)),
-            )),
-            Self::Replay(r) => Box::new(r.clone()),
-            Self::Actor(a) => Box::new(a.clone()),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -344,8 +214,8 @@ mod tests {
     }
 
     #[test]
-    fn replay_repeats_rows_and_reports_bad_lines() {
-        let mut p = Replay::parse("force_x,force_y\n1,2\n-3,4.5\n", Path::new("f.csv")).unwrap();
+    fn thrusts_repeat_rows_and_report_bad_lines() {
+        let mut p = Thrusts::parse("force_x,force_y\n1,2\n-3,4.5\n", Path::new("f.csv")).unwrap();
         let mut t = [[0.0; 2]; 1];
         let obs = [Observation::default()];
         p.act(&[ctx(0, 2)], &obs, &mut t);
@@ -370,7 +240,7 @@ mod tests {
                 "f.csv: line 2: no thrust rows after the header",
             ),
         ] {
-            let got = Replay::parse(text, Path::new("f.csv"))
+            let got = Thrusts::parse(text, Path::new("f.csv"))
                 .err()
                 .unwrap()
                 .to_string();

@@ -1,0 +1,122 @@
+//! A policy over seeded episodes, with SPEC §5's metrics.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+
+use repro::env::Task;
+use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::policy::PolicySpec;
+
+use super::*;
+
+/// The metrics as the lines `repro train` and `repro evaluate` print.
+pub(super) fn metrics_text(task: Task, m: &Metrics) -> String {
+    let pct = |r: &repro::eval::Rate| {
+        format!(
+            "{} of {} = {:.2} % [{:.2}, {:.2}]",
+            r.count,
+            r.of,
+            100.0 * r.rate,
+            100.0 * r.low,
+            100.0 * r.high
+        )
+    };
+    let opt = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.2}"));
+    let mut t = format!("task            {}\n", task.name());
+    t += &format!("collisions      {}\n", pct(&m.collisions));
+    match task {
+        Task::Search => t += &format!("coverage        {:.2} %\n", 100.0 * m.coverage),
+        Task::Tracking | Task::SingleStage => {
+            t += &format!(
+                "tracking        {} (within 20 m at each of the last 50 steps)\n",
+                pct(&m.tracking_success)
+            )
+        }
+        Task::WholePeriod => {}
+    }
+    if matches!(task, Task::SingleStage | Task::WholePeriod) {
+        t += &format!(
+            "found           {}, mean step {}\n",
+            pct(&m.found),
+            opt(m.mean_steps_to_find)
+        );
+    }
+    if task != Task::Search {
+        t += &format!(
+            "reached         {} (within 20 m for 10 consecutive steps), mean step {}\n",
+            pct(&m.reached),
+            opt(m.mean_steps_to_track)
+        );
+    }
+    t += &format!("mean return     {:.2}\n", m.mean_return);
+    t += &format!("mean length     {:.1}\n", m.mean_steps);
+    t
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[arg(long, value_parser = parse_task)]
+    pub task: Task,
+    #[arg(long, value_parser = PolicySpec::parse)]
+    pub policy: PolicySpec,
+    #[arg(long, default_value_t = 1000)]
+    pub episodes: u64,
+    /// The evaluation seed: it fixes the episodes.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[arg(long, default_value_t = 2)]
+    pub threads: usize,
+    /// Worlds stepped together per thread.
+    #[arg(long, default_value_t = 256)]
+    pub batch: usize,
+    /// Write the metrics as YAML here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub world: WorldArgs,
+}
+
+/// `repro evaluate`.
+pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let Args {
+        task,
+        policy,
+        episodes,
+        seed,
+        threads,
+        batch,
+        out,
+        world,
+    } = args;
+    let cfg = world.config()?;
+    policy
+        .check(task, &cfg)
+        .map_err(|e| usage(format!("--policy: {e}")))?;
+    repro::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
+    if let Some(out) = &out {
+        let dir = out.parent().unwrap_or(Path::new("."));
+        repro::io::check_writable(dir)
+            .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
+    }
+    let spec = EvalSpec {
+        task,
+        cfg,
+        max_steps: task.default_max_steps(),
+        seed,
+        episodes,
+        threads,
+        batch,
+    };
+    let started = std::time::Instant::now();
+    let records = evaluate(&spec, &|| policy.build(&cfg, seed))?;
+    let m = Metrics::of(&records);
+    print_piped(&metrics_text(task, &m))?;
+    eprintln!(
+        "{episodes} episodes in {:.2} s",
+        started.elapsed().as_secs_f64()
+    );
+    if let Some(out) = out {
+        repro::io::write_yaml(&out, &m).map_err(|e| format!("{}: {e}", out.display()))?;
+    }
+    Ok(())
+}

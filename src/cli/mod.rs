@@ -1,0 +1,134 @@
+//! The command line's parts: one file per command (its flags and what it does: parse, call
+//! the library, print), the flags they share, and how progress is drawn.
+
+use std::error::Error;
+
+use repro::env::{EnvConfig, Task};
+use repro::learn::agent::Algorithm;
+
+pub mod evaluate;
+pub mod plan;
+pub mod progress;
+pub mod report;
+pub mod rollout;
+pub mod run;
+pub mod train;
+pub mod verify;
+
+/// Departures from SPEC §1's world, for experiments (docs/LEARNING.md).
+#[derive(clap::Args)]
+pub struct WorldArgs {
+    /// Sampling interval Δt in s (SPEC §1: 0.1).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1: anywhere).
+    #[arg(long)]
+    target_within: Option<f64>,
+    /// The unit of d in the proximity reward 5/(d + 0.5), m (SPEC §3, an open reading: 1 reads
+    /// metres, the default; 200 sensor ranges; 800 arena sides).
+    #[arg(long)]
+    proximity_unit: Option<f64>,
+    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
+    #[arg(long)]
+    target_offset_range: Option<f64>,
+}
+
+impl WorldArgs {
+    fn config(&self) -> Result<EnvConfig, Box<dyn Error>> {
+        let mut cfg = EnvConfig::default();
+        cfg.dt = self.dt.unwrap_or(cfg.dt);
+        cfg.target_spawn_within = self.target_within;
+        cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
+        cfg.target_offset_range = self.target_offset_range;
+        cfg.validate()
+            .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
+        Ok(cfg)
+    }
+}
+
+/// The `repro train` flag that sets a spec field, for errors (`target_spawn_within` is
+/// `--target-within`); a field without a flag is named as a field.
+fn flag_of(field: &str) -> String {
+    match field {
+        "target_spawn_within" => "--target-within".to_string(),
+        "steps"
+        | "batch"
+        | "hidden"
+        | "warmup"
+        | "replay_capacity"
+        | "gamma"
+        | "exploration_sigma"
+        | "reward_scale"
+        | "dt"
+        | "proximity_unit"
+        | "target_offset_range" => {
+            format!("--{}", field.replace('_', "-"))
+        }
+        other => format!("spec field `{other}`"),
+    }
+}
+
+fn parse_task(s: &str) -> Result<Task, String> {
+    Task::ALL
+        .into_iter()
+        .find(|t| t.name() == s)
+        .ok_or_else(|| {
+            format!("unknown task `{s}`: expected search, tracking, single_stage or whole_period")
+        })
+}
+
+fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
+    Algorithm::ALL
+        .into_iter()
+        .find(|a| a.name() == s)
+        .ok_or_else(|| format!("unknown algorithm `{s}`: expected ddpg, td3 or ddpg3c"))
+}
+
+/// A bad flag, field or input file: exit status 2, as clap's own usage errors.
+#[derive(Debug)]
+struct Usage(String);
+
+impl std::fmt::Display for Usage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl Error for Usage {}
+
+/// `message` as a usage error.
+fn usage(message: impl Into<String>) -> Box<dyn Error> {
+    Box::new(Usage(message.into()))
+}
+
+/// 2 for bad input (a flag, a manifest, a scenario), 1 for anything else.
+pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
+    let bad_input = e.is::<Usage>()
+        || e.is::<repro::experiment::manifest::ManifestError>()
+        || e.is::<repro::experiment::scenario::ScenarioError>();
+    if bad_input {
+        2
+    } else {
+        1
+    }
+}
+
+fn check_profile(profile: &str) -> Result<(), Box<dyn Error>> {
+    if repro::experiment::manifest::PROFILES.contains(&profile) {
+        Ok(())
+    } else {
+        Err(usage(format!(
+            "--profile {profile}: expected one of {:?}",
+            repro::experiment::manifest::PROFILES
+        )))
+    }
+}
+
+/// Prints `text` to stdout; a reader that stops early (`| head`) is not an error.
+fn print_piped(text: &str) -> std::io::Result<()> {
+    use std::io::Write as _;
+    match std::io::stdout().lock().write_all(text.as_bytes()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => other,
+    }
+}

@@ -1,0 +1,120 @@
+//! The report of a profile, its gate, and the study's curves.
+
+use std::error::Error;
+use std::path::PathBuf;
+
+use repro::env::Task;
+
+use super::*;
+
+/// Where a report reads from.
+#[derive(clap::Args)]
+pub struct StoreArgs {
+    #[arg(long, default_value = "results")]
+    results: PathBuf,
+    #[arg(long, default_value = "reference")]
+    profile: String,
+    /// The folder of the manifests.
+    #[arg(long, default_value = "experiments")]
+    experiments: PathBuf,
+}
+
+impl StoreArgs {
+    fn report(&self) -> Result<repro::report::Report, Box<dyn Error>> {
+        check_profile(&self.profile)?;
+        Ok(repro::report::Report::build(
+            &self.experiments,
+            &self.results,
+            &self.profile,
+        )?)
+    }
+}
+
+/// `repro check`: every failing cell on stdout (those outside their band, then the tables whose
+/// results are missing), and an error unless cells were checked and all are within.
+pub(super) fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::error::Error>> {
+    let gate = report.gate();
+    let lines: String = gate
+        .outside
+        .iter()
+        .chain(&gate.missing)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    print_piped(&lines)?;
+    let p = &report.profile;
+    if gate.passed() {
+        eprintln!(
+            "every checked cell of profile {p} is within its band ({} cells)",
+            gate.within
+        );
+        return Ok(());
+    }
+    if gate.within + gate.outside.len() + gate.missing_cells == 0 {
+        return Err(format!("profile {p}: no manifest has a band for it, nothing to check").into());
+    }
+    Err(format!(
+        "profile {p}: {} checked cells outside their bands, {} without a result (missing), {} within",
+        gate.outside.len(),
+        gate.missing_cells,
+        gate.within
+    )
+    .into())
+}
+
+#[derive(clap::Args)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    pub store: StoreArgs,
+    /// Also gate as `repro check` does: exit status 1 when a checked cell leaves its band.
+    #[arg(long)]
+    pub check: bool,
+}
+
+/// `repro report`.
+pub fn report(args: ReportArgs) -> Result<(), Box<dyn Error>> {
+    let ReportArgs { store, check } = args;
+    let report = store.report()?;
+    let written = repro::report::write(&report, &store.results)?;
+    eprintln!(
+        "wrote {} files under {}",
+        written.len(),
+        store.results.join(&store.profile).display()
+    );
+    if check {
+        gate(&report)?;
+    }
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub store: StoreArgs,
+}
+
+/// `repro check`.
+pub fn check(args: CheckArgs) -> Result<(), Box<dyn Error>> {
+    gate(&args.store.report()?)
+}
+
+#[derive(clap::Args)]
+pub struct PlotStudyArgs {
+    /// The study's CSV (work/study/study.csv).
+    pub csv: PathBuf,
+    #[arg(long, value_parser = parse_task)]
+    pub task: Task,
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `repro plot-study`.
+pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
+    let PlotStudyArgs { csv, task, out } = args;
+    let n = repro::report::study::study_curves(&csv, task.name(), &out)?;
+    eprintln!(
+        "drew {n} variants of {} into {}",
+        task.name(),
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! One episode with its trace as CSV.
+
+use std::error::Error;
+use std::path::PathBuf;
+
+use repro::env::{Env, EpisodeStarts, Task};
+use repro::eval::rollout::{rollout, trace_csv};
+use repro::experiment::scenario::Scenario;
+use repro::policy::PolicySpec;
+
+use super::*;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// A scenario file fixing the start (task, UAV, target, obstacles).
+    #[arg(long, conflicts_with_all = ["task", "episode"])]
+    pub scenario: Option<PathBuf>,
+    /// Without a scenario: the task of a random start.
+    #[arg(long, value_parser = parse_task, required_unless_present = "scenario")]
+    pub task: Option<Task>,
+    /// Without a scenario: which random start (episode index under --seed).
+    #[arg(long)]
+    pub episode: Option<u64>,
+    /// zero, random, pursuit, lawnmower, two_stage_scripted, or a CSV of thrusts
+    /// (header `force_x,force_y`, N).
+    #[arg(long, value_parser = PolicySpec::parse)]
+    pub policy: PolicySpec,
+    /// Seed of the random start and of the random policy.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Where the trace goes.
+    #[arg(long)]
+    pub trace: PathBuf,
+    #[command(flatten)]
+    pub world: WorldArgs,
+}
+
+/// `repro rollout`.
+pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let Args {
+        scenario,
+        task,
+        episode,
+        policy,
+        seed,
+        trace,
+        world,
+    } = args;
+    let cfg = world.config()?;
+    let (mut env, episode) = match scenario {
+        Some(path) => {
+            let s = Scenario::load(&path, &cfg)?;
+            let mut env = Env::new(s.task, cfg, s.max_steps);
+            env.reset_to(&s.start);
+            (env, 0)
+        }
+        None => {
+            let task = task.expect("clap requires --task without --scenario");
+            let episode = episode.unwrap_or(0);
+            let mut env = Env::new(task, cfg, task.default_max_steps());
+            EpisodeStarts::new(seed).reset(&mut env, episode)?;
+            (env, episode)
+        }
+    };
+    policy
+        .check(env.task(), &cfg)
+        .map_err(|e| usage(format!("--policy: {e}")))?;
+    let rows = rollout(&mut env, episode, policy.build(&cfg, seed).as_mut());
+    if env.task() == Task::WholePeriod {
+        eprintln!("whole_period has no reward: the trace's reward column is 0 throughout");
+    }
+    repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
+        .map_err(|e| format!("{}: {e}", trace.display()))?;
+    let last = rows.last().expect("a trace has its start row");
+    let obstacles: Vec<String> = env
+        .world()
+        .obstacles
+        .iter()
+        .map(|c| format!("({:.1}, {:.1})", c.x, c.y))
+        .collect();
+    eprintln!(
+        "{} steps, return {:.2}, coverage {:.1} %, collided {}, obstacles [{}]: {}",
+        last.step,
+        rows.iter().map(|r| r.reward).sum::<f64>(),
+        100.0 * last.coverage,
+        last.collided,
+        obstacles.join(", "),
+        trace.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,93 @@
+//! A manifest's runs made under a profile, after asking where the work is long.
+
+use std::error::Error;
+use std::path::{Path, PathBuf};
+
+use repro::experiment::manifest::Manifest;
+
+use super::*;
+
+/// Work beyond this many seconds starts only when the user agrees (or passes `--yes`).
+const ASK_ABOVE_SECONDS: f64 = 2.0 * 3600.0;
+
+/// Asks before `repro run` starts more than two hours of training: on a terminal, a question;
+/// elsewhere, an error unless `--yes` says so.
+fn confirm_work(
+    manifests: &[Manifest],
+    profile: &str,
+    results: &Path,
+    jobs: usize,
+    yes: bool,
+) -> Result<(), Box<dyn Error>> {
+    let (runs, seconds) = repro::store::estimate::work_left(manifests, profile, results, jobs);
+    if yes || seconds <= ASK_ABOVE_SECONDS {
+        return Ok(());
+    }
+    let what = format!(
+        "{runs} runs to make, {} on {} jobs by the estimate",
+        repro::store::estimate::fmt_duration(seconds),
+        jobs.max(1)
+    );
+    use std::io::IsTerminal as _;
+    if !std::io::stdin().is_terminal() {
+        return Err(usage(format!("{what}: pass --yes to start it")));
+    }
+    eprint!("{what}. Start? [y/N] ");
+    let mut answer = String::new();
+    std::io::stdin().read_line(&mut answer)?;
+    if matches!(answer.trim(), "y" | "Y" | "yes") {
+        Ok(())
+    } else {
+        Err(usage(format!("{what}: not started")))
+    }
+}
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// One or more manifests, made in the order given (all are parsed before any runs).
+    #[arg(required = true)]
+    pub manifests: Vec<PathBuf>,
+    #[arg(long, default_value = "reference")]
+    pub profile: String,
+    #[arg(long, default_value = "results")]
+    pub results: PathBuf,
+    /// Runs made side by side, one thread each (results do not depend on it).
+    #[arg(long, default_value_t = 2)]
+    pub jobs: usize,
+    /// Make again a finished run whose artifacts no longer match the lock (without it,
+    /// such a run is an error naming the file).
+    #[arg(long)]
+    pub remake: bool,
+    /// Start without asking even when the estimate exceeds two hours.
+    #[arg(long)]
+    pub yes: bool,
+}
+
+/// `repro run`.
+pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let Args {
+        manifests,
+        profile,
+        results,
+        jobs,
+        remake,
+        yes,
+    } = args;
+    check_profile(&profile)?;
+    let loaded = manifests
+        .iter()
+        .map(|p| Manifest::load(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    confirm_work(&loaded, &profile, &results, jobs, yes)?;
+    let progress = super::progress::sink();
+    for (path, m) in manifests.iter().zip(&loaded) {
+        let report = repro::store::make::run(path, m, &profile, &results, jobs, remake, &progress)?;
+        eprintln!(
+            "{} made, {} reused; lock: {}",
+            report.made.len(),
+            report.reused.len(),
+            repro::store::layout::lock_path(&results, &profile).display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,120 @@
+//! One algorithm on one task into a folder, then its final actor evaluated.
+
+use std::error::Error;
+use std::path::PathBuf;
+
+use repro::env::Task;
+use repro::learn::agent::Algorithm;
+use repro::learn::train::{defaults, TrainSpec};
+use repro::store::runner::{self, RunOptions};
+
+use super::*;
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[arg(long, value_parser = parse_task)]
+    pub task: Task,
+    /// ddpg, td3 or ddpg3c.
+    #[arg(long, value_parser = parse_algorithm)]
+    pub algorithm: Algorithm,
+    /// Budget in env steps.
+    #[arg(long, default_value_t = defaults::STEPS)]
+    pub steps: u64,
+    /// Mini-batch (Table 2: 1024).
+    #[arg(long, default_value_t = defaults::BATCH)]
+    pub batch: usize,
+    /// Hidden widths of actor and critics, comma-separated, given once (Table 2: 400,300).
+    #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
+    pub hidden: Option<Vec<usize>>,
+    /// Env steps of uniform random actions before learning starts.
+    #[arg(long, default_value_t = defaults::WARMUP)]
+    pub warmup: u64,
+    /// Replay capacity in transitions (SPEC §4: 1,000,000).
+    #[arg(long, default_value_t = defaults::REPLAY_CAPACITY)]
+    pub replay_capacity: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Threads of the matmul.
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    #[arg(long)]
+    pub out: PathBuf,
+    #[arg(long, default_value_t = defaults::EVAL_EPISODES)]
+    pub eval_episodes: u64,
+    /// The evaluation seed (fixes the evaluation episodes).
+    #[arg(long, default_value_t = 0)]
+    pub eval_seed: u64,
+    /// Checkpoint at the first episode start after every this many steps.
+    #[arg(long, default_value_t = 10_000)]
+    pub checkpoint_every: u64,
+    /// Stop after this many steps (with a checkpoint), to be resumed later.
+    #[arg(long)]
+    pub stop_after: Option<u64>,
+    /// Also save the actor after these env steps (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub snapshots: Vec<u64>,
+    /// Override the discount γ (SPEC §4: 0.99).
+    #[arg(long)]
+    pub gamma: Option<f32>,
+    /// Override σ of the exploration noise (SPEC §4: 0.1).
+    #[arg(long)]
+    pub exploration_sigma: Option<f32>,
+    /// Store rewards in the replay times this factor, so the critics learn Q in scaled
+    /// units (SPEC: 1).
+    #[arg(long)]
+    pub reward_scale: Option<f32>,
+    #[command(flatten)]
+    pub world: WorldArgs,
+}
+
+/// `repro train`.
+pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let Args {
+        task,
+        algorithm,
+        steps,
+        batch,
+        hidden,
+        warmup,
+        replay_capacity,
+        seed,
+        threads,
+        out,
+        eval_episodes,
+        eval_seed,
+        checkpoint_every,
+        stop_after,
+        snapshots,
+        gamma,
+        exploration_sigma,
+        reward_scale,
+        world,
+    } = args;
+    let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
+    spec.agent.hidden = hidden.unwrap_or(spec.agent.hidden);
+    spec.warmup = warmup;
+    spec.replay_capacity = replay_capacity;
+    spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
+    spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
+    spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
+    spec.env = world.config()?.for_task(task);
+    spec.validate()
+        .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
+    repro::eval::check_episodes(eval_episodes)
+        .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
+    repro::io::check_writable(&out)
+        .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
+    let opts = RunOptions {
+        threads,
+        checkpoint_every,
+        stop_after,
+        progress: super::progress::sink(),
+        label: format!("{} {} s{seed}", task.name(), algorithm.name()),
+        snapshots,
+    };
+    match runner::train_and_evaluate(&spec, &out, &opts, eval_episodes, eval_seed)? {
+        Some(m) => print_piped(&super::evaluate::metrics_text(task, &m))?,
+        None => eprintln!("stopped with a checkpoint in {}", out.display()),
+    }
+    Ok(())
+}

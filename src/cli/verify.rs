@@ -1,0 +1,111 @@
+//! The store's hashes, re-evaluations, and a made lock against a golden one.
+
+use std::error::Error;
+use std::path::PathBuf;
+
+use super::*;
+
+#[derive(clap::Args)]
+pub struct VerifyArgs {
+    #[arg(long, default_value = "results")]
+    pub results: PathBuf,
+    /// Also re-evaluate the final actors of PROFILE's runs on their evaluation episodes:
+    /// the metrics must come out byte for byte as committed.
+    #[arg(long, value_name = "PROFILE")]
+    pub reevaluate: Option<String>,
+    /// Pass (with a warning) when this machine's matmul kernel is not the one the runs
+    /// recorded, so that they cannot be re-evaluated bit for bit; without it that is an error.
+    #[arg(long, requires = "reevaluate")]
+    pub allow_kernel_skip: bool,
+}
+
+/// `repro verify`.
+pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
+    let VerifyArgs {
+        results,
+        reevaluate,
+        allow_kernel_skip,
+    } = args;
+    let mut problems = repro::store::lock::verify(&results)?;
+    if let Some(profile) = reevaluate {
+        check_profile(&profile)?;
+        match repro::store::verify::same_kernel(&results.join(&profile))? {
+            Ok(()) => problems.extend(repro::store::verify::reevaluate(&results, &profile)?),
+            Err(why) => {
+                let why = format!(
+                    "not re-evaluating {profile}: {why}, and evaluations are bit-exact per kernel only"
+                );
+                if !allow_kernel_skip {
+                    return Err(format!("{why} (--allow-kernel-skip passes)").into());
+                }
+                eprintln!("warning: {why}");
+            }
+        }
+    }
+    print_piped(
+        &problems
+            .iter()
+            .map(|p| format!("{p}\n"))
+            .collect::<String>(),
+    )?;
+    if !problems.is_empty() {
+        return Err(format!("{} problems under {}", problems.len(), results.display()).into());
+    }
+    eprintln!("every locked artifact under {} matches", results.display());
+    Ok(())
+}
+
+#[derive(clap::Args)]
+pub struct CompareLockArgs {
+    /// The committed profile folder, e.g. results/smoke.
+    pub golden: PathBuf,
+    /// The freshly made profile folder, e.g. /tmp/x/smoke.
+    pub made: PathBuf,
+    #[arg(long, default_value = "experiments")]
+    pub experiments: PathBuf,
+}
+
+/// `repro compare-lock`.
+pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
+    let CompareLockArgs {
+        golden,
+        made,
+        experiments,
+    } = args;
+    use repro::store::verify::Comparison;
+    match repro::store::verify::compare_with_golden(&golden, &made)? {
+        Comparison::Same => {
+            eprintln!(
+                "{} and {} lock the same bytes",
+                golden.display(),
+                made.display()
+            );
+            return Ok(());
+        }
+        Comparison::Differ(diffs) => {
+            print_piped(&diffs.iter().map(|d| format!("{d}\n")).collect::<String>())?;
+            return Err(format!(
+                "{} entries differ from {} although the kernel is the recorded one",
+                diffs.len(),
+                golden.display()
+            )
+            .into());
+        }
+        Comparison::OtherKernel { differing, why } => eprintln!(
+            "{differing} entries differ; {why}, so bit-exactness is not expected: checking the \
+             bands instead"
+        ),
+    }
+    let profile = golden
+        .file_name()
+        .ok_or("the golden folder names no profile")?
+        .to_string_lossy()
+        .into_owned();
+    let results = made.parent().ok_or("the made folder has no parent")?;
+    super::report::gate(&repro::report::Report::build(
+        &experiments,
+        results,
+        &profile,
+    )?)?;
+    Ok(())
+}

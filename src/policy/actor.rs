@@ -1,0 +1,68 @@
+//! A trained actor as a policy.
+
+use std::path::Path;
+
+use super::Policy;
+use crate::env::{EnvConfig, Observation, StepContext};
+use crate::learn::nn::Mlp;
+use crate::learn::weights::{load_actor, ActorInfo, WeightsError};
+
+/// A trained actor acting deterministically: thrust = μ(s)·F_max, one batched forward for all
+/// worlds. It reads the state of the task it was trained on (search: 6 values; otherwise 10).
+#[derive(Clone)]
+pub struct ActorPolicy {
+    net: Mlp,
+    info: ActorInfo,
+    thrust_max: f64,
+}
+
+impl ActorPolicy {
+    pub fn new(net: Mlp, info: ActorInfo, thrust_max: f64) -> Self {
+        Self {
+            net,
+            info,
+            thrust_max,
+        }
+    }
+
+    /// What the actor was trained on, as its file records it.
+    pub fn info(&self) -> &ActorInfo {
+        &self.info
+    }
+
+    pub fn load(path: &Path) -> Result<Self, WeightsError> {
+        let (net, info) = load_actor(path)?;
+        Ok(Self::new(net, info, EnvConfig::default().thrust_max))
+    }
+
+    /// Whether the world `cfg` encodes the observation this actor was trained on: an error
+    /// naming the setting where it does not.
+    pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
+        let trained = self.info.target_offset_range;
+        if self.info.task != crate::env::Task::Search && trained != cfg.target_offset_range {
+            let show =
+                |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
+            return Err(format!(
+                "the actor was trained with d_target normalized by {}, this world normalizes it by {} \
+                 (--target-offset-range)",
+                show(trained),
+                show(cfg.target_offset_range)
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl Policy for ActorPolicy {
+    fn act(&mut self, _: &[StepContext], obs: &[Observation], thrust: &mut [[f64; 2]]) {
+        let d = self.info.obs_dim;
+        let mut x = Vec::with_capacity(obs.len() * d);
+        for o in obs {
+            x.extend_from_slice(o.for_task(self.info.task));
+        }
+        let a = self.net.forward(&[&x], obs.len()); // [n, obs] → [n, 2]
+        for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
+            *t = crate::env::obs::thrust([a[0], a[1]], self.thrust_max);
+        }
+    }
+}

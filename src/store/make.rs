@@ -1,0 +1,215 @@
+//! A manifest's runs under a profile, made as a queue over `jobs` threads (reusing what is done
+//! and matches the lock), then recorded with what is derived from them in the profile's lock,
+//! all under the profile's advisory lock.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::{Arc, Mutex};
+
+use super::derive::derive;
+use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
+use super::{file_error, StoreError};
+use crate::experiment::manifest::{Manifest, RunSpec};
+use crate::progress::{Event, Sink};
+use crate::store::layout::{self, lock_path, Status, ARTIFACTS};
+use crate::store::lock::{
+    check_artifact, hash_file, lock_profile, names_in, read_lock, Lock, LockedRun,
+};
+use crate::store::runner::{self, RunOptions};
+
+/// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
+/// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
+/// run the lock does not know (copied in from a cluster) is taken as it is.
+fn check_reused(
+    runs: &[RunSpec],
+    root: &Path,
+    lock: &Lock,
+    remake: bool,
+    progress: &Sink,
+) -> Result<(), StoreError> {
+    for r in runs {
+        let dir = root.join(&r.name);
+        let Some(locked) = lock.runs.get(&r.name) else {
+            continue;
+        };
+        if Status::of(&dir) != Status::Done {
+            continue;
+        }
+        for (file, want) in &locked.artifacts {
+            let Some(problem) = check_artifact(&dir.join(file), want)? else {
+                continue;
+            };
+            if !remake {
+                return Err(file_error(
+                    &dir.join(file),
+                    format!(
+                        "not reused: {problem}; restore it, or pass --remake to make run {} again",
+                        r.name
+                    ),
+                ));
+            }
+            progress(&Event::Note(format!("remaking {}: {problem}", r.name)));
+            std::fs::remove_dir_all(&dir).map_err(|e| file_error(&dir, e))?;
+            break;
+        }
+    }
+    Ok(())
+}
+
+/// What `run` did.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RunReport {
+    pub made: Vec<String>,
+    pub reused: Vec<String>,
+}
+
+/// Makes every run `manifest` needs under `profile` that is not done, `jobs` at a time (one
+/// thread each; results do not depend on `jobs`), then records the manifest's runs in the lock.
+/// How far it is goes to `progress`.
+pub fn run(
+    manifest_path: &Path,
+    manifest: &Manifest,
+    profile: &str,
+    results: &Path,
+    jobs: usize,
+    remake: bool,
+    progress: &Sink,
+) -> Result<RunReport, StoreError> {
+    let profile_dir = results.join(profile);
+    let _held = lock_profile(&profile_dir, progress)?;
+    // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
+    crate::io::remove_stale_temps(&profile_dir);
+    for rel in names_in(&profile_dir.join(crate::store::layout::DERIVED_DIR)) {
+        crate::io::remove_stale_temps(
+            &profile_dir
+                .join(crate::store::layout::DERIVED_DIR)
+                .join(rel),
+        );
+    }
+    let runs = manifest.resolve(profile);
+    let root = layout::runs_dir(results, profile);
+    check_reused(
+        &runs,
+        &root,
+        &read_lock(&lock_path(results, profile))?,
+        remake,
+        progress,
+    )?;
+    let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
+        .iter()
+        .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
+    let jobs = jobs.clamp(1, todo.len().max(1));
+    progress(&Event::Note(format!(
+        "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {} on {jobs} jobs",
+        manifest_path.display(),
+        runs.len(),
+        todo.len(),
+        reused.len(),
+        fmt_duration(estimate_left(&todo, &root) / jobs as f64),
+    )));
+    let queue = Mutex::new(todo.clone());
+    // What is left: the estimate of every run not yet made, scaled by the steps it has left
+    // (from its checkpoint while queued, from its reports while it trains).
+    let left: Arc<Mutex<BTreeMap<String, f64>>> = Arc::new(Mutex::new(
+        todo.iter()
+            .map(|r| (r.name.clone(), estimate_left(&[r], &root)))
+            .collect(),
+    ));
+    let finished = Mutex::new(0usize);
+    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| loop {
+                let Some(r) = queue.lock().expect("queue").pop() else {
+                    break;
+                };
+                if failure.lock().expect("failure").is_some() {
+                    break;
+                }
+                let full = estimate_seconds(&r.train);
+                let opts = RunOptions {
+                    threads: 1,
+                    checkpoint_every: 10_000,
+                    label: r.name.clone(),
+                    progress: Arc::new({
+                        let (progress, left, name) =
+                            (progress.clone(), left.clone(), r.name.clone());
+                        move |e: &Event| {
+                            if let Event::Trained { steps, total, .. } = e {
+                                let share = 1.0 - *steps as f64 / (*total).max(1) as f64;
+                                if let Some(l) = left.lock().expect("left").get_mut(&name) {
+                                    *l = full * share;
+                                }
+                            }
+                            progress(e)
+                        }
+                    }),
+                    ..RunOptions::default()
+                };
+                let dir = root.join(&r.name);
+                match runner::train_and_evaluate(
+                    &r.train,
+                    &dir,
+                    &opts,
+                    r.eval_episodes,
+                    r.eval_seed,
+                ) {
+                    Ok(_) => {
+                        let mut done = finished.lock().expect("finished");
+                        *done += 1;
+                        let mut left = left.lock().expect("left");
+                        left.remove(&r.name);
+                        progress(&Event::Made {
+                            run: r.name.clone(),
+                            done: *done,
+                            of: todo.len(),
+                            left_seconds: left.values().sum::<f64>() / jobs as f64,
+                        });
+                    }
+                    Err(e) => {
+                        failure.lock().expect("failure").get_or_insert(e.into());
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failure.into_inner().expect("failure") {
+        return Err(e);
+    }
+    let lock_file = lock_path(results, profile);
+    let mut lock = read_lock(&lock_file)?;
+    let names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
+    for r in &runs {
+        let dir = root.join(&r.name);
+        let mut artifacts = BTreeMap::new();
+        for name in ARTIFACTS {
+            artifacts.insert(name.to_string(), hash_file(&dir.join(name))?);
+        }
+        lock.runs.insert(
+            r.name.clone(),
+            LockedRun {
+                spec_sha256: r.id.clone(),
+                artifacts,
+            },
+        );
+    }
+    let world = manifest.world_config(profile);
+    for rel in derive(
+        manifest_path,
+        manifest,
+        &runs,
+        &world,
+        &profile_dir,
+        progress,
+    )? {
+        let hash = hash_file(&profile_dir.join(&rel))?;
+        lock.derived.insert(rel, hash);
+    }
+    lock.manifests
+        .insert(manifest_path.display().to_string(), names);
+    crate::io::write_yaml(&lock_file, &lock).map_err(|e| file_error(&lock_file, e))?;
+    Ok(RunReport {
+        made: todo.iter().map(|r| r.name.clone()).collect(),
+        reused: reused.iter().map(|r| r.name.clone()).collect(),
+    })
+}
