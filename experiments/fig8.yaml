@@ -7,12 +7,17 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
-    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    training: {steps: 400000, batch: 256, hidden: [64, 64]}
     evaluation: {episodes: 1000}
+    world: {proximity_unit: 200, target_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
-      cores (45 ms per DDPG-3C update). docs/LEARNING.md: 64-64 networks learn search as well
-      per step as 128-128 at a third of the cost; 200k steps is the largest budget measured.
+      cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
+      at a third of the cost, and 200k steps of search, 400k of tracking are what a sitting
+      here affords. Two departures from SPEC's world, for tracking and single-stage only
+      (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
+      normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
+      learns (docs/LEARNING.md, "The learning study").
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}
