@@ -19,7 +19,7 @@ found:
   low: 0.08337420678033404
   high: 0.2851421606303499
 mean_steps_to_find: 83.25
-tracked:
+reached:
   count: 0
   of: 50
   rate: 0.0

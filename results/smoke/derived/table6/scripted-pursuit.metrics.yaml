@@ -19,7 +19,7 @@ found:
   low: 0.9950203700563706
   high: 0.9973983963612215
 mean_steps_to_find: 55.39522280208752
-tracked:
+reached:
   count: 9923
   of: 10000
   rate: 0.9923

@@ -19,7 +19,7 @@ found:
   low: 0.9042724316252758
   high: 0.9122707325277034
 mean_steps_to_find: 292.5104860461276
-tracked:
+reached:
   count: 17944
   of: 20000
   rate: 0.8972
