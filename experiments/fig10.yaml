@@ -11,7 +11,6 @@ profiles:
   paper: {}
   reference:
     training: {steps: {search: 200000, tracking: 400000}, batch: 256, hidden: [64, 64]}
-    evaluation: {episodes: 1000}
     world: {proximity_unit: 200, target_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two

@@ -8,7 +8,6 @@ profiles:
   paper: {}
   reference:
     training: {steps: 200000, batch: 256, hidden: [64, 64]}
-    evaluation: {episodes: 1000}
     world: {proximity_unit: 200, target_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two

@@ -1098,6 +1098,51 @@ fn long_work_needs_a_yes() {
     assert!(!dir.path().join("r").exists(), "nothing started");
 }
 
+/// A done run is evaluated again, never retrained, when a manifest asks for more evaluation
+/// episodes than its metrics hold, and reused as it is when a manifest asks for fewer.
+#[test]
+fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    let text = std::fs::read_to_string(exp).unwrap();
+    let text = text.split("\nscripted:").next().unwrap().to_string();
+    let with = |episodes: u32| {
+        let t = text.replace(
+            "evaluation: {episodes: 50}",
+            &format!("evaluation: {{episodes: {episodes}}}"),
+        );
+        std::fs::write(dir.path().join("t6.yaml"), t).unwrap();
+        ok(&repro(
+            &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+            dir.path(),
+        ));
+    };
+    let runs = dir.path().join("r/smoke/runs");
+    let files = |name: &str| -> Vec<Vec<u8>> {
+        let mut dirs: Vec<PathBuf> = std::fs::read_dir(&runs)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        dirs.sort();
+        dirs.iter()
+            .map(|d| std::fs::read(d.join(name)).unwrap())
+            .collect()
+    };
+    with(50);
+    let actors = files("actor.safetensors");
+    with(80);
+    assert_eq!(files("actor.safetensors"), actors, "not retrained");
+    let metrics = files("metrics.yaml");
+    assert!(metrics.iter().all(|m| m.starts_with(b"episodes: 80\n")));
+    with(60);
+    assert_eq!(
+        files("metrics.yaml"),
+        metrics,
+        "fewer episodes reuse the 80"
+    );
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
 /// `repro run --jobs 2` draws a bar per running job on a terminal (here a pseudo-terminal made by
 /// `script`) and prints plain lines in a log, each run's start, evaluation and end.
 #[test]

@@ -26,12 +26,17 @@ pub fn fmt_duration(seconds: f64) -> String {
 }
 
 /// What is left of `estimate_seconds` over `runs` (their folders under `root`): a run resumes
-/// from its checkpoint, so only the steps after it count. 0.0 for none (an empty float `sum`
+/// from its checkpoint, so only the steps after it count, and a done run (at most evaluated
+/// again) counts nothing. 0.0 for none (an empty float `sum`
 /// is −0.0, which prints as "-0.0 min").
 pub fn estimate_left(runs: &[&RunSpec], root: &Path) -> f64 {
     runs.iter()
         .map(|r| {
-            let done = runner::checkpoint_steps(&root.join(&r.name)).unwrap_or(0);
+            let dir = root.join(&r.name);
+            if crate::store::layout::Status::of(&dir) == crate::store::layout::Status::Done {
+                return 0.0;
+            }
+            let done = runner::checkpoint_steps(&dir).unwrap_or(0);
             let share = 1.0 - done.min(r.train.steps) as f64 / r.train.steps.max(1) as f64;
             estimate_seconds(&r.train) * share
         })

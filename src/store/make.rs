@@ -95,9 +95,14 @@ pub fn run(
         remake,
         progress,
     )?;
-    let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs
-        .iter()
-        .partition(|r| Status::of(&root.join(&r.name)) != Status::Done);
+    // A done run evaluated on fewer episodes than this manifest asks is evaluated again (never
+    // retrained); one evaluated on more is reused, so that manifests sharing a run with
+    // different counts leave it at the largest, whatever their order.
+    let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs.iter().partition(|r| {
+        let dir = root.join(&r.name);
+        Status::of(&dir) != Status::Done
+            || runner::evaluated_episodes(&dir).is_none_or(|n| n < r.eval_episodes)
+    });
     let jobs = jobs.clamp(1, todo.len().max(1));
     progress(&Event::Note(format!(
         "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {} on {jobs} jobs",

@@ -144,6 +144,15 @@ fn train_in_pool(
     Ok(Some(trainer))
 }
 
+/// The episode count the metrics of the run in `dir` were evaluated on; `None` without
+/// readable metrics.
+pub fn evaluated_episodes(dir: &Path) -> Option<u64> {
+    let text = std::fs::read_to_string(dir.join(METRICS_FILE)).ok()?;
+    serde_yaml::from_str::<Metrics>(&text)
+        .ok()
+        .map(|m| m.episodes)
+}
+
 /// The env steps a run in `dir` has done by its checkpoint, read from the checkpoint's header
 /// alone (the replay buffer after it may be hundreds of MB); `None` without one.
 pub fn checkpoint_steps(dir: &Path) -> Option<u64> {
