@@ -278,6 +278,25 @@ impl Trajectory {
         })
     }
 
+    /// What the episode did, as the report says it under the figure.
+    fn outcome(&self) -> String {
+        let last = self.uav.len() - 1;
+        let found = self.sensed.iter().position(|&s| s);
+        let close = |t: usize| {
+            let (u, g) = (self.uav[t], self.target[t]);
+            ((u.0 - g.0).powi(2) + (u.1 - g.1).powi(2)).sqrt()
+        };
+        let end = if self.collided {
+            format!("**crashes at step {last}**")
+        } else {
+            format!("ends at step {last} {:.0} m from the target", close(last))
+        };
+        match found {
+            Some(d) => format!("senses the target at step {d} and {end}"),
+            None => format!("never senses the target and {end}"),
+        }
+    }
+
     /// Three instants: searching, just after detection, tracking (the last step); evenly
     /// spread when the target is never sensed.
     fn snapshots(&self) -> [(usize, &'static str); 3] {
@@ -410,7 +429,7 @@ fn arena_panel(
 fn traces(
     item: &ItemData,
     profile_dir: &Path,
-) -> Result<Vec<(String, Scenario, PathBuf)>, DataError> {
+) -> Result<Vec<(String, Scenario, PathBuf, PathBuf)>, DataError> {
     let Some(seed) = item.runs.first().map(|r| r.spec.train.seed) else {
         return Ok(Vec::new());
     };
@@ -434,7 +453,7 @@ fn traces(
                 .unwrap_or_default()
                 .to_string_lossy()
                 .into_owned();
-            out.push((name, scenario, trace));
+            out.push((name, scenario, trace, s.clone()));
         }
     }
     Ok(out)
@@ -444,15 +463,16 @@ fn centres(s: &Scenario) -> Vec<(f64, f64)> {
     s.start.obstacles.iter().map(|o| (o.x, o.y)).collect()
 }
 
-/// Figures 9 and 10: per fixed start, one PNG of three snapshots. Returns the files written.
+/// Figures 9 and 10: per fixed start, one PNG of three snapshots. Returns the files written,
+/// each with what its episode did (found, crashed, how far from the target it ended).
 pub fn trajectories(
     item: &ItemData,
     profile_dir: &Path,
     out_dir: &Path,
-) -> Result<Vec<PathBuf>, DataError> {
+) -> Result<Vec<(PathBuf, String)>, DataError> {
     let cfg = EnvConfig::default();
     let mut written = Vec::new();
-    for (name, scenario, trace_file) in traces(item, profile_dir)? {
+    for (name, scenario, trace_file, scenario_file) in traces(item, profile_dir)? {
         let trace = Trajectory::read(&trace_file)?;
         let file = out_dir.join(format!("{name}.png"));
         let obstacles = centres(&scenario);
@@ -489,7 +509,23 @@ pub fn trajectories(
             root.present()?;
             Ok(())
         })?;
-        written.push(file);
+        // What the controller of every seed did from this start (the figure draws the first).
+        let mut outcomes = Vec::new();
+        for seed in crate::experiment::manifest::seeds(item.runs.iter().map(|r| &r.spec)) {
+            let rel = layout::trace_path(&item.manifest, &scenario_file, Method::TwoStage, seed);
+            let path = profile_dir.join(rel);
+            if path.exists() {
+                outcomes.push(format!(
+                    "seed {seed} {}",
+                    Trajectory::read(&path)?.outcome()
+                ));
+            }
+        }
+        let note = format!(
+            "From start {name} the two-stage controller of {}.",
+            outcomes.join("; of ")
+        );
+        written.push((file, note));
     }
     Ok(written)
 }
@@ -502,7 +538,8 @@ pub fn animation(
     file: &Path,
 ) -> Result<Option<PathBuf>, DataError> {
     let cfg = EnvConfig::default();
-    let Some((name, scenario, trace_file)) = traces(item, profile_dir)?.into_iter().next() else {
+    let Some((name, scenario, trace_file, _)) = traces(item, profile_dir)?.into_iter().next()
+    else {
         return Ok(None);
     };
     let trace = Trajectory::read(&trace_file)?;

@@ -589,10 +589,23 @@ pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
     Ok(written)
 }
 
+/// A figure of the report: its file under the profile's folder, and what the report says
+/// under it beyond the caption (a trajectory's outcome: found, tracked, crashed).
+pub struct Figure {
+    pub file: String,
+    pub note: Option<String>,
+}
+
+impl Figure {
+    fn plain(file: String) -> Self {
+        Self { file, note: None }
+    }
+}
+
 /// Makes the report of `profile_dir`'s store under `staging`.
 fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<String>, Error> {
     let figures_dir = staging.join(crate::store::layout::FIGURES_DIR);
-    let mut figures: Vec<String> = Vec::new();
+    let mut figures: Vec<Figure> = Vec::new();
     let mut animated = false;
     for item in &report.items {
         let paper = &item.manifest.reproduces.paper;
@@ -603,24 +616,27 @@ fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<Stri
         if item.manifest.scenarios.is_empty() {
             let file = figures_dir.join(format!("{stem}.png"));
             if figures::training_curves(item, &file)? {
-                figures.push(format!("figures/{stem}.png"));
+                figures.push(Figure::plain(format!("figures/{stem}.png")));
             }
             continue;
         }
-        for file in figures::trajectories(item, profile_dir, &figures_dir)? {
+        for (file, outcome) in figures::trajectories(item, profile_dir, &figures_dir)? {
             let name = file.file_name().unwrap_or_default().to_string_lossy();
-            figures.push(format!("figures/{name}"));
+            figures.push(Figure {
+                file: format!("figures/{name}"),
+                note: Some(outcome),
+            });
         }
         if !animated {
             let file = figures_dir.join("whole-period.gif");
             if figures::animation(item, profile_dir, &file)?.is_some() {
-                figures.push("figures/whole-period.gif".to_string());
+                figures.push(Figure::plain("figures/whole-period.gif".to_string()));
                 animated = true;
             }
         }
     }
     let mut written = render::write(report, staging, &figures)?;
-    written.extend(figures);
+    written.extend(figures.into_iter().map(|f| f.file));
     Ok(written)
 }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use polars::prelude::*;
 
-use super::{ClaimVerdict, Interval, Report, Table, Value, Verdict};
+use super::{ClaimVerdict, Figure, Interval, Report, Table, Value, Verdict};
 
 /// How a metric's number is written.
 pub fn fmt_metric(metric: &str, x: f64) -> String {
@@ -236,7 +236,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
 }
 
 /// REPORT.md.
-pub fn markdown(report: &Report, figures: &[String]) -> String {
+pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let mut out = String::new();
     let cells: Vec<_> = report
         .tables
@@ -328,7 +328,11 @@ pub fn markdown(report: &Report, figures: &[String]) -> String {
     if !figures.is_empty() {
         let _ = writeln!(out, "\n## Figures\n");
         for f in figures {
-            let _ = writeln!(out, "![{f}]({f})\n\n*{}*\n", caption(f));
+            let file = &f.file;
+            let _ = writeln!(out, "![{file}]({file})\n\n*{}*\n", caption(file));
+            if let Some(note) = &f.note {
+                let _ = writeln!(out, "{note}\n");
+            }
         }
     }
     let _ = writeln!(
@@ -474,7 +478,7 @@ fn write_csv(df: &mut DataFrame) -> PolarsResult<String> {
 pub fn write(
     report: &Report,
     profile_dir: &Path,
-    figures: &[String],
+    figures: &[Figure],
 ) -> Result<Vec<String>, super::data::DataError> {
     let mut written = Vec::new();
     let put = |rel: &str, text: &str, written: &mut Vec<String>| {
