@@ -11,12 +11,10 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use crate::env::{EnvConfig, Task};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
-use crate::learn::train::{defaults, TrainSpec};
 
 /// A manifest as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,7 +214,7 @@ pub struct World {
 
 impl World {
     /// This overlay over `base`, field by field.
-    fn over(&self, base: &World) -> World {
+    pub(super) fn over(&self, base: &World) -> World {
         World {
             proximity_unit: self.proximity_unit.or(base.proximity_unit),
             target_offset_range: self.target_offset_range.or(base.target_offset_range),
@@ -316,27 +314,6 @@ pub enum ManifestError {
         field: String,
         message: String,
     },
-}
-
-/// A run a manifest needs, fully resolved.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunSpec {
-    /// `<task>-<algorithm>-s<seed>-<first 12 hex of the id>`.
-    pub name: String,
-    /// sha256 of the canonical YAML of `train`.
-    pub id: String,
-    pub train: TrainSpec,
-    pub eval_episodes: u64,
-    pub eval_seed: u64,
-}
-
-/// The distinct training seeds of `runs`, ascending (a manifest's runs come task by task, each
-/// over all seeds).
-pub fn seeds<'a>(runs: impl IntoIterator<Item = &'a RunSpec>) -> Vec<u64> {
-    let mut seeds: Vec<u64> = runs.into_iter().map(|r| r.train.seed).collect();
-    seeds.sort_unstable();
-    seeds.dedup();
-    seeds
 }
 
 impl Manifest {
@@ -529,150 +506,12 @@ impl Manifest {
         }
         Ok(())
     }
-
-    /// The world of `profile`: SPEC's, with the manifest's and the profile's departures.
-    pub fn world_config(&self, profile: &str) -> EnvConfig {
-        let overlay = self
-            .profiles
-            .get(profile)
-            .map(|p| p.world.clone())
-            .unwrap_or_default();
-        overlay.over(&self.world).config()
-    }
-
-    /// The training settings of `profile`: the profile's over the manifest's, field by field.
-    fn training_of(&self, profile: &str) -> Training {
-        let base = &self.training;
-        let o = self
-            .profiles
-            .get(profile)
-            .map(|p| p.training.clone())
-            .unwrap_or_default();
-        Training {
-            steps: o.steps.or_else(|| base.steps.clone()),
-            batch: o.batch.or(base.batch),
-            hidden: o.hidden.or_else(|| base.hidden.clone()),
-            warmup: o.warmup.or(base.warmup),
-            replay_capacity: o.replay_capacity.or(base.replay_capacity),
-            reward_scale: o.reward_scale.or(base.reward_scale),
-        }
-    }
-
-    /// The runs of `profile`: one per (task, algorithm, seed), in manifest order.
-    pub fn resolve(&self, profile: &str) -> Vec<RunSpec> {
-        let env = self.world_config(profile);
-        let overlay = self.profiles.get(profile).cloned().unwrap_or_default();
-        let training = self.training_of(profile);
-        let episodes = overlay
-            .evaluation
-            .episodes
-            .or(self.evaluation.episodes)
-            .unwrap_or(defaults::EVAL_EPISODES);
-        let eval_seed = overlay
-            .evaluation
-            .seed
-            .or(self.evaluation.seed)
-            .unwrap_or(0);
-        let seeds = overlay.seeds.clone().unwrap_or_else(|| self.seeds.clone());
-        let mut runs = Vec::new();
-        let pairs = self
-            .needs
-            .iter()
-            .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
-        for (task, algorithm) in pairs {
-            for &seed in &seeds {
-                let steps = training
-                    .steps
-                    .as_ref()
-                    .map_or(Some(defaults::STEPS), |b| b.of(task));
-                let batch = training.batch.unwrap_or(defaults::BATCH);
-                // A per-task budget that leaves `task` out is refused by `validate`.
-                let mut train = TrainSpec::new(task, algorithm, steps.unwrap_or(0), batch, seed);
-                train.env = env.for_task(task);
-                if let Some(h) = &training.hidden {
-                    train.agent.hidden = h.clone();
-                }
-                train.warmup = training.warmup.unwrap_or(train.warmup);
-                train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
-                train.reward_scale = training.reward_scale.unwrap_or(train.reward_scale);
-                runs.push(RunSpec::new(train, episodes, eval_seed));
-            }
-        }
-        runs
-    }
-}
-
-impl RunSpec {
-    pub fn new(train: TrainSpec, eval_episodes: u64, eval_seed: u64) -> Self {
-        let id = run_id(&train);
-        let name = format!(
-            "{}-{}-s{}-{}",
-            train.task.name(),
-            train.algorithm.name(),
-            train.seed,
-            &id[..12]
-        );
-        Self {
-            name,
-            id,
-            train,
-            eval_episodes,
-            eval_seed,
-        }
-    }
-
-    /// The self-contained command that makes this run in `dir`.
-    pub fn command(&self, dir: &Path) -> String {
-        let t = &self.train;
-        let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
-        let mut world = String::new();
-        let spec_world = EnvConfig::default();
-        if t.env.proximity_unit != spec_world.proximity_unit {
-            world += &format!(" --proximity-unit {}", t.env.proximity_unit);
-        }
-        if let Some(r) = t.env.target_offset_range {
-            world += &format!(" --target-offset-range {r}");
-        }
-        if t.reward_scale != 1.0 {
-            world += &format!(" --reward-scale {}", t.reward_scale);
-        }
-        format!(
-            "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
-            t.task.name(),
-            t.algorithm.name(),
-            t.steps,
-            t.batch,
-            hidden.join(","),
-            t.warmup,
-            t.replay_capacity,
-            t.seed,
-            self.eval_episodes,
-            self.eval_seed,
-            sh_quote(&dir.to_string_lossy())
-        )
-    }
-}
-
-/// `word` as one POSIX shell word: as it is if it holds only characters no shell treats
-/// specially, else single-quoted (a `'` inside becomes `'\''`).
-pub fn sh_quote(word: &str) -> String {
-    let plain = |c: char| c.is_ascii_alphanumeric() || "_./-=:,+@%".contains(c);
-    if !word.is_empty() && word.chars().all(plain) {
-        word.to_string()
-    } else {
-        format!("'{}'", word.replace('\'', "'\\''"))
-    }
-}
-
-/// sha256 of the canonical YAML of a training spec (serde's field order is the struct's).
-pub fn run_id(spec: &TrainSpec) -> String {
-    let canonical = serde_yaml::to_string(spec).expect("a training spec serializes");
-    format!("{:x}", Sha256::digest(canonical.as_bytes()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::runs::{run_id, sh_quote};
 
     const GOOD: &str = "reproduces: {paper: Table 6, section: '5.2', what: tracking evaluation}
 needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]

@@ -1,5 +1,8 @@
 //! What the paper's tables and figures need: manifests (`manifest`: runs, profiles, checks,
-//! claims) and the fixed starts of Figures 9–10 (`scenario`), validated before anything runs.
+//! claims, validated before anything runs), their runs for one profile (`runs`: resolved
+//! `RunSpec`s named by the hash of their training spec) and the fixed starts of Figures 9–10
+//! (`scenario`).
 
 pub mod manifest;
+pub mod runs;
 pub mod scenario;

@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 
 use crate::eval::Metrics;
-use crate::experiment::manifest::{Manifest, Method, RunSpec};
+use crate::experiment::manifest::{Manifest, Method};
+use crate::experiment::runs::RunSpec;
 use crate::provenance::Provenance;
 use crate::stats::{ema, Convergence, EMA_S};
 use crate::store::layout::{self, Status, EPISODES_FILE, METRICS_FILE, PROVENANCE_FILE, Q_FILE};
@@ -149,7 +150,7 @@ impl ItemData {
         }
         let mut methods = Vec::new();
         if let Some(wp) = &manifest.whole_period {
-            let seeds = crate::experiment::manifest::seeds(&specs);
+            let seeds = crate::experiment::runs::seeds(&specs);
             for &method in &wp.methods {
                 for &seed in &seeds {
                     let file =

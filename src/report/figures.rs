@@ -511,7 +511,7 @@ pub fn trajectories(
         })?;
         // What the controller of every seed did from this start (the figure draws the first).
         let mut outcomes = Vec::new();
-        for seed in crate::experiment::manifest::seeds(item.runs.iter().map(|r| &r.spec)) {
+        for seed in crate::experiment::runs::seeds(item.runs.iter().map(|r| &r.spec)) {
             let rel = layout::trace_path(&item.manifest, &scenario_file, Method::TwoStage, seed);
             let path = profile_dir.join(rel);
             if path.exists() {

@@ -207,7 +207,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         }
         out.push('\n');
     }
-    let seeds = crate::experiment::manifest::seeds(item.runs.iter().map(|r| &r.spec));
+    let seeds = crate::experiment::runs::seeds(item.runs.iter().map(|r| &r.spec));
     let episodes = item.runs.first().map(|r| r.spec.eval_episodes);
     let _ = writeln!(
         out,

@@ -7,7 +7,8 @@ use super::{file_error, StoreError};
 use crate::env::{Env, EnvConfig, Task};
 use crate::eval::rollout::{rollout, trace_csv};
 use crate::eval::{evaluate, EvalSpec, Metrics};
-use crate::experiment::manifest::{Manifest, Method, RunSpec};
+use crate::experiment::manifest::{Manifest, Method};
+use crate::experiment::runs::RunSpec;
 use crate::experiment::scenario::Scenario;
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::progress::{Event, Sink};
@@ -103,7 +104,7 @@ fn derive_whole_period(
         Ok(policy)
     };
     let mut written = Vec::new();
-    for seed in crate::experiment::manifest::seeds(runs) {
+    for seed in crate::experiment::runs::seeds(runs) {
         let (episodes, eval_seed) = runs
             .iter()
             .find(|r| r.train.seed == seed)

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use crate::experiment::manifest::RunSpec;
+use crate::experiment::runs::RunSpec;
 use crate::store::runner::{self};
 
 /// A rough time for a training run on one thread of this project's machine: per update a fixed

@@ -9,7 +9,8 @@ use std::sync::{Arc, Mutex};
 use super::derive::derive;
 use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
 use super::{file_error, StoreError};
-use crate::experiment::manifest::{Manifest, RunSpec};
+use crate::experiment::manifest::Manifest;
+use crate::experiment::runs::RunSpec;
 use crate::progress::{Event, Sink};
 use crate::store::layout::{self, lock_path, Status, ARTIFACTS};
 use crate::store::lock::{

@@ -8,7 +8,8 @@ use std::path::Path;
 
 use super::{file_error, StoreError};
 use crate::eval::Metrics;
-use crate::experiment::manifest::{Manifest, RunSpec};
+use crate::experiment::manifest::Manifest;
+use crate::experiment::runs::RunSpec;
 use crate::policy::ActorPolicy;
 use crate::store::layout::{lock_path, ACTOR_FILE, METRICS_FILE};
 use crate::store::lock::read_lock;
