@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use repro::env::Task;
 use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::learn::train::defaults;
 use repro::policy::PolicySpec;
 
 use super::*;
@@ -59,7 +60,7 @@ pub struct Args {
     pub task: Task,
     #[arg(long, value_parser = PolicySpec::parse)]
     pub policy: PolicySpec,
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = defaults::EVAL_EPISODES)]
     pub episodes: u64,
     /// The evaluation seed: it fixes the episodes.
     #[arg(long, default_value_t = 0)]

@@ -45,7 +45,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub eval_seed: u64,
     /// Checkpoint at the first episode start after every this many steps.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = defaults::CHECKPOINT_EVERY)]
     pub checkpoint_every: u64,
     /// Stop after this many steps (with a checkpoint), to be resumed later.
     #[arg(long)]

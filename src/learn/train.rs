@@ -64,6 +64,8 @@ pub mod defaults {
     pub const REPLAY_CAPACITY: usize = 1_000_000;
     /// Episodes an actor is evaluated on after training.
     pub const EVAL_EPISODES: u64 = 1000;
+    /// A checkpoint at the first episode start after every this many env steps.
+    pub const CHECKPOINT_EVERY: u64 = 10_000;
 }
 
 impl TrainSpec {

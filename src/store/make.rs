@@ -135,7 +135,6 @@ pub fn run(
                 let full = estimate_seconds(&r.train);
                 let opts = RunOptions {
                     threads: 1,
-                    checkpoint_every: 10_000,
                     label: r.name.clone(),
                     progress: Arc::new({
                         let (progress, left, name) =

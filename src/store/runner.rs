@@ -68,7 +68,7 @@ impl Default for RunOptions {
     fn default() -> Self {
         Self {
             threads: 1,
-            checkpoint_every: 10_000,
+            checkpoint_every: crate::learn::train::defaults::CHECKPOINT_EVERY,
             stop_after: None,
             progress: crate::progress::silent(),
             label: String::new(),
