@@ -3,15 +3,19 @@
 use std::path::Path;
 
 use crate::experiment::runs::RunSpec;
-use crate::store::runner::{self};
+use crate::store::runner;
 
-/// A rough time for a training run on one thread of this project's machine: per update a fixed
-/// 0.3 ms plus its FLOPs at 38 GFLOP/s (docs/PERFORMANCE.md), per env step a batch-1 actor
-/// forward and the simulator, ~50 µs.
+/// A rough time for a training run on one thread of this project's machine with a second job
+/// beside it (as `repro run` makes runs). Per update: a fixed 1.6 ms plus 0.6 ms per critic (the
+/// calls and passes whose cost does not grow with width, which dominate 64-wide networks) plus
+/// the update's FLOPs at 38 GFLOP/s (what a 400-300 update reaches, docs/PERFORMANCE.md); per
+/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to the reference's
+/// 400k-step tracking runs made two at a time: DDPG ~19 min, TD3 ~21 min, DDPG-3C ~29 min.
 pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
-    updates * (3e-4 + flops / 38e9) + spec.steps as f64 * 5e-5
+    let fixed = 1.6e-3 + 0.6e-3 * spec.agent.critics as f64;
+    updates * (fixed + flops / 38e9) + spec.steps as f64 * 5e-5
 }
 
 /// A duration as a person reads it: "under a minute", "about 12 min", "3 h 05 min", "64 days".
