@@ -162,8 +162,9 @@ impl ItemData {
             }
         }
         let mut scripted = Vec::new();
+        let world = manifest.world_config(profile);
         for row in &manifest.scripted {
-            let file = profile_dir.join(layout::scripted_metrics_path(&manifest, row));
+            let file = profile_dir.join(layout::scripted_metrics_path(&manifest, row, &world));
             if file.exists() {
                 scripted.push((row.policy.name().to_string(), read_yaml(&file)?));
             }

@@ -40,7 +40,8 @@ pub(super) fn derive(
 }
 
 /// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed in the
-/// profile's world. Made once; a file already there is kept (it depends on no training run).
+/// profile's world (as the row's task reads it). Made once per world; a file already there is
+/// kept (it depends on no training run, and its name holds the world).
 fn derive_scripted(
     manifest: &Manifest,
     runs: &[RunSpec],
@@ -51,10 +52,10 @@ fn derive_scripted(
     let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
     let mut written = Vec::new();
     for row in &manifest.scripted {
-        let rel = scripted_metrics_path(manifest, row);
+        let rel = scripted_metrics_path(manifest, row, cfg);
         let file = profile_dir.join(&rel);
         if !file.exists() {
-            let cfg = *cfg;
+            let cfg = cfg.for_task(row.task);
             let spec = EvalSpec {
                 task: row.task,
                 cfg,

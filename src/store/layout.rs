@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::env::EnvConfig;
 use crate::experiment::manifest::{Manifest, Method, ScriptedRow};
 
 /// A run's final actor.
@@ -118,9 +119,23 @@ pub fn derived_dir(manifest: &Manifest) -> String {
 }
 
 /// The metrics file of a scripted row, relative to the profile's folder.
-pub fn scripted_metrics_path(manifest: &Manifest, row: &ScriptedRow) -> String {
+/// In SPEC's world (as the row's task reads it) the name is `scripted-<policy>`; in another it
+/// ends with the first 8 hex of the sha256 of that world, so that a profile whose world changes
+/// makes its yardsticks again instead of keeping those of the world before.
+pub fn scripted_metrics_path(manifest: &Manifest, row: &ScriptedRow, world: &EnvConfig) -> String {
+    use sha2::{Digest, Sha256};
+    let world = world.for_task(row.task);
+    let suffix = if world == EnvConfig::default() {
+        String::new()
+    } else {
+        let yaml = serde_yaml::to_string(&world).expect("a world serializes");
+        format!(
+            "-{}",
+            &format!("{:x}", Sha256::digest(yaml.as_bytes()))[..8]
+        )
+    };
     format!(
-        "{}/scripted-{}.metrics.yaml",
+        "{}/scripted-{}{suffix}.metrics.yaml",
         derived_dir(manifest),
         row.policy.name()
     )
@@ -143,4 +158,44 @@ pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u6
         derived_dir(manifest),
         method.name()
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Task;
+    use crate::experiment::manifest::Scripted;
+
+    #[test]
+    fn a_scripted_row_is_named_by_the_world_its_task_reads() {
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
+        )
+        .unwrap();
+        let m = Manifest::parse(&text, Path::new("table6.yaml")).unwrap();
+        let row = |policy, task| ScriptedRow {
+            policy,
+            task,
+            episodes: 10,
+        };
+        let (pursuit, lawnmower) = (
+            row(Scripted::Pursuit, Task::Tracking),
+            row(Scripted::Lawnmower, Task::Search),
+        );
+        let spec = EnvConfig::default();
+        let departed = EnvConfig {
+            proximity_unit: 200.0,
+            ..spec
+        };
+        let plain = "derived/table6/scripted-pursuit.metrics.yaml";
+        assert_eq!(scripted_metrics_path(&m, &pursuit, &spec), plain);
+        let named = scripted_metrics_path(&m, &pursuit, &departed);
+        assert!(named.starts_with("derived/table6/scripted-pursuit-") && named != plain);
+        assert_eq!(named.len(), plain.len() + 9, "{named}");
+        // Search reads neither the proximity unit nor the offset range.
+        assert_eq!(
+            scripted_metrics_path(&m, &lawnmower, &departed),
+            "derived/table6/scripted-lawnmower.metrics.yaml"
+        );
+    }
 }
