@@ -7,7 +7,7 @@ For every checked cell of every manifest, sets `bands.<profile>` to our 95 % int
 on each side by half its width plus a floor per metric, so that a re-run on another CPU kernel
 (which trains differently, like another seed) stays inside while a real change of results
 leaves it:
-  rates (collision_rate, tracking_success, coverage): floor 0.05, clipped to [0, 1];
+  rates (collision_rate, tracking_success, reached, coverage): floor 0.05, clipped to [0, 1];
   convergence_reward: floor 20 % of |mean| + 10;  convergence_step: floor 25 % of the mean + 1000;
   steps_to_find, steps_to_track: floor 20 % of the mean + 10.
 Say why in the commit that re-blesses (see docs/CHOICES.md).
@@ -18,7 +18,7 @@ import pathlib
 import re
 import sys
 
-RATES = {"collision_rate", "tracking_success", "coverage"}
+RATES = {"collision_rate", "tracking_success", "reached", "coverage"}
 
 
 def floor(metric, mean):

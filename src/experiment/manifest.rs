@@ -287,10 +287,11 @@ pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage
 
 /// Metrics a check or claim may name. `final_q` (claims only) is the mean target value y over
 /// the last 10 % of training steps (Figures 7b, 8b).
-pub const METRICS: [&str; 8] = [
+pub const METRICS: [&str; 9] = [
     "collision_rate",
     "coverage",
     "tracking_success",
+    "reached",
     "convergence_reward",
     "convergence_step",
     "steps_to_find",

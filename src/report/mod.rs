@@ -55,6 +55,7 @@ fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
     Some(match metric {
         "collision_rate" => Sample::Rate(m.collisions),
         "tracking_success" => Sample::Rate(m.tracking_success),
+        "reached" => Sample::Rate(m.reached),
         "coverage" => Sample::Scalar(m.coverage),
         "steps_to_find" => Sample::Steps(m.mean_steps_to_find, m.found),
         "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.reached),
