@@ -25,12 +25,12 @@ profiles:
 checks:
   # Checked against the text of §5.1 (see faults): DDPG-3C ~600 at ~2.8 M, TD3 ~560 at ~4 M, DDPG ~560 at ~7 M.
   # Paper-profile bands: ±15 % of the reward, ±50 % of the step.
-  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], reference: [20.9, 427.7], smoke: [-140.2, -76.8]}}
-  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], reference: [-65.7, 448.7], smoke: [-148.7, -82.5]}}
-  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], reference: [-12.2, 289.4], smoke: [-145.4, -80.2]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], reference: [119292.5, 259737.5], smoke: [500.0, 3500.0]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], reference: [143567.6, 252460.4], smoke: [500.0, 3500.0]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], reference: [149000.0, 251000.0], smoke: [368.0, 3280.0]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], smoke: [-140.2, -76.8], reference: [20.9, 427.7]}}
+  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-148.7, -82.5], reference: [-65.7, 448.7]}}
+  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-145.4, -80.2], reference: [-12.2, 289.4]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], smoke: [500.0, 3500.0], reference: [119292.5, 259737.5]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [143567.6, 252460.4]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [368.0, 3280.0], reference: [149000.0, 251000.0]}}
 faults:
   - fault: >-
       Table 3 prints DDPG ~600 at ~2.8 M, TD3 ~560 at ~4 M and DDPG-3C ~560 at ~7 M, but the text

@@ -24,12 +24,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0543, bands: {paper: [0.0343, 0.0743], reference: [0.1186, 0.2755], smoke: [0.7943, 1.0]}}
-  - {row: td3, metric: collision_rate, paper: 0.0461, bands: {paper: [0.0261, 0.0661], reference: [0.0, 0.128], smoke: [0.843, 1.0]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0349, bands: {paper: [0.0149, 0.0549], reference: [0.1082, 0.2639], smoke: [0.7943, 1.0]}}
-  - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992], reference: [0.3009, 0.8461], smoke: [0.2704, 0.3704]}}
-  - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114], reference: [0.259, 0.9155], smoke: [0.2533, 0.3533]}}
-  - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217], reference: [0.3905, 0.9343], smoke: [0.2267, 0.3267]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0543, bands: {paper: [0.0343, 0.0743], smoke: [0.7943, 1.0], reference: [0.1375, 0.2555]}}
+  - {row: td3, metric: collision_rate, paper: 0.0461, bands: {paper: [0.0261, 0.0661], smoke: [0.843, 1.0], reference: [0.0129, 0.1244]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0349, bands: {paper: [0.0149, 0.0549], smoke: [0.7943, 1.0], reference: [0.1271, 0.2395]}}
+  - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992], smoke: [0.2704, 0.3704], reference: [0.2932, 0.8529]}}
+  - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114], smoke: [0.2533, 0.3533], reference: [0.2737, 0.8984]}}
+  - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217], smoke: [0.2267, 0.3267], reference: [0.3891, 0.9342]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.1, Table 4)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Coverage: DDPG-3C > TD3 > DDPG (§5.1, Table 4)', metric: coverage, descending: [ddpg3c, td3, ddpg]}

@@ -24,12 +24,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], reference: [-80.4, 14.0], smoke: [-248.1, -148.8]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], reference: [-54.9, 20.1], smoke: [-248.3, -148.9]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], reference: [-146.5, -64.7], smoke: [-248.3, -148.9]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], reference: [147848.2, 251338.8], smoke: [366.5, 3277.5]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], reference: [122280.7, 258843.3], smoke: [500.0, 3500.0]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], reference: [148425.9, 251150.1], smoke: [500.0, 3500.0]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], reference: [2500.7, 3940.0]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], reference: [2143.9, 4112.4]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], reference: [2064.6, 4283.3]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], reference: [284166.1, 505362.9]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [252225.8, 514691.2]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], reference: [253907.1, 508318.9]}}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

@@ -24,17 +24,17 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], reference: [0.1905, 0.3541], smoke: [0.843, 1.0]}}
-  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], reference: [0.0342, 0.1782], smoke: [0.843, 1.0]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], reference: [0.0442, 0.1901], smoke: [0.843, 1.0]}}
-  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], reference: [0.0, 0.0519], smoke: [0.0, 0.157]}}
-  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], reference: [0.0, 0.0519], smoke: [0.0, 0.157]}}
-  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], reference: [0.0, 0.0519], smoke: [0.0, 0.157]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], reference: [0.0157, 0.1273]}}
+  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], reference: [0.0914, 0.2075]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], reference: [0.036, 0.1452]}}
+  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], reference: [0.1402, 0.2582]}}
+  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], reference: [0.1831, 0.3025]}}
+  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], reference: [0.1015, 0.2131]}}
   # Table 6 read with Table 7's criterion (within 20 m for 10 consecutive steps at some point):
   # the paper never defines Table 6's success (SPEC §5); the strict reading above is the goal.
-  - {row: ddpg, metric: reached, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157]}}
-  - {row: td3, metric: reached, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157]}}
-  - {row: ddpg3c, metric: reached, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157]}}
+  - {row: ddpg, metric: reached, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], reference: [0.8851, 0.9958]}}
+  - {row: td3, metric: reached, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], reference: [0.8658, 0.978]}}
+  - {row: ddpg3c, metric: reached, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], reference: [0.8441, 0.9538]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}

@@ -28,12 +28,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±20 % of the steps, ±2 percentage points of the rate.
-  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], reference: [106.1, 340.4], smoke: [56.6, 109.9]}}
-  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], reference: [315.0, 732.6]}}
-  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], reference: [0.1888, 0.3332], smoke: [0.843, 1.0]}}
-  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], reference: [193.3, 374.6], smoke: [30.0, 70.0]}}
-  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], reference: [336.9, 696.4]}}
-  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], reference: [0.1783, 0.3221], smoke: [0.843, 1.0]}}
+  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], reference: [102.0, 341.3]}}
+  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], reference: [145.1, 517.7]}}
+  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], reference: [0.1548, 0.2678]}}
+  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], reference: [173.5, 355.8]}}
+  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], reference: [218.4, 454.9]}}
+  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], reference: [0.3152, 0.4307]}}
 claims:
   - {says: 'Two-stage finds the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_find, descending: [single_stage, two_stage]}
   - {says: 'Two-stage tracks the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_track, descending: [single_stage, two_stage]}

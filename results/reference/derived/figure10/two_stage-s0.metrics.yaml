@@ -1,30 +1,30 @@
-episodes: 1000
+episodes: 10000
 collisions:
-  count: 235
-  of: 1000
-  rate: 0.235
-  low: 0.20976558842625362
-  high: 0.2622625935710906
-coverage: 0.8188062500000004
+  count: 1701
+  of: 10000
+  rate: 0.1701
+  low: 0.162863016333118
+  high: 0.1775903457918544
+coverage: 0.7977099531249996
 tracking_success:
-  count: 0
-  of: 1000
-  rate: 0.0
-  low: 0.0
-  high: 0.0038267584855551234
+  count: 1886
+  of: 10000
+  rate: 0.1886
+  low: 0.18105292301763248
+  high: 0.19638623116762488
 found:
-  count: 913
-  of: 1000
-  rate: 0.913
-  low: 0.8939135189433066
-  high: 0.928925578547625
-mean_steps_to_find: 198.93866374589265
-tracked:
-  count: 59
-  of: 1000
-  rate: 0.059
-  low: 0.04601429821280047
-  high: 0.07536090277145915
-mean_steps_to_track: 549.8983050847457
+  count: 9094
+  of: 10000
+  rate: 0.9094
+  low: 0.9036158051806247
+  high: 0.9148697769534653
+mean_steps_to_find: 200.92698482515945
+reached:
+  count: 8700
+  of: 10000
+  rate: 0.87
+  low: 0.8632662286896442
+  high: 0.876449612516055
+mean_steps_to_track: 320.1312643678161
 mean_return: 0.0
-mean_steps: 872.573
+mean_steps: 892.8567

@@ -19,7 +19,7 @@ found:
   low: 0.7785619414766013
   high: 0.7946178738576527
 mean_steps_to_find: 155.29528409813145
-tracked:
+reached:
   count: 218
   of: 10000
   rate: 0.0218

@@ -1,30 +1,30 @@
-episodes: 2000
+episodes: 20000
 collisions:
-  count: 103
-  of: 2000
-  rate: 0.0515
-  low: 0.042644720050338814
-  high: 0.062074871360945055
-coverage: 0.512192031249999
+  count: 10811
+  of: 20000
+  rate: 0.54055
+  low: 0.5336361786708981
+  high: 0.5474482472049518
+coverage: 0.6002321953125052
 tracking_success:
-  count: 0
-  of: 2000
-  rate: 0.0
-  low: 0.0
-  high: 0.001917047281252934
+  count: 1906
+  of: 20000
+  rate: 0.0953
+  low: 0.0913079519700874
+  high: 0.09944748201372366
 found:
-  count: 1722
-  of: 2000
-  rate: 0.861
-  low: 0.8451451875937891
-  high: 0.8754707042691462
-mean_steps_to_find: 295.92566782810684
-tracked:
-  count: 65
-  of: 2000
-  rate: 0.0325
-  low: 0.025580698826170273
-  high: 0.04121174038180121
-mean_steps_to_track: 550.7076923076924
+  count: 15411
+  of: 20000
+  rate: 0.77055
+  low: 0.7646709362630297
+  high: 0.7763251530270119
+mean_steps_to_find: 258.4539614561028
+reached:
+  count: 13498
+  of: 20000
+  rate: 0.6749
+  low: 0.6683752067467559
+  high: 0.6813576190408188
+mean_steps_to_track: 316.5960142243295
 mean_return: 0.0
-mean_steps: 967.832
+mean_steps: 695.3642

@@ -1,30 +1,30 @@
-episodes: 2000
+episodes: 20000
 collisions:
-  count: 820
-  of: 2000
-  rate: 0.41
-  low: 0.38863736521942305
-  high: 0.43170770329120234
-coverage: 0.5211707031249998
+  count: 6259
+  of: 20000
+  rate: 0.31295
+  low: 0.3065600815743727
+  high: 0.3194117591142161
+coverage: 0.6566220859375032
 tracking_success:
-  count: 0
-  of: 2000
-  rate: 0.0
-  low: 0.0
-  high: 0.001917047281252934
+  count: 2691
+  of: 20000
+  rate: 0.13455
+  low: 0.12989082307788963
+  high: 0.1393495360755172
 found:
-  count: 1608
-  of: 2000
-  rate: 0.804
-  low: 0.7860265415595997
-  high: 0.8208078936933985
-mean_steps_to_find: 271.931592039801
-tracked:
-  count: 26
-  of: 2000
-  rate: 0.013
-  low: 0.008886895534737305
-  high: 0.01898030851720305
-mean_steps_to_track: 482.5769230769231
+  count: 18133
+  of: 20000
+  rate: 0.90665
+  low: 0.9025396363256297
+  high: 0.9106041807499403
+mean_steps_to_find: 278.986378426074
+reached:
+  count: 16735
+  of: 20000
+  rate: 0.83675
+  low: 0.8315632034711775
+  high: 0.841807460245036
+mean_steps_to_track: 349.0753510606513
 mean_return: 0.0
-mean_steps: 773.5205
+mean_steps: 868.27495

@@ -1,30 +1,30 @@
-episodes: 2000
+episodes: 20000
 collisions:
-  count: 577
-  of: 2000
-  rate: 0.2885
-  low: 0.26906427669859123
-  high: 0.3087466343013786
-coverage: 0.5414944531249991
+  count: 5305
+  of: 20000
+  rate: 0.26525
+  low: 0.2591772044184855
+  high: 0.2714129565098556
+coverage: 0.688823593750004
 tracking_success:
-  count: 0
-  of: 2000
-  rate: 0.0
-  low: 0.0
-  high: 0.001917047281252934
+  count: 1719
+  of: 20000
+  rate: 0.08595
+  low: 0.08214451914119689
+  high: 0.08991450591686334
 found:
-  count: 1620
-  of: 2000
-  rate: 0.81
-  low: 0.7922188962409942
-  high: 0.826592534444629
-mean_steps_to_find: 282.3117283950617
-tracked:
-  count: 60
-  of: 2000
-  rate: 0.03
-  low: 0.02337785471293825
-  high: 0.03842416973143951
-mean_steps_to_track: 491.0833333333333
+  count: 18407
+  of: 20000
+  rate: 0.92035
+  low: 0.9165164270335234
+  high: 0.9240221282541093
+mean_steps_to_find: 250.33101537458575
+reached:
+  count: 17072
+  of: 20000
+  rate: 0.8536
+  low: 0.8486328319781707
+  high: 0.8584313601229522
+mean_steps_to_track: 356.6858598875352
 mean_return: 0.0
-mean_steps: 832.1675
+mean_steps: 879.38645

@@ -1,30 +1,30 @@
-episodes: 2000
+episodes: 20000
 collisions:
-  count: 477
-  of: 2000
-  rate: 0.2385
-  low: 0.22033526587761323
-  high: 0.257667349850482
-coverage: 0.8131277343750017
+  count: 3401
+  of: 20000
+  rate: 0.17005
+  low: 0.1649069586428669
+  high: 0.1753197659505565
+coverage: 0.7974221953124973
 tracking_success:
-  count: 0
-  of: 2000
-  rate: 0.0
-  low: 0.0
-  high: 0.001917047281252934
+  count: 3759
+  of: 20000
+  rate: 0.18795
+  low: 0.18259577162448873
+  high: 0.19342407807812614
 found:
-  count: 1819
-  of: 2000
-  rate: 0.9095
-  low: 0.8961289468949059
-  high: 0.9213009913817478
-mean_steps_to_find: 198.68059373282023
-tracked:
-  count: 115
-  of: 2000
-  rate: 0.0575
-  low: 0.04812031303342549
-  high: 0.06857627381048334
-mean_steps_to_track: 571.9043478260869
+  count: 18200
+  of: 20000
+  rate: 0.91
+  low: 0.9059546606033478
+  high: 0.9138878698306464
+mean_steps_to_find: 199.6689010989011
+reached:
+  count: 17378
+  of: 20000
+  rate: 0.8689
+  low: 0.8641515108905491
+  high: 0.873506804907257
+mean_steps_to_track: 319.31931177350674
 mean_return: 0.0
-mean_steps: 862.5455
+mean_steps: 892.39755

@@ -1,30 +1,30 @@
-episodes: 2000
+episodes: 20000
 collisions:
-  count: 164
-  of: 2000
-  rate: 0.082
-  low: 0.07076181688143124
-  high: 0.0948408346456962
-coverage: 0.6443915625000007
+  count: 1791
+  of: 20000
+  rate: 0.08955
+  low: 0.08567116209510957
+  high: 0.09358648030334672
+coverage: 0.7182356171874978
 tracking_success:
-  count: 0
-  of: 2000
-  rate: 0.0
-  low: 0.0
-  high: 0.001917047281252934
+  count: 1352
+  of: 20000
+  rate: 0.0676
+  low: 0.06420295395670755
+  high: 0.07116311882461171
 found:
-  count: 1789
-  of: 2000
-  rate: 0.8945
-  low: 0.880272153863572
-  high: 0.9072152958315192
-mean_steps_to_find: 255.32755729457799
-tracked:
-  count: 125
-  of: 2000
-  rate: 0.0625
-  low: 0.05270713160648804
-  high: 0.07397028476460826
-mean_steps_to_track: 475.752
+  count: 17704
+  of: 20000
+  rate: 0.8852
+  low: 0.8807078425322402
+  high: 0.8895442128901366
+mean_steps_to_find: 255.01248305467692
+reached:
+  count: 16367
+  of: 20000
+  rate: 0.81835
+  low: 0.8129455960426204
+  high: 0.8236321346004578
+mean_steps_to_track: 386.80937251787134
 mean_return: 0.0
-mean_steps: 948.803
+mean_steps: 951.17255

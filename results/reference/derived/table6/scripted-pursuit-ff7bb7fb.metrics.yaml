@@ -1,0 +1,30 @@
+episodes: 10000
+collisions:
+  count: 133
+  of: 10000
+  rate: 0.0133
+  low: 0.011234297618199399
+  high: 0.015739486395817195
+coverage: 0.615332484374999
+tracking_success:
+  count: 9701
+  of: 10000
+  rate: 0.9701
+  low: 0.966577201779868
+  high: 0.9732617629520217
+found:
+  count: 9930
+  of: 10000
+  rate: 0.993
+  low: 0.9911659969160673
+  high: 0.9944553806904455
+mean_steps_to_find: 72.39627391742195
+reached:
+  count: 9842
+  of: 10000
+  rate: 0.9842
+  low: 0.9815633775522904
+  high: 0.9864647584255463
+mean_steps_to_track: 120.48536882747409
+mean_return: 3823.364940791371
+mean_steps: 496.2919
