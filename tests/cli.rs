@@ -393,7 +393,7 @@ fn plan_commands_make_the_runs_the_manifest_names() {
     .unwrap();
     let spec: repro::learn::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
     assert!(
-        name.ends_with(&repro::experiment::manifest::run_id(&spec)[..12]),
+        name.ends_with(&repro::experiment::runs::run_id(&spec)[..12]),
         "{name}"
     );
 }
