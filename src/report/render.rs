@@ -11,7 +11,9 @@ use super::{ClaimVerdict, Figure, Interval, Report, Table, Value, Verdict};
 /// How a metric's number is written.
 pub fn fmt_metric(metric: &str, x: f64) -> String {
     match metric {
-        "collision_rate" | "tracking_success" | "reached" | "coverage" => format!("{:.2} %", 100.0 * x),
+        "collision_rate" | "tracking_success" | "reached" | "coverage" => {
+            format!("{:.2} %", 100.0 * x)
+        }
         "convergence_step" => fmt_steps(x),
         "convergence_reward" => format!("{x:.1}"),
         _ => format!("{x:.2}"),
