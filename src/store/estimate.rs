@@ -10,7 +10,8 @@ use crate::store::runner;
 /// calls and passes whose cost does not grow with width, which dominate 64-wide networks) plus
 /// the update's FLOPs at 38 GFLOP/s (what a 400-300 update reaches, docs/PERFORMANCE.md); per
 /// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to the reference's
-/// 400k-step tracking runs made two at a time: DDPG ~19 min, TD3 ~21 min, DDPG-3C ~29 min.
+/// 400k-step runs made two at a time (their provenance: DDPG 11.5–16.7 min, TD3 22.9,
+/// DDPG-3C 37–38 beside a compile); it says 19, 23 and 30.
 pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
