@@ -17,6 +17,16 @@ profiles:
       (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
       normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
       learns (docs/LEARNING.md, "The learning study").
+  literal:
+    training: {steps: 200000, batch: 256, hidden: [64, 64]}
+    why: >-
+      The paper's reading of Eq. 17 and 20 as printed: d in r_pro in metres, d_target
+      normalized by the sensor's 200 m (SPEC's world), so that the report can say with numbers
+      what the reference's two departures change. Same networks, batch and seeds as the
+      reference; 200k steps, half the reference's tracking budget: in metres TD3 (64-64,
+      seed 0) held the target in 0.0 % of episodes at each of 200k, 400k, 600k, 800k and 1M
+      steps (issue 12's measurements, docs/LEARNING.md), so more steps would not change the
+      table.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}
@@ -24,12 +34,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], reference: [2500.7, 3940.0]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], reference: [2143.9, 4112.4]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], reference: [2064.6, 4283.3]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], reference: [284166.1, 505362.9]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [252225.8, 514691.2]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], reference: [253907.1, 508318.9]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], reference: [2500.7, 3940.0], literal: [-80.4, 14.0]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], reference: [2143.9, 4112.4], literal: [-54.9, 20.1]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], reference: [2064.6, 4283.3], literal: [-146.5, -64.7]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], reference: [284166.1, 505362.9], literal: [147848.2, 251338.8]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [252225.8, 514691.2], literal: [122280.7, 258843.3]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], reference: [253907.1, 508318.9], literal: [148425.9, 251150.1]}}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

@@ -21,6 +21,16 @@ profiles:
       (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
       normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
       learns (docs/LEARNING.md, "The learning study").
+  literal:
+    training: {steps: {search: 200000, tracking: 200000, single_stage: 200000}, batch: 256, hidden: [64, 64]}
+    why: >-
+      The paper's reading of Eq. 17 and 20 as printed: d in r_pro in metres, d_target
+      normalized by the sensor's 200 m (SPEC's world), so that the report can say with numbers
+      what the reference's two departures change. Same networks, batch and seeds as the
+      reference; 200k steps, half the reference's tracking budget: in metres TD3 (64-64,
+      seed 0) held the target in 0.0 % of episodes at each of 200k, 400k, 600k, 800k and 1M
+      steps (issue 12's measurements, docs/LEARNING.md), so more steps would not change the
+      table.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}
@@ -28,12 +38,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±20 % of the steps, ±2 percentage points of the rate.
-  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], reference: [102.0, 341.3]}}
-  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], reference: [145.1, 517.7]}}
-  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], reference: [0.1548, 0.2678]}}
-  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], reference: [173.5, 355.8]}}
-  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], reference: [218.4, 454.9]}}
-  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], reference: [0.3152, 0.4307]}}
+  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], reference: [102.0, 341.3], literal: [102.0, 341.3]}}
+  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], reference: [145.1, 517.7], literal: [341.9, 655.3]}}
+  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], reference: [0.1548, 0.2678], literal: [0.2035, 0.3176]}}
+  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], reference: [173.5, 355.8], literal: [192.9, 385.7]}}
+  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], reference: [218.4, 454.9], literal: [374.7, 662.0]}}
+  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], reference: [0.3152, 0.4307], literal: [0.1963, 0.3102]}}
 claims:
   - {says: 'Two-stage finds the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_find, descending: [single_stage, two_stage]}
   - {says: 'Two-stage tracks the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_track, descending: [single_stage, two_stage]}

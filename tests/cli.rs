@@ -1287,6 +1287,79 @@ fn a_report_elsewhere_links_to_what_exists() {
     assert!(links > 10, "{links} links checked");
 }
 
+/// An optional profile (`literal`) runs only on the manifests that define it, has its own
+/// report, and shows its tables beside a required profile's, with links that resolve.
+#[test]
+fn an_optional_profile_is_reported_beside_the_required_ones() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let read = |name: &str| std::fs::read_to_string(exp.join(name)).unwrap();
+    std::fs::create_dir(dir.path().join("exp")).unwrap();
+    let t6 = read("table6.yaml");
+    let t6 = t6.split("\nscripted:").next().unwrap().replace(
+        "  literal:\n    training: {steps: 200000, batch: 256, hidden: [64, 64]}\n",
+        "  literal:\n    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}\n    \
+         evaluation: {episodes: 30}\n    seeds: [0]\n",
+    );
+    assert!(
+        t6.contains("episodes: 30"),
+        "table6.yaml's literal profile moved"
+    );
+    std::fs::write(dir.path().join("exp/table6.yaml"), t6).unwrap();
+    std::fs::write(dir.path().join("exp/table3.yaml"), read("table3.yaml")).unwrap();
+    // The report links the project's docs/CHOICES.md beside its experiments folder.
+    std::fs::create_dir(dir.path().join("docs")).unwrap();
+    std::fs::write(dir.path().join("docs/CHOICES.md"), "").unwrap();
+    let run = |manifest: &str, profile: &str| {
+        repro(
+            &["run", manifest, "--profile", profile, "--results", "r"],
+            dir.path(),
+        )
+    };
+    let refused = run("exp/table3.yaml", "literal");
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("exp/table3.yaml: field `profiles`: defines no `literal` profile"),
+        "{err}"
+    );
+    assert!(!dir.path().join("r/literal").exists(), "nothing made");
+    ok(&run("exp/table6.yaml", "literal"));
+    ok(&run("exp/table6.yaml", "smoke"));
+    let report = |profile: &str| {
+        ok(&repro(
+            &[
+                "report",
+                "--profile",
+                profile,
+                "--results",
+                "r",
+                "--experiments",
+                "exp",
+            ],
+            dir.path(),
+        ));
+        let folder = dir.path().join("r").join(profile);
+        (
+            std::fs::read_to_string(folder.join("REPORT.md")).unwrap(),
+            folder,
+        )
+    };
+    let (literal, _) = report("literal");
+    assert!(literal.contains("## Table 6 (§5.2)") && !literal.contains("Table 3"));
+    let (smoke, folder) = report("smoke");
+    let mine = smoke.find("## Table 6 (§5.2)").expect("Table 6");
+    let beside = smoke
+        .find("### Table 6 under profile `literal`")
+        .expect("beside");
+    assert!(mine < beside, "the literal table follows the smoke one");
+    assert!(smoke.contains("the same tables under the optional profile `literal`"));
+    for piece in smoke.split("](").skip(1) {
+        let target = piece.split(')').next().unwrap();
+        assert!(folder.join(target).exists(), "{target} does not resolve");
+    }
+}
+
 /// A reader that stops early (`repro evaluate … | head -1`) is not an error: no panic, exit 0.
 #[test]
 fn a_closed_pipe_ends_quietly() {

@@ -114,12 +114,12 @@ pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
 }
 
 fn check_profile(profile: &str) -> Result<(), Box<dyn Error>> {
-    if repro::experiment::manifest::PROFILES.contains(&profile) {
+    use repro::experiment::manifest::{is_known_profile, OPTIONAL_PROFILES, PROFILES};
+    if is_known_profile(profile) {
         Ok(())
     } else {
         Err(usage(format!(
-            "--profile {profile}: expected one of {:?}",
-            repro::experiment::manifest::PROFILES
+            "--profile {profile}: expected one of {PROFILES:?} or the optional {OPTIONAL_PROFILES:?}"
         )))
     }
 }

@@ -29,7 +29,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         commands,
     } = args;
     check_profile(&profile)?;
-    let m = Manifest::load(&manifest)?;
+    let m = Manifest::load_for(&manifest, &profile)?;
     let runs = m.resolve(&profile);
     let root = results.join(&profile).join(repro::store::layout::RUNS_DIR);
     let mut text = String::new();

@@ -76,7 +76,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     check_profile(&profile)?;
     let loaded = manifests
         .iter()
-        .map(|p| Manifest::load(p))
+        .map(|p| Manifest::load_for(p, &profile))
         .collect::<Result<Vec<_>, _>>()?;
     confirm_work(&loaded, &profile, &results, jobs, yes)?;
     let progress = super::progress::sink();

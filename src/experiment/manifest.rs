@@ -34,7 +34,8 @@ pub struct Manifest {
     pub world: World,
     /// Training seeds of the paper profile.
     pub seeds: Vec<u64>,
-    /// Overlays by profile name: `paper`, `reference`, `smoke`.
+    /// Overlays by profile name: `paper`, `reference`, `smoke` (every manifest), `literal`
+    /// (optional).
     pub profiles: BTreeMap<String, Profile>,
     /// The cells this manifest checks against the paper.
     #[serde(default)]
@@ -282,6 +283,21 @@ pub struct Fault {
 /// The profiles every manifest defines.
 pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 
+/// The profiles a manifest may define: `literal` reads SPEC's world as the paper prints it (d in
+/// r_pro in metres) for the tables where the reading matters, so that the report can show them
+/// beside the reference's.
+pub const OPTIONAL_PROFILES: [&str; 1] = ["literal"];
+
+/// Whether some manifest may define `profile`.
+pub fn is_known_profile(profile: &str) -> bool {
+    PROFILES.contains(&profile) || OPTIONAL_PROFILES.contains(&profile)
+}
+
+/// Every profile name a manifest may define, for messages.
+fn known_profiles() -> String {
+    format!("{PROFILES:?} or the optional {OPTIONAL_PROFILES:?}")
+}
+
 /// Rows a check may name.
 pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage"];
 
@@ -318,6 +334,28 @@ pub enum ManifestError {
 }
 
 impl Manifest {
+    /// Whether the manifest defines `profile` (every manifest defines the required ones).
+    pub fn defines(&self, profile: &str) -> bool {
+        self.profiles.contains_key(profile)
+    }
+
+    /// Loads the manifest at `path` to run under `profile`, an error when it does not define
+    /// it: without its overlay the runs would be the paper profile's (millions of steps).
+    pub fn load_for(path: &Path, profile: &str) -> Result<Self, ManifestError> {
+        let m = Self::load(path)?;
+        if m.defines(profile) {
+            return Ok(m);
+        }
+        Err(ManifestError::Invalid {
+            file: path.to_path_buf(),
+            field: "profiles".into(),
+            message: format!(
+                "defines no `{profile}` profile (an optional one: run it on the manifests that \
+                 define it)"
+            ),
+        })
+    }
+
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
         let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Read {
             file: path.to_path_buf(),
@@ -374,17 +412,17 @@ impl Manifest {
             }
         }
         for name in self.profiles.keys() {
-            if !PROFILES.contains(&name.as_str()) {
+            if !is_known_profile(name) {
                 return err(
                     &format!("profiles.{name}"),
-                    format!("unknown profile; expected one of {PROFILES:?}"),
+                    format!("unknown profile; expected one of {}", known_profiles()),
                 );
             }
         }
-        for p in PROFILES {
-            if !self.profiles.contains_key(p) {
-                return err("profiles", format!("defines no `{p}` profile"));
-            }
+        if let Some(p) = PROFILES.iter().find(|p| !self.profiles.contains_key(**p)) {
+            return err("profiles", format!("defines no `{p}` profile"));
+        }
+        for p in self.profiles.keys().map(String::as_str) {
             if let Some(Budget::ByTask(by_task)) = self.training_of(p).steps {
                 let field = format!("profiles.{p}.training.steps");
                 if let Some(n) = self.needs.iter().find(|n| !by_task.contains_key(&n.task)) {
@@ -470,8 +508,11 @@ impl Manifest {
                 );
             }
             for (p, [lo, hi]) in &c.bands {
-                if !PROFILES.contains(&p.as_str()) {
-                    return err(&format!("checks[{i}].bands.{p}"), "unknown profile".into());
+                if !self.profiles.contains_key(p) {
+                    return err(
+                        &format!("checks[{i}].bands.{p}"),
+                        "a band of a profile the manifest does not define".into(),
+                    );
                 }
                 if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
                     return err(
@@ -620,6 +661,33 @@ checks:
     }
 
     #[test]
+    fn an_optional_profile_runs_only_where_a_manifest_defines_it() {
+        let dir = crate::io::TempDir::new();
+        let (with, without) = (
+            dir.path().join("with.yaml"),
+            dir.path().join("without.yaml"),
+        );
+        std::fs::write(&without, GOOD).unwrap();
+        let literal =
+            "  literal: {training: {steps: 3000, batch: 32, hidden: [16, 16], warmup: 500}}\n";
+        std::fs::write(
+            &with,
+            GOOD.replace("  smoke:", &format!("{literal}  smoke:")),
+        )
+        .unwrap();
+        let m = Manifest::load_for(&with, "literal").unwrap();
+        assert!(m.defines("literal") && m.resolve("literal")[0].train.steps == 3000);
+        let e = Manifest::load_for(&without, "literal")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("without.yaml: field `profiles`: defines no `literal` profile"),
+            "{e}"
+        );
+        assert!(is_known_profile("literal") && !is_known_profile("literl"));
+    }
+
+    #[test]
     fn bad_manifests_name_the_field() {
         let cases = [
             (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 2]\nseed: 3"), "m.yaml: unknown field `seed`"),
@@ -639,6 +707,9 @@ checks:
             (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 0]"), "m.yaml: field `profiles.paper`: run tracking-ddpg-s0-"),
             (GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 0}}"), "m.yaml: field `profiles.smoke.world.proximity_unit`: must be a finite number > 0"),
             (format!("{GOOD}scripted: [{{policy: spiral, task: search, episodes: 10}}]\n"), "m.yaml: scripted[0].policy: unknown variant `spiral`"),
+            (GOOD.replace("  reference:", "  literal: {}\n  referense:"), "m.yaml: field `profiles.referense`: unknown profile; expected one of [\"paper\", \"reference\", \"smoke\"] or the optional [\"literal\"]"),
+            (GOOD.replace("  smoke: {", "  literal: {seeds: []}\n  smoke: {"), "m.yaml: field `profiles.literal.seeds`: no seeds"),
+            (GOOD.replace("bands: {paper:", "bands: {literal: [0.0, 1.0], paper:"), "m.yaml: field `checks[0].bands.literal`: a band of a profile the manifest does not define"),
         ];
         for (text, expected) in cases {
             let got = check(&text);

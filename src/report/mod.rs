@@ -14,7 +14,7 @@ pub mod study;
 use std::path::{Path, PathBuf};
 
 use crate::eval::{Metrics, Rate};
-use crate::experiment::manifest::{Manifest, ROWS};
+use crate::experiment::manifest::{Manifest, OPTIONAL_PROFILES, ROWS};
 use crate::stats::{bootstrap_mean, Estimate};
 use data::{ItemData, RunData};
 
@@ -275,6 +275,9 @@ pub struct Report {
     pub items: Vec<ItemData>,
     pub tables: Vec<Table>,
     pub claims: Vec<ClaimResult>,
+    /// The optional profiles' reports whose stores exist (a required profile's report shows
+    /// their tables beside its own; an optional profile's report has none).
+    pub beside: Vec<Report>,
 }
 
 /// The manifests under `experiments`, in name order.
@@ -346,7 +349,9 @@ fn stream_of(item: &str, row: &str, metric: &str) -> u64 {
 }
 
 impl Report {
-    /// Reads every manifest under `experiments` and what `results/<profile>` holds for it.
+    /// Reads every manifest under `experiments` that defines `profile` and what
+    /// `results/<profile>` holds for it; for a required profile, also the report of each
+    /// optional profile whose store exists under `results`.
     pub fn build(experiments: &Path, results: &Path, profile: &str) -> Result<Self, Error> {
         let profile_dir = results.join(profile);
         check_store(&profile_dir)?;
@@ -354,7 +359,16 @@ impl Report {
             .iter()
             .map(|p| ItemData::load(p, &profile_dir, profile))
             .collect::<Result<Vec<_>, _>>()?;
+        items.retain(|i| i.manifest.defines(profile));
         items.sort_by_key(paper_order);
+        let mut beside = Vec::new();
+        if !OPTIONAL_PROFILES.contains(&profile) {
+            for other in OPTIONAL_PROFILES {
+                if crate::store::layout::lock_path(results, other).is_file() {
+                    beside.push(Self::build(experiments, results, other)?);
+                }
+            }
+        }
         let mut tables = Vec::new();
         let mut claims = Vec::new();
         for (i, item) in items.iter().enumerate() {
@@ -381,6 +395,7 @@ impl Report {
             items,
             tables,
             claims,
+            beside,
         })
     }
 

@@ -147,7 +147,9 @@ fn row_label(name: &str, scripted: bool) -> String {
     }
 }
 
-fn table_markdown(report: &Report, t: &Table, out: &mut String) {
+/// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
+/// another profile's (its links then lead from that report's folder to this one's).
+fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&Report>) {
     let item = &report.items[t.item];
     let m = &item.manifest;
     let stem = item
@@ -155,13 +157,30 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         .file_stem()
         .unwrap_or_default()
         .to_string_lossy();
-    let manifest_link = crate::io::relative_path(&report.profile_dir, &item.manifest_path);
+    let from = beside.map_or(&report.profile_dir, |b| &b.profile_dir);
+    let manifest_link = crate::io::relative_path(from, &item.manifest_path);
+    let tables = match beside {
+        None => "tables".to_string(),
+        Some(b) => format!(
+            "{}/tables",
+            crate::io::relative_path(&b.profile_dir, &report.profile_dir)
+        ),
+    };
+    let title = match beside {
+        None => format!(
+            "## {} (§{}): {}",
+            m.reproduces.paper, m.reproduces.section, m.reproduces.what
+        ),
+        Some(_) => format!(
+            "### {} under profile `{}`",
+            m.reproduces.paper, report.profile
+        ),
+    };
     let _ = writeln!(
         out,
-        "\n## {} (§{}): {}\n\nManifest [`experiments/{stem}.yaml`]({manifest_link}); \
-         values as CSV in [`tables/{stem}.csv`](tables/{stem}.csv), per seed in \
-         [`tables/{stem}.seeds.csv`](tables/{stem}.seeds.csv).\n",
-        m.reproduces.paper, m.reproduces.section, m.reproduces.what
+        "\n{title}\n\nManifest [`experiments/{stem}.yaml`]({manifest_link}); \
+         values as CSV in [`{tables}/{stem}.csv`]({tables}/{stem}.csv), per seed in \
+         [`{tables}/{stem}.seeds.csv`]({tables}/{stem}.seeds.csv).\n"
     );
     let _ = write!(out, "| |");
     for c in &t.columns {
@@ -211,13 +230,12 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
         out.push('\n');
     }
     let seeds = crate::experiment::runs::seeds(item.runs.iter().map(|r| &r.spec));
-    let episodes = item.runs.first().map(|r| r.spec.eval_episodes);
     let _ = writeln!(
         out,
-        "\nOurs: training seeds {seeds:?}, {} evaluation episodes per seed; rates pooled over \
+        "\nOurs: training seeds {seeds:?}, {} per seed; rates pooled over \
          all episodes with a Wilson 95 % interval, other figures the mean over seeds with a 95 % \
          bootstrap interval over seeds (none with one seed).",
-        episodes.map_or("no".to_string(), |e| e.to_string())
+        episodes_per_seed(item)
     );
     if let Some(s) = m.scripted.first() {
         let _ = writeln!(
@@ -236,6 +254,36 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String) {
             item.missing.join(", ")
         );
     }
+}
+
+/// How many evaluation episodes each run of `item` was evaluated on: the manifest's count, and
+/// the algorithms whose runs carry another (a run shared with an item that asks more is
+/// evaluated on that item's count).
+fn episodes_per_seed(item: &super::data::ItemData) -> String {
+    let Some(first) = item.runs.first() else {
+        return "no evaluation episodes".to_string();
+    };
+    let asked = first.spec.eval_episodes;
+    let mut other: Vec<(String, u64)> = item
+        .runs
+        .iter()
+        .filter(|r| r.metrics.episodes != asked)
+        .map(|r| {
+            (
+                row_label(r.spec.train.algorithm.name(), false),
+                r.metrics.episodes,
+            )
+        })
+        .collect();
+    other.dedup();
+    if other.is_empty() {
+        return format!("{asked} evaluation episodes");
+    }
+    let other: Vec<String> = other.iter().map(|(a, n)| format!("{a}'s {n}")).collect();
+    format!(
+        "{asked} evaluation episodes ({}, the count of another item that shares the runs)",
+        other.join(", ")
+    )
 }
 
 /// REPORT.md.
@@ -295,8 +343,38 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     {
         let _ = writeln!(out, "\nWhy this profile departs from the paper: {why}");
     }
+    for b in &report.beside {
+        let why = b
+            .items
+            .first()
+            .and_then(|i| i.manifest.profiles.get(&b.profile))
+            .and_then(|p| p.why.clone())
+            .unwrap_or_default();
+        let link = crate::io::relative_path(&report.profile_dir, &b.profile_dir);
+        let _ = writeln!(
+            out,
+            "\nBeside {}: the same tables under the optional profile `{p}` ([its report]({link}/{})). {why}",
+            b.tables
+                .iter()
+                .map(|t| b.items[t.item].manifest.reproduces.paper.clone())
+                .collect::<Vec<_>>()
+                .join(", "),
+            crate::store::layout::REPORT_FILE,
+            p = b.profile,
+        );
+    }
     for t in &report.tables {
-        table_markdown(report, t, &mut out);
+        table_markdown(report, t, &mut out, None);
+        let path = &report.items[t.item].manifest_path;
+        for b in &report.beside {
+            if let Some(bt) = b
+                .tables
+                .iter()
+                .find(|bt| &b.items[bt.item].manifest_path == path)
+            {
+                table_markdown(b, bt, &mut out, Some(report));
+            }
+        }
     }
     let _ = writeln!(
         out,
@@ -391,7 +469,7 @@ fn provenance(report: &Report, out: &mut String) {
             uniq(&|r| r.spec.train.batch.to_string()),
             uniq(&|r| format!("{:?}", r.spec.train.agent.hidden)),
             uniq(&|r| r.spec.train.warmup.to_string()),
-            uniq(&|r| r.spec.eval_episodes.to_string()),
+            uniq(&|r| r.metrics.episodes.to_string()),
             uniq(&|r| r.spec.train.seed.to_string()),
             uniq(&|r| r
                 .provenance
