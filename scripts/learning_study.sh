@@ -2,9 +2,9 @@
 # The learning study of issue 12: which reading of Eq. 17's distance, which budget and which
 # settings make the agents learn tracking and search on this machine. Each variant is one
 # `repro train` with nine snapshots; every snapshot and the final actor are evaluated on the same
-# 1,000 episodes (evaluation seed 0) and become rows of work/study/study.csv. Two workers, one
-# thread each, take the variants in file order; each reads the file afresh when it is free, so
-# variants may be added or reordered while the study runs. A stopped study resumes every run
+# 1,000 episodes (evaluation seed 0) and become rows of work/study/study.csv. Two workers
+# (STUDY_WORKERS), one thread each, take the variants in file order; each reads the file afresh
+# when it is free, so variants may be added or reordered while the study runs. A stopped study resumes every run
 # from its checkpoint and skips the rows already measured.
 #
 #   scripts/learning_study.sh [VARIANTS_FILE]
@@ -22,8 +22,14 @@ mkdir -p "$out"
 # The table of every evaluated snapshot; copy it to results/study/ to commit it.
 csv=$out/study.csv
 [ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return" > "$csv"
-# Claims of an earlier, stopped study: their runs resume.
-rm -rf "$out"/*.claim
+# Claims of an earlier, stopped study (their worker is gone): their runs resume. A claim of a
+# study still running is kept, so a second study started beside it (more workers) takes
+# other variants.
+for claim in "$out"/*.claim; do
+  [ -d "$claim" ] || continue
+  pid=$(cat "$claim/pid" 2> /dev/null || true)
+  if [ -z "$pid" ] || ! kill -0 "$pid" 2> /dev/null; then rm -rf "$claim"; fi
+done
 
 one() {
   local name=$1 task=$2 algorithm=$3 hidden=$4 seed=$5 steps=$6
@@ -64,6 +70,7 @@ worker() {
       name=${candidate%% *}
       [ -e "$out/$name.done" ] && continue
       mkdir "$out/$name.claim" 2> /dev/null || continue
+      echo "$BASHPID" > "$out/$name.claim/pid"
       line=$candidate
       break
     done < <(grep -v '^\s*\(#\|$\)' "$variants")
@@ -73,5 +80,6 @@ worker() {
   done
 }
 
-worker & worker & wait
+for _ in $(seq "${STUDY_WORKERS:-2}"); do worker & done
+wait
 column -s, -t < "$csv"
