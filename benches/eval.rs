@@ -68,6 +68,7 @@ fn main() {
         obs_dim: Task::Tracking.obs_dim(),
         hidden,
         target_offset_range: None,
+        obstacle_offset_range: None,
     };
     let thrust_max = EnvConfig::default().thrust_max;
     report(

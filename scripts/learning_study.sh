@@ -43,7 +43,7 @@ one() {
     --snapshots "$(IFS=,; echo "${snaps[*]}")" $flags > "$dir.log" 2>&1
   # The evaluation world: the world flags of the training command.
   local world
-  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
+  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|obstacle-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
   for at in "${snaps[@]}" "$steps"; do
     local actor="$dir/actor-$at.safetensors"
     [ "$at" = "$steps" ] && actor="$dir/actor.safetensors"

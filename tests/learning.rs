@@ -47,6 +47,7 @@ fn each_algorithm_beats_zero_and_random() {
             obs_dim: Task::Search.obs_dim(),
             hidden: spec.agent.hidden.clone(),
             target_offset_range: None,
+            obstacle_offset_range: None,
         };
         let actor = ActorPolicy::new(trainer.agent.actor.clone(), info, cfg.thrust_max);
         let learned =

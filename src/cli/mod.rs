@@ -31,6 +31,9 @@ pub struct WorldArgs {
     /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
     #[arg(long)]
     target_offset_range: Option<f64>,
+    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
+    #[arg(long)]
+    obstacle_offset_range: Option<f64>,
 }
 
 impl WorldArgs {
@@ -40,6 +43,7 @@ impl WorldArgs {
         cfg.target_spawn_within = self.target_within;
         cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
         cfg.target_offset_range = self.target_offset_range;
+        cfg.obstacle_offset_range = self.obstacle_offset_range;
         cfg.validate()
             .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
         Ok(cfg)
@@ -61,7 +65,8 @@ fn flag_of(field: &str) -> String {
         | "reward_scale"
         | "dt"
         | "proximity_unit"
-        | "target_offset_range" => {
+        | "target_offset_range"
+        | "obstacle_offset_range" => {
             format!("--{}", field.replace('_', "-"))
         }
         other => format!("spec field `{other}`"),

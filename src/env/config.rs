@@ -39,6 +39,11 @@ pub struct EnvConfig {
     /// when unset, so that runs made before the field existed keep their names.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub target_offset_range: Option<f64>,
+    /// The range d_obs is normalized by, m, clip(Δ/range, −1, 1) per axis (SPEC §2: the sensor
+    /// range); what is sensed does not change. Unset: the sensor range. Left out of a spec's
+    /// YAML when unset, so that runs made before the field existed keep their names.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_offset_range: Option<f64>,
     /// Side of a coverage cell, m (SPEC: 10, an 80 × 80 grid).
     pub cell: f64,
     /// Search: the per-step cost r_step (Eq. 15; the paper prints "0.1", meant as a cost).
@@ -80,6 +85,7 @@ impl Default for EnvConfig {
             spawn_speed_max: 5.0,
             target_spawn_within: None,
             target_offset_range: None,
+            obstacle_offset_range: None,
             cell: 10.0,
             step_cost: 0.1,
             coverage_ratio: 0.001,
@@ -123,6 +129,11 @@ impl EnvConfig {
         self.target_offset_range.unwrap_or(self.sensor_range)
     }
 
+    /// The range d_obs is normalized by, m (the sensor range unless set).
+    pub fn obstacle_offset_range(&self) -> f64 {
+        self.obstacle_offset_range.unwrap_or(self.sensor_range)
+    }
+
     /// Cells per side of the coverage grid.
     pub fn grid_side(&self) -> usize {
         (self.arena / self.cell).round() as usize
@@ -161,6 +172,7 @@ impl EnvConfig {
         for (field, value) in [
             ("target_spawn_within", self.target_spawn_within),
             ("target_offset_range", self.target_offset_range),
+            ("obstacle_offset_range", self.obstacle_offset_range),
         ] {
             if let Some(d) = value.filter(|d| !(d.is_finite() && *d > 0.0)) {
                 return Err((field, format!("must be a finite number > 0, got {d}")));

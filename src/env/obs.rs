@@ -54,7 +54,8 @@ pub fn velocity(v: Vec2, cfg: &EnvConfig) -> [f32; 2] {
 }
 
 /// d_target and d_obs: (clip(Δ/range, −1, 1) + 1)/2 per axis, in [0, 1]; nothing sensed: (1, 1).
-/// `range` is the sensor range for d_obs and `EnvConfig::target_offset_range` for d_target.
+/// `range` is `EnvConfig::obstacle_offset_range` for d_obs and `EnvConfig::target_offset_range`
+/// for d_target (each the sensor range unless set).
 pub fn offset(delta: Option<Vec2>, range: f64) -> [f32; 2] {
     match delta {
         None => [1.0, 1.0],

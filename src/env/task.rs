@@ -322,7 +322,7 @@ impl Env {
         let full = self.task.full_perception();
         let nearest = w.nearest_surface(p, cfg);
         let obstacle_in_range = nearest.distance <= cfg.sensor_range;
-        let r = cfg.sensor_range;
+        let r = cfg.obstacle_offset_range();
         let d_obs_sensed = obs::offset(obstacle_in_range.then_some(nearest.offset), r);
         let d_obs = if full {
             obs::offset(Some(nearest.offset), r)
@@ -535,6 +535,30 @@ mod tests {
             "sentinels"
         );
         assert_eq!(single.search, [0.0, 0.0, 0.5, -1.0, 1.0, 1.0]);
+    }
+
+    #[test]
+    fn obstacle_offsets_read_at_their_own_range() {
+        let uav = body(400.0, 400.0, 0.0, 0.0);
+        let target = body(420.0, 400.0, 0.0, 0.0);
+        // The disc's nearest surface point is 25 m east, 0 north; the walls are 400 m away.
+        let obstacles = vec![Vec2::new(475.0, 400.0)];
+        let mut env = env_at(Task::Search, uav, target, obstacles.clone());
+        assert_eq!(
+            env.observe().search[4..],
+            [0.5625, 0.5],
+            "by the sensor's 200 m"
+        );
+        env.cfg.obstacle_offset_range = Some(50.0);
+        assert_eq!(env.observe().search[4..], [0.75, 0.5], "by 50 m");
+        let mut tracking = env_at(Task::Tracking, uav, target, obstacles);
+        tracking.cfg.obstacle_offset_range = Some(50.0);
+        let o = tracking.observe().tracking;
+        assert_eq!(
+            (o[4], o[8]),
+            (0.55, 0.75),
+            "d_target by 200 m, d_obs by 50 m"
+        );
     }
 
     #[test]

@@ -211,6 +211,8 @@ pub struct World {
     pub proximity_unit: Option<f64>,
     /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
     pub target_offset_range: Option<f64>,
+    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
+    pub obstacle_offset_range: Option<f64>,
 }
 
 impl World {
@@ -219,6 +221,7 @@ impl World {
         World {
             proximity_unit: self.proximity_unit.or(base.proximity_unit),
             target_offset_range: self.target_offset_range.or(base.target_offset_range),
+            obstacle_offset_range: self.obstacle_offset_range.or(base.obstacle_offset_range),
         }
     }
 
@@ -227,6 +230,7 @@ impl World {
         let mut cfg = EnvConfig::default();
         cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
         cfg.target_offset_range = self.target_offset_range.or(cfg.target_offset_range);
+        cfg.obstacle_offset_range = self.obstacle_offset_range.or(cfg.obstacle_offset_range);
         cfg
     }
 }

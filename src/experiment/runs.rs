@@ -135,6 +135,9 @@ impl RunSpec {
         if let Some(r) = t.env.target_offset_range {
             world += &format!(" --target-offset-range {r}");
         }
+        if let Some(r) = t.env.obstacle_offset_range {
+            world += &format!(" --obstacle-offset-range {r}");
+        }
         if t.reward_scale != 1.0 {
             world += &format!(" --reward-scale {}", t.reward_scale);
         }

@@ -227,6 +227,10 @@ pub struct ActorInfo {
     /// range (`EnvConfig::target_offset_range`); absent otherwise, as in files made before.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target_offset_range: Option<f64>,
+    /// The range its input d_obs was normalized by, m, where it departs from SPEC's sensor
+    /// range (`EnvConfig::obstacle_offset_range`); absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_offset_range: Option<f64>,
 }
 
 /// Writes an actor with its description.
@@ -285,6 +289,7 @@ mod tests {
         let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
         let info = ActorInfo {
             target_offset_range: None,
+            obstacle_offset_range: None,
             task: Task::Tracking,
             obs_dim: 10,
             hidden: vec![16, 8],
@@ -306,6 +311,7 @@ mod tests {
         // A file whose description does not match its tensors.
         let lying = ActorInfo {
             target_offset_range: None,
+            obstacle_offset_range: None,
             hidden: vec![32, 8],
             ..info
         };

@@ -38,16 +38,34 @@ impl ActorPolicy {
     /// Whether the world `cfg` encodes the observation this actor was trained on: an error
     /// naming the setting where it does not.
     pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
-        let trained = self.info.target_offset_range;
-        if self.info.task != crate::env::Task::Search && trained != cfg.target_offset_range {
-            let show =
-                |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
-            return Err(format!(
-                "the actor was trained with d_target normalized by {}, this world normalizes it by {} \
-                 (--target-offset-range)",
-                show(trained),
-                show(cfg.target_offset_range)
-            ));
+        let show = |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
+        let info = &self.info;
+        let reads_target = info.task != crate::env::Task::Search;
+        let ranges = [
+            (
+                "d_target",
+                "--target-offset-range",
+                reads_target,
+                info.target_offset_range,
+                cfg.target_offset_range,
+            ),
+            (
+                "d_obs",
+                "--obstacle-offset-range",
+                true,
+                info.obstacle_offset_range,
+                cfg.obstacle_offset_range,
+            ),
+        ];
+        for (input, flag, read, trained, here) in ranges {
+            if read && trained != here {
+                return Err(format!(
+                    "the actor was trained with {input} normalized by {}, this world normalizes \
+                     it by {} ({flag})",
+                    show(trained),
+                    show(here)
+                ));
+            }
         }
         Ok(())
     }

@@ -54,7 +54,7 @@ impl Decoder {
 
     /// An obstacle offset reading, or `None` for the (1, 1) sentinel.
     fn offset(&self, pair: &[f32]) -> Option<Vec2> {
-        Self::offset_at(pair, self.cfg.sensor_range)
+        Self::offset_at(pair, self.cfg.obstacle_offset_range())
     }
 
     /// The target offset reading, or `None` for the (1, 1) sentinel.
@@ -422,9 +422,15 @@ mod tests {
             dx in -199.0f64..199.0, dy in -199.0f64..199.0,
             tx in -40.0f64..40.0, ty in -40.0f64..40.0,
             range in proptest::sample::select(vec![None, Some(50.0), Some(120.0)]),
+            obstacle_range in proptest::sample::select(vec![None, Some(50.0)]),
+            ox in -0.99f64..0.99, oy in -0.99f64..0.99,
         ) {
             use crate::env::obs;
-            let cfg = EnvConfig { target_offset_range: range, ..EnvConfig::default() };
+            let cfg = EnvConfig {
+                target_offset_range: range,
+                obstacle_offset_range: obstacle_range,
+                ..EnvConfig::default()
+            };
             let dec = Decoder { cfg };
             let mut o = [0.0f32; crate::env::obs::TRACKING_DIM];
             let r = cfg.target_offset_range();
@@ -441,6 +447,10 @@ mod tests {
             proptest::prop_assert!(close(back, Vec2::new(dx, dy), r), "{back:?}");
             let v_t = dec.target_velocity(&o[layout::TARGET_VELOCITY]);
             proptest::prop_assert!(close(v_t, Vec2::new(tx, ty), 40.0));
+            let ro = cfg.obstacle_offset_range();
+            let d_obs = Vec2::new(ox * ro, oy * ro);
+            let back = dec.offset(&obs::offset(Some(d_obs), ro)).unwrap();
+            proptest::prop_assert!(close(back, d_obs, ro), "{back:?}");
         }
     }
 

@@ -287,6 +287,7 @@ pub fn actor_info(t: &Trainer) -> ActorInfo {
         obs_dim: t.spec.task.obs_dim(),
         hidden: t.spec.agent.hidden.clone(),
         target_offset_range: t.spec.env.target_offset_range,
+        obstacle_offset_range: t.spec.env.obstacle_offset_range,
     }
 }
 
