@@ -95,6 +95,9 @@ fn colour(i: usize) -> RGBColor {
         .unwrap_or(RGBColor((i * 37 % 160) as u8, (i * 61 % 160) as u8, 90))
 }
 
+/// Variants a row of the legend holds.
+const LEGEND_COLUMNS: usize = 4;
+
 /// Draws the variants of `task` in `csv` into `out` (PNG): one panel per metric against env
 /// steps, one line per variant. Returns how many variants it drew.
 pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataError> {
@@ -109,8 +112,11 @@ pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataErr
         .values()
         .flat_map(|p| p.iter().map(|q| q.0))
         .fold(1.0, f64::max);
+    // The legend takes a row of four variants per 24 pixels under the panels.
+    let legend_rows = series.len().div_ceil(LEGEND_COLUMNS) as u32;
+    let height = 40 + 520 + 20 + 24 * legend_rows;
     atomic_draw(out, |tmp| {
-        let root = BitMapBackend::new(tmp, (1800, 640)).into_drawing_area();
+        let root = BitMapBackend::new(tmp, (1800, height)).into_drawing_area();
         root.fill(&WHITE)?;
         let (top, body) = root.split_vertically(40);
         top.draw(&Text::new(
@@ -171,7 +177,10 @@ pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataErr
         }
         // The legend: one entry per variant, in rows under the panels.
         for (i, name) in series.keys().enumerate() {
-            let (col, row) = ((i % 4) as i32, (i / 4) as i32);
+            let (col, row) = (
+                (i % LEGEND_COLUMNS) as i32,
+                (i / LEGEND_COLUMNS) as i32,
+            );
             let (x, y) = (24 + col * 440, 10 + row * 24);
             legend.draw(&PathElement::new(
                 vec![(x, y + 9), (x + 32, y + 9)],
