@@ -180,25 +180,40 @@ pub struct Training {
     pub replay_capacity: Option<usize>,
     /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
     pub reward_scale: Option<f32>,
+    /// The discount γ (SPEC §4: 0.99, the TD3 authors' default, not the paper's): one for every
+    /// task or one per task, like `steps`.
+    pub gamma: Option<PerTask<f32>>,
 }
 
-/// A training budget in env steps.
+/// A setting for every task (`400000`), or one per task (`{search: 200000, tracking: 400000}`),
+/// which must then name every task the manifest needs and no other.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
-pub enum Budget {
-    All(u64),
-    ByTask(BTreeMap<Task, u64>),
+pub enum PerTask<T> {
+    All(T),
+    ByTask(BTreeMap<Task, T>),
 }
 
-impl Budget {
-    /// The budget of a `task` run; `None` where a per-task budget does not name it.
-    pub fn of(&self, task: Task) -> Option<u64> {
+impl<T: Copy> PerTask<T> {
+    /// The setting of a `task` run; `None` where a per-task setting does not name it.
+    pub fn of(&self, task: Task) -> Option<T> {
         match self {
-            Budget::All(steps) => Some(*steps),
-            Budget::ByTask(by_task) => by_task.get(&task).copied(),
+            PerTask::All(x) => Some(*x),
+            PerTask::ByTask(by_task) => by_task.get(&task).copied(),
+        }
+    }
+
+    /// The tasks a per-task setting names (none for one setting of every task).
+    fn tasks(&self) -> Vec<Task> {
+        match self {
+            PerTask::All(_) => Vec::new(),
+            PerTask::ByTask(by_task) => by_task.keys().copied().collect(),
         }
     }
 }
+
+/// A training budget in env steps.
+pub type Budget = PerTask<u64>;
 
 /// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
 /// absent fields keep SPEC's values. They are part of every run's spec (and so its name), and
@@ -427,16 +442,28 @@ impl Manifest {
             return err("profiles", format!("defines no `{p}` profile"));
         }
         for p in self.profiles.keys().map(String::as_str) {
-            if let Some(Budget::ByTask(by_task)) = self.training_of(p).steps {
-                let field = format!("profiles.{p}.training.steps");
-                if let Some(n) = self.needs.iter().find(|n| !by_task.contains_key(&n.task)) {
+            let training = self.training_of(p);
+            let per_task = [
+                (
+                    "steps",
+                    "budget",
+                    training.steps.as_ref().map(PerTask::tasks),
+                ),
+                ("gamma", "γ", training.gamma.as_ref().map(PerTask::tasks)),
+            ];
+            for (name, what, tasks) in per_task {
+                let Some(tasks) = tasks.filter(|t| !t.is_empty()) else {
+                    continue;
+                };
+                let field = format!("profiles.{p}.training.{name}");
+                if let Some(n) = self.needs.iter().find(|n| !tasks.contains(&n.task)) {
                     return err(
                         &field,
-                        format!("names no budget for task {}", n.task.name()),
+                        format!("names no {what} for task {}", n.task.name()),
                     );
                 }
-                if let Some(t) = by_task
-                    .keys()
+                if let Some(t) = tasks
+                    .iter()
                     .find(|t| self.needs.iter().all(|n| n.task != **t))
                 {
                     return err(&field, format!("task {} is not in `needs`", t.name()));
@@ -689,6 +716,47 @@ checks:
             "{e}"
         );
         assert!(is_known_profile("literal") && !is_known_profile("literl"));
+    }
+
+    #[test]
+    fn a_discount_per_task_reaches_each_run_its_name_and_its_command() {
+        let two_tasks = GOOD.replace(
+            "needs: [{task: tracking,",
+            "needs: [{task: search, algorithms: [td3]}, {task: tracking,",
+        );
+        let by_task = two_tasks.replace(
+            "training: {steps: 2000,",
+            "training: {gamma: {search: 0.99, tracking: 0.95}, steps: 2000,",
+        );
+        let m = Manifest::parse(&by_task, Path::new("m.yaml")).unwrap();
+        let base = Manifest::parse(&two_tasks, Path::new("m.yaml")).unwrap();
+        let (runs, before) = (m.resolve("smoke"), base.resolve("smoke"));
+        assert_eq!(runs[0], before[0], "search keeps SPEC's 0.99: the same run");
+        assert!(runs[1..].iter().all(|r| r.train.agent.gamma == 0.95));
+        assert_ne!(runs[1].name, before[1].name);
+        assert!(runs[1].command(Path::new("d")).contains(" --gamma 0.95 "));
+        assert!(!runs[0].command(Path::new("d")).contains("--gamma"));
+        let all = two_tasks.replace(
+            "training: {steps: 2000,",
+            "training: {gamma: 0.9, steps: 2000,",
+        );
+        let m = Manifest::parse(&all, Path::new("m.yaml")).unwrap();
+        assert!(m
+            .resolve("smoke")
+            .iter()
+            .all(|r| r.train.agent.gamma == 0.9));
+        let missing = by_task.replace("{search: 0.99, tracking: 0.95}", "{tracking: 0.95}");
+        assert!(check(&missing)
+            .contains("m.yaml: field `profiles.smoke.training.gamma`: names no γ for task search"));
+        let bad = two_tasks.replace(
+            "training: {steps: 2000,",
+            "training: {gamma: 1.5, steps: 2000,",
+        );
+        assert!(
+            check(&bad).contains("m.yaml: field `profiles.smoke.training.gamma`"),
+            "{}",
+            check(&bad)
+        );
     }
 
     #[test]

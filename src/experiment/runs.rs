@@ -57,6 +57,7 @@ impl Manifest {
             warmup: o.warmup.or(base.warmup),
             replay_capacity: o.replay_capacity.or(base.replay_capacity),
             reward_scale: o.reward_scale.or(base.reward_scale),
+            gamma: o.gamma.or_else(|| base.gamma.clone()),
         }
     }
 
@@ -97,6 +98,10 @@ impl Manifest {
                 train.warmup = training.warmup.unwrap_or(train.warmup);
                 train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
                 train.reward_scale = training.reward_scale.unwrap_or(train.reward_scale);
+                // A per-task γ that leaves `task` out is refused by `validate`.
+                if let Some(g) = training.gamma.as_ref().and_then(|g| g.of(task)) {
+                    train.agent.gamma = g;
+                }
                 runs.push(RunSpec::new(train, episodes, eval_seed));
             }
         }
@@ -140,6 +145,10 @@ impl RunSpec {
         }
         if t.reward_scale != 1.0 {
             world += &format!(" --reward-scale {}", t.reward_scale);
+        }
+        let spec_gamma = t.algorithm.config().gamma;
+        if t.agent.gamma != spec_gamma {
+            world += &format!(" --gamma {}", t.agent.gamma);
         }
         format!(
             "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",

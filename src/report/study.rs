@@ -177,10 +177,7 @@ pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataErr
         }
         // The legend: one entry per variant, in rows under the panels.
         for (i, name) in series.keys().enumerate() {
-            let (col, row) = (
-                (i % LEGEND_COLUMNS) as i32,
-                (i / LEGEND_COLUMNS) as i32,
-            );
+            let (col, row) = ((i % LEGEND_COLUMNS) as i32, (i / LEGEND_COLUMNS) as i32);
             let (x, y) = (24 + col * 440, 10 + row * 24);
             legend.draw(&PathElement::new(
                 vec![(x, y + 9), (x + 32, y + 9)],
