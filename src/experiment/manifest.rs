@@ -228,6 +228,9 @@ pub struct World {
     pub target_offset_range: Option<f64>,
     /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
     pub obstacle_offset_range: Option<f64>,
+    /// The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole period runs the
+    /// search and tracking actors in one world.
+    pub dt: Option<f64>,
 }
 
 impl World {
@@ -237,6 +240,7 @@ impl World {
             proximity_unit: self.proximity_unit.or(base.proximity_unit),
             target_offset_range: self.target_offset_range.or(base.target_offset_range),
             obstacle_offset_range: self.obstacle_offset_range.or(base.obstacle_offset_range),
+            dt: self.dt.or(base.dt),
         }
     }
 
@@ -246,6 +250,7 @@ impl World {
         cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
         cfg.target_offset_range = self.target_offset_range.or(cfg.target_offset_range);
         cfg.obstacle_offset_range = self.obstacle_offset_range.or(cfg.obstacle_offset_range);
+        cfg.dt = self.dt.unwrap_or(cfg.dt);
         cfg
     }
 }
@@ -641,20 +646,30 @@ checks:
 
     #[test]
     fn a_world_overlay_reaches_every_run_and_its_name() {
-        let text = GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 200}}");
+        let text = GOOD.replace(
+            "seeds: [0]}",
+            "seeds: [0], world: {proximity_unit: 200, obstacle_offset_range: 50, dt: 0.125}}",
+        );
         let m = Manifest::parse(&text, Path::new("m.yaml")).unwrap();
         let base = Manifest::parse(GOOD, Path::new("m.yaml")).unwrap();
         let (runs, before) = (m.resolve("smoke"), base.resolve("smoke"));
-        assert!(runs.iter().all(|r| r.train.env.proximity_unit == 200.0));
+        assert!(runs.iter().all(|r| r.train.env.proximity_unit == 200.0
+            && r.train.env.obstacle_offset_range == Some(50.0)
+            && r.train.env.dt == 0.125));
         assert!(runs.iter().zip(&before).all(|(a, b)| a.name != b.name));
         assert_eq!(
             m.resolve("reference"),
             base.resolve("reference"),
             "only smoke departs"
         );
-        assert!(runs[0]
-            .command(Path::new("d"))
-            .contains(" --proximity-unit 200 "));
+        let command = runs[0].command(Path::new("d"));
+        for flag in [
+            " --proximity-unit 200 ",
+            " --obstacle-offset-range 50 ",
+            " --dt 0.125 ",
+        ] {
+            assert!(command.contains(flag), "{flag} not in {command}");
+        }
     }
 
     #[test]

@@ -134,6 +134,9 @@ impl RunSpec {
         let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
         let mut world = String::new();
         let spec_world = EnvConfig::default();
+        if t.env.dt != spec_world.dt {
+            world += &format!(" --dt {}", t.env.dt);
+        }
         if t.env.proximity_unit != spec_world.proximity_unit {
             world += &format!(" --proximity-unit {}", t.env.proximity_unit);
         }
