@@ -604,6 +604,14 @@ checks:
   - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0089, 0.0289]}}
 ";
 
+    /// GOOD with a search run of TD3 before its tracking runs.
+    fn search_and_tracking() -> String {
+        GOOD.replace(
+            "needs: [{task: tracking,",
+            "needs: [{task: search, algorithms: [td3]}, {task: tracking,",
+        )
+    }
+
     fn check(text: &str) -> String {
         match Manifest::parse(text, Path::new("m.yaml")) {
             Ok(_) => "ok".into(),
@@ -674,10 +682,7 @@ checks:
 
     #[test]
     fn a_budget_per_task_gives_each_task_its_steps_and_search_ignores_tracking_settings() {
-        let two_tasks = GOOD.replace(
-            "needs: [{task: tracking,",
-            "needs: [{task: search, algorithms: [td3]}, {task: tracking,",
-        );
+        let two_tasks = search_and_tracking();
         let by_task = two_tasks.replace(
             "seeds: [0]}",
             "seeds: [0], world: {proximity_unit: 200, target_offset_range: 50}}",
@@ -735,10 +740,7 @@ checks:
 
     #[test]
     fn a_discount_per_task_reaches_each_run_its_name_and_its_command() {
-        let two_tasks = GOOD.replace(
-            "needs: [{task: tracking,",
-            "needs: [{task: search, algorithms: [td3]}, {task: tracking,",
-        );
+        let two_tasks = search_and_tracking();
         let by_task = two_tasks.replace(
             "training: {steps: 2000,",
             "training: {gamma: {search: 0.99, tracking: 0.95}, steps: 2000,",
