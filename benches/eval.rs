@@ -69,6 +69,7 @@ fn main() {
         hidden,
         target_offset_range: None,
         obstacle_offset_range: None,
+        dt: None,
     };
     let thrust_max = EnvConfig::default().thrust_max;
     report(

@@ -48,6 +48,7 @@ fn each_algorithm_beats_zero_and_random() {
             hidden: spec.agent.hidden.clone(),
             target_offset_range: None,
             obstacle_offset_range: None,
+            dt: None,
         };
         let actor = ActorPolicy::new(trainer.agent.actor.clone(), info, cfg.thrust_max);
         let learned =

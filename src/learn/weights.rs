@@ -231,6 +231,10 @@ pub struct ActorInfo {
     /// range (`EnvConfig::obstacle_offset_range`); absent otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_offset_range: Option<f64>,
+    /// The time step it was trained at, s, where it departs from SPEC's 0.1 s
+    /// (`EnvConfig::dt`); absent otherwise, as in files made before.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
 }
 
 /// Writes an actor with its description.
@@ -290,6 +294,7 @@ mod tests {
         let info = ActorInfo {
             target_offset_range: None,
             obstacle_offset_range: None,
+            dt: None,
             task: Task::Tracking,
             obs_dim: 10,
             hidden: vec![16, 8],
@@ -312,6 +317,7 @@ mod tests {
         let lying = ActorInfo {
             target_offset_range: None,
             obstacle_offset_range: None,
+            dt: None,
             hidden: vec![32, 8],
             ..info
         };

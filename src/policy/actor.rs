@@ -67,6 +67,14 @@ impl ActorPolicy {
                 ));
             }
         }
+        let trained_dt = info.dt.unwrap_or(EnvConfig::default().dt);
+        if trained_dt != cfg.dt {
+            return Err(format!(
+                "the actor was trained at a time step of {trained_dt} s, this world steps {} s \
+                 (--dt)",
+                cfg.dt
+            ));
+        }
         Ok(())
     }
 }
@@ -82,5 +90,75 @@ impl Policy for ActorPolicy {
         for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
             *t = crate::env::obs::thrust([a[0], a[1]], self.thrust_max);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Task;
+    use crate::learn::nn::{Arch, Output};
+
+    fn actor(task: Task, obstacle_offset_range: Option<f64>, dt: Option<f64>) -> ActorPolicy {
+        let arch = Arch {
+            inputs: vec![task.obs_dim()],
+            hidden: vec![4],
+            output: 2,
+        };
+        let info = ActorInfo {
+            task,
+            obs_dim: task.obs_dim(),
+            hidden: vec![4],
+            target_offset_range: Some(25.0),
+            obstacle_offset_range,
+            dt,
+        };
+        ActorPolicy::new(Mlp::zeros(arch, Output::Tanh), info, 400.0)
+    }
+
+    #[test]
+    fn an_actor_is_refused_by_a_world_that_encodes_or_steps_otherwise() {
+        let spec = EnvConfig::default();
+        let world = EnvConfig {
+            target_offset_range: Some(25.0),
+            obstacle_offset_range: Some(50.0),
+            dt: 0.125,
+            ..spec
+        };
+        let trained = actor(Task::Tracking, Some(50.0), Some(0.125));
+        assert_eq!(trained.check_world(&world), Ok(()));
+        let err = trained.check_world(&spec).unwrap_err();
+        assert!(
+            err.contains("d_target normalized by 25 m")
+                && err.contains("by the sensor range (--target-offset-range)"),
+            "{err}"
+        );
+        let err = trained
+            .check_world(&EnvConfig { dt: 0.1, ..world })
+            .unwrap_err();
+        assert_eq!(
+            err,
+            "the actor was trained at a time step of 0.125 s, this world steps 0.1 s (--dt)"
+        );
+        let err = actor(Task::Tracking, None, Some(0.125))
+            .check_world(&world)
+            .unwrap_err();
+        assert!(
+            err.contains("d_obs normalized by the sensor range")
+                && err.contains("50 m (--obstacle-offset-range)"),
+            "{err}"
+        );
+        // A search actor reads no d_target; an actor without a recorded Δt was trained at SPEC's.
+        let search = actor(Task::Search, None, None);
+        assert_eq!(
+            search.check_world(&EnvConfig {
+                target_offset_range: Some(25.0),
+                ..spec
+            }),
+            Ok(())
+        );
+        assert!(search
+            .check_world(&EnvConfig { dt: 0.125, ..spec })
+            .is_err());
     }
 }

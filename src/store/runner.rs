@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::env::SpawnError;
+use crate::env::{EnvConfig, SpawnError};
 use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::learn::train::{Curves, TrainSpec, Trainer};
 use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
@@ -288,6 +288,7 @@ pub fn actor_info(t: &Trainer) -> ActorInfo {
         hidden: t.spec.agent.hidden.clone(),
         target_offset_range: t.spec.env.target_offset_range,
         obstacle_offset_range: t.spec.env.obstacle_offset_range,
+        dt: (t.spec.env.dt != EnvConfig::default().dt).then_some(t.spec.env.dt),
     }
 }
 
