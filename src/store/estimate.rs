@@ -6,16 +6,15 @@ use crate::experiment::runs::RunSpec;
 use crate::store::runner;
 
 /// A rough time for a training run on one thread of this project's machine with a second job
-/// beside it (as `repro run` makes runs). Per update: a fixed 1.6 ms plus 0.6 ms per critic (the
+/// beside it (as `repro run` makes runs). Per update: a fixed 1.2 ms plus 0.15 ms per critic (the
 /// calls and passes whose cost does not grow with width, which dominate 64-wide networks) plus
 /// the update's FLOPs at 38 GFLOP/s (what a 400-300 update reaches, docs/PERFORMANCE.md); per
-/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to the reference's
-/// 400k-step runs made two at a time (their provenance: DDPG 11.5–16.7 min, TD3 22.9,
-/// DDPG-3C 37–38 beside a compile); it says 19, 23 and 30.
+/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to the session-7
+/// reference's runs, two side by side and nothing else on the machine (`tests::MEASURED`).
 pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
-    let fixed = 1.6e-3 + 0.6e-3 * spec.agent.critics as f64;
+    let fixed = 1.2e-3 + 0.15e-3 * spec.agent.critics as f64;
     updates * (fixed + flops / 38e9) + spec.steps as f64 * 5e-5
 }
 
@@ -75,6 +74,34 @@ pub fn work_left(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// What the fit of `estimate_seconds` was made from: (task, algorithm, steps, the runs'
+    /// `wall_seconds`), 64-64 networks at batch 256, two runs side by side (their provenance).
+    const MEASURED: [(crate::env::Task, crate::learn::agent::Algorithm, u64, f64); 4] = {
+        use crate::env::Task::{Search, Tracking};
+        use crate::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
+        [
+            (Tracking, Ddpg, 400_000, 814.4),
+            (Tracking, Td3, 400_000, 883.5), // 967.5 and 799.6 s
+            (Tracking, Ddpg3c, 400_000, 1163.9),
+            (Search, Ddpg3c, 240_000, 640.8), // 670.3, 609.3 and 642.7 s
+        ]
+    };
+
+    #[test]
+    fn the_estimate_fits_the_runs_it_was_fitted_to() {
+        for (task, algorithm, steps, wall) in MEASURED {
+            let mut spec = crate::learn::train::TrainSpec::new(task, algorithm, steps, 256, 0);
+            spec.agent.hidden = vec![64, 64];
+            let ratio = estimate_seconds(&spec) / wall;
+            assert!(
+                (0.9..1.1).contains(&ratio),
+                "{} {}: estimate / measured = {ratio:.2}",
+                task.name(),
+                algorithm.name()
+            );
+        }
+    }
 
     #[test]
     fn durations_read_as_a_person_would() {
