@@ -10,16 +10,24 @@ seeds: [0]
 profiles:
   paper: {}
   reference:
-    training: {steps: {search: 200000, tracking: 400000}, batch: 256, hidden: [64, 64]}
-    world: {proximity_unit: 200, target_offset_range: 50}
+    training:
+      steps: {search: 240000, tracking: 400000}
+      gamma: {search: 0.99, tracking: 0.95}
+      batch: 256
+      hidden: [64, 64]
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
       cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
-      at a third of the cost, and 200k steps of search, 400k of tracking are what a sitting
-      here affords. Two departures from SPEC's world, for tracking and single-stage only
-      (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
-      normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
-      learns (docs/LEARNING.md, "The learning study").
+      at a third of the cost, and 240k steps of search, 400k of tracking and single-stage are
+      what a sitting here affords. Departures from SPEC, each chosen by rows of the learning
+      study (docs/LEARNING.md; docs/CHOICES.md says why each): d_obs normalized by 50 m, not the
+      sensor's 200 m (the 10 m safety margin is then 0.1 of the input's range, not 0.025); for
+      tracking and single-stage, which read them, d in r_pro (Eq. 17, 20) in sensor ranges of
+      200 m and d_target normalized by 25 m; γ 0.95 for tracking, SPEC's 0.99 for search and
+      single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
+      stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
+      13-23 % of episodes against 6-9 % at 0.1 s.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}

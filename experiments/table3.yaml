@@ -7,16 +7,20 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
-    training: {steps: 200000, batch: 256, hidden: [64, 64]}
-    world: {proximity_unit: 200, target_offset_range: 50}
+    training: {steps: 240000, batch: 256, hidden: [64, 64]}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
       cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
-      at a third of the cost, and 200k steps of search, 400k of tracking are what a sitting
-      here affords. Two departures from SPEC's world, for tracking and single-stage only
-      (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
-      normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
-      learns (docs/LEARNING.md, "The learning study").
+      at a third of the cost, and 240k steps of search, 400k of tracking and single-stage are
+      what a sitting here affords. Departures from SPEC, each chosen by rows of the learning
+      study (docs/LEARNING.md; docs/CHOICES.md says why each): d_obs normalized by 50 m, not the
+      sensor's 200 m (the 10 m safety margin is then 0.1 of the input's range, not 0.025); for
+      tracking and single-stage, which read them, d in r_pro (Eq. 17, 20) in sensor ranges of
+      200 m and d_target normalized by 25 m; γ 0.95 for tracking, SPEC's 0.99 for search and
+      single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
+      stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
+      13-23 % of episodes against 6-9 % at 0.1 s.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}
@@ -25,12 +29,12 @@ profiles:
 checks:
   # Checked against the text of §5.1 (see faults): DDPG-3C ~600 at ~2.8 M, TD3 ~560 at ~4 M, DDPG ~560 at ~7 M.
   # Paper-profile bands: ±15 % of the reward, ±50 % of the step.
-  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], smoke: [-140.2, -76.8], reference: [20.9, 427.7]}}
-  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-148.7, -82.5], reference: [-65.7, 448.7]}}
-  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-145.4, -80.2], reference: [-12.2, 289.4]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], smoke: [500.0, 3500.0], reference: [119292.5, 259737.5]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [143567.6, 252460.4]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [368.0, 3280.0], reference: [149000.0, 251000.0]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], smoke: [-140.2, -76.8], reference: [248.7, 451.7]}}
+  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-148.7, -82.5], reference: [213.2, 431.5]}}
+  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-145.4, -80.2], reference: [27.9, 337.2]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], smoke: [500.0, 3500.0], reference: [59002.2, 336054.8]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [119353.9, 290427.1]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [368.0, 3280.0], reference: [141032.2, 309308.8]}}
 faults:
   - fault: >-
       Table 3 prints DDPG ~600 at ~2.8 M, TD3 ~560 at ~4 M and DDPG-3C ~560 at ~7 M, but the text

@@ -7,16 +7,20 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
-    training: {steps: 400000, batch: 256, hidden: [64, 64]}
-    world: {proximity_unit: 200, target_offset_range: 50}
+    training: {steps: 400000, batch: 256, hidden: [64, 64], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
       cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
-      at a third of the cost, and 200k steps of search, 400k of tracking are what a sitting
-      here affords. Two departures from SPEC's world, for tracking and single-stage only
-      (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
-      normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
-      learns (docs/LEARNING.md, "The learning study").
+      at a third of the cost, and 240k steps of search, 400k of tracking and single-stage are
+      what a sitting here affords. Departures from SPEC, each chosen by rows of the learning
+      study (docs/LEARNING.md; docs/CHOICES.md says why each): d_obs normalized by 50 m, not the
+      sensor's 200 m (the 10 m safety margin is then 0.1 of the input's range, not 0.025); for
+      tracking and single-stage, which read them, d in r_pro (Eq. 17, 20) in sensor ranges of
+      200 m and d_target normalized by 25 m; γ 0.95 for tracking, SPEC's 0.99 for search and
+      single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
+      stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
+      13-23 % of episodes against 6-9 % at 0.1 s.
   literal:
     training: {steps: 200000, batch: 256, hidden: [64, 64]}
     why: >-
@@ -34,12 +38,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], reference: [2500.7, 3940.0], literal: [-80.4, 14.0]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], reference: [2143.9, 4112.4], literal: [-54.9, 20.1]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], reference: [2064.6, 4283.3], literal: [-146.5, -64.7]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], reference: [284166.1, 505362.9], literal: [147848.2, 251338.8]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [252225.8, 514691.2], literal: [122280.7, 258843.3]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], reference: [253907.1, 508318.9], literal: [148425.9, 251150.1]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-80.4, 14.0], reference: [2702.5, 4698.9]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-54.9, 20.1], reference: [2614.3, 4627.2]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-146.5, -64.7], reference: [2826.3, 4346.9]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], literal: [147848.2, 251338.8], reference: [238152.0, 517847.0]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], literal: [122280.7, 258843.3], reference: [263960.2, 511305.8]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], literal: [148425.9, 251150.1], reference: [282293.3, 505645.7]}}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

@@ -11,16 +11,24 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
-    training: {steps: {search: 200000, tracking: 400000, single_stage: 400000}, batch: 256, hidden: [64, 64]}
-    world: {proximity_unit: 200, target_offset_range: 50}
+    training:
+      steps: {search: 240000, tracking: 400000, single_stage: 400000}
+      gamma: {search: 0.99, tracking: 0.95, single_stage: 0.99}
+      batch: 256
+      hidden: [64, 64]
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
       The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
       cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
-      at a third of the cost, and 200k steps of search, 400k of tracking are what a sitting
-      here affords. Two departures from SPEC's world, for tracking and single-stage only
-      (search reads neither): d in r_pro (Eq. 17, 20) in sensor ranges of 200 m, and d_target
-      normalized by 50 m instead of the sensor's 200 m; in metres and at 200 m tracking never
-      learns (docs/LEARNING.md, "The learning study").
+      at a third of the cost, and 240k steps of search, 400k of tracking and single-stage are
+      what a sitting here affords. Departures from SPEC, each chosen by rows of the learning
+      study (docs/LEARNING.md; docs/CHOICES.md says why each): d_obs normalized by 50 m, not the
+      sensor's 200 m (the 10 m safety margin is then 0.1 of the input's range, not 0.025); for
+      tracking and single-stage, which read them, d in r_pro (Eq. 17, 20) in sensor ranges of
+      200 m and d_target normalized by 25 m; γ 0.95 for tracking, SPEC's 0.99 for search and
+      single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
+      stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
+      13-23 % of episodes against 6-9 % at 0.1 s.
   literal:
     training: {steps: {search: 200000, tracking: 200000, single_stage: 200000}, batch: 256, hidden: [64, 64]}
     why: >-
@@ -38,12 +46,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±20 % of the steps, ±2 percentage points of the rate.
-  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], reference: [102.0, 341.3], literal: [102.0, 341.3]}}
-  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], reference: [145.1, 517.7], literal: [341.9, 655.3]}}
-  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], reference: [0.1548, 0.2678], literal: [0.2035, 0.3176]}}
-  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], reference: [173.5, 355.8], literal: [192.9, 385.7]}}
-  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], reference: [218.4, 454.9], literal: [374.7, 662.0]}}
-  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], reference: [0.3152, 0.4307], literal: [0.1963, 0.3102]}}
+  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], literal: [102.0, 341.3], reference: [137.7, 285.8]}}
+  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], literal: [341.9, 655.3], reference: [195.7, 347.5]}}
+  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], literal: [0.2035, 0.3176], reference: [0.1012, 0.2129]}}
+  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], literal: [192.9, 385.7], reference: [178.5, 330.1]}}
+  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], literal: [374.7, 662.0], reference: [194.3, 513.9]}}
+  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], literal: [0.1963, 0.3102], reference: [0.1491, 0.262]}}
 claims:
   - {says: 'Two-stage finds the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_find, descending: [single_stage, two_stage]}
   - {says: 'Two-stage tracks the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_track, descending: [single_stage, two_stage]}

@@ -1,30 +1,30 @@
 episodes: 10000
 collisions:
-  count: 1701
+  count: 1106
   of: 10000
-  rate: 0.1701
-  low: 0.162863016333118
-  high: 0.1775903457918544
-coverage: 0.7977099531249996
+  rate: 0.1106
+  low: 0.10460173485717725
+  high: 0.11689732307390568
+coverage: 0.8347659999999991
 tracking_success:
-  count: 1886
+  count: 6039
   of: 10000
-  rate: 0.1886
-  low: 0.18105292301763248
-  high: 0.19638623116762488
+  rate: 0.6039
+  low: 0.5942759572540791
+  high: 0.6134442478844943
 found:
-  count: 9094
+  count: 9719
   of: 10000
-  rate: 0.9094
-  low: 0.9036158051806247
-  high: 0.9148697769534653
-mean_steps_to_find: 200.92698482515945
+  rate: 0.9719
+  low: 0.9684753390106027
+  high: 0.9749622433271528
+mean_steps_to_find: 198.55633295606543
 reached:
-  count: 8700
+  count: 9544
   of: 10000
-  rate: 0.87
-  low: 0.8632662286896442
-  high: 0.876449612516055
-mean_steps_to_track: 320.1312643678161
+  rate: 0.9544
+  low: 0.9501337754190674
+  high: 0.9583172468616618
+mean_steps_to_track: 263.6133696563286
 mean_return: 0.0
-mean_steps: 892.8567
+mean_steps: 946.3455

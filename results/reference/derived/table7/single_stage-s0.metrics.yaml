@@ -1,30 +1,30 @@
 episodes: 20000
 collisions:
-  count: 10811
+  count: 4677
   of: 20000
-  rate: 0.54055
-  low: 0.5336361786708981
-  high: 0.5474482472049518
-coverage: 0.6002321953125052
+  rate: 0.23385
+  low: 0.2280352264633736
+  high: 0.23976699432929088
+coverage: 0.7206063046874969
 tracking_success:
-  count: 1906
+  count: 5808
   of: 20000
-  rate: 0.0953
-  low: 0.0913079519700874
-  high: 0.09944748201372366
+  rate: 0.2904
+  low: 0.28414945784969936
+  high: 0.2967310436650197
 found:
-  count: 15411
+  count: 18942
   of: 20000
-  rate: 0.77055
-  low: 0.7646709362630297
-  high: 0.7763251530270119
-mean_steps_to_find: 258.4539614561028
+  rate: 0.9471
+  low: 0.9439111286633673
+  high: 0.950117152695264
+mean_steps_to_find: 246.6646077499736
 reached:
-  count: 13498
+  count: 17770
   of: 20000
-  rate: 0.6749
-  low: 0.6683752067467559
-  high: 0.6813576190408188
-mean_steps_to_track: 316.5960142243295
+  rate: 0.8885
+  low: 0.8840630384297167
+  high: 0.89278774955469
+mean_steps_to_track: 313.27985368598763
 mean_return: 0.0
-mean_steps: 695.3642
+mean_steps: 893.5168

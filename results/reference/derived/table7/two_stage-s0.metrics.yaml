@@ -1,30 +1,30 @@
 episodes: 20000
 collisions:
-  count: 3401
+  count: 2204
   of: 20000
-  rate: 0.17005
-  low: 0.1649069586428669
-  high: 0.1753197659505565
-coverage: 0.7974221953124973
+  rate: 0.1102
+  low: 0.10593482302748936
+  high: 0.11461488828184982
+coverage: 0.8347696250000001
 tracking_success:
-  count: 3759
+  count: 12110
   of: 20000
-  rate: 0.18795
-  low: 0.18259577162448873
-  high: 0.19342407807812614
+  rate: 0.6055
+  low: 0.5987068519515908
+  high: 0.6122526284405712
 found:
-  count: 18200
+  count: 19407
   of: 20000
-  rate: 0.91
-  low: 0.9059546606033478
-  high: 0.9138878698306464
-mean_steps_to_find: 199.6689010989011
+  rate: 0.97035
+  low: 0.9679073994330467
+  high: 0.9726119522489758
+mean_steps_to_find: 200.91255732467667
 reached:
-  count: 17378
+  count: 19062
   of: 20000
-  rate: 0.8689
-  low: 0.8641515108905491
-  high: 0.873506804907257
-mean_steps_to_track: 319.31931177350674
+  rate: 0.9531
+  low: 0.9500818355141355
+  high: 0.9559441414118223
+mean_steps_to_track: 265.8464484314343
 mean_return: 0.0
-mean_steps: 892.39755
+mean_steps: 945.71175

@@ -1,30 +1,30 @@
 episodes: 20000
 collisions:
-  count: 7484
+  count: 3850
   of: 20000
-  rate: 0.3742
-  low: 0.3675181530545332
-  high: 0.3809301632171827
-coverage: 0.7339947734374986
+  rate: 0.1925
+  low: 0.18709514298708987
+  high: 0.19802295918741444
+coverage: 0.8141065703124979
 tracking_success:
-  count: 1950
+  count: 14809
   of: 20000
-  rate: 0.0975
-  low: 0.09346585350564407
-  high: 0.10168873551952015
+  rate: 0.74045
+  low: 0.7343286006006103
+  high: 0.746479049260009
 found:
-  count: 16257
+  count: 18821
   of: 20000
-  rate: 0.81285
-  low: 0.8073846397571385
-  high: 0.8181952032825568
-mean_steps_to_find: 188.26099526357876
+  rate: 0.94105
+  low: 0.937700282712577
+  high: 0.9442303222823333
+mean_steps_to_find: 212.39641889378885
 reached:
-  count: 15095
+  count: 18488
   of: 20000
-  rate: 0.75475
-  low: 0.748738802793319
-  high: 0.7606633548360958
-mean_steps_to_track: 275.98304074196756
+  rate: 0.9244
+  low: 0.9206542110289154
+  high: 0.9279827887666628
+mean_steps_to_track: 273.1950454348767
 mean_return: 0.0
-mean_steps: 775.01655
+mean_steps: 905.85295

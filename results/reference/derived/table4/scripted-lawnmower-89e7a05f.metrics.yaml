@@ -1,0 +1,30 @@
+episodes: 10000
+collisions:
+  count: 375
+  of: 10000
+  rate: 0.0375
+  low: 0.03395047130606028
+  high: 0.04140472718681556
+coverage: 0.7468276562499979
+tracking_success:
+  count: 1
+  of: 10000
+  rate: 0.0001
+  low: 0.00001765267360112231
+  high: 0.0005662688974013381
+found:
+  count: 7549
+  of: 10000
+  rate: 0.7549
+  low: 0.7463724533759784
+  high: 0.7632317842546508
+mean_steps_to_find: 151.72049278050073
+reached:
+  count: 199
+  of: 10000
+  rate: 0.0199
+  low: 0.017341459859383034
+  high: 0.02282725537614063
+mean_steps_to_track: 227.91959798994975
+mean_return: 318.2151500000012
+mean_steps: 489.1093
