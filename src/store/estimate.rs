@@ -9,8 +9,10 @@ use crate::store::runner;
 /// beside it (as `repro run` makes runs). Per update: a fixed 1.2 ms plus 0.15 ms per critic (the
 /// calls and passes whose cost does not grow with width, which dominate 64-wide networks) plus
 /// the update's FLOPs at 38 GFLOP/s (what a 400-300 update reaches, docs/PERFORMANCE.md); per
-/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to the session-7
-/// reference's runs, two side by side and nothing else on the machine (`tests::MEASURED`).
+/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to runs of the session-7
+/// reference made two side by side (`tests::MEASURED`): DDPG-3C's by session 7, DDPG's and
+/// TD3's by session 6's learning study beside its snapshot evaluations (DDPG retrained in
+/// session 7 with nothing else beside took 617.5 s, 0.78 of the 814.4 fitted to).
 pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
@@ -76,7 +78,8 @@ mod tests {
     use super::*;
 
     /// What the fit of `estimate_seconds` was made from: (task, algorithm, steps, the runs'
-    /// `wall_seconds`), 64-64 networks at batch 256, two runs side by side (their provenance).
+    /// `wall_seconds`), 64-64 networks at batch 256, two runs side by side (their provenance;
+    /// DDPG and TD3 are the learning study's `trk-*-u200-r25-o50-g0.95-s0/s1`).
     const MEASURED: [(crate::env::Task, crate::learn::agent::Algorithm, u64, f64); 4] = {
         use crate::env::Task::{Search, Tracking};
         use crate::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
