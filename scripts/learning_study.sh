@@ -21,6 +21,9 @@ out=work/study
 mkdir -p "$out"
 # The table of every evaluated snapshot; copy it to results/study/ to commit it.
 csv=$out/study.csv
+# On another machine (work/ is not committed) the study goes on from the committed table: a
+# variant whose final row is there is done.
+[ -f "$csv" ] || [ ! -f results/study/study.csv ] || cp results/study/study.csv "$csv"
 [ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return" > "$csv"
 # Claims of an earlier, stopped study (their worker is gone): their runs resume. A claim of a
 # study still running is kept, so a second study started beside it (more workers) takes
@@ -43,7 +46,7 @@ one() {
     --snapshots "$(IFS=,; echo "${snaps[*]}")" $flags > "$dir.log" 2>&1
   # The evaluation world: the world flags of the training command.
   local world
-  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|obstacle-offset-range\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
+  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|obstacle-offset-range\|collision-reward\|braking-reward\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
   for at in "${snaps[@]}" "$steps"; do
     local actor="$dir/actor-$at.safetensors"
     [ "$at" = "$steps" ] && actor="$dir/actor.safetensors"
@@ -67,8 +70,9 @@ worker() {
   while true; do
     local line="" name
     while read -r candidate; do
-      name=${candidate%% *}
+      read -r name _ _ _ _ steps _ <<< "$candidate"
       [ -e "$out/$name.done" ] && continue
+      grep -q "^$name,.*,$steps," "$csv" && continue
       mkdir "$out/$name.claim" 2> /dev/null || continue
       echo "$BASHPID" > "$out/$name.claim/pid"
       line=$candidate

@@ -776,6 +776,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         (train(&["--eval-episodes", "0"]), "--eval-episodes"),
         (train(&["--proximity-unit", "0"]), "--proximity-unit"),
         (train(&["--reward-scale", "0"]), "--reward-scale"),
+        (train(&["--collision-reward", "NaN"]), "--collision-reward"),
         (
             [train(&[]), vec!["--hidden".into(), "32".into()]].concat(),
             "--hidden",
@@ -802,7 +803,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert_eq!(snapshot(d), before, "{args:?} changed files");
     }
-    assert_eq!(cases.len(), 18);
+    assert_eq!(cases.len(), 19);
 }
 
 /// Manifests a user could get wrong: refused with exit status 2 naming the file and field.
@@ -1413,6 +1414,27 @@ fn train_keeps_what_a_folder_holds() {
         err.contains("--out") && err.contains("cannot write"),
         "{err}"
     );
+}
+
+/// The world flags of `repro train` reach the run's spec (and so its name in a store), a
+/// negative value included.
+#[test]
+fn world_flags_are_in_the_runs_spec() {
+    let dir = repro::io::TempDir::new();
+    let mut args = tiny_train("1000", "t");
+    args.extend(
+        [
+            "--collision-reward",
+            "-1000",
+            "--obstacle-offset-range",
+            "50",
+        ]
+        .map(String::from),
+    );
+    ok(&repro_args(&args, dir.path()));
+    let spec = std::fs::read_to_string(dir.path().join("t/spec.yaml")).unwrap();
+    assert!(spec.contains("collision_reward: -1000.0"), "{spec}");
+    assert!(spec.contains("obstacle_offset_range: 50.0"), "{spec}");
 }
 
 /// Paths that are not UTF-8 work end to end (they panicked after training before).

@@ -34,6 +34,13 @@ pub struct WorldArgs {
     /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
     #[arg(long)]
     obstacle_offset_range: Option<f64>,
+    /// The reward of a collision, the terminal penalty of every task (paper: −200).
+    #[arg(long, allow_hyphen_values = true)]
+    collision_reward: Option<f64>,
+    /// A shaping reward for flying too fast towards a wall or disc to stop short of the safety
+    /// distance, per step, scaled by the overshoot (not the paper's; SPEC: 0, off).
+    #[arg(long, allow_hyphen_values = true)]
+    braking_reward: Option<f64>,
 }
 
 impl WorldArgs {
@@ -44,6 +51,8 @@ impl WorldArgs {
         cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
         cfg.target_offset_range = self.target_offset_range;
         cfg.obstacle_offset_range = self.obstacle_offset_range;
+        cfg.collision_reward = self.collision_reward.unwrap_or(cfg.collision_reward);
+        cfg.braking_reward = self.braking_reward.unwrap_or(cfg.braking_reward);
         cfg.validate()
             .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
         Ok(cfg)
@@ -66,7 +75,9 @@ fn flag_of(field: &str) -> String {
         | "dt"
         | "proximity_unit"
         | "target_offset_range"
-        | "obstacle_offset_range" => {
+        | "obstacle_offset_range"
+        | "collision_reward"
+        | "braking_reward" => {
             format!("--{}", field.replace('_', "-"))
         }
         other => format!("spec field `{other}`"),

@@ -4,6 +4,7 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 
 use repro::experiment::manifest::Manifest;
+use repro::store::estimate::{count_of, fmt_duration};
 
 use super::*;
 
@@ -24,9 +25,10 @@ fn confirm_work(
         return Ok(());
     }
     let what = format!(
-        "{runs} runs to make, {} on {} jobs by the estimate",
-        repro::store::estimate::fmt_duration(seconds),
-        jobs.max(1)
+        "{} to make, {} on {} by the estimate",
+        count_of(runs, "run"),
+        fmt_duration(seconds),
+        count_of(jobs.max(1), "job")
     );
     use std::io::IsTerminal as _;
     if !std::io::stdin().is_terminal() {

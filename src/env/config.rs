@@ -64,6 +64,13 @@ pub struct EnvConfig {
     /// keep their names.
     #[serde(skip_serializing_if = "is_metres")]
     pub proximity_unit: f64,
+    /// Tracking and single-stage: a shaping term that is not the paper's (issue 12's study; SPEC:
+    /// 0, off). Each step it adds this reward times min(1, e / d_safe), where e > 0 is how far
+    /// past the collision boundary a full stop would end (`World::braking_excess`): a cost of
+    /// flying too fast towards a wall or disc to stop, before the collision. Left out of a
+    /// spec's YAML at 0, so that runs made before the field existed keep their names.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub braking_reward: f64,
     /// Single-stage: r_search, paid once on the first step the target is sensed (Eq. 20: 100).
     pub find_reward: f64,
 }
@@ -95,6 +102,7 @@ impl Default for EnvConfig {
             proximity_gain: 5.0,
             proximity_unit: 1.0,
             find_reward: 100.0,
+            braking_reward: 0.0,
         }
     }
 }
@@ -102,6 +110,11 @@ impl Default for EnvConfig {
 /// Whether a proximity unit is the default, metres (serde's `skip_serializing_if` takes a reference).
 fn is_metres(unit: &f64) -> bool {
     *unit == 1.0
+}
+
+/// Whether a reward term is off (serde's `skip_serializing_if` takes a reference).
+fn is_zero(reward: &f64) -> bool {
+    *reward == 0.0
 }
 
 impl EnvConfig {
@@ -113,13 +126,14 @@ impl EnvConfig {
     /// This world as a run of `task` sees it: the settings `task` never reads are put back to
     /// SPEC's values, so that a run's spec (and name) holds only what can change it. Search
     /// neither observes d_target nor earns r_pro, so a profile that departs in those trains
-    /// the same search runs as one that does not.
+    /// the same search runs as one that does not (nor earns the braking term).
     pub fn for_task(&self, task: super::Task) -> EnvConfig {
         let mut cfg = *self;
         if task == super::Task::Search {
             let spec = EnvConfig::default();
             cfg.proximity_unit = spec.proximity_unit;
             cfg.target_offset_range = spec.target_offset_range;
+            cfg.braking_reward = spec.braking_reward;
         }
         cfg
     }
@@ -195,6 +209,7 @@ impl EnvConfig {
             ("collision_reward", self.collision_reward),
             ("proximity_gain", self.proximity_gain),
             ("find_reward", self.find_reward),
+            ("braking_reward", self.braking_reward),
         ];
         for (field, value) in rewards {
             if !value.is_finite() {

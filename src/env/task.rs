@@ -277,6 +277,12 @@ impl Env {
         let coverage = self.coverage.fraction();
         let complete = self.task == Task::Search && coverage >= cfg.complete_fraction;
         let collision = if collided { cfg.collision_reward } else { 0.0 };
+        let braking = if cfg.braking_reward != 0.0 && !collided {
+            let excess = self.world.braking_excess(&cfg);
+            cfg.braking_reward * (excess / cfg.safety_distance.max(1e-9)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let reward = match self.task {
             // Eq. 15–16: R = r_step + p·r_coverage + r_complete + r_collision, with r_coverage
             // the area newly covered this step (m²).
@@ -286,7 +292,8 @@ impl Env {
                 -cfg.step_cost + cfg.coverage_ratio * area + r_complete + collision
             }
             // Eq. 17–18: R = r_pro + r_collision, r_pro = 5/(d + 0.5), d in `proximity_unit`s.
-            Task::Tracking => cfg.proximity_reward(d) + collision,
+            // (+ the braking term, 0 unless a study sets it.)
+            Task::Tracking => cfg.proximity_reward(d) + collision + braking,
             // Eq. 20: R = r_pro + r_search + r_collision; r_search once, on first detection.
             Task::SingleStage => {
                 let r_search = if sensed && !self.found {
@@ -294,7 +301,7 @@ impl Env {
                 } else {
                     0.0
                 };
-                cfg.proximity_reward(d) + r_search + collision
+                cfg.proximity_reward(d) + r_search + collision + braking
             }
             Task::WholePeriod => 0.0,
         };
@@ -483,6 +490,29 @@ mod tests {
         let out = env.step([0.0, 0.0]);
         assert!(out.collided && out.terminated && !out.truncated);
         assert!(close(out.reward, 5.0 / (50.5 + 0.5) - 200.0));
+    }
+
+    #[test]
+    fn the_braking_term_costs_a_stop_past_the_boundary_only() {
+        // After the step the UAV is 26 m from the left wall (16 m to the boundary) at 40 m/s
+        // towards it: a full stop takes 20 m, 4 m past it, so 0.4 of the term; at 30 m/s it
+        // stops short (11.25 m) and pays nothing.
+        let cfg = EnvConfig {
+            braking_reward: -10.0,
+            ..EnvConfig::default()
+        };
+        for (vx, term) in [(-40.0, -4.0), (-30.0, 0.0)] {
+            let mut env = Env::new(Task::Tracking, cfg, Task::Tracking.default_max_steps());
+            let x = 26.0 - vx * cfg.dt;
+            env.reset_to(&Start {
+                uav: body(x, 400.0, vx, 0.0),
+                target: body(x + 20.0, 400.0, 0.0, 0.0),
+                obstacles: vec![],
+            });
+            let out = env.step([0.0, 0.0]);
+            let pro = cfg.proximity_reward(out.target_distance);
+            assert!(close(out.reward, pro + term), "{vx} m/s: {}", out.reward);
+        }
     }
 
     #[test]

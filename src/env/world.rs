@@ -134,6 +134,21 @@ impl World {
         gap
     }
 
+    /// How far past the collision boundary (d_safe from the nearest wall or obstacle surface)
+    /// the UAV would stop if it braked now at full thrust straight away from that surface:
+    /// v_n² / (2 F_max / m) − (distance − d_safe), with v_n its speed towards the surface; ≤ 0
+    /// when it can still stop short. A conservative reading: it ignores steering around a disc.
+    pub fn braking_excess(&self, cfg: &EnvConfig) -> f64 {
+        let nearest = self.nearest_surface(self.uav.position, cfg);
+        let towards = if nearest.distance > 0.0 {
+            (self.uav.velocity.dot(nearest.offset) / nearest.distance).max(0.0)
+        } else {
+            0.0
+        };
+        let braking = towards * towards / (2.0 * cfg.thrust_max / cfg.mass);
+        braking - (nearest.distance - cfg.safety_distance)
+    }
+
     /// Collision (SPEC §1): the UAV is closer than d_safe to a wall or an obstacle surface.
     pub fn collided(&self, cfg: &EnvConfig) -> bool {
         self.clearance(self.uav.position, cfg) < cfg.safety_distance
@@ -230,6 +245,18 @@ mod tests {
         ] {
             w.uav.position = p;
             assert_eq!(w.collided(&cfg()), expected, "at {p:?}");
+        }
+    }
+
+    #[test]
+    fn braking_excess_is_the_overshoot_of_a_full_stop() {
+        // 30 m from the left wall (20 m to the boundary), 40 m/s towards it: a stop at 40 m/s²
+        // takes 20 m, so it stops on the boundary; at 20 m/s it stops 15 m short.
+        let mut w = world_with_target(Vec2::ZERO, Vec2::ZERO, vec![]);
+        w.uav.position = Vec2::new(30.0, 400.0);
+        for (vx, expected) in [(-40.0, 0.0), (-20.0, -15.0), (20.0, -20.0), (0.0, -20.0)] {
+            w.uav.velocity = Vec2::new(vx, 10.0);
+            assert!(close(w.braking_excess(&cfg()), expected), "at {vx} m/s");
         }
     }
 

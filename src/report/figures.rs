@@ -278,8 +278,9 @@ impl Trajectory {
         })
     }
 
-    /// What the episode did, as the report says it under the figure.
-    fn outcome(&self) -> String {
+    /// What the episode did, as the report says it under the figure; a crash names what was
+    /// struck, the nearer of the walls and the discs centred at `obstacles`.
+    fn outcome(&self, obstacles: &[(f64, f64)], cfg: &EnvConfig) -> String {
         let last = self.uav.len() - 1;
         let found = self.sensed.iter().position(|&s| s);
         let close = |t: usize| {
@@ -287,7 +288,14 @@ impl Trajectory {
             ((u.0 - g.0).powi(2) + (u.1 - g.1).powi(2)).sqrt()
         };
         let end = if self.collided {
-            format!("**crashes at step {last}**")
+            let (x, y) = self.uav[last];
+            let wall = x.min(cfg.arena - x).min(y).min(cfg.arena - y);
+            let disc = obstacles
+                .iter()
+                .map(|&(cx, cy)| ((x - cx).powi(2) + (y - cy).powi(2)).sqrt() - cfg.obstacle_radius)
+                .fold(f64::INFINITY, f64::min);
+            let struck = if disc < wall { "an obstacle" } else { "a wall" };
+            format!("**crashes into {struck} at step {last}**")
         } else {
             format!("ends at step {last} {:.0} m from the target", close(last))
         };
@@ -517,12 +525,13 @@ pub fn trajectories(
             if path.exists() {
                 outcomes.push(format!(
                     "seed {seed} {}",
-                    Trajectory::read(&path)?.outcome()
+                    Trajectory::read(&path)?.outcome(&obstacles, &cfg)
                 ));
             }
         }
         let note = format!(
-            "From start {name} the two-stage controller of {}.",
+            "From start {name} ({}) the two-stage controller of {}.",
+            crate::store::estimate::count_of(obstacles.len(), "obstacle"),
             outcomes.join("; of ")
         );
         written.push((file, note));
@@ -572,6 +581,28 @@ pub fn animation(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_crash_names_what_was_struck() {
+        let crash = |end: (f64, f64)| Trajectory {
+            uav: vec![(400.0, 400.0), end],
+            target: vec![(0.0, 0.0); 2],
+            sensed: vec![false, true],
+            collided: true,
+        };
+        let cfg = EnvConfig::default();
+        // 7.7 m from the disc at (400, 100), 42 m from the bottom wall: as figure 10b ends.
+        let disc = crash((399.5, 42.3)).outcome(&[(400.0, 100.0)], &cfg);
+        assert_eq!(
+            disc,
+            "senses the target at step 1 and **crashes into an obstacle at step 1**"
+        );
+        let wall = crash((5.0, 400.0)).outcome(&[(400.0, 100.0)], &cfg);
+        assert!(
+            wall.ends_with("**crashes into a wall at step 1**"),
+            "{wall}"
+        );
+    }
 
     #[test]
     fn seeds_are_sampled_on_one_grid_and_banded() {

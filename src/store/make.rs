@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use super::derive::derive;
-use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
+use super::estimate::{count_of, estimate_left, estimate_seconds, fmt_duration};
 use super::{file_error, StoreError};
 use crate::experiment::manifest::Manifest;
 use crate::experiment::runs::RunSpec;
@@ -106,12 +106,13 @@ pub fn run(
     });
     let jobs = jobs.clamp(1, todo.len().max(1));
     progress(&Event::Note(format!(
-        "{}: profile {profile}: {} runs, {} to make, {} reused; estimate {} on {jobs} jobs",
+        "{}: profile {profile}: {}, {} to make, {} reused; estimate {} on {}",
         manifest_path.display(),
-        runs.len(),
+        count_of(runs.len(), "run"),
         todo.len(),
         reused.len(),
         fmt_duration(estimate_left(&todo, &root) / jobs as f64),
+        count_of(jobs, "job"),
     )));
     let queue = Mutex::new(todo.clone());
     // What is left: the estimate of every run not yet made, scaled by the steps it has left
