@@ -11,7 +11,8 @@
 #
 # VARIANTS_FILE (default scripts/learning_study.variants) has one variant a line:
 #   name task algorithm hidden seed steps [extra repro-train flags …]
-# Then `repro plot-study work/study/study.csv --task tracking --out docs/learning-tracking.png`.
+# Then `repro plot-study work/study/study.csv --task tracking --out results/study/tracking.png`
+# (`--only PREFIX,...` draws just the variants named so).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 variants=${1:-scripts/learning_study.variants}

@@ -105,12 +105,20 @@ pub struct PlotStudyArgs {
     pub task: Task,
     #[arg(long)]
     pub out: PathBuf,
+    /// Only the variants whose names start with one of these prefixes (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub only: Vec<String>,
 }
 
 /// `repro plot-study`.
 pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
-    let PlotStudyArgs { csv, task, out } = args;
-    let n = repro::report::study::study_curves(&csv, task.name(), &out)?;
+    let PlotStudyArgs {
+        csv,
+        task,
+        out,
+        only,
+    } = args;
+    let n = repro::report::study::study_curves(&csv, task.name(), &only, &out)?;
     eprintln!(
         "drew {n} variants of {} into {}",
         task.name(),

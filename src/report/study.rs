@@ -34,7 +34,7 @@ fn panels(task: &str) -> [(&'static str, &'static str); 3] {
     }
 }
 
-fn read(csv: &Path, task: &str) -> Result<Series, DataError> {
+fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     let error = |e: PolarsError| DataError {
         file: csv.to_path_buf(),
         message: e.to_string(),
@@ -64,7 +64,8 @@ fn read(csv: &Path, task: &str) -> Result<Series, DataError> {
     let (a, b, c) = (a?, b?, c?);
     let mut series = Series::new();
     for i in 0..variants.len() {
-        if tasks[i] == task {
+        let chosen = only.is_empty() || only.iter().any(|p| variants[i].starts_with(p.as_str()));
+        if tasks[i] == task && chosen {
             series
                 .entry(variants[i].clone())
                 .or_default()
@@ -99,13 +100,24 @@ fn colour(i: usize) -> RGBColor {
 const LEGEND_COLUMNS: usize = 4;
 
 /// Draws the variants of `task` in `csv` into `out` (PNG): one panel per metric against env
-/// steps, one line per variant. Returns how many variants it drew.
-pub fn study_curves(csv: &Path, task: &str, out: &Path) -> Result<usize, DataError> {
-    let series = read(csv, task)?;
+/// steps, one line per variant; with `only`, just the variants whose names start with one of
+/// its prefixes. Returns how many variants it drew.
+pub fn study_curves(
+    csv: &Path,
+    task: &str,
+    only: &[String],
+    out: &Path,
+) -> Result<usize, DataError> {
+    let series = read(csv, task, only)?;
     if series.is_empty() {
+        let which = if only.is_empty() {
+            String::new()
+        } else {
+            format!(" among the variants starting {}", only.join(" or "))
+        };
         return Err(DataError {
             file: csv.to_path_buf(),
-            message: format!("no rows of task {task}"),
+            message: format!("no rows of task {task}{which}"),
         });
     }
     let max_step = series
@@ -209,12 +221,17 @@ mod tests {
         )
         .unwrap();
         let out = dir.path().join("tracking.png");
-        assert_eq!(study_curves(&csv, "tracking", &out).unwrap(), 2);
+        assert_eq!(study_curves(&csv, "tracking", &[], &out).unwrap(), 2);
         assert!(std::fs::metadata(&out).unwrap().len() > 1000);
         assert_eq!(
-            study_curves(&csv, "search", &dir.path().join("s.png")).unwrap(),
+            study_curves(&csv, "search", &[], &dir.path().join("s.png")).unwrap(),
             1
         );
-        assert!(study_curves(&csv, "single_stage", &dir.path().join("x.png")).is_err());
+        assert!(study_curves(&csv, "single_stage", &[], &dir.path().join("x.png")).is_err());
+        let only = |p: &str| vec![p.to_string()];
+        let b = dir.path().join("b.png");
+        assert_eq!(study_curves(&csv, "tracking", &only("b"), &b).unwrap(), 1);
+        let none = study_curves(&csv, "tracking", &only("c"), &b).unwrap_err();
+        assert!(none.message.contains("starting c"), "{}", none.message);
     }
 }
