@@ -1,0 +1,177 @@
+//! A parsed manifest checked as a whole before anything runs: every field that serde cannot
+//! check alone (profiles defined, per-task budgets that match `needs`, runs listed once, checks
+//! and claims that name known rows and metrics). Errors are (field path, message).
+
+use super::*;
+
+impl Manifest {
+    /// Checks what parsing cannot; the error names the field.
+    pub(super) fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        if self.needs.is_empty() {
+            return err("needs", "names no training run".into());
+        }
+        for (i, n) in self.needs.iter().enumerate() {
+            if n.algorithms.is_empty() {
+                return err(
+                    &format!("needs[{i}].algorithms"),
+                    "names no algorithm".into(),
+                );
+            }
+            if n.task == Task::WholePeriod {
+                return err(
+                    &format!("needs[{i}].task"),
+                    "whole_period is evaluation only".into(),
+                );
+            }
+        }
+        for name in self.profiles.keys() {
+            if !is_known_profile(name) {
+                return err(
+                    &format!("profiles.{name}"),
+                    format!("unknown profile; expected one of {}", known_profiles()),
+                );
+            }
+        }
+        if let Some(p) = PROFILES.iter().find(|p| !self.profiles.contains_key(**p)) {
+            return err("profiles", format!("defines no `{p}` profile"));
+        }
+        for p in self.profiles.keys().map(String::as_str) {
+            let training = self.training_of(p);
+            let per_task = [
+                (
+                    "steps",
+                    "budget",
+                    training.steps.as_ref().map(PerTask::tasks),
+                ),
+                ("gamma", "γ", training.gamma.as_ref().map(PerTask::tasks)),
+            ];
+            for (name, what, tasks) in per_task {
+                let Some(tasks) = tasks.filter(|t| !t.is_empty()) else {
+                    continue;
+                };
+                let field = format!("profiles.{p}.training.{name}");
+                if let Some(n) = self.needs.iter().find(|n| !tasks.contains(&n.task)) {
+                    return err(
+                        &field,
+                        format!("names no {what} for task {}", n.task.name()),
+                    );
+                }
+                if let Some(t) = tasks
+                    .iter()
+                    .find(|t| self.needs.iter().all(|n| n.task != **t))
+                {
+                    return err(&field, format!("task {} is not in `needs`", t.name()));
+                }
+            }
+            let runs = self.resolve(p);
+            if runs.is_empty() {
+                return err(
+                    &format!("profiles.{p}.seeds"),
+                    "no seeds: nothing to run".into(),
+                );
+            }
+            self.world_config(p)
+                .validate()
+                .map_err(|(f, m)| (format!("profiles.{p}.world.{f}"), m))?;
+            for r in &runs {
+                r.train
+                    .validate()
+                    .map_err(|(f, m)| (format!("profiles.{p}.training.{f}"), m))?;
+                crate::eval::check_episodes(r.eval_episodes)
+                    .map_err(|e| (format!("profiles.{p}.evaluation.episodes"), e.to_string()))?;
+            }
+            let mut names: Vec<&str> = runs.iter().map(|r| r.name.as_str()).collect();
+            names.sort_unstable();
+            if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
+                return err(
+                    &format!("profiles.{p}"),
+                    format!(
+                        "run {} is listed twice (a seed or an algorithm repeated)",
+                        w[0]
+                    ),
+                );
+            }
+        }
+        if let Some(wp) = &self.whole_period {
+            for (i, m) in wp.methods.iter().enumerate() {
+                for task in m.tasks() {
+                    let needed = self
+                        .needs
+                        .iter()
+                        .any(|n| n.task == *task && n.algorithms.contains(&wp.algorithm));
+                    if !needed {
+                        return err(
+                            &format!("whole_period.methods[{i}]"),
+                            format!(
+                                "{} needs a {} run of {}, which `needs` does not list",
+                                m.name(),
+                                task.name(),
+                                wp.algorithm.name()
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        for (i, c) in self.checks.iter().enumerate() {
+            if !METRICS.contains(&c.metric.as_str()) {
+                return err(
+                    &format!("checks[{i}].metric"),
+                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
+                );
+            }
+            if !ROWS.contains(&c.row.as_str()) {
+                return err(
+                    &format!("checks[{i}].row"),
+                    format!("unknown row `{}`; expected one of {ROWS:?}", c.row),
+                );
+            }
+            if !c.paper.is_finite() {
+                return err(
+                    &format!("checks[{i}].paper"),
+                    format!("must be finite, got {}", c.paper),
+                );
+            }
+            for (p, [lo, hi]) in &c.bands {
+                if !self.profiles.contains_key(p) {
+                    return err(
+                        &format!("checks[{i}].bands.{p}"),
+                        "a band of a profile the manifest does not define".into(),
+                    );
+                }
+                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                    return err(
+                        &format!("checks[{i}].bands.{p}"),
+                        format!("[{lo}, {hi}] is not a band"),
+                    );
+                }
+            }
+        }
+        for (i, c) in self.claims.iter().enumerate() {
+            if !METRICS.contains(&c.metric.as_str()) {
+                return err(
+                    &format!("claims[{i}].metric"),
+                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
+                );
+            }
+            if c.descending.len() < 2 {
+                return err(
+                    &format!("claims[{i}].descending"),
+                    "an order needs at least two rows".into(),
+                );
+            }
+            if let Some(r) = c.descending.iter().find(|r| !ROWS.contains(&r.as_str())) {
+                return err(
+                    &format!("claims[{i}].descending"),
+                    format!("unknown row `{r}`; expected one of {ROWS:?}"),
+                );
+            }
+        }
+        for (i, s) in self.scripted.iter().enumerate() {
+            crate::eval::check_episodes(s.episodes)
+                .map_err(|e| (format!("scripted[{i}].episodes"), e.to_string()))?;
+        }
+        Ok(())
+    }
+}
