@@ -1,4 +1,5 @@
-//! Atomic file writes: an artifact is either absent or complete, never half-written.
+//! Atomic file writes (an artifact is either absent or complete, never half-written), and the
+//! small helpers every layer may use: temporary folders, paths, error chains, counts in words.
 
 use std::io::Write;
 use std::path::Path;
@@ -202,6 +203,15 @@ pub fn write_yaml<T: serde::Serialize>(path: &Path, value: &T) -> std::io::Resul
 
 /// Whether a parse error says where the input is wrong: a field, a line, or what is wrong with
 /// the whole text (for the tests of mangled inputs).
+/// `n` of `noun` as a person writes it: "1 job", "2 jobs".
+pub fn count_of(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 #[cfg(test)]
 pub(crate) fn names_a_place(message: &str) -> bool {
     [
@@ -219,6 +229,13 @@ pub(crate) fn names_a_place(message: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_count_of_one_is_singular() {
+        assert_eq!(count_of(1, "job"), "1 job");
+        assert_eq!(count_of(0, "run"), "0 runs");
+        assert_eq!(count_of(2, "job"), "2 jobs");
+    }
 
     #[test]
     fn stale_temp_files_of_dead_writers_go() {

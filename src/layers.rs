@@ -25,12 +25,13 @@ fn allowed(part: &str) -> Option<&'static [&'static str]> {
 /// Edges forbidden at a finer grain, as (importing module prefix, imported module prefix):
 /// the report reads the store (its paths and lock) and never trains; in the store, only `make`
 /// and `runner` reach training; the store's paths and lock know no training.
-const FORBIDDEN: [(&str, &str); 8] = [
+const FORBIDDEN: [(&str, &str); 9] = [
     ("report", "learn"),
     ("report", "store::make"),
     ("report", "store::runner"),
     ("report", "store::derive"),
     ("report", "store::verify"),
+    ("report", "store::estimate"),
     ("store::layout", "learn"),
     ("store::lock", "learn"),
     ("store::derive", "learn::train"),

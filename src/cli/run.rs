@@ -4,7 +4,8 @@ use std::error::Error;
 use std::path::{Path, PathBuf};
 
 use repro::experiment::manifest::Manifest;
-use repro::store::estimate::{count_of, fmt_duration};
+use repro::io::count_of;
+use repro::store::estimate::fmt_duration;
 
 use super::*;
 

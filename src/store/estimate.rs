@@ -31,15 +31,6 @@ pub fn fmt_duration(seconds: f64) -> String {
     }
 }
 
-/// `n` of `noun` as a person writes it: "1 job", "2 jobs".
-pub fn count_of(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
-    }
-}
-
 /// What is left of `estimate_seconds` over `runs` (their folders under `root`): a run resumes
 /// from its checkpoint, so only the steps after it count, and a done run (at most evaluated
 /// again) counts nothing. 0.0 for none (an empty float `sum`
@@ -85,13 +76,6 @@ pub fn work_left(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_count_of_one_is_singular() {
-        assert_eq!(count_of(1, "job"), "1 job");
-        assert_eq!(count_of(0, "run"), "0 runs");
-        assert_eq!(count_of(2, "job"), "2 jobs");
-    }
 
     /// What the fit of `estimate_seconds` was made from: (task, algorithm, steps, the runs'
     /// `wall_seconds`), 64-64 networks at batch 256, two runs side by side (their provenance;

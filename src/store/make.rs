@@ -7,10 +7,11 @@ use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use super::derive::derive;
-use super::estimate::{count_of, estimate_left, estimate_seconds, fmt_duration};
+use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
 use super::{file_error, StoreError};
 use crate::experiment::manifest::Manifest;
 use crate::experiment::runs::RunSpec;
+use crate::io::count_of;
 use crate::progress::{Event, Sink};
 use crate::store::layout::{self, lock_path, Status, ARTIFACTS};
 use crate::store::lock::{

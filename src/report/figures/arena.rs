@@ -295,7 +295,7 @@ pub fn trajectories(
         }
         let note = format!(
             "From start {name} ({}) the two-stage controller of {}.",
-            crate::store::estimate::count_of(obstacles.len(), "obstacle"),
+            crate::io::count_of(obstacles.len(), "obstacle"),
             outcomes.join("; of ")
         );
         written.push((file, note));
