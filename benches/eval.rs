@@ -36,7 +36,10 @@ fn time(actor: &ActorPolicy) -> (f64, Metrics) {
     };
     let started = Instant::now();
     let records = evaluate(&spec, &|| Box::new(actor.clone()) as Box<dyn Policy>).unwrap();
-    (started.elapsed().as_secs_f64(), Metrics::of(&records))
+    (
+        started.elapsed().as_secs_f64(),
+        Metrics::of(&records, spec.seed),
+    )
 }
 
 fn report(name: &str, actor: &ActorPolicy) {

@@ -21,6 +21,23 @@ profiles:
       single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
       stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
       13-23 % of episodes against 6-9 % at 0.1 s.
+  wide128:
+    training: {steps: 400000, batch: 256, hidden: [128, 128], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
+    why: >-
+      The reference with 128-128 networks (issue 22's width ladder, docs/LEARNING.md): the same
+      world, γ, budget and batch, so that a difference from the reference is the networks'
+      width alone; DDPG-3C on seeds 0 and 1, TD3 and DDPG on seed 0.
+  wide400:
+    training: {steps: 400000, batch: 256, hidden: [400, 300], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
+    why: >-
+      The reference with Table 2's 400-300 networks (issue 22's width ladder,
+      docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
+      (batch 256, not the paper's 1024; a run costs about 6 hours on one core here); DDPG-3C
+      on seeds 0 and 1, TD3 and DDPG on seed 0.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}

@@ -31,6 +31,23 @@ profiles:
       seed 0) held the target in 0.0 % of episodes at each of 200k, 400k, 600k, 800k and 1M
       steps (issue 12's measurements, docs/LEARNING.md), so more steps would not change the
       table.
+  wide128:
+    training: {steps: 400000, batch: 256, hidden: [128, 128], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
+    why: >-
+      The reference with 128-128 networks (issue 22's width ladder, docs/LEARNING.md): the same
+      world, γ, budget and batch, so that a difference from the reference is the networks'
+      width alone; DDPG-3C on seeds 0 and 1, TD3 and DDPG on seed 0.
+  wide400:
+    training: {steps: 400000, batch: 256, hidden: [400, 300], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
+    why: >-
+      The reference with Table 2's 400-300 networks (issue 22's width ladder,
+      docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
+      (batch 256, not the paper's 1024; a run costs about 6 hours on one core here); DDPG-3C
+      on seeds 0 and 1, TD3 and DDPG on seed 0.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}
@@ -46,9 +63,9 @@ checks:
   - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784]}}
   # Table 6 read with Table 7's criterion (within 20 m for 10 consecutive steps at some point):
   # the paper never defines Table 6's success (SPEC §5); the strict reading above is the goal.
-  - {row: ddpg, metric: reached, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0794], reference: [0.8982, 1.0]}}
-  - {row: td3, metric: reached, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0994], reference: [0.9049, 1.0]}}
-  - {row: ddpg3c, metric: reached, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0883], reference: [0.9119, 1.0]}}
+  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535]}}
+  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896]}}
+  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}

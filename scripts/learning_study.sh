@@ -18,14 +18,15 @@ cd "$(dirname "$0")/.."
 variants=${1:-scripts/learning_study.variants}
 bin=${REPRO:-target/release/repro}
 [ -x "$bin" ] || cargo build --release --quiet
-out=work/study
+# The study's folder (STUDY_OUT, default work/study).
+out=${STUDY_OUT:-work/study}
 mkdir -p "$out"
 # The table of every evaluated snapshot; copy it to results/study/ to commit it.
 csv=$out/study.csv
 # On another machine (work/ is not committed) the study goes on from the committed table: a
 # variant whose final row is there is done.
 [ -f "$csv" ] || [ ! -f results/study/study.csv ] || cp results/study/study.csv "$csv"
-[ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return" > "$csv"
+[ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return" > "$csv"
 # Claims of an earlier, stopped study (their worker is gone): their runs resume. A claim of a
 # study still running is kept, so a second study started beside it (more workers) takes
 # other variants.
@@ -35,7 +36,24 @@ for claim in "$out"/*.claim; do
   if [ -z "$pid" ] || ! kill -0 "$pid" 2> /dev/null; then rm -rf "$claim"; fi
 done
 
+# A variant's fields are checked before any of them reaches a command, a path or arithmetic:
+# no data is evaluated by the shell, and a name is one plain path component.
+check_variant() {
+  local name=$1 task=$2 algorithm=$3 hidden=$4 seed=$5 steps=$6 word
+  shift 6
+  [[ $name =~ ^[A-Za-z0-9][A-Za-z0-9._+-]*$ && $name != *..* ]] || { echo "$variants: bad variant name: $name" >&2; return 1; }
+  [[ $task =~ ^(search|tracking|single_stage)$ ]] || { echo "$variants: $name: bad task: $task" >&2; return 1; }
+  [[ $algorithm =~ ^(ddpg|td3|ddpg3c)$ ]] || { echo "$variants: $name: bad algorithm: $algorithm" >&2; return 1; }
+  [[ $hidden =~ ^[0-9]{1,5}(,[0-9]{1,5}){0,7}$ ]] || { echo "$variants: $name: bad hidden widths: $hidden" >&2; return 1; }
+  [[ $seed =~ ^[0-9]{1,18}$ ]] || { echo "$variants: $name: bad seed: $seed" >&2; return 1; }
+  [[ $steps =~ ^[1-9][0-9]{0,9}$ ]] || { echo "$variants: $name: bad steps: $steps" >&2; return 1; }
+  for word in "$@"; do
+    [[ $word =~ ^--[a-z][a-z-]*$ || $word =~ ^-?[0-9][0-9.eE+-]*$ ]] || { echo "$variants: $name: bad flag word: $word" >&2; return 1; }
+  done
+}
+
 one() {
+  check_variant "$@" || return 1
   local name=$1 task=$2 algorithm=$3 hidden=$4 seed=$5 steps=$6
   shift 6
   local flags="$*" dir="$out/$name"
@@ -59,7 +77,8 @@ one() {
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
 rate = lambda k: f"{m[k]['rate']:.4f}" if k in m else ""
-print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("reached"),
+print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("reached_any"),
+                rate("reached_safely"),
                 rate("found"), f"{m['coverage']:.4f}", f"{m['mean_return']:.2f}"]))
 PY
   done
@@ -69,9 +88,13 @@ PY
 
 worker() {
   while true; do
-    local line="" name
+    local line="" name steps
+    local -a fields
     while read -r candidate; do
-      read -r name _ _ _ _ steps _ <<< "$candidate"
+      # Words without globbing or any other expansion.
+      read -ra fields <<< "$candidate"
+      check_variant "${fields[@]}" || exit 2
+      name=${fields[0]} steps=${fields[5]}
       [ -e "$out/$name.done" ] && continue
       grep -q "^$name,.*,$steps," "$csv" && continue
       mkdir "$out/$name.claim" 2> /dev/null || continue
@@ -80,11 +103,23 @@ worker() {
       break
     done < <(grep -v '^\s*\(#\|$\)' "$variants")
     [ -n "$line" ] || return 0
-    # shellcheck disable=SC2086 # a variant line is words
-    one $line
+    read -ra fields <<< "$line"
+    one "${fields[@]}"
   done
 }
 
-for _ in $(seq "${STUDY_WORKERS:-2}"); do worker & done
-wait
+workers=${STUDY_WORKERS:-2}
+[[ $workers =~ ^[1-9][0-9]?$ ]] || { echo "STUDY_WORKERS: not a count of workers: $workers" >&2; exit 2; }
+# Every line checked before any work (a worker checks again what it reads later).
+while read -ra fields; do
+  check_variant "${fields[@]}" || exit 2
+done < <(grep -v '^\s*\(#\|$\)' "$variants")
+pids=()
+for _ in $(seq "$workers"); do
+  worker &
+  pids+=("$!")
+done
+status=0
+for pid in "${pids[@]}"; do wait "$pid" || status=$?; done
 column -s, -t < "$csv"
+exit "$status"

@@ -31,6 +31,44 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// The most bytes a policy or weights file (`--policy`) may hold.
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// The bytes of the regular file at `path`, at most `max` of them. Anything else (a FIFO, a
+/// device such as `/dev/urandom`, a folder) is refused before it is opened, so that no read
+/// blocks or runs without bound; a file over `max` is refused by its size.
+pub fn read_regular(path: &Path, max: u64) -> std::io::Result<Vec<u8>> {
+    use std::io::Read as _;
+    let invalid = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(invalid(
+            "not a regular file (a FIFO, a device or a folder is never read)".to_string(),
+        ));
+    }
+    if meta.len() > max {
+        return Err(invalid(format!("{} bytes; at most {max}", meta.len())));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(max + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max {
+        return Err(invalid(format!("more than {max} bytes")));
+    }
+    Ok(bytes)
+}
+
+/// `read_regular` as UTF-8 text.
+pub fn read_regular_text(path: &Path, max: u64) -> std::io::Result<String> {
+    String::from_utf8(read_regular(path, max)?).map_err(|_| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            "not UTF-8 text".to_string(),
+        )
+    })
+}
+
 /// An error and its sources, joined by ": " (each level's message once).
 pub fn error_chain(e: &dyn std::error::Error) -> String {
     let mut text = e.to_string();

@@ -32,6 +32,11 @@ pub struct Convergence {
     /// (max − min) around `reward` until the end: the end step of the first episode of the
     /// final stretch inside the band; `total` when the last point is outside it.
     pub step: u64,
+    /// Whether the run converged within its budget: not when `step` falls in the last 10 % of
+    /// the budget (the curve entered its final band only at the end), nor when the smoothed
+    /// curve is still rising: its mean over the last 10 % of the steps exceeds its mean over
+    /// the 10 % before by more than the band's half-width (5 % of the range).
+    pub converged: bool,
 }
 
 impl Convergence {
@@ -61,7 +66,20 @@ impl Convergence {
             first_inside -= 1;
         }
         let step = steps.get(first_inside).copied().unwrap_or(total);
-        Some(Self { reward, step })
+        let before: Vec<f64> = steps
+            .iter()
+            .zip(smoothed)
+            .filter(|(&s, _)| s > tail_from.saturating_sub(total / 10) && s <= tail_from)
+            .map(|(_, &y)| y)
+            .collect();
+        let rising =
+            !before.is_empty() && reward - before.iter().sum::<f64>() / before.len() as f64 > half;
+        let converged = step <= tail_from && !rising;
+        Some(Self {
+            reward,
+            step,
+            converged,
+        })
     }
 }
 
@@ -117,6 +135,38 @@ mod tests {
     fn check_convergence(steps: &[u64], ys: &[f64], total: u64, want: Option<(f64, u64)>) {
         let got = Convergence::of(steps, ys, total).map(|c| (c.reward, c.step));
         assert_eq!(got, want, "steps {steps:?} ys {ys:?}");
+    }
+
+    fn converged(steps: &[u64], ys: &[f64], total: u64) -> bool {
+        Convergence::of(steps, ys, total).unwrap().converged
+    }
+
+    /// Issue 22: a step in the last 10 % of the budget, or a curve still rising, is no
+    /// convergence.
+    #[test]
+    fn convergence_late_or_rising_is_not_converged() {
+        // Flat from step 40 of 100: converged.
+        assert!(converged(
+            &[10, 20, 40, 60, 85, 100],
+            &[0.0, 50.0, 100.0, 100.0, 100.0, 100.0],
+            100
+        ));
+        // The band entered only at step 95 (the last 10 %).
+        assert!(!converged(&[50, 95, 100], &[0.0, 10.0, 100.0], 100));
+        // In the final band from step 88, but the tenth before the last (steps 81-90) has a
+        // mean 10 below the last tenth's (range 200, half-width 10: "still rising" needs more
+        // than 10); 11 below is rising.
+        let steps = [10, 20, 82, 88, 95, 100];
+        assert!(converged(
+            &steps,
+            &[-100.0, 100.0, 80.0, 100.0, 100.0, 100.0],
+            100
+        ));
+        assert!(!converged(
+            &steps,
+            &[-100.0, 100.0, 78.0, 100.0, 100.0, 100.0],
+            100
+        ));
     }
 
     #[test]

@@ -1509,7 +1509,8 @@ fn actor_files_are_checked_before_they_act() {
     let mut nan = bytes.clone();
     nan[8 + n..].fill(0xff);
     std::fs::write(dir.path().join("nan.safetensors"), nan).unwrap();
-    expect(evaluate("search", "nan.safetensors"), 1, "not finite");
+    // A weight that is not finite is bad input, refused on load by tensor (issue 24, item 7).
+    expect(evaluate("search", "nan.safetensors"), 2, "holds NaN");
     let header = std::str::from_utf8(&bytes[8..8 + n]).unwrap();
     let huge = header.replace("- 8\\n- 8", "- 100000\\n- 100000");
     assert_ne!(huge, header, "the metadata names the hidden widths");

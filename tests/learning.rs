@@ -16,7 +16,11 @@ const MARGIN: f64 = 40.0;
 
 fn mean_return(spec: &EvalSpec, policy: &PolicySpec) -> f64 {
     let cfg = spec.cfg;
-    Metrics::of(&evaluate(spec, &|| policy.build(&cfg, 0)).unwrap()).mean_return
+    Metrics::of(
+        &evaluate(spec, &|| policy.build(&cfg, 0)).unwrap(),
+        spec.seed,
+    )
+    .mean_return
 }
 
 #[test]
@@ -51,9 +55,11 @@ fn each_algorithm_beats_zero_and_random() {
             dt: None,
         };
         let actor = ActorPolicy::new(trainer.agent.actor.clone(), info, cfg.thrust_max);
-        let learned =
-            Metrics::of(&evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>).unwrap())
-                .mean_return;
+        let learned = Metrics::of(
+            &evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>).unwrap(),
+            eval.seed,
+        )
+        .mean_return;
         report.push(format!("{}: {learned:.1}", algorithm.name()));
         assert!(
             learned > bar,

@@ -44,9 +44,13 @@ pub(super) fn metrics_text(task: Task, m: &Metrics) -> String {
     }
     if task != Task::Search {
         t += &format!(
-            "reached         {} (within 20 m for 10 consecutive steps), mean step {}\n",
-            pct(&m.reached),
+            "reached safely  {} (within 20 m for 10 consecutive steps, no collision), mean step {}\n",
+            pct(&m.reached_safely),
             opt(m.mean_steps_to_track)
+        );
+        t += &format!(
+            "reached at all  {} (the same, a later collision included)\n",
+            pct(&m.reached_any)
         );
     }
     t += &format!("mean return     {:.2}\n", m.mean_return);
@@ -65,10 +69,11 @@ pub struct Args {
     /// The evaluation seed: it fixes the episodes.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    #[arg(long, default_value_t = 2)]
+    /// Evaluation threads (1 to 64; the metrics do not depend on it).
+    #[arg(long, default_value_t = 2, value_parser = super::threads())]
     pub threads: usize,
-    /// Worlds stepped together per thread.
-    #[arg(long, default_value_t = 256)]
+    /// Worlds stepped together per thread (1 to 4096; the metrics do not depend on it).
+    #[arg(long, default_value_t = 256, value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..=4096))]
     pub batch: usize,
     /// Write the metrics as YAML here.
     #[arg(long)]
@@ -95,6 +100,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .map_err(|e| usage(format!("--policy: {e}")))?;
     repro::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
     if let Some(out) = &out {
+        if let Some(lock) = repro::store::lock::locked_by(out) {
+            return Err(usage(format!(
+                "--out {}: an artifact locked by {}; it changes only through `repro run`",
+                out.display(),
+                lock.display()
+            )));
+        }
         let dir = out.parent().unwrap_or(Path::new("."));
         repro::io::check_writable(dir)
             .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
@@ -110,7 +122,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     };
     let started = std::time::Instant::now();
     let records = evaluate(&spec, &|| policy.build(&cfg, seed))?;
-    let m = Metrics::of(&records);
+    let m = Metrics::of(&records, seed);
     print_piped(&metrics_text(task, &m))?;
     eprintln!(
         "{episodes} episodes in {:.2} s",

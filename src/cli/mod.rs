@@ -19,20 +19,20 @@ pub mod verify;
 #[derive(clap::Args)]
 pub struct WorldArgs {
     /// Sampling interval Δt in s (SPEC §1: 0.1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     dt: Option<f64>,
     /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1: anywhere).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     target_within: Option<f64>,
     /// The unit of d in the proximity reward 5/(d + 0.5), m (SPEC §3, an open reading: 1 reads
     /// metres, the default; 200 sensor ranges; 800 arena sides).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     proximity_unit: Option<f64>,
     /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     target_offset_range: Option<f64>,
     /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     obstacle_offset_range: Option<f64>,
     /// The reward of a collision, the terminal penalty of every task (paper: −200).
     #[arg(long, allow_hyphen_values = true)]
@@ -82,6 +82,14 @@ fn flag_of(field: &str) -> String {
         }
         other => format!("spec field `{other}`"),
     }
+}
+
+/// The most threads (or jobs) a command may ask for: more than a machine has only slows it.
+const MAX_THREADS: u64 = 64;
+
+/// A count of threads or jobs, 1 to `MAX_THREADS`.
+fn threads() -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS)
 }
 
 fn parse_task(s: &str) -> Result<Task, String> {

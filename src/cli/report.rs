@@ -38,18 +38,23 @@ pub(super) fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::er
         .outside
         .iter()
         .chain(&gate.missing)
+        .chain(&gate.not_converged)
         .map(|l| format!("{l}\n"))
         .collect();
     print_piped(&lines)?;
     let p = &report.profile;
     if gate.passed() {
+        let unconverged = match gate.not_converged.len() {
+            0 => String::new(),
+            n => format!("; {n} not converged, so not held against a band"),
+        };
         eprintln!(
-            "every checked cell of profile {p} is within its band ({} cells)",
+            "every checked cell of profile {p} is within its band ({} cells{unconverged})",
             gate.within
         );
         return Ok(());
     }
-    if gate.within + gate.outside.len() + gate.missing_cells == 0 {
+    if gate.within + gate.outside.len() + gate.missing_cells + gate.not_converged.len() == 0 {
         return Err(format!("profile {p}: no manifest has a band for it, nothing to check").into());
     }
     Err(format!(

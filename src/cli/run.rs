@@ -54,8 +54,8 @@ pub struct Args {
     pub profile: String,
     #[arg(long, default_value = "results")]
     pub results: PathBuf,
-    /// Runs made side by side, one thread each (results do not depend on it).
-    #[arg(long, default_value_t = 2)]
+    /// Runs made side by side, one thread each (1 to 64; results do not depend on it).
+    #[arg(long, default_value_t = 2, value_parser = super::threads())]
     pub jobs: usize,
     /// Make again a finished run whose artifacts no longer match the lock (without it,
     /// such a run is an error naming the file).

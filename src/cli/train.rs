@@ -34,8 +34,8 @@ pub struct Args {
     pub replay_capacity: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Threads of the matmul.
-    #[arg(long, default_value_t = 1)]
+    /// Threads of the matmul (1 to 64; the results do not depend on it).
+    #[arg(long, default_value_t = 1, value_parser = super::threads())]
     pub threads: usize,
     #[arg(long)]
     pub out: PathBuf,
@@ -102,6 +102,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
     repro::eval::check_episodes(eval_episodes)
         .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
+    if let Some(lock) = repro::store::lock::locked_by(&out) {
+        return Err(usage(format!(
+            "--out {}: a run locked by {}; it changes only through `repro run` (--remake)",
+            out.display(),
+            lock.display()
+        )));
+    }
     repro::io::check_writable(&out)
         .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
     let opts = RunOptions {

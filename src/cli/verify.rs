@@ -49,7 +49,12 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
             .collect::<String>(),
     )?;
     if !problems.is_empty() {
-        return Err(format!("{} problems under {}", problems.len(), results.display()).into());
+        return Err(format!(
+            "{} under {}",
+            repro::io::count_of(problems.len(), "problem"),
+            results.display()
+        )
+        .into());
     }
     eprintln!("every locked artifact under {} matches", results.display());
     Ok(())

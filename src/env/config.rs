@@ -117,6 +117,14 @@ fn is_zero(reward: &f64) -> bool {
     *reward == 0.0
 }
 
+/// The largest reward of one step or event, in either sign (SPEC's largest is 300): returns of
+/// 1,000 steps stay far inside f32 even at the largest reward scale.
+pub const MAX_REWARD: f64 = 1e4;
+/// The shortest time step, s.
+pub const MIN_DT: f64 = 1e-3;
+/// The distance one step at full speed may cover where the safety margin is smaller, m.
+pub const MIN_STEP_REACH: f64 = 1.0;
+
 impl EnvConfig {
     /// r_pro of Eq. 17 and 20 at a UAV–target distance of `d` m: k / (d / unit + 0.5).
     pub fn proximity_reward(&self, d: f64) -> f64 {
@@ -154,7 +162,9 @@ impl EnvConfig {
     }
 
     /// Checks that the numbers describe a world this simulator can run; the error names the
-    /// field. The coverage grid keeps a row in one 128-bit word, so at most 128 cells a side.
+    /// field. The coverage grid keeps a row in one 128-bit word, so at most 128 cells a side;
+    /// rewards are bounded so that returns stay finite, and Δt so that one step at full speed
+    /// stays within the safety margin.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
         let positive = [
             ("arena", self.arena),
@@ -212,9 +222,27 @@ impl EnvConfig {
             ("braking_reward", self.braking_reward),
         ];
         for (field, value) in rewards {
-            if !value.is_finite() {
-                return Err((field, format!("must be finite, got {value}")));
+            if !(value.is_finite() && value.abs() <= MAX_REWARD) {
+                return Err((
+                    field,
+                    format!("must be a number from -{MAX_REWARD} to {MAX_REWARD}, got {value}"),
+                ));
             }
+        }
+        // One step at full speed must stay within the safety margin, or a collision is decided
+        // by the step's size rather than by the flight (SPEC: 40 m/s x 0.1 s = 4 m of 10 m).
+        let reach = self.safety_distance.max(MIN_STEP_REACH);
+        if !(MIN_DT..=reach / self.v_max).contains(&self.dt) {
+            return Err((
+                "dt",
+                format!(
+                    "must be from {MIN_DT} s to {} s (one step at v_max {} m/s within the {reach} m \
+                     safety margin), got {}",
+                    reach / self.v_max,
+                    self.v_max,
+                    self.dt
+                ),
+            ));
         }
         Ok(())
     }

@@ -39,6 +39,12 @@ pub struct EpisodeRecord {
 }
 
 impl EpisodeRecord {
+    /// Reached the target (within 20 m for 10 consecutive steps) and did not end in a
+    /// collision: a collision after reaching is no tracking under any reading of the paper.
+    pub fn reached_safely(&self) -> bool {
+        self.steps_to_track.is_some() && !self.collided
+    }
+
     fn new(episode: u64) -> Self {
         Self {
             episode,

@@ -215,6 +215,40 @@ impl<T: Copy> PerTask<T> {
 /// A training budget in env steps.
 pub type Budget = PerTask<u64>;
 
+/// A profile's training seeds: one list for every algorithm, or one per algorithm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Seeds {
+    All(Vec<u64>),
+    ByAlgorithm(BTreeMap<Algorithm, Vec<u64>>),
+}
+
+impl Seeds {
+    /// The seeds of `algorithm`'s runs (none where a per-algorithm list leaves it out).
+    pub fn of(&self, algorithm: Algorithm) -> &[u64] {
+        match self {
+            Seeds::All(seeds) => seeds,
+            Seeds::ByAlgorithm(by) => by.get(&algorithm).map_or(&[], Vec::as_slice),
+        }
+    }
+
+    /// The algorithms a per-algorithm list names (none for one list of every algorithm).
+    fn algorithms(&self) -> Vec<Algorithm> {
+        match self {
+            Seeds::All(_) => Vec::new(),
+            Seeds::ByAlgorithm(by) => by.keys().copied().collect(),
+        }
+    }
+
+    /// Every seed named, with repeats.
+    fn all(&self) -> Vec<u64> {
+        match self {
+            Seeds::All(seeds) => seeds.clone(),
+            Seeds::ByAlgorithm(by) => by.values().flatten().copied().collect(),
+        }
+    }
+}
+
 /// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
 /// absent fields keep SPEC's values. They are part of every run's spec (and so its name), and
 /// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world.
@@ -276,7 +310,9 @@ pub struct Profile {
     /// Departures from SPEC's world.
     #[serde(default)]
     pub world: World,
-    pub seeds: Option<Vec<u64>>,
+    /// Training seeds: one list for every algorithm, or one per algorithm (`{ddpg3c: [0, 1],
+    /// td3: [0]}`), which must then name every algorithm the manifest needs and no other.
+    pub seeds: Option<Seeds>,
     /// Why the profile departs from the paper, where it does.
     pub why: Option<String>,
 }
@@ -307,10 +343,11 @@ pub struct Fault {
 /// The profiles every manifest defines.
 pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 
-/// The profiles a manifest may define: `literal` reads SPEC's world as the paper prints it (d in
-/// r_pro in metres) for the tables where the reading matters, so that the report can show them
-/// beside the reference's.
-pub const OPTIONAL_PROFILES: [&str; 1] = ["literal"];
+/// The profiles a manifest may define, each a reading of the paper the reference's report shows
+/// beside its own tables, in this order: `literal` reads SPEC's world as the paper prints it (d
+/// in r_pro in metres) for the tables where the reading matters; `wide128` and `wide400` are the
+/// reference with wider networks (128-128, and Table 2's 400-300) for the tracking items.
+pub const OPTIONAL_PROFILES: [&str; 3] = ["literal", "wide128", "wide400"];
 
 /// Whether some manifest may define `profile`.
 pub fn is_known_profile(profile: &str) -> bool {
@@ -331,7 +368,7 @@ pub const METRICS: [&str; 9] = [
     "collision_rate",
     "coverage",
     "tracking_success",
-    "reached",
+    "reached_safely",
     "convergence_reward",
     "convergence_step",
     "steps_to_find",
@@ -381,10 +418,12 @@ impl Manifest {
     }
 
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ManifestError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
+            |source| ManifestError::Read {
+                file: path.to_path_buf(),
+                source,
+            },
+        )?;
         Self::parse(&text, path)
     }
 

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use sha2::{Digest, Sha256};
 
-use super::manifest::{Manifest, Training};
+use super::manifest::{Manifest, Seeds, Training};
 use crate::env::EnvConfig;
 use crate::learn::train::{defaults, TrainSpec};
 
@@ -76,14 +76,17 @@ impl Manifest {
             .seed
             .or(self.evaluation.seed)
             .unwrap_or(0);
-        let seeds = overlay.seeds.clone().unwrap_or_else(|| self.seeds.clone());
+        let seeds = overlay
+            .seeds
+            .clone()
+            .unwrap_or_else(|| Seeds::All(self.seeds.clone()));
         let mut runs = Vec::new();
         let pairs = self
             .needs
             .iter()
             .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
         for (task, algorithm) in pairs {
-            for &seed in &seeds {
+            for &seed in seeds.of(algorithm) {
                 let steps = training
                     .steps
                     .as_ref()

@@ -88,10 +88,12 @@ pub enum ScenarioError {
 impl Scenario {
     /// Reads, parses and validates the scenario file at `path`.
     pub fn load(path: &Path, cfg: &EnvConfig) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
+            |source| ScenarioError::Read {
+                file: path.to_path_buf(),
+                source,
+            },
+        )?;
         Self::parse(&text, path, cfg)
     }
 

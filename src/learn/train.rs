@@ -96,6 +96,8 @@ fn is_one(x: &f32) -> bool {
     *x == 1.0
 }
 
+/// The largest factor rewards may be stored in the replay with.
+pub const MAX_REWARD_SCALE: f32 = 100.0;
 /// The largest mini-batch a run may ask for.
 pub const MAX_BATCH: usize = 65_536;
 /// The most memory the replay buffer may take, bytes (the machines have 24 GiB).
@@ -112,6 +114,12 @@ impl TrainSpec {
         let err = |f: &str, m: String| Err((f.to_string(), m));
         self.agent.validate().map_err(|(f, m)| (f.to_string(), m))?;
         self.env.validate().map_err(|(f, m)| (f.to_string(), m))?;
+        if self.task == crate::env::Task::WholePeriod {
+            return err(
+                "task",
+                "whole_period is evaluation only: train search, tracking or single_stage".into(),
+            );
+        }
         if self.steps == 0 {
             return err("steps", "must be positive".into());
         }
@@ -162,10 +170,10 @@ impl TrainSpec {
             );
         }
         let scale = self.reward_scale;
-        if !(scale.is_finite() && scale > 0.0) {
+        if !(scale.is_finite() && scale > 0.0 && scale <= MAX_REWARD_SCALE) {
             return err(
                 "reward_scale",
-                format!("must be a finite number > 0, got {scale}"),
+                format!("must be a number > 0 and at most {MAX_REWARD_SCALE}, got {scale}"),
             );
         }
         if self.max_steps == 0 {

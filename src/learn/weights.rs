@@ -187,8 +187,8 @@ impl<'a> Loaded<'a> {
         Ok(self.raw(name, Dtype::U8)?.to_vec())
     }
 
-    /// Loads every parameter of `net` from `prefix/…`; a missing tensor, or one of another
-    /// type or shape, is an error naming it.
+    /// Loads every parameter of `net` from `prefix/…`; a missing tensor, one of another type or
+    /// shape, or one holding a value that is not finite, is an error naming it.
     pub fn load_network(&self, prefix: &str, net: &mut Mlp) -> Result<(), WeightsError> {
         let names: Vec<String> = net.params().into_iter().map(|(n, _)| n).collect();
         for (name, p) in names.iter().zip(net.params_mut()) {
@@ -206,6 +206,15 @@ impl<'a> Loaded<'a> {
                     format!(
                         "tensor `{key}` has shape {shape:?}, the network needs {:?}",
                         p.dims
+                    ),
+                ));
+            }
+            if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+                return Err(WeightsError::invalid(
+                    self.file,
+                    format!(
+                        "tensor `{key}` holds {} at index {i}: a network's weights are finite",
+                        values[i]
                     ),
                 ));
             }
@@ -247,9 +256,11 @@ pub fn save_actor(path: &Path, net: &Mlp, info: &ActorInfo) -> Result<(), Weight
 
 /// Reads an actor written by `save_actor`.
 pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
-    let bytes = std::fs::read(path).map_err(|source| WeightsError::Io {
-        file: path.to_path_buf(),
-        source,
+    let bytes = crate::io::read_regular(path, crate::io::MAX_INPUT_BYTES).map_err(|source| {
+        WeightsError::Io {
+            file: path.to_path_buf(),
+            source,
+        }
     })?;
     let loaded = Loaded::parse(path, &bytes)?;
     let info: ActorInfo = serde_yaml::from_str(loaded.metadata()?)
@@ -334,5 +345,36 @@ mod tests {
             .unwrap()
             .to_string()
             .contains("not a safetensors file"));
+    }
+
+    /// Issue 24, item 7: a weight that is not finite is refused on load, by tensor.
+    #[test]
+    fn a_non_finite_weight_is_refused_by_name() {
+        let dir = crate::io::TempDir::new();
+        let arch = Arch {
+            inputs: vec![10],
+            hidden: vec![4],
+            output: 2,
+        };
+        let info = ActorInfo {
+            target_offset_range: None,
+            obstacle_offset_range: None,
+            dt: None,
+            task: Task::Tracking,
+            obs_dim: 10,
+            hidden: vec![4],
+        };
+        for (tensor, value) in [(0, f32::NAN), (3, f32::INFINITY)] {
+            let mut net = Mlp::new(arch.clone(), Output::Tanh, &mut Streams::new(0, "w").get(0));
+            let name = net.params()[tensor].0.clone();
+            net.params_mut()[tensor].values[1] = value;
+            let path = dir.path().join("actor.safetensors");
+            save_actor(&path, &net, &info).unwrap();
+            let err = load_actor(&path).err().unwrap().to_string();
+            assert!(
+                err.contains(&format!("tensor `{name}` holds {value} at index 1")),
+                "{err}"
+            );
+        }
     }
 }

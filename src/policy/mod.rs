@@ -92,10 +92,13 @@ pub enum ThrustsError {
 
 impl Thrusts {
     pub fn load(path: &Path) -> Result<Self, ThrustsError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ThrustsError::Read {
-            file: path.to_path_buf(),
-            source,
-        })?;
+        let text =
+            crate::io::read_regular_text(path, crate::io::MAX_INPUT_BYTES).map_err(|source| {
+                ThrustsError::Read {
+                    file: path.to_path_buf(),
+                    source,
+                }
+            })?;
         Self::parse(&text, path)
     }
 

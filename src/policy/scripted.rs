@@ -378,7 +378,7 @@ mod tests {
             batch: 64,
         };
         let policy = PolicySpec::parse(policy).unwrap();
-        Metrics::of(&evaluate(&spec, &|| policy.build(&cfg, 0)).unwrap())
+        Metrics::of(&evaluate(&spec, &|| policy.build(&cfg, 0)).unwrap(), 0)
     }
 
     /// The world is trackable and coverable: a plain controller reaches the bars of issue 7
@@ -393,7 +393,7 @@ mod tests {
         assert!(lawnmower.coverage > 0.85, "{lawnmower:?}");
         let two_stage = metrics(Task::WholePeriod, "two_stage_scripted", 400);
         assert!(
-            two_stage.found.rate > 0.8 && two_stage.reached.rate > 0.8,
+            two_stage.found.rate > 0.8 && two_stage.reached_safely.rate > 0.8,
             "{two_stage:?}"
         );
     }

@@ -25,6 +25,10 @@ pub struct Value {
     pub counts: Option<(u64, u64)>,
     /// The value per training seed (`None` for a scripted row, which has no seed).
     pub per_seed: Vec<(Option<u64>, f64)>,
+    /// A convergence step some seeds never reached: how many of the seeds did not converge
+    /// within the budget (SPEC §5, `stats::Convergence::converged`), and the budget. The value
+    /// is then no number to check or order: the estimate is over the seeds that converged.
+    pub not_converged: Option<(usize, u64)>,
 }
 
 /// A row's figure for one metric on one source (a run, a method's seed, a scripted row).
@@ -34,6 +38,8 @@ enum Sample {
     /// A mean number of steps over the episodes where the event happened (`None`: in none),
     /// and how often it happened.
     Steps(Option<f64>, Rate),
+    /// A convergence step the run did not reach within its budget (env steps).
+    NotConverged(u64),
 }
 
 /// What one source gives for `metric`. `run` is there for the learned rows, whose curves give
@@ -42,12 +48,19 @@ fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
     Some(match metric {
         "collision_rate" => Sample::Rate(m.collisions),
         "tracking_success" => Sample::Rate(m.tracking_success),
-        "reached" => Sample::Rate(m.reached),
+        "reached_safely" => Sample::Rate(m.reached_safely),
         "coverage" => Sample::Scalar(m.coverage),
         "steps_to_find" => Sample::Steps(m.mean_steps_to_find, m.found),
-        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.reached),
+        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.reached_safely),
         "convergence_reward" => Sample::Scalar(run?.convergence()?.reward),
-        "convergence_step" => Sample::Scalar(run?.convergence()?.step as f64),
+        "convergence_step" => {
+            let (run, c) = (run?, run?.convergence()?);
+            if c.converged {
+                Sample::Scalar(c.step as f64)
+            } else {
+                Sample::NotConverged(run.spec.train.steps)
+            }
+        }
         "final_q" => {
             let run = run?;
             Sample::Scalar(run.q.tail_mean(run.spec.train.steps)?)
@@ -62,12 +75,45 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
     if samples.is_empty() {
         return None;
     }
+    let budgets: Vec<u64> = samples
+        .iter()
+        .filter_map(|(_, s)| match s {
+            Sample::NotConverged(budget) => Some(*budget),
+            _ => None,
+        })
+        .collect();
+    if let Some(&budget) = budgets.iter().max() {
+        let per_seed: Vec<(Option<u64>, f64)> = samples
+            .iter()
+            .filter_map(|(seed, s)| match s {
+                Sample::Scalar(x) => Some((*seed, *x)),
+                _ => None,
+            })
+            .collect();
+        let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
+        let estimate = if xs.is_empty() {
+            Estimate {
+                mean: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            }
+        } else {
+            bootstrap_mean(&xs, stream)
+        };
+        return Some(Value {
+            estimate,
+            interval: Interval::Bootstrap(xs.len()),
+            counts: None,
+            per_seed,
+            not_converged: Some((budgets.len(), budget)),
+        });
+    }
     let per_seed: Vec<(Option<u64>, f64)> = samples
         .iter()
         .filter_map(|(seed, s)| match s {
             Sample::Rate(r) => Some((*seed, r.rate)),
             Sample::Scalar(x) | Sample::Steps(Some(x), _) => Some((*seed, *x)),
-            Sample::Steps(None, _) => None,
+            Sample::Steps(None, _) | Sample::NotConverged(_) => None,
         })
         .collect();
     let happened: Vec<&Rate> = samples
@@ -99,6 +145,7 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
             interval: Interval::Bootstrap(xs.len()),
             counts,
             per_seed,
+            not_converged: None,
         });
     }
     let rates: Vec<&Rate> = samples
@@ -121,6 +168,7 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
             interval: Interval::Wilson,
             counts: Some((count, of)),
             per_seed,
+            not_converged: None,
         });
     }
     let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
@@ -129,6 +177,7 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
         interval: Interval::Bootstrap(xs.len()),
         counts: None,
         per_seed,
+        not_converged: None,
     })
 }
 
@@ -162,12 +211,16 @@ pub enum Verdict {
     Missing,
     /// No band for this cell.
     Unchecked,
+    /// A convergence step some seed did not reach within its budget: no number to hold
+    /// against a band (`repro check` lists it apart, never as within or outside).
+    NotConverged,
 }
 
 impl Verdict {
     pub fn of(band: Option<[f64; 2]>, ours: Option<&Value>) -> Self {
         match (band, ours) {
             (None, _) => Verdict::Unchecked,
+            (Some(_), Some(v)) if v.not_converged.is_some() => Verdict::NotConverged,
             (Some(_), None) => Verdict::Missing,
             (Some([lo, hi]), Some(v)) if (lo..=hi).contains(&v.estimate.mean) => Verdict::Within,
             (Some(_), Some(_)) => Verdict::Outside,
@@ -180,6 +233,7 @@ impl Verdict {
             Verdict::Outside => "outside",
             Verdict::Missing => "missing",
             Verdict::Unchecked => "unchecked",
+            Verdict::NotConverged => "not converged",
         }
     }
 }
@@ -228,6 +282,8 @@ pub enum ClaimVerdict {
     NotMeasured,
     /// A row's metric is undefined: what it averages never happened (a mean over no episodes).
     Undefined,
+    /// A row's convergence step was not reached within the budget by some seed.
+    NotConverged,
 }
 
 impl ClaimResult {
@@ -236,6 +292,9 @@ impl ClaimResult {
         let Some(values) = values else {
             return ClaimVerdict::NotMeasured;
         };
+        if values.iter().any(|v| v.not_converged.is_some()) {
+            return ClaimVerdict::NotConverged;
+        }
         if values.iter().any(|v| v.estimate.mean.is_nan()) {
             return ClaimVerdict::Undefined;
         }
@@ -376,6 +435,7 @@ mod tests {
             interval: Interval::Bootstrap(3),
             counts: None,
             per_seed: vec![],
+            not_converged: None,
         }
     }
 

@@ -9,6 +9,7 @@
 mod cells;
 pub mod data;
 pub mod figures;
+pub mod readings;
 pub mod render;
 pub mod study;
 
@@ -79,9 +80,8 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
     match problems.first() {
         None => Ok(()),
         Some(first) => refuse(format!(
-            "the store does not match its lock ({} problems, `repro verify` lists them), \
-             first {first}",
-            problems.len()
+            "the store does not match its lock ({}, `repro verify` lists them), first {first}",
+            crate::io::count_of(problems.len(), "problem")
         )),
     }
 }
@@ -171,6 +171,11 @@ impl Report {
                             v.estimate.mean, self.profile
                         )),
                         (Verdict::Missing, _) => missing_here += 1,
+                        (Verdict::NotConverged, _) => gate.not_converged.push(format!(
+                            "{what}: not converged within the budget, so not held against \
+                             the {} band [{lo}, {hi}]",
+                            self.profile
+                        )),
                         _ => gate.within += 1,
                     }
                 }
@@ -205,6 +210,9 @@ pub struct Gate {
     pub missing: Vec<String>,
     /// How many checked cells have no result.
     pub missing_cells: usize,
+    /// One line per checked convergence step that some seed did not reach within its budget:
+    /// neither within nor outside (it has no number), listed and never passed as within.
+    pub not_converged: Vec<String>,
 }
 
 impl Gate {

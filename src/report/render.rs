@@ -11,7 +11,7 @@ use super::{ClaimVerdict, Figure, Interval, Report, Table, Value, Verdict};
 /// How a metric's number is written.
 pub fn fmt_metric(metric: &str, x: f64) -> String {
     match metric {
-        "collision_rate" | "tracking_success" | "reached" | "coverage" => {
+        "collision_rate" | "tracking_success" | "reached_safely" | "coverage" => {
             format!("{:.2} %", 100.0 * x)
         }
         "convergence_step" => fmt_steps(x),
@@ -36,12 +36,12 @@ pub fn heading(metric: &str) -> &'static str {
     match metric {
         "collision_rate" => "collision rate",
         "tracking_success" => "tracking success rate",
-        "reached" => "reached (Table 7's criterion)",
+        "reached_safely" => "reached, no collision (Table 7's criterion)",
         "coverage" => "coverage rate",
         "convergence_reward" => "convergence reward",
         "convergence_step" => "convergence step",
         "steps_to_find" => "steps to find",
-        "steps_to_track" => "steps to track",
+        "steps_to_track" => "steps to track (no collision)",
         "final_q" => "target Q, last 10 % of training",
         _ => "?",
     }
@@ -50,6 +50,25 @@ pub fn heading(metric: &str) -> &'static str {
 fn fmt_value(metric: &str, v: &Value) -> String {
     let e = &v.estimate;
     let steps = metric.starts_with("steps_to");
+    if let Some((seeds, budget)) = v.not_converged {
+        let of = seeds + v.per_seed.len();
+        let mut s = format!(
+            "**not converged** within {} steps ({seeds} of {of} seeds)",
+            fmt_steps(budget as f64)
+        );
+        if !v.per_seed.is_empty() {
+            let _ = write!(
+                s,
+                "; the others at {}",
+                v.per_seed
+                    .iter()
+                    .map(|(_, x)| fmt_steps(*x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        return s;
+    }
     if e.mean.is_nan() {
         let (count, of) = v.counts.unwrap_or_default();
         return format!("**never** (in {count} / {of} episodes)");
@@ -125,13 +144,14 @@ fn claim_word(v: ClaimVerdict) -> &'static str {
         ClaimVerdict::OrderOnly => "**order only** (means in order, intervals overlap)",
         ClaimVerdict::NotReproduced => "**not reproduced**",
         ClaimVerdict::NotMeasured => "not measured (runs missing)",
+        ClaimVerdict::NotConverged => "not measured (a row did not converge within its budget)",
         ClaimVerdict::Undefined => {
             "not measured (undefined: a row's metric never happened in any episode)"
         }
     }
 }
 
-fn row_label(name: &str, scripted: bool) -> String {
+pub(super) fn row_label(name: &str, scripted: bool) -> String {
     let label = match name {
         "ddpg" => "DDPG",
         "td3" => "TD3",
@@ -297,6 +317,13 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let count = |f: &dyn Fn(&&super::Cell) -> bool| cells.iter().filter(|c| f(c)).count();
     let checked = count(&|c| c.band.is_some());
     let within = count(&|c| c.verdict() == Verdict::Within);
+    let unconverged = match count(&|c| c.verdict() == Verdict::NotConverged) {
+        0 => String::new(),
+        n => format!(
+            " ({n} not converged within the budget, so not held against a band: \
+             docs/CHOICES.md)"
+        ),
+    };
     let compared = count(&|c| c.paper_band.is_some() && c.ours.is_some());
     let agree = count(&|c| c.agreement() == Verdict::Within);
     let claims_ok = report
@@ -315,7 +342,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         .filter(|c| {
             !matches!(
                 c.verdict(),
-                ClaimVerdict::NotMeasured | ClaimVerdict::Undefined
+                ClaimVerdict::NotMeasured | ClaimVerdict::Undefined | ClaimVerdict::NotConverged
             )
         })
         .count();
@@ -326,7 +353,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
          from `{source}/` (it never trains); `repro check --profile {p}` gates on the bands \
          below.\n\n\
-         - Cells checked against the `{p}` band: **{within} of {checked} within**.\n\
+         - Cells checked against the `{p}` band: **{within} of {checked} within**{unconverged}.\n\
          - Cells within the paper's band (does the reproduction agree with the paper?): \
          **{agree} of {compared}**.\n\
          - The paper's qualitative claims holding on our runs (at least in order): \
@@ -405,6 +432,9 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             heading(&c.metric),
             claim_word(c.verdict())
         );
+    }
+    if !report.beside.is_empty() {
+        super::readings::markdown(report, &mut out);
     }
     if !figures.is_empty() {
         let _ = writeln!(out, "\n## Figures\n");
@@ -585,6 +615,13 @@ pub fn write(
         })?;
         put(&format!("tables/{stem}.csv"), &cells, &mut written)?;
         put(&format!("tables/{stem}.seeds.csv"), &seeds, &mut written)?;
+    }
+    if !report.beside.is_empty() {
+        let claims = super::readings::csv(report).map_err(|e| super::data::DataError {
+            file: profile_dir.join(crate::store::layout::TABLES_DIR),
+            message: e.to_string(),
+        })?;
+        put("tables/claims-by-reading.csv", &claims, &mut written)?;
     }
     put(
         crate::store::layout::REPORT_FILE,

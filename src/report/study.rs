@@ -11,6 +11,13 @@ use polars::prelude::*;
 use super::data::DataError;
 use super::figures::{atomic_draw, tick, FONT};
 
+/// The most variants one figure draws (its legend grows a row each).
+const MAX_VARIANTS: usize = 100;
+/// The largest env-step count a row may have.
+const MAX_STEPS: f64 = 1e10;
+/// The largest value a metric may have to be drawn (returns are at most ~1e6 here).
+const MAX_VALUE: f64 = 1e9;
+
 /// One variant's points: env steps and the value of each panel's metric there.
 type Series = BTreeMap<String, Vec<(f64, [f64; 3])>>;
 
@@ -28,7 +35,10 @@ fn panels(task: &str) -> [(&'static str, &'static str); 3] {
                 "tracking_success",
                 "tracking success (last 50 steps within 20 m)",
             ),
-            ("reached", "reached (within 20 m for 10 steps)"),
+            (
+                "reached_any",
+                "reached (within 20 m for 10 steps; a later collision included)",
+            ),
             ("collision_rate", "collision rate"),
         ]
     }
@@ -66,11 +76,41 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     for i in 0..variants.len() {
         let chosen = only.is_empty() || only.iter().any(|p| variants[i].starts_with(p.as_str()));
         if tasks[i] == task && chosen {
+            if !(0.0..=MAX_STEPS).contains(&steps[i]) {
+                return Err(DataError {
+                    file: csv.to_path_buf(),
+                    message: format!(
+                        "row {}: steps {} is not a count of env steps from 0 to {MAX_STEPS}",
+                        i + 2,
+                        steps[i]
+                    ),
+                });
+            }
+            for (value, (column, _)) in [a[i], b[i], c[i]].iter().zip(panels(task)) {
+                if value.is_infinite() || value.abs() > MAX_VALUE {
+                    return Err(DataError {
+                        file: csv.to_path_buf(),
+                        message: format!(
+                            "row {}: {column} {value} is not a value to draw (at most {MAX_VALUE} in size)",
+                            i + 2
+                        ),
+                    });
+                }
+            }
             series
                 .entry(variants[i].clone())
                 .or_default()
                 .push((steps[i], [a[i], b[i], c[i]]));
         }
+    }
+    if series.len() > MAX_VARIANTS {
+        return Err(DataError {
+            file: csv.to_path_buf(),
+            message: format!(
+                "{} variants of task {task}: at most {MAX_VARIANTS} in one figure (choose with --only)",
+                series.len()
+            ),
+        });
     }
     for points in series.values_mut() {
         points.sort_by(|p, q| p.0.total_cmp(&q.0));
@@ -213,11 +253,11 @@ mod tests {
         let csv = dir.path().join("study.csv");
         std::fs::write(
             &csv,
-            "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached,found,coverage,mean_return,wall_s\n\
-             a,tracking,td3,64-64,0,,100,0.2,0.0,0.1,0.9,0.4,-10.5,60\n\
-             a,tracking,td3,64-64,0,,200,0.1,0.3,0.6,0.9,0.4,50.0,60\n\
-             b,tracking,td3,64-64,0,--proximity-unit_200,100,0.3,0.1,0.2,0.9,0.4,20.0,60\n\
-             c,search,ddpg3c,64-64,0,,100,0.1,,,,0.7,300.0,60\n",
+            "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return,wall_s\n\
+             a,tracking,td3,64-64,0,,100,0.2,0.0,0.1,,0.9,0.4,-10.5,60\n\
+             a,tracking,td3,64-64,0,,200,0.1,0.3,0.6,0.5,0.9,0.4,50.0,60\n\
+             b,tracking,td3,64-64,0,--proximity-unit_200,100,0.3,0.1,0.2,0.2,0.9,0.4,20.0,60\n\
+             c,search,ddpg3c,64-64,0,,100,0.1,,,,,0.7,300.0,60\n",
         )
         .unwrap();
         let out = dir.path().join("tracking.png");

@@ -1,7 +1,10 @@
 //! What a manifest derives from its runs: Table 7's whole-period metrics, Figures 9–10's
 //! traces and the scripted yardsticks, all in the profile's world.
 
+use std::collections::BTreeMap;
 use std::path::Path;
+
+use serde::{Deserialize, Serialize};
 
 use super::{file_error, StoreError};
 use crate::env::{Env, EnvConfig, Task};
@@ -12,41 +15,72 @@ use crate::experiment::runs::RunSpec;
 use crate::experiment::scenario::Scenario;
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::progress::{Event, Sink};
-use crate::store::layout::{method_metrics_path, scripted_metrics_path, trace_path, ACTOR_FILE};
-use crate::store::runner::RunError;
+use crate::store::layout::{
+    method_inputs_path, method_metrics_path, scripted_metrics_path, trace_path, ACTOR_FILE,
+};
+use crate::store::lock::{hash_file, Artifact};
+use crate::store::runner::{RunError, EVAL_BATCH, EVAL_THREADS};
 
 /// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
 /// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
 /// `profile_dir`; Figures 9–10: a trace of each of the manifest's scenarios per method and seed,
 /// `derived/<paper item>/<scenario>-<method>-s<seed>.csv`. Returns the paths relative to
 /// `profile_dir`. Everything runs in the profile's world `cfg`.
+///
+/// What is already there is reused when its inputs are the ones that made it and its bytes are
+/// the ones `locked` (the profile's lock) recorded: a scripted row by its name (which holds the
+/// world) and its metrics' protocol, a whole-period method by its inputs file (the sha256 of
+/// every actor it ran, the episodes, the seed, the world and the scenarios).
 pub(super) fn derive(
     manifest_path: &Path,
     manifest: &Manifest,
     runs: &[RunSpec],
     cfg: &EnvConfig,
     profile_dir: &Path,
+    locked: &BTreeMap<String, Artifact>,
     progress: &Sink,
 ) -> Result<Vec<String>, StoreError> {
-    let mut written = derive_scripted(manifest, runs, cfg, profile_dir, progress)?;
+    let is_locked = |rel: &str| -> Result<bool, StoreError> {
+        let file = profile_dir.join(rel);
+        Ok(match locked.get(rel) {
+            Some(want) if file.is_file() => hash_file(&file)? == *want,
+            _ => false,
+        })
+    };
+    let mut written = derive_scripted(manifest, runs, cfg, profile_dir, &is_locked, progress)?;
     written.extend(derive_whole_period(
         manifest_path,
         manifest,
         runs,
         cfg,
         profile_dir,
+        &is_locked,
+        progress,
     )?);
     Ok(written)
 }
 
+/// Whether `rel` under the profile's folder holds the bytes the lock recorded.
+type IsLocked<'a> = dyn Fn(&str) -> Result<bool, StoreError> + 'a;
+
+/// The metrics in `file`, if they parse and were evaluated on `episodes` episodes of `seed`.
+fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
+    let text = std::fs::read_to_string(file).ok()?;
+    serde_yaml::from_str::<Metrics>(&text)
+        .ok()
+        .filter(|m| m.episodes == episodes && m.seed == seed)
+}
+
 /// The scripted rows: each controller on episodes `0..episodes` of the evaluation seed in the
-/// profile's world (as the row's task reads it). Made once per world; a file already there is
-/// kept (it depends on no training run, and its name holds the world).
+/// profile's world (as the row's task reads it). Made once per world and protocol: a locked
+/// file of the same episodes and seed is kept (it depends on no training run, and its name
+/// holds the world).
 fn derive_scripted(
     manifest: &Manifest,
     runs: &[RunSpec],
     cfg: &EnvConfig,
     profile_dir: &Path,
+    is_locked: &IsLocked,
     progress: &Sink,
 ) -> Result<Vec<String>, StoreError> {
     let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
@@ -54,7 +88,13 @@ fn derive_scripted(
     for row in &manifest.scripted {
         let rel = scripted_metrics_path(manifest, row, cfg);
         let file = profile_dir.join(&rel);
-        if !file.exists() {
+        let kept = is_locked(&rel)? && metrics_of(&file, row.episodes, eval_seed).is_some();
+        if !kept {
+            progress(&Event::Note(format!(
+                "deriving {rel}: {} on {} episodes",
+                row.policy.name(),
+                row.episodes
+            )));
             let cfg = cfg.for_task(row.task);
             let spec = EvalSpec {
                 task: row.task,
@@ -62,13 +102,13 @@ fn derive_scripted(
                 max_steps: row.task.default_max_steps(),
                 seed: eval_seed,
                 episodes: row.episodes,
-                threads: 2,
-                batch: 256,
+                threads: EVAL_THREADS,
+                batch: EVAL_BATCH,
             };
             let policy = row.policy.spec();
             let records =
                 evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
-            crate::io::write_yaml(&file, &Metrics::of(&records))
+            crate::io::write_yaml(&file, &Metrics::of(&records, eval_seed))
                 .map_err(|e| file_error(&file, e))?;
             progress(&Event::Note(format!("made {rel}")));
         }
@@ -77,33 +117,67 @@ fn derive_scripted(
     Ok(written)
 }
 
+/// What made a whole-period method's artifacts of one seed: reused only while it is the same.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WholePeriodInputs {
+    /// sha256 of each actor the controller runs, by task.
+    actors: BTreeMap<String, String>,
+    episodes: u64,
+    eval_seed: u64,
+    world: EnvConfig,
+    /// sha256 of each fixed-start scenario file traced, by the path the manifest gives.
+    scenarios: BTreeMap<String, String>,
+}
+
 fn derive_whole_period(
     manifest_path: &Path,
     manifest: &Manifest,
     runs: &[RunSpec],
     cfg: &EnvConfig,
     profile_dir: &Path,
+    is_locked: &IsLocked,
+    progress: &Sink,
 ) -> Result<Vec<String>, StoreError> {
     let Some(wp) = &manifest.whole_period else {
         return Ok(Vec::new());
     };
-    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, StoreError> {
+    let actor_file = |task: Task, seed: u64| {
         let run = runs
             .iter()
             .find(|r| {
                 r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
             })
             .expect("validation guarantees the runs");
-        let file = profile_dir
+        profile_dir
             .join(crate::store::layout::RUNS_DIR)
             .join(&run.name)
-            .join(ACTOR_FILE);
+            .join(ACTOR_FILE)
+    };
+    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, StoreError> {
+        let file = actor_file(task, seed);
         let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
         policy
             .check_world(cfg)
             .map_err(|message| file_error(&file, message))?;
         Ok(policy)
     };
+    let scenario_path = |scenario: &Path| {
+        manifest_path
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(scenario)
+    };
+    let mut scenarios = BTreeMap::new();
+    for scenario in &manifest.scenarios {
+        let path = scenario_path(scenario);
+        scenarios.insert(
+            scenario.display().to_string(),
+            hash_file(&path)
+                .map_err(|e| file_error(&path, e.message))?
+                .sha256,
+        );
+    }
     let mut written = Vec::new();
     for seed in crate::experiment::runs::seeds(runs) {
         let (episodes, eval_seed) = runs
@@ -112,6 +186,51 @@ fn derive_whole_period(
             .map(|r| (r.eval_episodes, r.eval_seed))
             .expect("a run per seed");
         for &method in &wp.methods {
+            let mut actors = BTreeMap::new();
+            for &task in method.tasks() {
+                let file = actor_file(task, seed);
+                actors.insert(task.name().to_string(), hash_file(&file)?.sha256);
+            }
+            let inputs = WholePeriodInputs {
+                actors,
+                episodes,
+                eval_seed,
+                world: *cfg,
+                scenarios: scenarios.clone(),
+            };
+            let metrics_rel = method_metrics_path(manifest, method, seed);
+            let inputs_rel = method_inputs_path(manifest, method, seed);
+            let traces: Vec<String> = manifest
+                .scenarios
+                .iter()
+                .map(|scenario| trace_path(manifest, scenario, method, seed))
+                .collect();
+            let outputs: Vec<String> = [metrics_rel.clone(), inputs_rel.clone()]
+                .into_iter()
+                .chain(traces.iter().cloned())
+                .collect();
+            let same_inputs = std::fs::read_to_string(profile_dir.join(&inputs_rel))
+                .ok()
+                .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
+                .is_some_and(|made| made == inputs);
+            let mut kept = same_inputs
+                && metrics_of(&profile_dir.join(&metrics_rel), episodes, eval_seed).is_some();
+            for rel in &outputs {
+                kept = kept && is_locked(rel)?;
+            }
+            if kept {
+                written.extend(outputs);
+                continue;
+            }
+            progress(&Event::Note(format!(
+                "deriving {metrics_rel}: {} on {episodes} whole-period episodes{}",
+                method.name(),
+                if traces.is_empty() {
+                    String::new()
+                } else {
+                    format!(" and {}", crate::io::count_of(traces.len(), "trace"))
+                }
+            )));
             let policy: Box<dyn Fn() -> Box<dyn Policy> + Sync> = match method {
                 Method::TwoStage => {
                     let (search, tracking) =
@@ -134,30 +253,30 @@ fn derive_whole_period(
                 max_steps: Task::WholePeriod.default_max_steps(),
                 seed: eval_seed,
                 episodes,
-                threads: 2,
-                batch: 256,
+                threads: EVAL_THREADS,
+                batch: EVAL_BATCH,
             };
-            let metrics = Metrics::of(&evaluate(&spec, policy.as_ref()).map_err(RunError::from)?);
-            let rel = method_metrics_path(manifest, method, seed);
-            let file = profile_dir.join(&rel);
+            let metrics = Metrics::of(
+                &evaluate(&spec, policy.as_ref()).map_err(RunError::from)?,
+                eval_seed,
+            );
+            let file = profile_dir.join(&metrics_rel);
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
-            written.push(rel);
             // Figures 9–10: one trace per fixed start (the format of `repro rollout`).
-            for scenario in &manifest.scenarios {
-                let path = manifest_path
-                    .parent()
-                    .unwrap_or(Path::new(""))
-                    .join(scenario);
+            for (scenario, rel) in manifest.scenarios.iter().zip(&traces) {
+                let path = scenario_path(scenario);
                 let s = Scenario::load(&path, cfg).map_err(|e| file_error(&path, e))?;
                 let mut env = Env::new(s.task, *cfg, s.max_steps);
                 env.reset_to(&s.start);
                 let rows = rollout(&mut env, 0, policy().as_mut());
-                let rel = trace_path(manifest, scenario, method, seed);
-                let file = profile_dir.join(&rel);
+                let file = profile_dir.join(rel);
                 crate::io::write_atomic(&file, trace_csv(&rows).as_bytes())
                     .map_err(|e| file_error(&file, e))?;
-                written.push(rel);
             }
+            // Written last: inputs without their outputs are never there.
+            let file = profile_dir.join(&inputs_rel);
+            crate::io::write_yaml(&file, &inputs).map_err(|e| file_error(&file, e))?;
+            written.extend(outputs);
         }
     }
     Ok(written)

@@ -150,6 +150,16 @@ pub fn method_metrics_path(manifest: &Manifest, method: Method, seed: u64) -> St
     )
 }
 
+/// What made a whole-period method's metrics and traces of one seed (the actors' hashes, the
+/// protocol, the world, the scenarios), relative to the profile's folder.
+pub fn method_inputs_path(manifest: &Manifest, method: Method, seed: u64) -> String {
+    format!(
+        "{}/{}-s{seed}.inputs.yaml",
+        derived_dir(manifest),
+        method.name()
+    )
+}
+
 /// The trace of a whole-period method from a fixed start, relative to the profile's folder.
 pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u64) -> String {
     let name = scenario.file_stem().unwrap_or_default().to_string_lossy();

@@ -101,7 +101,7 @@ pub fn load_lock(path: &Path) -> Result<Lock, LockError> {
 /// The lock at `path`, or an empty one where none was written yet. A lock of an older schema
 /// is read into this one (and written back in it); one of a newer schema is refused.
 pub fn read_lock(path: &Path) -> Result<Lock, LockError> {
-    let text = match std::fs::read_to_string(path) {
+    let text = match crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
         Err(e) => return Err(file_error(path, e)),
@@ -114,6 +114,9 @@ pub fn read_lock(path: &Path) -> Result<Lock, LockError> {
         schema: u32,
     }
     let schema = serde_yaml::from_str::<Schema>(&text).map_or(1, |s| s.schema);
+    if schema == 0 {
+        return Err(file_error(path, "lock schema 0: no repro writes it"));
+    }
     if schema > LOCK_SCHEMA {
         return Err(file_error(
             path,
@@ -174,7 +177,9 @@ pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, 
     Ok(ProfileLock { _file: file })
 }
 
-/// Every file under `dir`, relative to it, sorted; none if it does not exist.
+/// Every entry under `dir` that is not a folder (files, links, anything else), relative to it,
+/// sorted; none if it does not exist. The walk never follows a link: a link is listed, never
+/// entered, so that a loop of links or a link out of the store is never walked.
 fn files_under(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
@@ -184,7 +189,8 @@ fn files_under(dir: &Path) -> Vec<String> {
         };
         for e in listing.filter_map(|e| e.ok()) {
             let path = e.path();
-            if path.is_dir() {
+            // `DirEntry::file_type` is the entry's own type: a link is not followed.
+            if e.file_type().is_ok_and(|t| t.is_dir()) {
                 stack.push(path);
             } else if let Ok(rel) = path.strip_prefix(dir) {
                 out.push(rel.to_string_lossy().into_owned());
@@ -193,6 +199,70 @@ fn files_under(dir: &Path) -> Vec<String> {
     }
     out.sort();
     out
+}
+
+/// Every link at or under `dir` (never followed), sorted: the store holds plain files and
+/// folders only, and a link may lead out of it.
+fn links_under(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if is_link(dir) {
+        return vec![dir.to_path_buf()];
+    }
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        let Ok(listing) = std::fs::read_dir(&d) else {
+            continue;
+        };
+        for e in listing.filter_map(|e| e.ok()) {
+            match e.file_type() {
+                Ok(t) if t.is_symlink() => out.push(e.path()),
+                Ok(t) if t.is_dir() => stack.push(e.path()),
+                _ => {}
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The lock of the profile that holds `path` as a locked run folder, a file of one, or a derived
+/// artifact; `None` where no lock vouches for it. `repro train --out` and `repro evaluate
+/// --out` refuse such a path: a locked artifact changes only through `repro run`.
+pub fn locked_by(path: &Path) -> Option<PathBuf> {
+    let abs = std::path::absolute(path).ok()?;
+    for profile in abs.ancestors().skip(1).take(3) {
+        let lock_file = profile.join(crate::store::layout::LOCK_FILE);
+        if !lock_file.is_file() {
+            continue;
+        }
+        let lock = read_lock(&lock_file).ok()?;
+        let rel = abs.strip_prefix(profile).ok()?;
+        let parts: Vec<String> = rel
+            .components()
+            .map(|c| c.as_os_str().to_string_lossy().into_owned())
+            .collect();
+        let run = parts.len() >= 2
+            && parts[0] == crate::store::layout::RUNS_DIR
+            && lock.runs.contains_key(&parts[1]);
+        if run || lock.derived.contains_key(&parts.join("/")) {
+            return Some(lock_file);
+        }
+    }
+    None
+}
+
+/// The first link in a run's folder, the folder itself included.
+pub(crate) fn links_in_run(dir: &Path) -> Option<PathBuf> {
+    links_under(dir).into_iter().next()
+}
+
+fn is_link(path: &Path) -> bool {
+    std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink())
+}
+
+/// The first link among `path` and its `levels` nearest ancestors.
+fn link_in(path: &Path, levels: usize) -> Option<&Path> {
+    path.ancestors().take(levels + 1).find(|p| is_link(p))
 }
 
 /// The entries of a folder by name, sorted; none if it does not exist.
@@ -210,6 +280,14 @@ pub(crate) fn names_in(dir: &Path) -> Vec<String> {
 
 /// Checks one file against its locked hash: a line for a missing or mismatching file.
 pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, LockError> {
+    // An artifact lies at most three levels below its profile (`runs/<run>/<file>`,
+    // `derived/<item>/<file>`): none of them may be a link.
+    if let Some(link) = link_in(path, 2) {
+        return Ok(Some(format!(
+            "link: {} (the store holds plain files and folders only; a link may lead out of it)",
+            link.display()
+        )));
+    }
     if !path.is_file() {
         return Ok(Some(format!("missing: {}", path.display())));
     }
@@ -238,7 +316,21 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
         ));
     }
     let lock = read_lock(&lock_file)?;
-    let mut problems = Vec::new();
+    if lock.manifests.is_empty() || lock.runs.is_empty() {
+        return Err(file_error(
+            &lock_file,
+            "the lock lists no manifest or no run: nothing to verify is not a pass",
+        ));
+    }
+    let mut problems: Vec<String> = links_under(profile_dir)
+        .iter()
+        .map(|l| {
+            format!(
+                "link: {} (the store holds plain files and folders only; a link may lead out of it)",
+                l.display()
+            )
+        })
+        .collect();
     for name in names_in(profile_dir) {
         if !PROFILE_ENTRIES.contains(&name.as_str()) {
             problems.push(format!("extra: {}", profile_dir.join(name).display()));
@@ -321,6 +413,13 @@ pub fn verify(results: &Path) -> Result<Vec<String>, LockError> {
 /// manifests' run lists.
 pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
     let mut diffs = Vec::new();
+    for (which, lock) in [("golden", golden), ("made", made)] {
+        if lock.runs.is_empty() {
+            diffs.push(format!(
+                "the {which} lock lists no run: nothing compared is not the same"
+            ));
+        }
+    }
     let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
     names.sort();
     names.dedup();

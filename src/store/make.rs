@@ -21,7 +21,8 @@ use crate::store::runner::{self, RunOptions};
 
 /// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
 /// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
-/// run the lock does not know (copied in from a cluster) is taken as it is.
+/// run the lock does not know (copied in from a cluster) is adopted only once checked
+/// (`check_adopted`).
 fn check_reused(
     runs: &[RunSpec],
     root: &Path,
@@ -31,12 +32,13 @@ fn check_reused(
 ) -> Result<(), StoreError> {
     for r in runs {
         let dir = root.join(&r.name);
-        let Some(locked) = lock.runs.get(&r.name) else {
-            continue;
-        };
         if Status::of(&dir) != Status::Done {
             continue;
         }
+        let Some(locked) = lock.runs.get(&r.name) else {
+            check_adopted(r, &dir, progress)?;
+            continue;
+        };
         for (file, want) in &locked.artifacts {
             let Some(problem) = check_artifact(&dir.join(file), want)? else {
                 continue;
@@ -54,6 +56,58 @@ fn check_reused(
             std::fs::remove_dir_all(&dir).map_err(|e| file_error(&dir, e))?;
             break;
         }
+    }
+    Ok(())
+}
+
+/// A finished run the lock does not list, before it is adopted: no link in its folder, its
+/// spec the one its name says, and its metrics what its actor makes (re-evaluated on the
+/// metrics' own protocol; metrics of an older schema or another protocol are evaluated again
+/// anyway). The curves and critics cannot be checked without training again: they are taken
+/// with the actor they came with.
+fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), StoreError> {
+    if let Some(link) = crate::store::lock::links_in_run(dir) {
+        return Err(file_error(
+            &link,
+            "not adopted: a link in a run folder (the store holds plain files and folders only)",
+        ));
+    }
+    let spec_file = dir.join(layout::SPEC_FILE);
+    let made = crate::io::read_regular(&spec_file, crate::io::MAX_YAML_BYTES as u64)
+        .map_err(|e| file_error(&spec_file, e))?;
+    let wanted = serde_yaml::to_string(&r.train).expect("a training spec serializes");
+    if made != wanted.as_bytes() {
+        return Err(file_error(
+            &spec_file,
+            format!("not adopted: not the spec of run {}", r.name),
+        ));
+    }
+    let Some((episodes, seed)) = runner::evaluated(dir) else {
+        return Ok(());
+    };
+    progress(&Event::Note(format!(
+        "adopting {}: re-evaluating its actor on {episodes} episodes",
+        r.name
+    )));
+    let metrics_file = dir.join(layout::METRICS_FILE);
+    let actor = crate::policy::ActorPolicy::load(&dir.join(layout::ACTOR_FILE))
+        .map_err(runner::RunError::from)?;
+    let again = runner::evaluate_actor(&r.train, &actor, episodes, seed, runner::EVAL_THREADS)?;
+    let text = crate::io::read_regular(&metrics_file, crate::io::MAX_YAML_BYTES as u64)
+        .map_err(|e| file_error(&metrics_file, e))?;
+    if text
+        != serde_yaml::to_string(&again)
+            .expect("metrics serialize")
+            .as_bytes()
+    {
+        return Err(file_error(
+            &metrics_file,
+            format!(
+                "not adopted: run {} is not in the lock and its metrics are not what its actor \
+                 makes; remove the folder, or restore the metrics",
+                r.name
+            ),
+        ));
     }
     Ok(())
 }
@@ -97,13 +151,15 @@ pub fn run(
         remake,
         progress,
     )?;
-    // A done run evaluated on fewer episodes than this manifest asks is evaluated again (never
-    // retrained); one evaluated on more is reused, so that manifests sharing a run with
-    // different counts leave it at the largest, whatever their order.
+    // A done run evaluated on fewer episodes than this manifest asks, or with another
+    // evaluation seed, is evaluated again (never retrained); one evaluated on more episodes of
+    // the same seed is reused, so that manifests sharing a run with different counts leave it
+    // at the largest, whatever their order.
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs.iter().partition(|r| {
         let dir = root.join(&r.name);
         Status::of(&dir) != Status::Done
-            || runner::evaluated_episodes(&dir).is_none_or(|n| n < r.eval_episodes)
+            || runner::evaluated(&dir)
+                .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
     });
     let jobs = jobs.clamp(1, todo.len().max(1));
     progress(&Event::Note(format!(
@@ -201,12 +257,14 @@ pub fn run(
         );
     }
     let world = manifest.world_config(profile);
+    let locked_derived = lock.derived.clone();
     for rel in derive(
         manifest_path,
         manifest,
         &runs,
         &world,
         &profile_dir,
+        &locked_derived,
         progress,
     )? {
         let hash = hash_file(&profile_dir.join(&rel))?;

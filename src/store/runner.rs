@@ -47,6 +47,13 @@ fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     }
 }
 
+/// Worlds stepped together per thread in every evaluation the store makes (the metrics do not
+/// depend on it).
+pub const EVAL_BATCH: usize = 256;
+/// Threads of the store's scripted, whole-period and re-evaluations (the metrics do not depend
+/// on it).
+pub const EVAL_THREADS: usize = 2;
+
 /// How a run is driven.
 #[derive(Clone)]
 pub struct RunOptions {
@@ -144,13 +151,13 @@ fn train_in_pool(
     Ok(Some(trainer))
 }
 
-/// The episode count the metrics of the run in `dir` were evaluated on; `None` without
-/// readable metrics.
-pub fn evaluated_episodes(dir: &Path) -> Option<u64> {
+/// The episode count and evaluation seed the metrics of the run in `dir` were evaluated on;
+/// `None` without readable metrics (or metrics of an older schema).
+pub fn evaluated(dir: &Path) -> Option<(u64, u64)> {
     let text = std::fs::read_to_string(dir.join(METRICS_FILE)).ok()?;
     serde_yaml::from_str::<Metrics>(&text)
         .ok()
-        .map(|m| m.episodes)
+        .map(|m| (m.episodes, m.seed))
 }
 
 /// The env steps a run in `dir` has done by its checkpoint, read from the checkpoint's header
@@ -220,11 +227,11 @@ pub fn train_and_evaluate(
         let made: Option<Metrics> = std::fs::read_to_string(&metrics)
             .ok()
             .and_then(|text| serde_yaml::from_str(&text).ok());
-        if let Some(m) = made.filter(|m| m.episodes == episodes) {
+        if let Some(m) = made.filter(|m| m.episodes == episodes && m.seed == eval_seed) {
             return Ok(Some(m));
         }
-        // Done, its metrics of another episode count (or unreadable, as those of an older
-        // schema): evaluate again, never retrain.
+        // Done, its metrics of another evaluation (episode count or seed), or unreadable (as
+        // those of an older schema): evaluate again, never retrain.
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
         let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
         write_yaml(dir, METRICS_FILE, &m)?;
@@ -264,15 +271,14 @@ pub fn evaluate_actor(
     let eval = EvalSpec {
         task: spec.task,
         cfg: spec.env,
-        max_steps: spec.task.default_max_steps(),
+        max_steps: spec.max_steps,
         seed: eval_seed,
         episodes,
         threads,
-        batch: 256,
+        batch: EVAL_BATCH,
     };
-    Ok(Metrics::of(&evaluate(&eval, &|| {
-        Box::new(actor.clone()) as Box<dyn Policy>
-    })?))
+    let records = evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>)?;
+    Ok(Metrics::of(&records, eval_seed))
 }
 
 fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {

@@ -92,7 +92,13 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
         let episodes = serde_yaml::from_str::<Metrics>(&committed)
             .map_err(|e| file_error(&file, e))?
             .episodes;
-        let metrics = runner::evaluate_actor(&r.train, &actor, episodes, r.eval_seed, 2)?;
+        let metrics = runner::evaluate_actor(
+            &r.train,
+            &actor,
+            episodes,
+            r.eval_seed,
+            runner::EVAL_THREADS,
+        )?;
         let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
         if made != committed {
             problems.push(format!(

@@ -208,15 +208,35 @@ fn bad_manifests_name_the_field() {
         (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 0]"), "m.yaml: field `profiles.paper`: run tracking-ddpg-s0-"),
         (GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 0}}"), "m.yaml: field `profiles.smoke.world.proximity_unit`: must be a finite number > 0"),
         (format!("{GOOD}scripted: [{{policy: spiral, task: search, episodes: 10}}]\n"), "m.yaml: scripted[0].policy: unknown variant `spiral`"),
-        (GOOD.replace("  reference:", "  literal: {}\n  referense:"), "m.yaml: field `profiles.referense`: unknown profile; expected one of [\"paper\", \"reference\", \"smoke\"] or the optional [\"literal\"]"),
+        (GOOD.replace("  reference:", "  literal: {}\n  referense:"), "m.yaml: field `profiles.referense`: unknown profile; expected one of [\"paper\", \"reference\", \"smoke\"] or the optional [\"literal\", \"wide128\", \"wide400\"]"),
         (GOOD.replace("  smoke: {", "  literal: {seeds: []}\n  smoke: {"), "m.yaml: field `profiles.literal.seeds`: no seeds"),
         (GOOD.replace("bands: {paper:", "bands: {literal: [0.0, 1.0], paper:"), "m.yaml: field `checks[0].bands.literal`: a band of a profile the manifest does not define"),
+        (GOOD.replace("  smoke: {", "  wide128: {seeds: {ddpg3c: [0, 1], td3: [0]}}\n  smoke: {"), "m.yaml: field `profiles.wide128.seeds`: names no seeds for algorithm ddpg"),
+        (GOOD.replace("ddpg, td3, ddpg3c", "td3, ddpg3c").replace("  smoke: {", "  wide128: {seeds: {ddpg3c: [0], td3: [0], ddpg: [1]}}\n  smoke: {"), "m.yaml: field `profiles.wide128.seeds.ddpg`: an algorithm the manifest does not need"),
+        (GOOD.replace("seeds: [0, 1, 2]", &format!("seeds: {:?}", (0..101).collect::<Vec<u64>>())), "m.yaml: field `seeds`: 101 seeds; at most 100"),
+        (GOOD.replace("paper: Table 6,", "paper: '../../x',"), "m.yaml: field `reproduces.paper`: \"../../x\" is not a paper item"),
     ];
     for (text, expected) in cases {
         let got = check(&text);
         assert!(got.contains(expected), "expected {expected:?} in {got:?}");
     }
     assert_eq!(check(GOOD), "ok");
+}
+
+/// A profile's seeds per algorithm: each algorithm's runs over its own seeds, in manifest order.
+#[test]
+fn seeds_may_differ_by_algorithm() {
+    let text = GOOD.replace(
+        "  smoke: {",
+        "  wide128: {seeds: {ddpg3c: [0, 1], td3: [0], ddpg: [2]}}\n  smoke: {",
+    );
+    let m = Manifest::parse(&text, Path::new("m.yaml")).unwrap();
+    let names: Vec<String> = m
+        .resolve("wide128")
+        .iter()
+        .map(|r| format!("{}-s{}", r.train.algorithm.name(), r.train.seed))
+        .collect();
+    assert_eq!(names, ["ddpg-s2", "td3-s0", "ddpg3c-s0", "ddpg3c-s1"]);
 }
 
 #[test]

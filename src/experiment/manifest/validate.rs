@@ -4,10 +4,28 @@
 
 use super::*;
 
+/// The most training seeds a profile may name.
+pub const MAX_SEEDS: usize = 100;
+
 impl Manifest {
     /// Checks what parsing cannot; the error names the field.
     pub(super) fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
+        // The item becomes a folder name of the store (`derived/table7/`): a kind and a number,
+        // nothing that could leave the store.
+        let paper = &self.reproduces.paper;
+        let item = paper.split_once(' ').filter(|(kind, number)| {
+            matches!(*kind, "Table" | "Figure")
+                && !number.is_empty()
+                && number.len() <= 4
+                && number.bytes().all(|b| b.is_ascii_digit())
+        });
+        if item.is_none() {
+            return err(
+                "reproduces.paper",
+                format!("{paper:?} is not a paper item such as \"Table 6\" or \"Figure 10\""),
+            );
+        }
         if self.needs.is_empty() {
             return err("needs", "names no training run".into());
         }
@@ -63,6 +81,38 @@ impl Manifest {
                 {
                     return err(&field, format!("task {} is not in `needs`", t.name()));
                 }
+            }
+            if let Some(seeds) = &self.profiles[p].seeds {
+                let field = format!("profiles.{p}.seeds");
+                let named = seeds.algorithms();
+                let needed: Vec<Algorithm> = self
+                    .needs
+                    .iter()
+                    .flat_map(|n| n.algorithms.iter().copied())
+                    .collect();
+                if let Some(a) = needed
+                    .iter()
+                    .find(|a| !named.is_empty() && !named.contains(a))
+                {
+                    return err(&field, format!("names no seeds for algorithm {}", a.name()));
+                }
+                if let Some(a) = named.iter().find(|a| !needed.contains(a)) {
+                    return err(
+                        &format!("{field}.{}", a.name()),
+                        "an algorithm the manifest does not need".into(),
+                    );
+                }
+                if seeds.all().len() > MAX_SEEDS {
+                    return err(
+                        &field,
+                        format!("{} seeds; at most {MAX_SEEDS}", seeds.all().len()),
+                    );
+                }
+            } else if self.seeds.len() > MAX_SEEDS {
+                return err(
+                    "seeds",
+                    format!("{} seeds; at most {MAX_SEEDS}", self.seeds.len()),
+                );
             }
             let runs = self.resolve(p);
             if runs.is_empty() {

@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 1087
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.847872604977555
   high: 0.857691875177652
 mean_steps_to_find: 303.7151902444744
-reached:
+reached_safely:
+  count: 621
+  of: 20000
+  rate: 0.03105
+  low: 0.02873470979094758
+  high: 0.03354540082607294
+mean_steps_to_track: 539.1062801932367
+reached_any:
   count: 655
   of: 20000
   rate: 0.03275
   low: 0.030371680745774544
   high: 0.03530777694865523
-mean_steps_to_track: 533.0793893129771
 mean_return: 0.0
 mean_steps: 966.5845

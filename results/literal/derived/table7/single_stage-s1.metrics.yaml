@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 8347
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.7778892802731168
   high: 0.7893017776722551
 mean_steps_to_find: 274.86773432016844
-reached:
+reached_safely:
+  count: 185
+  of: 20000
+  rate: 0.00925
+  low: 0.008014285330246963
+  high: 0.010674198058819724
+mean_steps_to_track: 574.2702702702703
+reached_any:
   count: 283
   of: 20000
   rate: 0.01415
   low: 0.012603921177120551
   high: 0.01588268025859631
-mean_steps_to_track: 526.6537102473499
 mean_return: 0.0
 mean_steps: 765.6306

@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 4701
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.9059546606033478
   high: 0.9138878698306464
 mean_steps_to_find: 199.6689010989011
-reached:
+reached_safely:
+  count: 1009
+  of: 20000
+  rate: 0.05045
+  low: 0.04750204221284436
+  high: 0.053570617405199306
+mean_steps_to_track: 519.1724479682854
+reached_any:
   count: 1135
   of: 20000
   rate: 0.05675
   low: 0.05362781153485048
   high: 0.06004242842888627
-mean_steps_to_track: 502.2986784140969
 mean_return: 0.0
 mean_steps: 863.28795

@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 1678
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.8807078425322402
   high: 0.8895442128901366
 mean_steps_to_find: 255.01248305467692
-reached:
+reached_safely:
+  count: 1196
+  of: 20000
+  rate: 0.0598
+  low: 0.05659756399820913
+  high: 0.06317150454558539
+mean_steps_to_track: 530.3244147157191
+reached_any:
   count: 1272
   of: 20000
   rate: 0.0636
   low: 0.06030094506354619
   high: 0.06706666400622194
-mean_steps_to_track: 521.9551886792453
 mean_return: 0.0
 mean_steps: 949.1042

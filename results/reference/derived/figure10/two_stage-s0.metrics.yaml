@@ -1,4 +1,5 @@
 episodes: 10000
+seed: 0
 collisions:
   count: 1106
   of: 10000
@@ -19,12 +20,18 @@ found:
   low: 0.9684753390106027
   high: 0.9749622433271528
 mean_steps_to_find: 198.55633295606543
-reached:
+reached_safely:
+  count: 8755
+  of: 10000
+  rate: 0.8755
+  low: 0.8688846018031403
+  high: 0.8818270154204814
+mean_steps_to_track: 266.8555111364934
+reached_any:
   count: 9544
   of: 10000
   rate: 0.9544
   low: 0.9501337754190674
   high: 0.9583172468616618
-mean_steps_to_track: 263.6133696563286
 mean_return: 0.0
 mean_steps: 946.3455

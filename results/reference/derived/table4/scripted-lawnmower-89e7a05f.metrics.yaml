@@ -1,4 +1,5 @@
 episodes: 10000
+seed: 0
 collisions:
   count: 375
   of: 10000
@@ -19,12 +20,18 @@ found:
   low: 0.7463724533759784
   high: 0.7632317842546508
 mean_steps_to_find: 151.72049278050073
-reached:
+reached_safely:
+  count: 196
+  of: 10000
+  rate: 0.0196
+  low: 0.017061812083451283
+  high: 0.022507133551094786
+mean_steps_to_track: 229.8469387755102
+reached_any:
   count: 199
   of: 10000
   rate: 0.0199
   low: 0.017341459859383034
   high: 0.02282725537614063
-mean_steps_to_track: 227.91959798994975
 mean_return: 318.2151500000012
 mean_steps: 489.1093

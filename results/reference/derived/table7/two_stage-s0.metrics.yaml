@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 2204
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.9679073994330467
   high: 0.9726119522489758
 mean_steps_to_find: 200.91255732467667
-reached:
+reached_safely:
+  count: 17505
+  of: 20000
+  rate: 0.87525
+  low: 0.8705982968095345
+  high: 0.879757580130359
+mean_steps_to_track: 269.2925449871465
+reached_any:
   count: 19062
   of: 20000
   rate: 0.9531
   low: 0.9500818355141355
   high: 0.9559441414118223
-mean_steps_to_track: 265.8464484314343
 mean_return: 0.0
 mean_steps: 945.71175

@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 3850
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.937700282712577
   high: 0.9442303222823333
 mean_steps_to_find: 212.39641889378885
-reached:
+reached_safely:
+  count: 15767
+  of: 20000
+  rate: 0.78835
+  low: 0.7826337869221464
+  high: 0.7939554658842981
+mean_steps_to_track: 281.1329358787341
+reached_any:
   count: 18488
   of: 20000
   rate: 0.9244
   low: 0.9206542110289154
   high: 0.9279827887666628
-mean_steps_to_track: 273.1950454348767
 mean_return: 0.0
 mean_steps: 905.85295

@@ -1,4 +1,5 @@
 episodes: 20000
+seed: 0
 collisions:
   count: 3369
   of: 20000
@@ -19,12 +20,18 @@ found:
   low: 0.955337244860521
   high: 0.9608867732976648
 mean_steps_to_find: 222.60024003339595
-reached:
+reached_safely:
+  count: 16081
+  of: 20000
+  rate: 0.80405
+  low: 0.7984907587111298
+  high: 0.8094924641631529
+mean_steps_to_track: 285.8323487345314
+reached_any:
   count: 18726
   of: 20000
   rate: 0.9363
   low: 0.9328308795344834
   high: 0.9396015498029596
-mean_steps_to_track: 277.3177400405853
 mean_return: 0.0
 mean_steps: 923.3907

@@ -1,4 +1,5 @@
 episodes: 50
+seed: 0
 collisions:
   count: 50
   of: 50
@@ -19,12 +20,18 @@ found:
   low: 0.08337420678033404
   high: 0.2851421606303499
 mean_steps_to_find: 50.0
-reached:
+reached_safely:
   count: 0
   of: 50
   rate: 0.0
   low: 0.0
   high: 0.07134759913335872
 mean_steps_to_track: null
+reached_any:
+  count: 0
+  of: 50
+  rate: 0.0
+  low: 0.0
+  high: 0.07134759913335872
 mean_return: 0.0
 mean_steps: 88.26

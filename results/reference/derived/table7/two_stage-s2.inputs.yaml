@@ -1,0 +1,31 @@
+actors:
+  search: 6f50cd7acb02d4714afa77ce707c7fe93d81cbb73e90917c23f432875c7bc76e
+  tracking: 04e975c3b4d29fe4a516d82d9bf1b44d4976c04e7f4af62d7c19fa45f4a69ed0
+episodes: 20000
+eval_seed: 0
+world:
+  arena: 800.0
+  obstacle_radius: 50.0
+  obstacles: 2
+  mass: 10.0
+  dt: 0.1
+  thrust_max: 400.0
+  v_max: 40.0
+  sensor_range: 200.0
+  safety_distance: 10.0
+  target_speed: 30.0
+  spawn_clearance: 50.0
+  spawn_speed_max: 5.0
+  target_spawn_within: null
+  target_offset_range: 25.0
+  obstacle_offset_range: 50.0
+  cell: 10.0
+  step_cost: 0.1
+  coverage_ratio: 0.001
+  complete_fraction: 0.95
+  complete_reward: 300.0
+  collision_reward: -200.0
+  proximity_gain: 5.0
+  proximity_unit: 200.0
+  find_reward: 100.0
+scenarios: {}

@@ -1,0 +1,437 @@
+//! The second hostile pass (issue 24): inputs a hostile or careless user gives, each refused by
+//! name with nothing written, or made to work correctly. One test per family of causes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::{Duration, Instant};
+
+fn repro(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run repro")
+}
+
+fn text(out: &Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    )
+}
+
+fn ok(out: &Output) -> &Output {
+    assert!(out.status.success(), "repro failed: {}", text(out));
+    out
+}
+
+/// Table 6's manifest without its scripted row (seconds under the smoke profile), at `dir/t6.yaml`.
+fn table6(dir: &Path) -> PathBuf {
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    let text = std::fs::read_to_string(exp).unwrap();
+    let text = text.split("\nscripted:").next().unwrap().to_string();
+    let file = dir.join("t6.yaml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+fn run_smoke(dir: &Path) -> Output {
+    repro(
+        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+        dir,
+    )
+}
+
+fn first_run(dir: &Path) -> PathBuf {
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.join("r/smoke/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    runs.sort();
+    runs.remove(0)
+}
+
+/// Items 1 and 2: no field of a variants file is evaluated by the shell or becomes a path out of
+/// the study's folder; a manifest's paper item never becomes a path out of the store.
+#[test]
+fn data_is_never_code_nor_a_path_out() {
+    let dir = repro::io::TempDir::new();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/learning_study.sh");
+    for (line, says) in [
+        (
+            "x tracking td3 64,64 0 BASH_VERSINFO[$(touch${IFS}PWNED)0]",
+            "bad steps",
+        ),
+        ("../../../x tracking td3 64,64 0 400000", "bad variant name"),
+        (
+            "x tracking td3 64,64 0 400000 $(touch PWNED)",
+            "bad flag word",
+        ),
+    ] {
+        let variants = dir.path().join("v.txt");
+        std::fs::write(&variants, format!("{line}\n")).unwrap();
+        let out = Command::new("bash")
+            .arg(&script)
+            .arg(&variants)
+            .env("REPRO", "/bin/true")
+            .env("STUDY_OUT", dir.path().join("study"))
+            .env("STUDY_WORKERS", "1")
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        let said = text(&out);
+        assert!(
+            !out.status.success() && said.contains(says),
+            "{line}: {said}"
+        );
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        for place in [dir.path(), root] {
+            assert!(!place.join("PWNED").exists(), "{line} ran a command");
+        }
+        assert!(!dir.path().join("x").exists() && !root.join("../x").exists());
+    }
+
+    let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
+    for paper in ["../../../../x", "Table 6/../..", "Table", "Table 6\0"] {
+        let bad = t6.replacen("paper: Table 6,", &format!("paper: {paper:?},"), 1);
+        std::fs::write(dir.path().join("bad.yaml"), bad).unwrap();
+        let out = repro(
+            &["run", "bad.yaml", "--profile", "smoke", "--results", "r"],
+            dir.path(),
+        );
+        assert_eq!(out.status.code(), Some(2), "{paper}: {}", text(&out));
+        assert!(
+            text(&out).contains("bad.yaml: field `reproduces.paper`"),
+            "{}",
+            text(&out)
+        );
+        assert!(!dir.path().join("r").exists(), "{paper}: something written");
+    }
+}
+
+/// Items 3 and 4: a link in the store (an artifact, a run folder, a loop of links) is named by
+/// `verify`, refused by `run`, `report` and `check`, and never walked.
+#[test]
+fn links_in_the_store_are_refused_and_never_walked() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("experiments")
+        .to_string_lossy()
+        .into_owned();
+    let readers = |dir: &Path| {
+        vec![
+            ("verify", repro(&["verify", "--results", "r"], dir)),
+            ("run", run_smoke(dir)),
+            (
+                "check",
+                repro(
+                    &[
+                        "check",
+                        "--profile",
+                        "smoke",
+                        "--results",
+                        "r",
+                        "--experiments",
+                        &exp,
+                    ],
+                    dir,
+                ),
+            ),
+        ]
+    };
+    let run = first_run(dir.path());
+    // An artifact replaced by a link to a copy outside the store.
+    let metrics = run.join("metrics.yaml");
+    let outside = dir.path().join("outside.yaml");
+    std::fs::copy(&metrics, &outside).unwrap();
+    std::fs::remove_file(&metrics).unwrap();
+    std::os::unix::fs::symlink(&outside, &metrics).unwrap();
+    for (what, out) in readers(dir.path()) {
+        assert!(!out.status.success(), "{what} passed a link");
+        assert!(text(&out).contains("link: "), "{what}: {}", text(&out));
+    }
+    std::fs::remove_file(&metrics).unwrap();
+    std::fs::copy(&outside, &metrics).unwrap();
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    // A loop of links: verify ends at once, naming them.
+    std::os::unix::fs::symlink(".", run.join("a")).unwrap();
+    std::os::unix::fs::symlink(".", run.join("b")).unwrap();
+    let started = Instant::now();
+    let out = repro(&["verify", "--results", "r"], dir.path());
+    assert!(started.elapsed() < Duration::from_secs(20));
+    assert!(!out.status.success() && text(&out).contains("link: "));
+    std::fs::remove_file(run.join("a")).unwrap();
+    std::fs::remove_file(run.join("b")).unwrap();
+    // A whole run folder replaced by a link to its copy elsewhere.
+    let moved = dir.path().join("moved");
+    std::fs::rename(&run, &moved).unwrap();
+    std::os::unix::fs::symlink(&moved, &run).unwrap();
+    for (what, out) in readers(dir.path()) {
+        assert!(!out.status.success(), "{what} passed a linked run folder");
+        assert!(text(&out).contains("link: "), "{what}: {}", text(&out));
+    }
+}
+
+/// Item 5: a FIFO or a device as an input file is refused at once, never read.
+#[test]
+fn a_fifo_or_a_device_is_never_read() {
+    let dir = repro::io::TempDir::new();
+    let fifo = dir.path().join("fifo.yaml");
+    let weights = dir.path().join("fifo.safetensors");
+    let made = Command::new("mkfifo")
+        .arg(&fifo)
+        .arg(&weights)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let f = fifo.to_string_lossy().into_owned();
+    let w = weights.to_string_lossy().into_owned();
+    for args in [
+        vec!["plan", f.as_str()],
+        vec!["plan", "/dev/urandom"],
+        vec![
+            "rollout",
+            "--scenario",
+            f.as_str(),
+            "--policy",
+            "zero",
+            "--trace",
+            "t.csv",
+        ],
+        vec![
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            w.as_str(),
+            "--episodes",
+            "1",
+        ],
+    ] {
+        let started = Instant::now();
+        let out = repro(&args, dir.path());
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "{args:?} blocked"
+        );
+        assert!(!out.status.success(), "{args:?}");
+        assert!(
+            text(&out).contains("not a regular file"),
+            "{args:?}: {}",
+            text(&out)
+        );
+    }
+}
+
+/// Items 8 and 10: reuse compares the evaluation protocol, not only the episode count; a run
+/// folder the lock does not list is adopted only if its actor makes its metrics.
+#[test]
+fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
+    let dir = repro::io::TempDir::new();
+    let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let metrics = run.join("metrics.yaml");
+    assert!(std::fs::read_to_string(&metrics)
+        .unwrap()
+        .starts_with("episodes: 50\nseed: 0\n"));
+    // Another evaluation seed re-evaluates (never retrains).
+    let actor = std::fs::read(run.join("actor.safetensors")).unwrap();
+    let seeded = t6.replacen(
+        "evaluation: {episodes: 50}",
+        "evaluation: {episodes: 50, seed: 5}",
+        1,
+    );
+    std::fs::write(dir.path().join("t6.yaml"), seeded).unwrap();
+    let out = ok(&run_smoke(dir.path())).clone();
+    assert!(text(&out).contains("3 to make"), "{}", text(&out));
+    assert!(std::fs::read_to_string(&metrics)
+        .unwrap()
+        .starts_with("episodes: 50\nseed: 5\n"));
+    assert_eq!(std::fs::read(run.join("actor.safetensors")).unwrap(), actor);
+    // Edit the metrics and drop the run from the lock: not adopted.
+    let edited: String = std::fs::read_to_string(&metrics)
+        .unwrap()
+        .lines()
+        .map(|l| match l.starts_with("mean_return: ") {
+            true => "mean_return: 12345.0\n".to_string(),
+            false => format!("{l}\n"),
+        })
+        .collect();
+    std::fs::write(&metrics, &edited).unwrap();
+    let lock = dir.path().join("r/smoke/repro.lock");
+    let name = run.file_name().unwrap().to_string_lossy().into_owned();
+    let text_lock = std::fs::read_to_string(&lock).unwrap();
+    let mut parsed: serde_yaml::Value = serde_yaml::from_str(&text_lock).unwrap();
+    parsed["runs"]
+        .as_mapping_mut()
+        .unwrap()
+        .remove(name.as_str());
+    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    let out = run_smoke(dir.path());
+    assert!(!out.status.success());
+    assert!(
+        text(&out).contains("not adopted") && text(&out).contains("metrics.yaml"),
+        "{}",
+        text(&out)
+    );
+    assert_eq!(std::fs::read_to_string(&metrics).unwrap(), edited);
+}
+
+/// Items 6, 11, 12 and 13: settings outside their physical or practical range are refused by
+/// name before any work, and nothing vacuous passes.
+#[test]
+fn impossible_settings_and_empty_locks_are_refused() {
+    let dir = repro::io::TempDir::new();
+    let train = |extra: &[&str]| {
+        let task = if extra.contains(&"whole_period") {
+            vec![]
+        } else {
+            vec!["--task", "tracking"]
+        };
+        let mut args = vec!["train"];
+        args.extend(task);
+        args.extend([
+            "--algorithm",
+            "td3",
+            "--steps",
+            "1000",
+            "--warmup",
+            "100",
+            "--batch",
+            "8",
+            "--hidden",
+            "4,4",
+            "--eval-episodes",
+            "2",
+            "--out",
+            "t",
+        ]);
+        args.extend(extra);
+        repro(&args, dir.path())
+    };
+    for (extra, says) in [
+        (&["--dt", "10"][..], "--dt"),
+        (&["--dt", "25"], "--dt"),
+        (&["--dt", "1e100"], "--dt"),
+        (&["--dt", "-1"], "--dt: must be"),
+        (&["--reward-scale", "3e38"], "--reward-scale"),
+        (&["--collision-reward", "1e308"], "--collision-reward"),
+        (&["--braking-reward", "-1e308"], "--braking-reward"),
+        (&["--threads", "1000"], "--threads"),
+        (&["--threads", "18446744073709551615"], "--threads"),
+        (
+            &["--task", "whole_period"],
+            "whole_period is evaluation only",
+        ),
+    ] {
+        let out = train(extra);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}: {}", text(&out));
+        assert!(text(&out).contains(says), "{extra:?}: {}", text(&out));
+        assert!(!dir.path().join("t").exists(), "{extra:?} wrote");
+    }
+    let out = repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "zero",
+            "--episodes",
+            "2",
+            "--collision-reward",
+            "1e308",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+
+    // Empty locks verify and compare to nothing, which is no pass.
+    for (i, lock) in [
+        "manifests: {}\nruns: {}\n",
+        "schema: 0\nmanifests: {}\nruns: {}\n",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let profile = dir.path().join(format!("r{i}/p"));
+        std::fs::create_dir_all(&profile).unwrap();
+        std::fs::write(profile.join("repro.lock"), lock).unwrap();
+        let results = format!("r{i}");
+        let out = repro(&["verify", "--results", &results], dir.path());
+        assert!(!out.status.success(), "{lock}: {}", text(&out));
+    }
+    let out = repro(&["compare-lock", "r0/p", "r0/p"], dir.path());
+    assert!(!out.status.success(), "{}", text(&out));
+    assert!(text(&out).contains("lists no"), "{}", text(&out));
+}
+
+/// Item 9: `train --out` into a locked run folder and `evaluate --out` onto a locked artifact
+/// are refused, and the locked bytes stay.
+#[test]
+fn locked_artifacts_change_only_through_run() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let spec = std::fs::read_to_string(run.join("spec.yaml")).unwrap();
+    let metrics = run.join("metrics.yaml");
+    let before = std::fs::read(&metrics).unwrap();
+    let field = |key: &str| {
+        spec.lines()
+            .find_map(|l| l.strip_prefix(&format!("{key}: ")))
+            .unwrap()
+            .to_string()
+    };
+    let folder = run.to_string_lossy().into_owned();
+    let out = repro(
+        &[
+            "train",
+            "--task",
+            &field("task"),
+            "--algorithm",
+            &field("algorithm"),
+            "--steps",
+            &field("steps"),
+            "--batch",
+            &field("batch"),
+            "--warmup",
+            &field("warmup"),
+            "--hidden",
+            "16,16",
+            "--eval-episodes",
+            "51",
+            "--out",
+            &folder,
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(text(&out).contains("a run locked by"), "{}", text(&out));
+    let file = metrics.to_string_lossy().into_owned();
+    let out = repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "zero",
+            "--episodes",
+            "3",
+            "--out",
+            &file,
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("an artifact locked by"),
+        "{}",
+        text(&out)
+    );
+    assert_eq!(std::fs::read(&metrics).unwrap(), before);
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
