@@ -3,6 +3,9 @@ fn main() {
     let run = |cmd: &str, args: &[&str]| {
         std::process::Command::new(cmd)
             .args(args)
+            // `git describe --dirty` refreshes the index's stat data and rewrites .git/index,
+            // which this script watches: without this, every build would trigger the next.
+            .env("GIT_OPTIONAL_LOCKS", "0")
             .output()
             .ok()
             .filter(|o| o.status.success())

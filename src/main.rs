@@ -74,3 +74,32 @@ fn main() -> ExitCode {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// Every flag and positional argument of every command says what it is (issue 25).
+    #[test]
+    fn every_argument_has_a_description() {
+        let cli = super::Cli::command();
+        let mut bare = Vec::new();
+        for sub in cli.get_subcommands() {
+            assert!(
+                sub.get_about().is_some(),
+                "{} has no description",
+                sub.get_name()
+            );
+            for arg in sub.get_arguments() {
+                let id = arg.get_id().as_str();
+                if ["help", "version"].contains(&id) {
+                    continue;
+                }
+                if arg.get_help().is_none() && arg.get_long_help().is_none() {
+                    bare.push(format!("{} --{id}", sub.get_name()));
+                }
+            }
+        }
+        assert!(bare.is_empty(), "arguments without a description: {bare:?}");
+    }
+}

@@ -435,3 +435,34 @@ fn locked_artifacts_change_only_through_run() {
     assert_eq!(std::fs::read(&metrics).unwrap(), before);
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
+
+/// Item 15: `plan --commands` refuses a results path it cannot write into a command line
+/// losslessly (a newline, a leading '-', bytes that are not UTF-8).
+#[test]
+fn plan_commands_refuse_paths_that_break_a_command_line() {
+    use std::os::unix::ffi::OsStrExt;
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    let plan = |results: &std::ffi::OsStr| {
+        let mut arg = std::ffi::OsString::from("--results=");
+        arg.push(results);
+        Command::new(env!("CARGO_BIN_EXE_repro"))
+            .args(["plan", "t6.yaml", "--profile", "smoke", "--commands"])
+            .arg(arg)
+            .current_dir(dir.path())
+            .output()
+            .unwrap()
+    };
+    for (results, says) in [
+        (&b"r\nx"[..], "control character"),
+        (b"-rf", "starts with '-'"),
+        (b"r\xff", "not UTF-8"),
+    ] {
+        let out = plan(std::ffi::OsStr::from_bytes(results));
+        assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+        assert!(text(&out).contains(says), "{}", text(&out));
+    }
+    let out = plan(std::ffi::OsStr::new("./-rf"));
+    ok(&out);
+    assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3);
+}

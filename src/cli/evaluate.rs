@@ -60,10 +60,14 @@ pub(super) fn metrics_text(task: Task, m: &Metrics) -> String {
 
 #[derive(clap::Args)]
 pub struct Args {
+    /// The task: search, tracking, single_stage or whole_period (SPEC §3).
     #[arg(long, value_parser = parse_task)]
     pub task: Task,
+    /// zero, random, pursuit, lawnmower, two_stage_scripted, a CSV of thrusts (header
+    /// force_x,force_y) or a trained actor (a .safetensors file).
     #[arg(long, value_parser = PolicySpec::parse)]
     pub policy: PolicySpec,
+    /// Episodes 0..N of the evaluation seed.
     #[arg(long, default_value_t = defaults::EVAL_EPISODES)]
     pub episodes: u64,
     /// The evaluation seed: it fixes the episodes.

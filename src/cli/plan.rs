@@ -10,12 +10,17 @@ use super::*;
 
 #[derive(clap::Args)]
 pub struct Args {
+    /// The manifest (experiments/*.yaml).
     pub manifest: PathBuf,
+    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
+    /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
     /// The results folder; runs live in RESULTS/PROFILE/runs/NAME.
     #[arg(long, default_value = "results")]
     pub results: PathBuf,
+    /// Print one self-contained `repro train` command per run still to make, a line each, every
+    /// path quoted for a POSIX shell (for GNU parallel or a Slurm job array).
     #[arg(long)]
     pub commands: bool,
 }
@@ -29,6 +34,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         commands,
     } = args;
     check_profile(&profile)?;
+    if commands {
+        check_command_path(&results)?;
+    }
     let m = Manifest::load_for(&manifest, &profile)?;
     let runs = m.resolve(&profile);
     let root = results.join(&profile).join(repro::store::layout::RUNS_DIR);
@@ -65,5 +73,28 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         );
     }
     print_piped(&text)?;
+    Ok(())
+}
+
+/// A path `--commands` writes into a command line: a line per command and an argument per
+/// path, so a path that is not UTF-8, holds a control character (a newline would split a
+/// command) or starts with `-` (it would read as a flag) is refused rather than mangled.
+fn check_command_path(path: &std::path::Path) -> Result<(), Box<dyn Error>> {
+    let Some(text) = path.to_str() else {
+        return Err(usage(format!(
+            "--results {}: not UTF-8, so not written into a command line",
+            path.display()
+        )));
+    };
+    if text.chars().any(char::is_control) {
+        return Err(usage(format!(
+            "--results {text:?}: a control character (a newline, a tab) would break the command lines"
+        )));
+    }
+    if text.starts_with('-') {
+        return Err(usage(format!(
+            "--results {text}: starts with '-', which a command would read as a flag (write ./{text})"
+        )));
+    }
     Ok(())
 }

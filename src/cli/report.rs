@@ -10,8 +10,11 @@ use super::*;
 /// Where a report reads from.
 #[derive(clap::Args)]
 pub struct StoreArgs {
+    /// The results folder: profile P lives in RESULTS/P/.
     #[arg(long, default_value = "results")]
     results: PathBuf,
+    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
+    /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     profile: String,
     /// The folder of the manifests.
@@ -104,10 +107,12 @@ pub fn check(args: CheckArgs) -> Result<(), Box<dyn Error>> {
 
 #[derive(clap::Args)]
 pub struct PlotStudyArgs {
-    /// The study's CSV (work/study/study.csv).
+    /// The study's CSV (results/study/study.csv, or work/study/study.csv while it runs).
     pub csv: PathBuf,
+    /// The task whose variants to draw: search, tracking or single_stage.
     #[arg(long, value_parser = parse_task)]
     pub task: Task,
+    /// The PNG to write.
     #[arg(long)]
     pub out: PathBuf,
     /// Only the variants whose names start with one of these prefixes (comma-separated).

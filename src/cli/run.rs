@@ -50,8 +50,11 @@ pub struct Args {
     /// One or more manifests, made in the order given (all are parsed before any runs).
     #[arg(required = true)]
     pub manifests: Vec<PathBuf>,
+    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
+    /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
+    /// The results folder: profile P lives in RESULTS/P/.
     #[arg(long, default_value = "results")]
     pub results: PathBuf,
     /// Runs made side by side, one thread each (1 to 64; results do not depend on it).

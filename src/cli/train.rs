@@ -12,6 +12,7 @@ use super::*;
 
 #[derive(clap::Args)]
 pub struct Args {
+    /// The task: search, tracking or single_stage (SPEC §3; whole_period is evaluation only).
     #[arg(long, value_parser = parse_task)]
     pub task: Task,
     /// ddpg, td3 or ddpg3c.
@@ -32,13 +33,16 @@ pub struct Args {
     /// Replay capacity in transitions (SPEC §4: 1,000,000).
     #[arg(long, default_value_t = defaults::REPLAY_CAPACITY)]
     pub replay_capacity: usize,
+    /// The training seed: every random draw of the run derives from it.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Threads of the matmul (1 to 64; the results do not depend on it).
     #[arg(long, default_value_t = 1, value_parser = super::threads())]
     pub threads: usize,
+    /// The run's folder: its artifacts, and scratch/ with the checkpoint while it trains.
     #[arg(long)]
     pub out: PathBuf,
+    /// Episodes the final actor is evaluated on.
     #[arg(long, default_value_t = defaults::EVAL_EPISODES)]
     pub eval_episodes: u64,
     /// The evaluation seed (fixes the evaluation episodes).

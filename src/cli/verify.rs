@@ -7,6 +7,7 @@ use super::*;
 
 #[derive(clap::Args)]
 pub struct VerifyArgs {
+    /// The results folder: profile P lives in RESULTS/P/.
     #[arg(long, default_value = "results")]
     pub results: PathBuf,
     /// Also re-evaluate the final actors of PROFILE's runs on their evaluation episodes:
@@ -66,6 +67,7 @@ pub struct CompareLockArgs {
     pub golden: PathBuf,
     /// The freshly made profile folder, e.g. /tmp/x/smoke.
     pub made: PathBuf,
+    /// The folder of the manifests (for the bands, when the kernels differ).
     #[arg(long, default_value = "experiments")]
     pub experiments: PathBuf,
 }

@@ -449,9 +449,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let _ = writeln!(
         out,
         "## The paper's faults, and the choices made\n\n\
-         Where the paper is silent, `SPEC.md` (beside the project) fixes the constant; the \
+         Where the paper is silent, [`docs/SPEC.md`]({spec}) fixes the constant; the \
          project's own choices are in [`docs/CHOICES.md`]({choices}).\n",
-        choices = crate::io::relative_path(&report.profile_dir, &docs_choices(report)),
+        spec = crate::io::relative_path(&report.profile_dir, &docs_file(report, "SPEC.md")),
+        choices = crate::io::relative_path(&report.profile_dir, &docs_file(report, "CHOICES.md")),
     );
     for item in &report.items {
         for f in &item.manifest.faults {
@@ -515,13 +516,14 @@ fn provenance(report: &Report, out: &mut String) {
     }
 }
 
-/// `docs/CHOICES.md` of the project whose manifests the report read.
-fn docs_choices(report: &Report) -> std::path::PathBuf {
+/// `docs/<name>` of the project whose manifests the report read.
+fn docs_file(report: &Report, name: &str) -> std::path::PathBuf {
     let experiments = std::path::absolute(&report.experiments).unwrap_or_default();
     experiments
         .parent()
         .unwrap_or(Path::new("/"))
-        .join("docs/CHOICES.md")
+        .join("docs")
+        .join(name)
 }
 
 /// The CSV of a table (one line per cell) and of its per-seed values.

@@ -1,0 +1,110 @@
+//! The project's texts cite its own specification, `docs/SPEC.md`, and nothing outside the
+//! repository: every "SPEC §N" names a section that exists (issue 25).
+
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Every text file a reader or user sees: sources, docs, manifests, scripts, the committed
+/// reports.
+fn texts() -> Vec<PathBuf> {
+    let mut out = vec![root().join("README.md"), root().join("ARCHITECTURE.md")];
+    let mut stack: Vec<PathBuf> = ["src", "docs", "experiments", "scripts", "results", "tests"]
+        .iter()
+        .map(|d| root().join(d))
+        .collect();
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let e = e.unwrap();
+            let path = e.path();
+            if e.file_type().unwrap().is_dir() {
+                stack.push(path);
+            } else if path
+                .extension()
+                .is_some_and(|x| ["rs", "md", "yaml", "sh", "py"].contains(&x.to_str().unwrap()))
+            {
+                out.push(path);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The section numbers `docs/SPEC.md` defines (`## N. …`).
+fn sections() -> Vec<u32> {
+    std::fs::read_to_string(root().join("docs/SPEC.md"))
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.strip_prefix("## "))
+        .filter_map(|l| l.split('.').next()?.parse().ok())
+        .collect()
+}
+
+/// The section numbers a text cites: "SPEC §5", "SPEC §1 and §3", "SPEC §2–§3".
+fn citations(text: &str) -> Vec<u32> {
+    let number = |s: &str| -> Option<u32> {
+        let digits: String = s.chars().take_while(char::is_ascii_digit).collect();
+        digits.parse().ok()
+    };
+    let mut out = Vec::new();
+    for (at, _) in text.match_indices("SPEC §") {
+        let rest = &text[at + "SPEC §".len()..];
+        out.extend(number(rest));
+        let digits = rest.chars().take_while(char::is_ascii_digit).count();
+        let after = &rest[digits..];
+        for joint in ["–§", "-§", " and §", ", §"] {
+            if let Some(more) = after.strip_prefix(joint) {
+                out.extend(number(more));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_spec_citation_names_a_section_of_the_projects_spec() {
+    let have = sections();
+    assert_eq!(have, (1..=8).collect::<Vec<_>>(), "docs/SPEC.md's sections");
+    let mut bad = Vec::new();
+    let mut cited = 0;
+    // This file spells out citations to test the reader.
+    for file in texts()
+        .into_iter()
+        .filter(|f| !f.ends_with("tests/docs.rs"))
+    {
+        let Ok(text) = std::fs::read_to_string(&file) else {
+            continue;
+        };
+        for n in citations(&text) {
+            cited += 1;
+            if !have.contains(&n) {
+                bad.push(format!("{}: SPEC §{n}", file.display()));
+            }
+        }
+        if ["../shared", "shared/SPEC"]
+            .iter()
+            .any(|o| text.contains(o))
+        {
+            bad.push(format!(
+                "{}: cites a file outside the repository",
+                file.display()
+            ));
+        }
+    }
+    assert!(
+        cited > 50,
+        "only {cited} citations found: the scan is broken"
+    );
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+#[test]
+fn citations_are_read_as_written() {
+    assert_eq!(citations("SPEC §5's metrics"), [5]);
+    assert_eq!(citations("(SPEC §1 and §3)"), [1, 3]);
+    assert_eq!(citations("SPEC §2–§3, SPEC §9"), [2, 3, 9]);
+    assert!(citations("the spec §4").is_empty());
+}
