@@ -46,10 +46,12 @@ measure() {
   # The study's name of the reference's setting, with the widths: trk-…-g0.95-h128x128-s0.
   variant=trk-$algorithm-u200-r25-o50-g0.95-h${hidden//,/x}-s$seed
   flags="${world[*]} --gamma 0.95"
-  for actor in "$dir"/actor-*.safetensors; do
+  # The snapshots, and the final actor as the last point.
+  for actor in "$dir"/actor-*.safetensors "$dir"/actor.safetensors; do
     [ -f "$actor" ] || continue
     at=${actor##*/actor-}
     at=${at%.safetensors}
+    [ "$actor" = "$dir/actor.safetensors" ] && at=$steps
     [[ $at =~ ^[0-9]+$ ]] || continue
     grep -q "^$variant,.*,$at," "$csv" && continue
     "$bin" evaluate --task tracking --policy "$actor" --episodes 1000 --seed 0 --threads 1 \

@@ -1207,6 +1207,12 @@ fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
                 "{name}…{line} not in {log}"
             );
         }
+        // A line per tenth of the run (10 % to 90 %), however quickly it trains (issue 25).
+        let tenths = log
+            .lines()
+            .filter(|l| l.starts_with(&name) && l.contains(" of 6000 ("))
+            .count();
+        assert_eq!(tenths, 9, "{name}: {log}");
     }
     assert_eq!(log.matches(" of 3; left: ").count(), 3, "{log}");
 }

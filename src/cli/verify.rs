@@ -31,7 +31,11 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     if let Some(profile) = reevaluate {
         check_profile(&profile)?;
         match repro::store::verify::same_kernel(&results.join(&profile))? {
-            Ok(()) => problems.extend(repro::store::verify::reevaluate(&results, &profile)?),
+            Ok(()) => problems.extend(repro::store::verify::reevaluate(
+                &results,
+                &profile,
+                &super::progress::sink(),
+            )?),
             Err(why) => {
                 let why = format!(
                     "not re-evaluating {profile}: {why}, and evaluations are bit-exact per kernel only"
@@ -58,6 +62,25 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         .into());
     }
     eprintln!("every locked artifact under {} matches", results.display());
+    // Matching bytes say nothing of whether the binary can be rebuilt: say where it cannot.
+    for profile in std::fs::read_dir(&results)?.filter_map(|e| e.ok()) {
+        let dir = profile.path();
+        if !repro::store::layout::lock_path(&results, &profile.file_name().to_string_lossy())
+            .is_file()
+        {
+            continue;
+        }
+        let dirty = repro::store::lock::dirty_runs(&dir)?;
+        if let Some((run, commit)) = dirty.first() {
+            eprintln!(
+                "note: {}: {} of a binary built from a tree with uncommitted changes (first \
+                 {run}, {commit}): the bytes are checked, but that binary cannot be rebuilt \
+                 exactly",
+                dir.display(),
+                repro::io::count_of(dirty.len(), "run"),
+            );
+        }
+    }
     Ok(())
 }
 

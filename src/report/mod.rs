@@ -41,7 +41,13 @@ pub struct Report {
 pub fn manifests(experiments: &Path) -> Result<Vec<PathBuf>, Error> {
     let read = std::fs::read_dir(experiments).map_err(|e| data::DataError {
         file: experiments.to_path_buf(),
-        message: e.to_string(),
+        message: format!(
+            "{e}: the folder of the manifests, {} here; run from the repository's root or pass \
+             --experiments DIR",
+            std::path::absolute(experiments)
+                .unwrap_or_else(|_| experiments.to_path_buf())
+                .display()
+        ),
     })?;
     let mut paths: Vec<PathBuf> = read
         .filter_map(|e| e.ok().map(|e| e.path()))

@@ -450,23 +450,49 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
     diffs
 }
 
-/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
-pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+/// The provenance of each locked run of a profile, by run name.
+fn recorded_provenance(
+    profile_dir: &Path,
+) -> Result<Vec<(String, crate::provenance::Provenance)>, LockError> {
     let lock = load_lock(&profile_dir.join(crate::store::layout::LOCK_FILE))?;
-    let mut kernels = Vec::new();
+    let mut out = Vec::new();
     for name in lock.runs.keys() {
         let file = profile_dir
             .join(crate::store::layout::RUNS_DIR)
             .join(name)
             .join(PROVENANCE_FILE);
-        let text = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
+            .map_err(|e| file_error(&file, e))?;
         let p: crate::provenance::Provenance =
             serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
-        kernels.push(p.kernel);
+        out.push((name.clone(), p));
     }
+    Ok(out)
+}
+
+/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
+pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+    let mut kernels: Vec<String> = recorded_provenance(profile_dir)?
+        .into_iter()
+        .map(|(_, p)| p.kernel)
+        .collect();
     kernels.sort();
     kernels.dedup();
     Ok(kernels)
+}
+
+/// The runs of a profile made by a binary built from a tree with uncommitted changes (a
+/// commit recorded as `…-dirty`): a reader cannot rebuild that binary exactly. Run name and
+/// commit, sorted by name.
+pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, LockError> {
+    Ok(recorded_provenance(profile_dir)?
+        .into_iter()
+        .filter_map(|(name, p)| {
+            p.git_commit
+                .filter(|c| c.ends_with("-dirty"))
+                .map(|c| (name, c))
+        })
+        .collect())
 }
 
 #[cfg(test)]

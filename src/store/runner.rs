@@ -118,6 +118,7 @@ fn train_in_pool(
         total: spec.steps,
     });
     let mut last_shown = Instant::now();
+    let mut last_tenth = trainer.steps() * 10 / spec.steps.max(1);
     let mut next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
     while !trainer.done() {
         trainer.step();
@@ -138,8 +139,12 @@ fn train_in_pool(
                 return Ok(None);
             }
         }
-        if last_shown.elapsed().as_secs_f64() >= 1.0 || trainer.done() {
+        // At least once a second, and at every tenth of the budget however short the run, so
+        // that a log gets its line per tenth.
+        let tenth = trainer.steps() * 10 / spec.steps.max(1);
+        if last_shown.elapsed().as_secs_f64() >= 1.0 || tenth != last_tenth || trainer.done() {
             last_shown = Instant::now();
+            last_tenth = tenth;
             report(Event::Trained {
                 run: opts.label.clone(),
                 steps: trainer.steps(),

@@ -62,7 +62,12 @@ pub fn compare_with_golden(golden: &Path, made: &Path) -> Result<Comparison, Sto
 /// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
 /// evaluation episodes, and returns the runs whose metrics differ from their `metrics.yaml`,
 /// byte for byte. Manifest paths are the lock's, relative to the working directory.
-pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreError> {
+/// Says on `progress` which run it re-evaluates, and how far it is.
+pub fn reevaluate(
+    results: &Path,
+    profile: &str,
+    progress: &crate::progress::Sink,
+) -> Result<Vec<String>, StoreError> {
     let profile_dir = results.join(profile);
     let lock_file = lock_path(results, profile);
     if !lock_file.is_file() {
@@ -82,7 +87,7 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
         ));
     }
     let mut problems = Vec::new();
-    for (name, r) in &runs {
+    for (i, (name, r)) in runs.iter().enumerate() {
         let dir = profile_dir.join(crate::store::layout::RUNS_DIR).join(name);
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE)).map_err(RunError::from)?;
         let file = dir.join(METRICS_FILE);
@@ -92,6 +97,11 @@ pub fn reevaluate(results: &Path, profile: &str) -> Result<Vec<String>, StoreErr
         let episodes = serde_yaml::from_str::<Metrics>(&committed)
             .map_err(|e| file_error(&file, e))?
             .episodes;
+        progress(&crate::progress::Event::Note(format!(
+            "re-evaluating {name} on {episodes} episodes ({} of {})",
+            i + 1,
+            runs.len()
+        )));
         let metrics = runner::evaluate_actor(
             &r.train,
             &actor,
