@@ -63,8 +63,8 @@ pub struct Manifest {
 pub struct Claim {
     /// The claim in the paper's words, with where it is made.
     pub says: String,
-    /// The metric that decides it (one of `METRICS`).
-    pub metric: String,
+    /// The metric that decides it.
+    pub metric: Metric,
     /// Rows from the largest value to the smallest.
     pub descending: Vec<String>,
 }
@@ -324,7 +324,7 @@ pub struct Check {
     /// The row: an algorithm (`ddpg`, `td3`, `ddpg3c`) or a method (`two_stage`, `single_stage`).
     pub row: String,
     /// The metric of the column (`collision_rate`, `coverage`, `tracking_success`, …).
-    pub metric: String,
+    pub metric: Metric,
     /// The paper's value.
     pub paper: f64,
     /// `[low, high]` by profile; a profile without a band does not check the cell.
@@ -362,19 +362,84 @@ fn known_profiles() -> String {
 /// Rows a check may name.
 pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage"];
 
-/// Metrics a check or claim may name. `final_q` (claims only) is the mean target value y over
-/// the last 10 % of training steps (Figures 7b, 8b).
-pub const METRICS: [&str; 9] = [
-    "collision_rate",
-    "coverage",
-    "tracking_success",
-    "reached_safely",
-    "convergence_reward",
-    "convergence_step",
-    "steps_to_find",
-    "steps_to_track",
-    "final_q",
-];
+/// A metric a check or a claim names: what manifests parse into and what the report computes,
+/// formats and heads its columns with (`report::cells`, `report::render`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Episodes ending in a collision (Tables 4, 6, 7).
+    CollisionRate,
+    /// The mean covered fraction at the end (Table 4).
+    Coverage,
+    /// No collision and within 20 m at each of the last 50 steps (Table 6).
+    TrackingSuccess,
+    /// Within 20 m for 10 consecutive steps at some point, and no collision (Table 6's second
+    /// reading).
+    ReachedSafely,
+    /// SPEC §5's convergence reward (Tables 3, 5).
+    ConvergenceReward,
+    /// SPEC §5's convergence step (Tables 3, 5).
+    ConvergenceStep,
+    /// The mean first step the target is sensed (Table 7).
+    StepsToFind,
+    /// The mean first step of 10 within 20 m, over the episodes without a collision (Table 7).
+    StepsToTrack,
+    /// The mean target value y over the last 10 % of training steps (Figures 7b, 8b; claims).
+    FinalQ,
+}
+
+impl Metric {
+    /// The name manifests and CSVs write.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::CollisionRate => "collision_rate",
+            Metric::Coverage => "coverage",
+            Metric::TrackingSuccess => "tracking_success",
+            Metric::ReachedSafely => "reached_safely",
+            Metric::ConvergenceReward => "convergence_reward",
+            Metric::ConvergenceStep => "convergence_step",
+            Metric::StepsToFind => "steps_to_find",
+            Metric::StepsToTrack => "steps_to_track",
+            Metric::FinalQ => "final_q",
+        }
+    }
+
+    /// A share of episodes or of the arena, written as a percentage.
+    pub fn is_rate(self) -> bool {
+        matches!(
+            self,
+            Metric::CollisionRate
+                | Metric::Coverage
+                | Metric::TrackingSuccess
+                | Metric::ReachedSafely
+        )
+    }
+
+    /// A mean step over the episodes where an event happened.
+    pub fn is_steps_to(self) -> bool {
+        matches!(self, Metric::StepsToFind | Metric::StepsToTrack)
+    }
+}
+
+/// What kind of paper item a manifest reproduces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum ItemKind {
+    Table,
+    Figure,
+}
+
+impl Reproduces {
+    /// The item's kind and number ("Table 6": a table, 6); validation guarantees the form.
+    pub fn item(&self) -> (ItemKind, u32) {
+        let (kind, number) = self.paper.split_once(' ').unwrap_or((&self.paper, ""));
+        let kind = if kind == "Table" {
+            ItemKind::Table
+        } else {
+            ItemKind::Figure
+        };
+        (kind, number.parse().unwrap_or(u32::MAX))
+    }
+}
 
 #[derive(Debug, thiserror::Error)]
 pub enum ManifestError {

@@ -2,7 +2,7 @@
 //! against the paper's value and the bands, and the paper's claims decided on them.
 
 use crate::eval::{Metrics, Rate};
-use crate::experiment::manifest::{Manifest, ROWS};
+use crate::experiment::manifest::{Manifest, Metric, ROWS};
 use crate::stats::{bootstrap_mean, Estimate};
 
 use super::data::{ItemData, RunData};
@@ -44,16 +44,16 @@ enum Sample {
 
 /// What one source gives for `metric`. `run` is there for the learned rows, whose curves give
 /// the convergence and Q metrics.
-fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
+fn sample(metric: Metric, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
     Some(match metric {
-        "collision_rate" => Sample::Rate(m.collisions),
-        "tracking_success" => Sample::Rate(m.tracking_success),
-        "reached_safely" => Sample::Rate(m.reached_safely),
-        "coverage" => Sample::Scalar(m.coverage),
-        "steps_to_find" => Sample::Steps(m.mean_steps_to_find, m.found),
-        "steps_to_track" => Sample::Steps(m.mean_steps_to_track, m.reached_safely),
-        "convergence_reward" => Sample::Scalar(run?.convergence()?.reward),
-        "convergence_step" => {
+        Metric::CollisionRate => Sample::Rate(m.collisions),
+        Metric::TrackingSuccess => Sample::Rate(m.tracking_success),
+        Metric::ReachedSafely => Sample::Rate(m.reached_safely),
+        Metric::Coverage => Sample::Scalar(m.coverage),
+        Metric::StepsToFind => Sample::Steps(m.mean_steps_to_find, m.found),
+        Metric::StepsToTrack => Sample::Steps(m.mean_steps_to_track, m.reached_safely),
+        Metric::ConvergenceReward => Sample::Scalar(run?.convergence()?.reward),
+        Metric::ConvergenceStep => {
             let (run, c) = (run?, run?.convergence()?);
             if c.converged {
                 Sample::Scalar(c.step as f64)
@@ -61,11 +61,10 @@ fn sample(metric: &str, m: &Metrics, run: Option<&RunData>) -> Option<Sample> {
                 Sample::NotConverged(run.spec.train.steps)
             }
         }
-        "final_q" => {
+        Metric::FinalQ => {
             let run = run?;
             Sample::Scalar(run.q.tail_mean(run.spec.train.steps)?)
         }
-        _ => return None,
     })
 }
 
@@ -193,7 +192,7 @@ pub struct Row {
 /// One cell: the paper's value, ours, and the bands.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
-    pub metric: String,
+    pub metric: Metric,
     pub paper: Option<f64>,
     pub ours: Option<Value>,
     /// The band of the report's profile: the gate.
@@ -256,7 +255,7 @@ pub struct Table {
     /// Index into `Report::items`.
     pub item: usize,
     /// The metrics of the columns.
-    pub columns: Vec<String>,
+    pub columns: Vec<Metric>,
     pub rows: Vec<Row>,
 }
 
@@ -265,7 +264,7 @@ pub struct Table {
 pub struct ClaimResult {
     pub item: usize,
     pub says: String,
-    pub metric: String,
+    pub metric: Metric,
     /// The rows from the largest claimed to the smallest, with ours.
     pub order: Vec<(String, Option<Value>)>,
 }
@@ -311,9 +310,9 @@ impl ClaimResult {
 }
 
 /// A bootstrap stream per (item, row, metric), stable under adding other items.
-fn stream_of(item: &str, row: &str, metric: &str) -> u64 {
+fn stream_of(item: &str, row: &str, metric: Metric) -> u64 {
     use sha2::{Digest, Sha256};
-    let h = Sha256::digest(format!("{item}\0{row}\0{metric}").as_bytes());
+    let h = Sha256::digest(format!("{item}\0{row}\0{}", metric.name()).as_bytes());
     u64::from_le_bytes(h[..8].try_into().expect("8 bytes"))
 }
 
@@ -332,7 +331,7 @@ fn runs_of<'a>(item: &'a ItemData, algorithm: &str) -> Vec<&'a RunData> {
 }
 
 /// Ours for `row` and `metric` in `item`.
-pub(super) fn value(item: &ItemData, row: &str, metric: &str) -> Option<Value> {
+pub(super) fn value(item: &ItemData, row: &str, metric: Metric) -> Option<Value> {
     let samples: Vec<(Option<u64>, Sample)> =
         if let Some((_, m)) = item.scripted.iter().find(|(name, _)| name == row) {
             sample(metric, m, None)
@@ -386,10 +385,10 @@ fn row_names(m: &Manifest) -> Vec<(String, bool)> {
 
 pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
     let m = &item.manifest;
-    let mut columns: Vec<String> = Vec::new();
+    let mut columns: Vec<Metric> = Vec::new();
     for c in &m.checks {
         if !columns.contains(&c.metric) {
-            columns.push(c.metric.clone());
+            columns.push(c.metric);
         }
     }
     let rows = row_names(m)
@@ -401,11 +400,11 @@ pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
                     let check = m
                         .checks
                         .iter()
-                        .find(|c| c.row == name && &c.metric == metric);
+                        .find(|c| c.row == name && c.metric == *metric);
                     Cell {
-                        metric: metric.clone(),
+                        metric: *metric,
                         paper: check.map(|c| c.paper),
-                        ours: value(item, &name, metric),
+                        ours: value(item, &name, *metric),
                         band: check.and_then(|c| c.bands.get(profile).copied()),
                         paper_band: check.and_then(|c| c.bands.get("paper").copied()),
                     }
@@ -462,7 +461,7 @@ mod tests {
         let claim = |values: Vec<Option<Value>>| ClaimResult {
             item: 0,
             says: String::new(),
-            metric: "final_q".into(),
+            metric: Metric::FinalQ,
             order: values
                 .into_iter()
                 .map(|v| ("ddpg".to_string(), v))

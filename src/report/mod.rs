@@ -15,7 +15,7 @@ pub mod study;
 
 use std::path::{Path, PathBuf};
 
-use crate::experiment::manifest::OPTIONAL_PROFILES;
+use crate::experiment::manifest::{ItemKind, OPTIONAL_PROFILES};
 use data::ItemData;
 
 pub use cells::{Cell, ClaimResult, ClaimVerdict, Interval, Row, Table, Value, Verdict};
@@ -93,14 +93,8 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
 }
 
 /// Tables before figures, each in the paper's numbering.
-fn paper_order(item: &ItemData) -> (bool, u32, String) {
-    let paper = &item.manifest.reproduces.paper;
-    let number = paper
-        .split_whitespace()
-        .nth(1)
-        .and_then(|n| n.parse().ok())
-        .unwrap_or(u32::MAX);
-    (!paper.starts_with("Table"), number, paper.clone())
+fn paper_order(item: &ItemData) -> (ItemKind, u32) {
+    item.manifest.reproduces.item()
 }
 
 impl Report {
@@ -127,18 +121,18 @@ impl Report {
         let mut tables = Vec::new();
         let mut claims = Vec::new();
         for (i, item) in items.iter().enumerate() {
-            if item.manifest.reproduces.paper.starts_with("Table") {
+            if item.manifest.reproduces.item().0 == ItemKind::Table {
                 tables.push(cells::table(i, item, profile));
             }
             for c in &item.manifest.claims {
                 claims.push(ClaimResult {
                     item: i,
                     says: c.says.clone(),
-                    metric: c.metric.clone(),
+                    metric: c.metric,
                     order: c
                         .descending
                         .iter()
-                        .map(|row| (row.clone(), cells::value(item, row, &c.metric)))
+                        .map(|row| (row.clone(), cells::value(item, row, c.metric)))
                         .collect(),
                 });
             }
@@ -169,7 +163,7 @@ impl Report {
                         item.manifest.reproduces.paper,
                         item.manifest_path.display(),
                         row.name,
-                        c.metric
+                        c.metric.name()
                     );
                     match (c.verdict(), &c.ours) {
                         (Verdict::Outside, Some(v)) => gate.outside.push(format!(
@@ -280,7 +274,7 @@ fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<Stri
     let mut animated = false;
     for item in &report.items {
         let paper = &item.manifest.reproduces.paper;
-        if !paper.starts_with("Figure") {
+        if item.manifest.reproduces.item().0 != ItemKind::Figure {
             continue;
         }
         let stem = paper.to_lowercase().replace(' ', "");

@@ -10,13 +10,14 @@ use polars::prelude::*;
 
 use super::render::{fmt_metric, heading, row_label};
 use super::{ClaimResult, ClaimVerdict, Report};
+use crate::experiment::manifest::Metric;
 
 /// One claim, decided under each reading that has the item.
 pub struct ClaimAcross<'a> {
     /// The paper item ("Table 6") and the claim in the paper's words.
     pub item: String,
     pub says: String,
-    pub metric: String,
+    pub metric: Metric,
     /// (profile, the claim decided on that profile's runs), in column order; `None` where the
     /// profile does not define the item.
     pub readings: Vec<(&'a str, Option<&'a ClaimResult>)>,
@@ -38,7 +39,7 @@ pub fn claims_across(report: &Report) -> Vec<ClaimAcross<'_>> {
             ClaimAcross {
                 item: report.items[c.item].manifest.reproduces.paper.clone(),
                 says: c.says.clone(),
-                metric: c.metric.clone(),
+                metric: c.metric,
                 readings: readings
                     .iter()
                     .map(|r| {
@@ -118,9 +119,9 @@ fn cell(c: &ClaimResult) -> String {
         .order
         .iter()
         .map(|(row, v)| {
-            let x = v.as_ref().map_or("—".to_string(), |v| {
-                fmt_metric(&c.metric, v.estimate.mean)
-            });
+            let x = v
+                .as_ref()
+                .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
             format!("{} {x}", row_label(row, false))
         })
         .collect();
@@ -163,7 +164,7 @@ pub fn markdown(report: &Report, out: &mut String) {
             out,
             "| {} ({}) | {} | {} |",
             c.says,
-            heading(&c.metric),
+            heading(c.metric),
             c.item,
             cells.join(" | ")
         );
@@ -184,7 +185,7 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
             let Some(r) = r else { continue };
             item.push(c.item.clone());
             says.push(c.says.clone());
-            metric.push(c.metric.clone());
+            metric.push(c.metric.name());
             profile.push(p.to_string());
             verdict.push(verdict_word(r.verdict()));
             order.push(
@@ -220,7 +221,7 @@ mod tests {
         ClaimResult {
             item: 0,
             says: "a > b".into(),
-            metric: "collision_rate".into(),
+            metric: Metric::CollisionRate,
             order: means
                 .iter()
                 .zip(["ddpg", "td3"])
@@ -246,7 +247,7 @@ mod tests {
         ClaimAcross {
             item: "Table 6".into(),
             says: "a > b".into(),
-            metric: "collision_rate".into(),
+            metric: Metric::CollisionRate,
             readings,
         }
     }

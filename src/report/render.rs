@@ -7,15 +7,14 @@ use std::path::Path;
 use polars::prelude::*;
 
 use super::{ClaimVerdict, Figure, Interval, Report, Table, Value, Verdict};
+use crate::experiment::manifest::Metric;
 
 /// How a metric's number is written.
-pub fn fmt_metric(metric: &str, x: f64) -> String {
+pub fn fmt_metric(metric: Metric, x: f64) -> String {
     match metric {
-        "collision_rate" | "tracking_success" | "reached_safely" | "coverage" => {
-            format!("{:.2} %", 100.0 * x)
-        }
-        "convergence_step" => fmt_steps(x),
-        "convergence_reward" => format!("{x:.1}"),
+        m if m.is_rate() => format!("{:.2} %", 100.0 * x),
+        Metric::ConvergenceStep => fmt_steps(x),
+        Metric::ConvergenceReward => format!("{x:.1}"),
         _ => format!("{x:.2}"),
     }
 }
@@ -32,24 +31,23 @@ pub fn fmt_steps(x: f64) -> String {
 }
 
 /// A metric's column heading.
-pub fn heading(metric: &str) -> &'static str {
+pub fn heading(metric: Metric) -> &'static str {
     match metric {
-        "collision_rate" => "collision rate",
-        "tracking_success" => "tracking success rate",
-        "reached_safely" => "reached, no collision (Table 7's criterion)",
-        "coverage" => "coverage rate",
-        "convergence_reward" => "convergence reward",
-        "convergence_step" => "convergence step",
-        "steps_to_find" => "steps to find",
-        "steps_to_track" => "steps to track (no collision)",
-        "final_q" => "target Q, last 10 % of training",
-        _ => "?",
+        Metric::CollisionRate => "collision rate",
+        Metric::TrackingSuccess => "tracking success rate",
+        Metric::ReachedSafely => "reached, no collision (Table 7's criterion)",
+        Metric::Coverage => "coverage rate",
+        Metric::ConvergenceReward => "convergence reward",
+        Metric::ConvergenceStep => "convergence step",
+        Metric::StepsToFind => "steps to find",
+        Metric::StepsToTrack => "steps to track (no collision)",
+        Metric::FinalQ => "target Q, last 10 % of training",
     }
 }
 
-fn fmt_value(metric: &str, v: &Value) -> String {
+fn fmt_value(metric: Metric, v: &Value) -> String {
     let e = &v.estimate;
-    let steps = metric.starts_with("steps_to");
+    let steps = metric.is_steps_to();
     if let Some((seeds, budget)) = v.not_converged {
         let of = seeds + v.per_seed.len();
         let mut s = format!(
@@ -134,7 +132,7 @@ fn caption(file: &str) -> String {
     }
 }
 
-fn fmt_band(metric: &str, [lo, hi]: [f64; 2]) -> String {
+fn fmt_band(metric: Metric, [lo, hi]: [f64; 2]) -> String {
     format!("[{}, {}]", fmt_metric(metric, lo), fmt_metric(metric, hi))
 }
 
@@ -204,7 +202,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     );
     let _ = write!(out, "| |");
     for c in &t.columns {
-        let _ = write!(out, " {} |", heading(c));
+        let _ = write!(out, " {} |", heading(*c));
     }
     let _ = write!(out, "\n|---|");
     for _ in &t.columns {
@@ -216,17 +214,17 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
         for c in &row.cells {
             let mut parts = Vec::new();
             if let Some(p) = c.paper {
-                parts.push(format!("paper {}", fmt_metric(&c.metric, p)));
+                parts.push(format!("paper {}", fmt_metric(c.metric, p)));
             }
             parts.push(match &c.ours {
-                Some(v) => format!("ours {}", fmt_value(&c.metric, v)),
+                Some(v) => format!("ours {}", fmt_value(c.metric, v)),
                 None => "ours: not run".to_string(),
             });
             if let Some(b) = c.band {
                 parts.push(format!(
                     "{} band {}: {}",
                     report.profile,
-                    fmt_band(&c.metric, b),
+                    fmt_band(c.metric, b),
                     match c.verdict() {
                         Verdict::Within => "within",
                         Verdict::Outside => "**OUTSIDE**",
@@ -237,7 +235,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
             if let (Some(b), false) = (c.paper_band, report.profile == "paper") {
                 parts.push(format!(
                     "paper band {}: {}",
-                    fmt_band(&c.metric, b),
+                    fmt_band(c.metric, b),
                     match c.agreement() {
                         Verdict::Within => "agrees",
                         Verdict::Outside => "disagrees",
@@ -417,9 +415,9 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             .order
             .iter()
             .map(|(row, v)| {
-                let x = v.as_ref().map_or("—".to_string(), |v| {
-                    fmt_metric(&c.metric, v.estimate.mean)
-                });
+                let x = v
+                    .as_ref()
+                    .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
                 format!("{} {x}", row_label(row, false))
             })
             .collect();
@@ -429,7 +427,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             c.says,
             item.manifest.reproduces.paper,
             order.join(" > "),
-            heading(&c.metric),
+            heading(c.metric),
             claim_word(c.verdict())
         );
     }
@@ -537,7 +535,7 @@ pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
     for r in &t.rows {
         for c in &r.cells {
             row.push(r.name.clone());
-            metric.push(c.metric.clone());
+            metric.push(c.metric.name());
             scripted.push(r.scripted);
             paper.push(c.paper);
             let v = c.ours.as_ref();
@@ -558,7 +556,7 @@ pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
             agreement.push(c.agreement().word());
             for (seed, x) in v.map_or(&[][..], |v| &v.per_seed[..]) {
                 s_row.push(r.name.clone());
-                s_metric.push(c.metric.clone());
+                s_metric.push(c.metric.name());
                 s_seed.push(*seed);
                 s_value.push(*x);
             }

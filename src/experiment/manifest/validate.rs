@@ -165,12 +165,6 @@ impl Manifest {
             }
         }
         for (i, c) in self.checks.iter().enumerate() {
-            if !METRICS.contains(&c.metric.as_str()) {
-                return err(
-                    &format!("checks[{i}].metric"),
-                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
-                );
-            }
             if !ROWS.contains(&c.row.as_str()) {
                 return err(
                     &format!("checks[{i}].row"),
@@ -199,12 +193,6 @@ impl Manifest {
             }
         }
         for (i, c) in self.claims.iter().enumerate() {
-            if !METRICS.contains(&c.metric.as_str()) {
-                return err(
-                    &format!("claims[{i}].metric"),
-                    format!("unknown metric `{}`; expected one of {METRICS:?}", c.metric),
-                );
-            }
             if c.descending.len() < 2 {
                 return err(
                     &format!("claims[{i}].descending"),
