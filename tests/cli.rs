@@ -1526,3 +1526,35 @@ fn actor_files_are_checked_before_they_act() {
     std::fs::write(dir.path().join("huge.safetensors"), file).unwrap();
     expect(evaluate("search", "huge.safetensors"), 2, "hidden");
 }
+
+/// `repro evaluate` adopts the world an actor's file records (its input ranges, its Δt) where
+/// no flag sets it, says so, and refuses a flag that contradicts the file (issue 25).
+#[test]
+fn evaluate_adopts_the_actors_world() {
+    let dir = repro::io::TempDir::new();
+    let mut train = tiny_train("1500", "t");
+    train.extend(["--obstacle-offset-range".to_string(), "50".to_string()]);
+    ok(&repro_args(&train, dir.path()));
+    let evaluate = |extra: &[&str]| {
+        let mut args = vec![
+            "evaluate",
+            "--task",
+            "search",
+            "--policy",
+            "t/actor.safetensors",
+            "--episodes",
+            "5",
+        ];
+        args.extend(extra);
+        repro(&args, dir.path())
+    };
+    let out = ok(&evaluate(&[])).stderr.clone();
+    let said = String::from_utf8_lossy(&out);
+    assert!(
+        said.contains("world: --obstacle-offset-range 50, as the actor's file records"),
+        "{said}"
+    );
+    let out = evaluate(&["--obstacle-offset-range", "100"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--obstacle-offset-range"));
+}

@@ -98,7 +98,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         out,
         world,
     } = args;
-    let cfg = world.config()?;
+    let cfg = world.config_for(&policy)?;
     policy
         .check(task, &cfg)
         .map_err(|e| usage(format!("--policy: {e}")))?;

@@ -44,6 +44,46 @@ pub struct WorldArgs {
 }
 
 impl WorldArgs {
+    /// The world for `policy`: these flags, and for a trained actor the input ranges and time
+    /// step its file records wherever no flag sets them (a flag that contradicts the file is
+    /// refused later, by the actor's check). Says on stderr what it took from the file.
+    fn config_for(&self, policy: &repro::policy::PolicySpec) -> Result<EnvConfig, Box<dyn Error>> {
+        let mut cfg = self.config()?;
+        let repro::policy::PolicySpec::Actor(actor) = policy else {
+            return Ok(cfg);
+        };
+        let info = actor.info();
+        let mut taken = Vec::new();
+        if self.target_offset_range.is_none() {
+            if let Some(r) = info.target_offset_range {
+                cfg.target_offset_range = Some(r);
+                taken.push(format!("--target-offset-range {r}"));
+            }
+        }
+        if self.obstacle_offset_range.is_none() {
+            if let Some(r) = info.obstacle_offset_range {
+                cfg.obstacle_offset_range = Some(r);
+                taken.push(format!("--obstacle-offset-range {r}"));
+            }
+        }
+        if self.dt.is_none() {
+            if let Some(dt) = info.dt {
+                cfg.dt = dt;
+                taken.push(format!("--dt {dt}"));
+            }
+        }
+        if !taken.is_empty() {
+            cfg.validate()
+                .map_err(|(field, msg)| usage(format!("--policy: {}: {msg}", flag_of(field))))?;
+            eprintln!(
+                "world: {}, as the actor's file records (the unit of r_pro is not recorded: \
+                 give --proximity-unit for its returns)",
+                taken.join(" ")
+            );
+        }
+        Ok(cfg)
+    }
+
     fn config(&self) -> Result<EnvConfig, Box<dyn Error>> {
         let mut cfg = EnvConfig::default();
         cfg.dt = self.dt.unwrap_or(cfg.dt);

@@ -46,7 +46,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         trace,
         world,
     } = args;
-    let cfg = world.config()?;
+    let cfg = world.config_for(&policy)?;
     let (mut env, episode) = match scenario {
         Some(path) => {
             let s = Scenario::load(&path, &cfg)?;
