@@ -167,9 +167,7 @@ fn usage(message: impl Into<String>) -> Box<dyn Error> {
 
 /// 2 for bad input (a flag, a manifest, a scenario), 1 for anything else.
 pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
-    let bad_input = e.is::<Usage>()
-        || e.is::<repro::experiment::manifest::ManifestError>()
-        || e.is::<repro::experiment::scenario::ScenarioError>();
+    let bad_input = e.is::<Usage>() || e.is::<repro::experiment::InputError>();
     if bad_input {
         2
     } else {

@@ -30,13 +30,14 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     let mut problems = repro::store::lock::verify(&results)?;
     if let Some(profile) = reevaluate {
         check_profile(&profile)?;
+        use repro::store::verify::Kernel;
         match repro::store::verify::same_kernel(&results.join(&profile))? {
-            Ok(()) => problems.extend(repro::store::verify::reevaluate(
+            Kernel::Same => problems.extend(repro::store::verify::reevaluate(
                 &results,
                 &profile,
                 &super::progress::sink(),
             )?),
-            Err(why) => {
+            Kernel::Other(why) => {
                 let why = format!(
                     "not re-evaluating {profile}: {why}, and evaluations are bit-exact per kernel only"
                 );

@@ -441,23 +441,8 @@ impl Reproduces {
     }
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum ManifestError {
-    #[error("{}: cannot read the manifest", file.display())]
-    Read {
-        file: PathBuf,
-        source: std::io::Error,
-    },
-    /// serde_yaml's message names the field, line and column.
-    #[error("{}: {message}", file.display())]
-    Parse { file: PathBuf, message: String },
-    #[error("{}: field `{field}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        field: String,
-        message: String,
-    },
-}
+/// A manifest that cannot be read, parsed or validated.
+pub type ManifestError = super::InputError;
 
 impl Manifest {
     /// Whether the manifest defines `profile` (every manifest defines the required ones).
@@ -486,6 +471,7 @@ impl Manifest {
         let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
             |source| ManifestError::Read {
                 file: path.to_path_buf(),
+                what: "manifest",
                 source,
             },
         )?;

@@ -6,3 +6,27 @@
 pub mod manifest;
 pub mod runs;
 pub mod scenario;
+
+use std::path::PathBuf;
+
+/// What can be wrong with a YAML input file (a manifest, a scenario): unreadable, unparsable,
+/// or a field that fails validation. Each names the file; `Invalid` the field too.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    #[error("{}: cannot read the {what}", file.display())]
+    Read {
+        file: PathBuf,
+        /// "manifest", "scenario".
+        what: &'static str,
+        source: std::io::Error,
+    },
+    /// serde_yaml's message names the field, line and column.
+    #[error("{}: {message}", file.display())]
+    Parse { file: PathBuf, message: String },
+    #[error("{}: field `{field}`: {message}", file.display())]
+    Invalid {
+        file: PathBuf,
+        field: String,
+        message: String,
+    },
+}

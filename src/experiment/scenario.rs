@@ -10,7 +10,7 @@
 //! obstacles: [[200, 200], [400, 400]]                          # centres; radius 50 m
 //! ```
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
@@ -67,23 +67,8 @@ pub struct Scenario {
     pub start: Start,
 }
 
-#[derive(Debug, thiserror::Error)]
-pub enum ScenarioError {
-    #[error("{}: cannot read the scenario", file.display())]
-    Read {
-        file: PathBuf,
-        source: std::io::Error,
-    },
-    /// serde_yaml's message names the field, line and column.
-    #[error("{}: {message}", file.display())]
-    Parse { file: PathBuf, message: String },
-    #[error("{}: field `{field}`: {message}", file.display())]
-    Invalid {
-        file: PathBuf,
-        field: String,
-        message: String,
-    },
-}
+/// A scenario that cannot be read, parsed or validated.
+pub type ScenarioError = super::InputError;
 
 impl Scenario {
     /// Reads, parses and validates the scenario file at `path`.
@@ -91,6 +76,7 @@ impl Scenario {
         let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
             |source| ScenarioError::Read {
                 file: path.to_path_buf(),
+                what: "scenario",
                 source,
             },
         )?;

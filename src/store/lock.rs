@@ -66,23 +66,29 @@ pub struct Artifact {
     pub size: u64,
 }
 
-/// A file of the store that cannot be read, parsed or trusted.
+/// A file of the store that cannot be read, written, parsed or trusted.
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {message}", file.display())]
-pub struct LockError {
+pub struct FileError {
     pub file: PathBuf,
     pub message: String,
 }
 
-fn file_error(file: &Path, message: impl std::fmt::Display) -> LockError {
-    LockError {
-        file: file.to_path_buf(),
-        message: message.to_string(),
+impl FileError {
+    pub fn at(file: &Path, message: impl std::fmt::Display) -> Self {
+        Self {
+            file: file.to_path_buf(),
+            message: message.to_string(),
+        }
     }
 }
 
+fn file_error(file: &Path, message: impl std::fmt::Display) -> FileError {
+    FileError::at(file, message)
+}
+
 /// sha256 and size of a file.
-pub fn hash_file(path: &Path) -> Result<Artifact, LockError> {
+pub fn hash_file(path: &Path) -> Result<Artifact, FileError> {
     let bytes = std::fs::read(path).map_err(|e| file_error(path, e))?;
     Ok(Artifact {
         sha256: format!("{:x}", Sha256::digest(&bytes)),
@@ -91,7 +97,7 @@ pub fn hash_file(path: &Path) -> Result<Artifact, LockError> {
 }
 
 /// A lock that must exist: a missing one is an error (nothing locked is nothing to compare).
-pub fn load_lock(path: &Path) -> Result<Lock, LockError> {
+pub fn load_lock(path: &Path) -> Result<Lock, FileError> {
     if !path.is_file() {
         return Err(file_error(path, "no such lock"));
     }
@@ -100,7 +106,7 @@ pub fn load_lock(path: &Path) -> Result<Lock, LockError> {
 
 /// The lock at `path`, or an empty one where none was written yet. A lock of an older schema
 /// is read into this one (and written back in it); one of a newer schema is refused.
-pub fn read_lock(path: &Path) -> Result<Lock, LockError> {
+pub fn read_lock(path: &Path) -> Result<Lock, FileError> {
     let text = match crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64) {
         Ok(text) => text,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
@@ -139,7 +145,7 @@ pub struct ProfileLock {
 /// Takes the advisory lock of `profile_dir`, waiting (and saying for whom) while another
 /// process holds it, so that two `repro run`s on one store never train the same run twice or
 /// lose each other's entries in `repro.lock`.
-pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, LockError> {
+pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, FileError> {
     use std::io::Write as _;
     std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
     let path = profile_dir.join(STORE_LOCK);
@@ -279,7 +285,7 @@ pub(crate) fn names_in(dir: &Path) -> Vec<String> {
 }
 
 /// Checks one file against its locked hash: a line for a missing or mismatching file.
-pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, LockError> {
+pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<String>, FileError> {
     // An artifact lies at most three levels below its profile (`runs/<run>/<file>`,
     // `derived/<item>/<file>`): none of them may be a link.
     if let Some(link) = link_in(path, 2) {
@@ -307,7 +313,7 @@ pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<Stri
 /// Re-hashes one profile's artifacts against its lock: one line per missing or mismatching
 /// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
 /// the profile's top level), and per run whose spec does not hash to its locked id and name.
-pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
     let lock_file = profile_dir.join(crate::store::layout::LOCK_FILE);
     if !lock_file.is_file() {
         return Err(file_error(
@@ -385,7 +391,7 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, LockError> {
 /// `verify_profile` for every profile under `results` that has a lock; a profile folder with
 /// runs but no lock is a problem too, and a results folder with no lock at all is an error
 /// (nothing verified is not a pass).
-pub fn verify(results: &Path) -> Result<Vec<String>, LockError> {
+pub fn verify(results: &Path) -> Result<Vec<String>, FileError> {
     let mut problems = Vec::new();
     let mut verified = 0;
     for name in names_in(results) {
@@ -453,7 +459,7 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
 /// The provenance of each locked run of a profile, by run name.
 fn recorded_provenance(
     profile_dir: &Path,
-) -> Result<Vec<(String, crate::provenance::Provenance)>, LockError> {
+) -> Result<Vec<(String, crate::provenance::Provenance)>, FileError> {
     let lock = load_lock(&profile_dir.join(crate::store::layout::LOCK_FILE))?;
     let mut out = Vec::new();
     for name in lock.runs.keys() {
@@ -471,7 +477,7 @@ fn recorded_provenance(
 }
 
 /// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
-pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
+pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, FileError> {
     let mut kernels: Vec<String> = recorded_provenance(profile_dir)?
         .into_iter()
         .map(|(_, p)| p.kernel)
@@ -484,7 +490,7 @@ pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, LockError> {
 /// The runs of a profile made by a binary built from a tree with uncommitted changes (a
 /// commit recorded as `…-dirty`): a reader cannot rebuild that binary exactly. Run name and
 /// commit, sorted by name.
-pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, LockError> {
+pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, FileError> {
     Ok(recorded_provenance(profile_dir)?
         .into_iter()
         .filter_map(|(name, p)| {

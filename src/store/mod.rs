@@ -3,9 +3,9 @@
 //! (`make`), what is derived from them (`derive`), time estimates (`estimate`) and the
 //! re-evaluation of committed actors (`verify`). Only `make` and `runner` reach training.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use lock::LockError;
+use lock::FileError;
 use runner::RunError;
 
 pub mod derive;
@@ -20,15 +20,12 @@ pub mod verify;
 pub enum StoreError {
     #[error(transparent)]
     Run(#[from] RunError),
+    /// A file of the store, named with what is wrong with it.
     #[error(transparent)]
-    Lock(#[from] LockError),
-    #[error("{}: {message}", file.display())]
-    File { file: PathBuf, message: String },
+    File(#[from] FileError),
 }
 
+/// A file of the store that cannot be read, written, parsed or trusted, as a `StoreError`.
 pub(crate) fn file_error(file: &Path, message: impl std::fmt::Display) -> StoreError {
-    StoreError::File {
-        file: file.to_path_buf(),
-        message: message.to_string(),
-    }
+    FileError::at(file, message).into()
 }

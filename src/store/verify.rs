@@ -15,15 +15,23 @@ use crate::store::layout::{lock_path, ACTOR_FILE, METRICS_FILE};
 use crate::store::lock::read_lock;
 use crate::store::runner::{self, RunError};
 
-/// Whether this machine runs the matmul kernel the runs under `profile_dir` recorded: `Err`
-/// says which they recorded and which runs here.
-pub fn same_kernel(profile_dir: &Path) -> Result<Result<(), String>, StoreError> {
+/// Whether this machine runs the matmul kernel the runs under a profile recorded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// The one they recorded: bytes are comparable.
+    Same,
+    /// Another: says which they recorded and which runs here.
+    Other(String),
+}
+
+/// Whether this machine runs the matmul kernel the runs under `profile_dir` recorded.
+pub fn same_kernel(profile_dir: &Path) -> Result<Kernel, StoreError> {
     let recorded = crate::store::lock::recorded_kernels(profile_dir)?;
     let here = crate::provenance::kernel().1;
     Ok(if recorded == [here.clone()] {
-        Ok(())
+        Kernel::Same
     } else {
-        Err(format!(
+        Kernel::Other(format!(
             "its runs recorded kernel {recorded:?}, this machine's gemm runs {here}"
         ))
     })
@@ -51,8 +59,8 @@ pub fn compare_with_golden(golden: &Path, made: &Path) -> Result<Comparison, Sto
         return Ok(Comparison::Same);
     }
     Ok(match same_kernel(golden)? {
-        Ok(()) => Comparison::Differ(diffs),
-        Err(why) => Comparison::OtherKernel {
+        Kernel::Same => Comparison::Differ(diffs),
+        Kernel::Other(why) => Comparison::OtherKernel {
             differing: diffs.len(),
             why,
         },
