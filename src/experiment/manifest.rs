@@ -187,11 +187,49 @@ pub struct Training {
 
 /// A setting for every task (`400000`), or one per task (`{search: 200000, tracking: 400000}`),
 /// which must then name every task the manifest needs and no other.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum PerTask<T> {
     All(T),
     ByTask(BTreeMap<Task, T>),
+}
+
+/// Read by hand rather than as an untagged enum, whose one error ("data did not match any
+/// variant") names neither the task nor the value at fault.
+impl<'de, T: serde::de::DeserializeOwned> Deserialize<'de> for PerTask<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let value = serde_yaml::Value::deserialize(d)?;
+        let serde_yaml::Value::Mapping(map) = value else {
+            return serde_yaml::from_value(value)
+                .map(PerTask::All)
+                .map_err(|e| D::Error::custom(format!("{e}: one value, or one per task")));
+        };
+        if map.is_empty() {
+            return Err(D::Error::custom(
+                "names no task: give one value, or one per task",
+            ));
+        }
+        let mut by_task = BTreeMap::new();
+        for (key, v) in map {
+            let name = key.as_str().unwrap_or_default().to_string();
+            let task = Task::ALL
+                .into_iter()
+                .find(|t| t.name() == name)
+                .ok_or_else(|| {
+                    D::Error::custom(format!(
+                        "unknown task `{}`; expected search, tracking or single_stage",
+                        serde_yaml::to_string(&key).unwrap_or_default().trim()
+                    ))
+                })?;
+            let v =
+                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("{name}: {e}")))?;
+            if by_task.insert(task, v).is_some() {
+                return Err(D::Error::custom(format!("{name}: named twice")));
+            }
+        }
+        Ok(PerTask::ByTask(by_task))
+    }
 }
 
 impl<T: Copy> PerTask<T> {

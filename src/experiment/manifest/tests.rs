@@ -214,6 +214,9 @@ fn bad_manifests_name_the_field() {
         (GOOD.replace("  smoke: {", "  wide128: {seeds: {ddpg3c: [0, 1], td3: [0]}}\n  smoke: {"), "m.yaml: field `profiles.wide128.seeds`: names no seeds for algorithm ddpg"),
         (GOOD.replace("ddpg, td3, ddpg3c", "td3, ddpg3c").replace("  smoke: {", "  wide128: {seeds: {ddpg3c: [0], td3: [0], ddpg: [1]}}\n  smoke: {"), "m.yaml: field `profiles.wide128.seeds.ddpg`: an algorithm the manifest does not need"),
         (GOOD.replace("seeds: [0, 1, 2]", &format!("seeds: {:?}", (0..101).collect::<Vec<u64>>())), "m.yaml: field `seeds`: 101 seeds; at most 100"),
+        (GOOD.replace("steps: 2000, batch: 32", "steps: {tracking: -5}, batch: 32"), "m.yaml: profiles.smoke.training: tracking: invalid value: integer `-5`, expected u64"),
+        (GOOD.replace("steps: 2000, batch: 32", "steps: {Tracking: 2000}, batch: 32"), "m.yaml: profiles.smoke.training: unknown task `Tracking`; expected search, tracking or single_stage"),
+        (GOOD.replace("steps: 2000, batch: 32", "steps: {}, batch: 32"), "m.yaml: profiles.smoke.training: names no task"),
         (GOOD.replace("paper: Table 6,", "paper: '../../x',"), "m.yaml: field `reproduces.paper`: \"../../x\" is not a paper item"),
     ];
     for (text, expected) in cases {
