@@ -1314,9 +1314,11 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
     );
     std::fs::write(dir.path().join("exp/table6.yaml"), t6).unwrap();
     std::fs::write(dir.path().join("exp/table3.yaml"), read("table3.yaml")).unwrap();
-    // The report links the project's docs/CHOICES.md beside its experiments folder.
+    // The report links the project's docs/SPEC.md and docs/CHOICES.md beside its experiments
+    // folder.
     std::fs::create_dir(dir.path().join("docs")).unwrap();
     std::fs::write(dir.path().join("docs/CHOICES.md"), "").unwrap();
+    std::fs::write(dir.path().join("docs/SPEC.md"), "").unwrap();
     let run = |manifest: &str, profile: &str| {
         repro(
             &["run", manifest, "--profile", profile, "--results", "r"],
