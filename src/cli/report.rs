@@ -118,6 +118,10 @@ pub struct PlotStudyArgs {
     /// Only the variants whose names start with one of these prefixes (comma-separated).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    /// The variants whose names start with one of these prefixes in colour, the rest in grey
+    /// (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub highlight: Vec<String>,
 }
 
 /// `repro plot-study`.
@@ -127,8 +131,9 @@ pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
         task,
         out,
         only,
+        highlight,
     } = args;
-    let n = repro::report::study::study_curves(&csv, task.name(), &only, &out)?;
+    let n = repro::report::study::study_curves(&csv, task.name(), &only, &highlight, &out)?;
     eprintln!(
         "drew {n} variants of {} into {}",
         task.name(),

@@ -141,14 +141,32 @@ const LEGEND_COLUMNS: usize = 4;
 
 /// Draws the variants of `task` in `csv` into `out` (PNG): one panel per metric against env
 /// steps, one line per variant; with `only`, just the variants whose names start with one of
-/// its prefixes. Returns how many variants it drew.
+/// its prefixes; with `highlight`, those whose names start with one of its prefixes in colour
+/// over the others in grey, so that a reader finds the chosen settings among many. Returns how
+/// many variants it drew.
 pub fn study_curves(
     csv: &Path,
     task: &str,
     only: &[String],
+    highlight: &[String],
     out: &Path,
 ) -> Result<usize, DataError> {
     let series = read(csv, task, only)?;
+    let lit = |name: &str| highlight.is_empty() || highlight.iter().any(|p| name.starts_with(p));
+    // A colour per variant: the palette in order over the highlighted ones, grey for the rest.
+    let mut styles: Vec<(RGBColor, u32)> = Vec::new();
+    let mut next = 0;
+    for name in series.keys() {
+        if lit(name) {
+            styles.push((colour(next), 3));
+            next += 1;
+        } else {
+            styles.push((RGBColor(200, 200, 200), 1));
+        }
+    }
+    // Grey lines first, so that the highlighted ones lie on top.
+    let mut order: Vec<usize> = (0..series.len()).collect();
+    order.sort_by_key(|&i| styles[i].1);
     if series.is_empty() {
         let which = if only.is_empty() {
             String::new()
@@ -215,16 +233,18 @@ pub fn study_curves(
                 .axis_desc_style((FONT, 16))
                 .light_line_style(RGBColor(235, 235, 235))
                 .draw()?;
-            for (i, points) in series.values().enumerate() {
+            let all: Vec<&Vec<(f64, [f64; 3])>> = series.values().collect();
+            for &i in &order {
                 let scale = if rate { 100.0 } else { 1.0 };
-                let line: Vec<(f64, f64)> = points
+                let line: Vec<(f64, f64)> = all[i]
                     .iter()
                     .filter(|p| p.1[k].is_finite())
                     .map(|p| (p.0 / 1e3, p.1[k] * scale))
                     .collect();
-                let style = colour(i).stroke_width(3);
-                chart.draw_series(LineSeries::new(line.clone(), style))?;
-                chart.draw_series(line.iter().map(|&p| Circle::new(p, 4, colour(i).filled())))?;
+                let (c, width) = styles[i];
+                chart.draw_series(LineSeries::new(line.clone(), c.stroke_width(width)))?;
+                let dot = width + 1;
+                chart.draw_series(line.iter().map(|&p| Circle::new(p, dot, c.filled())))?;
             }
         }
         // The legend: one entry per variant, in rows under the panels.
@@ -233,7 +253,7 @@ pub fn study_curves(
             let (x, y) = (24 + col * 440, 10 + row * 24);
             legend.draw(&PathElement::new(
                 vec![(x, y + 9), (x + 32, y + 9)],
-                colour(i).stroke_width(4),
+                styles[i].0.stroke_width(styles[i].1 + 1),
             ))?;
             legend.draw(&Text::new(name.clone(), (x + 40, y), (FONT, 17)))?;
         }
@@ -261,17 +281,27 @@ mod tests {
         )
         .unwrap();
         let out = dir.path().join("tracking.png");
-        assert_eq!(study_curves(&csv, "tracking", &[], &out).unwrap(), 2);
+        assert_eq!(study_curves(&csv, "tracking", &[], &[], &out).unwrap(), 2);
         assert!(std::fs::metadata(&out).unwrap().len() > 1000);
         assert_eq!(
-            study_curves(&csv, "search", &[], &dir.path().join("s.png")).unwrap(),
+            study_curves(&csv, "search", &[], &[], &dir.path().join("s.png")).unwrap(),
             1
         );
-        assert!(study_curves(&csv, "single_stage", &[], &dir.path().join("x.png")).is_err());
+        assert!(study_curves(&csv, "single_stage", &[], &[], &dir.path().join("x.png")).is_err());
         let only = |p: &str| vec![p.to_string()];
         let b = dir.path().join("b.png");
-        assert_eq!(study_curves(&csv, "tracking", &only("b"), &b).unwrap(), 1);
-        let none = study_curves(&csv, "tracking", &only("c"), &b).unwrap_err();
+        assert_eq!(
+            study_curves(&csv, "tracking", &only("b"), &[], &b).unwrap(),
+            1
+        );
+        // Highlighting draws every variant, the chosen ones in colour.
+        let lit = dir.path().join("lit.png");
+        assert_eq!(
+            study_curves(&csv, "tracking", &[], &only("a"), &lit).unwrap(),
+            2
+        );
+        assert!(std::fs::metadata(&lit).unwrap().len() > 1000);
+        let none = study_curves(&csv, "tracking", &only("c"), &[], &b).unwrap_err();
         assert!(none.message.contains("starting c"), "{}", none.message);
     }
 }
