@@ -1,30 +1,17 @@
 //! Drives the `repro` binary in a temporary directory, as a user would.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn repro(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_repro"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run repro")
-}
+use common::{ok, repro};
 
 fn scenario(name: &str) -> String {
     let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
         .iter()
         .collect();
     p.to_string_lossy().into_owned()
-}
-
-fn ok(out: &Output) -> &Output {
-    assert!(
-        out.status.success(),
-        "repro failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
 }
 
 /// `repro train` of a tiny search run (8-8 networks, a few seconds) into `out`.

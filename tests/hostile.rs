@@ -1,30 +1,13 @@
 //! The second hostile pass (issue 24): inputs a hostile or careless user gives, each refused by
 //! name with nothing written, or made to work correctly. One test per family of causes.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-fn repro(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_repro"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run repro")
-}
-
-fn text(out: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    )
-}
-
-fn ok(out: &Output) -> &Output {
-    assert!(out.status.success(), "repro failed: {}", text(out));
-    out
-}
+use common::{ok, repro, text};
 
 /// Table 6's manifest without its scripted row (seconds under the smoke profile), at `dir/t6.yaml`.
 fn table6(dir: &Path) -> PathBuf {

@@ -68,6 +68,28 @@ fn sample(metric: Metric, m: &Metrics, run: Option<&RunData>) -> Option<Sample> 
     })
 }
 
+/// The mean over seeds of `per_seed` with its bootstrap interval (NaN where no seed has a
+/// value: what it averages never happened).
+fn over_seeds(per_seed: Vec<(Option<u64>, f64)>, counts: Option<(u64, u64)>, stream: u64) -> Value {
+    let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
+    let estimate = if xs.is_empty() {
+        Estimate {
+            mean: f64::NAN,
+            low: f64::NAN,
+            high: f64::NAN,
+        }
+    } else {
+        bootstrap_mean(&xs, stream)
+    };
+    Value {
+        estimate,
+        interval: Interval::Bootstrap(xs.len()),
+        counts,
+        per_seed,
+        not_converged: None,
+    }
+}
+
 /// Pools the samples of a row: rates over all episodes (Wilson), scalars over seeds
 /// (bootstrap, drawn from `stream`).
 fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
@@ -89,22 +111,9 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
                 _ => None,
             })
             .collect();
-        let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
-        let estimate = if xs.is_empty() {
-            Estimate {
-                mean: f64::NAN,
-                low: f64::NAN,
-                high: f64::NAN,
-            }
-        } else {
-            bootstrap_mean(&xs, stream)
-        };
         return Some(Value {
-            estimate,
-            interval: Interval::Bootstrap(xs.len()),
-            counts: None,
-            per_seed,
             not_converged: Some((budgets.len(), budget)),
+            ..over_seeds(per_seed, None, stream)
         });
     }
     let per_seed: Vec<(Option<u64>, f64)> = samples
@@ -129,23 +138,7 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
             happened.iter().map(|r| r.count).sum(),
             happened.iter().map(|r| r.of).sum(),
         ));
-        let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
-        let estimate = if xs.is_empty() {
-            Estimate {
-                mean: f64::NAN,
-                low: f64::NAN,
-                high: f64::NAN,
-            }
-        } else {
-            bootstrap_mean(&xs, stream)
-        };
-        return Some(Value {
-            estimate,
-            interval: Interval::Bootstrap(xs.len()),
-            counts,
-            per_seed,
-            not_converged: None,
-        });
+        return Some(over_seeds(per_seed, counts, stream));
     }
     let rates: Vec<&Rate> = samples
         .iter()

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use polars::prelude::*;
 
-use super::render::{fmt_metric, heading, row_label};
+use super::render::{claim_order, heading};
 use super::{ClaimResult, ClaimVerdict, Report};
 use crate::experiment::manifest::Metric;
 
@@ -115,17 +115,7 @@ impl ClaimAcross<'_> {
 
 /// A claim's cell: the verdict and the ordered means.
 fn cell(c: &ClaimResult) -> String {
-    let order: Vec<String> = c
-        .order
-        .iter()
-        .map(|(row, v)| {
-            let x = v
-                .as_ref()
-                .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
-            format!("{} {x}", row_label(row, false))
-        })
-        .collect();
-    format!("**{}**: {}", verdict_word(c.verdict()), order.join(" > "))
+    format!("**{}**: {}", verdict_word(c.verdict()), claim_order(c))
 }
 
 /// The markdown section.

@@ -132,6 +132,21 @@ fn caption(file: &str) -> String {
     }
 }
 
+/// A claim's rows with our means, in the claimed order: "DDPG 12.51 % > TD3 3.46 %".
+pub(super) fn claim_order(c: &super::ClaimResult) -> String {
+    let order: Vec<String> = c
+        .order
+        .iter()
+        .map(|(row, v)| {
+            let x = v
+                .as_ref()
+                .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
+            format!("{} {x}", row_label(row, false))
+        })
+        .collect();
+    order.join(" > ")
+}
+
 fn fmt_band(metric: Metric, [lo, hi]: [f64; 2]) -> String {
     format!("[{}, {}]", fmt_metric(metric, lo), fmt_metric(metric, hi))
 }
@@ -149,7 +164,7 @@ fn claim_word(v: ClaimVerdict) -> &'static str {
     }
 }
 
-pub(super) fn row_label(name: &str, scripted: bool) -> String {
+fn row_label(name: &str, scripted: bool) -> String {
     let label = match name {
         "ddpg" => "DDPG",
         "td3" => "TD3",
@@ -411,22 +426,12 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     );
     for c in &report.claims {
         let item = &report.items[c.item];
-        let order: Vec<String> = c
-            .order
-            .iter()
-            .map(|(row, v)| {
-                let x = v
-                    .as_ref()
-                    .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
-                format!("{} {x}", row_label(row, false))
-            })
-            .collect();
         let _ = writeln!(
             out,
             "| {} | {} | {} ({}) | {} |",
             c.says,
             item.manifest.reproduces.paper,
-            order.join(" > "),
+            claim_order(c),
             heading(c.metric),
             claim_word(c.verdict())
         );
