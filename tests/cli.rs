@@ -1547,3 +1547,54 @@ fn evaluate_adopts_the_actors_world() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--obstacle-offset-range"));
 }
+
+/// A complete store: `repro run` again trains nothing and evaluates nothing, derived artifacts
+/// included (issue 25); a derived artifact whose inputs changed is made again.
+#[test]
+fn a_complete_store_is_run_again_without_work() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    std::fs::create_dir(dir.path().join("exp")).unwrap();
+    std::fs::create_dir(dir.path().join("exp/scenarios")).unwrap();
+    for s in ["fig9a.yaml", "fig9b.yaml"] {
+        std::fs::copy(
+            exp.join("scenarios").join(s),
+            dir.path().join("exp/scenarios").join(s),
+        )
+        .unwrap();
+    }
+    std::fs::copy(exp.join("fig9.yaml"), dir.path().join("exp/fig9.yaml")).unwrap();
+    let run = || {
+        let out = repro(
+            &[
+                "run",
+                "exp/fig9.yaml",
+                "--profile",
+                "smoke",
+                "--results",
+                "r",
+            ],
+            dir.path(),
+        );
+        String::from_utf8_lossy(&ok(&out).stderr).into_owned()
+    };
+    let first = run();
+    assert!(
+        first.contains("deriving derived/figure9/two_stage-s0"),
+        "{first}"
+    );
+    let again = run();
+    assert!(again.contains("0 to make, 2 reused"), "{again}");
+    for work in ["deriving", "evaluating", "training"] {
+        assert!(!again.contains(work), "{work} in {again}");
+    }
+    // A changed scenario file changes the inputs of the traces: they are made again.
+    let scenario = dir.path().join("exp/scenarios/fig9a.yaml");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(&scenario, format!("{text}\n# edited\n")).unwrap();
+    let third = run();
+    assert!(
+        third.contains("deriving derived/figure9/two_stage-s0"),
+        "{third}"
+    );
+}
