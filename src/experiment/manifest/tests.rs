@@ -217,6 +217,7 @@ fn bad_manifests_name_the_field() {
         (GOOD.replace("steps: 2000, batch: 32", "steps: {tracking: -5}, batch: 32"), "m.yaml: profiles.smoke.training: tracking: invalid value: integer `-5`, expected u64"),
         (GOOD.replace("steps: 2000, batch: 32", "steps: {Tracking: 2000}, batch: 32"), "m.yaml: profiles.smoke.training: unknown task `Tracking`; expected search, tracking or single_stage"),
         (GOOD.replace("steps: 2000, batch: 32", "steps: {}, batch: 32"), "m.yaml: profiles.smoke.training: names no task"),
+        (GOOD.replace("steps: 2000, batch: 32", "steps: {tracking: 2000, tracking: 3000}, batch: 32"), "m.yaml: profiles.smoke.training.steps: duplicate entry with key \"tracking\""),
         (GOOD.replace("paper: Table 6,", "paper: '../../x',"), "m.yaml: field `reproduces.paper`: \"../../x\" is not a paper item"),
     ];
     for (text, expected) in cases {
