@@ -230,7 +230,13 @@ pub fn run(
                         });
                     }
                     Err(e) => {
-                        failure.lock().expect("failure").get_or_insert(e.into());
+                        // Named by the run's folder, so that an error deep in its training or
+                        // evaluation (a non-finite action, say) says which run it was.
+                        let named = file_error(
+                            &dir,
+                            format!("run {}: {}", r.name, crate::io::error_chain(&e)),
+                        );
+                        failure.lock().expect("failure").get_or_insert(named);
                     }
                 }
             });
