@@ -65,12 +65,17 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             .iter()
             .filter(|r| Status::of(&root.join(&r.name)) != Status::Done)
             .collect();
-        text += &format!(
-            "  estimate for the runs still to make: {} on one job\n",
-            repro::store::estimate::fmt_duration(repro::store::estimate::estimate_left(
-                &todo, &root
-            ))
-        );
+        text += &if todo.is_empty() {
+            "  nothing to make: every run is done\n".to_string()
+        } else {
+            format!(
+                "  estimate for the {} still to make: {} on one job\n",
+                repro::io::count_of(todo.len(), "run"),
+                repro::store::estimate::fmt_duration(repro::store::estimate::estimate_left(
+                    &todo, &root
+                ))
+            )
+        };
     }
     print_piped(&text)?;
     Ok(())

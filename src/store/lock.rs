@@ -433,9 +433,16 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
         match (golden.runs.get(name), made.runs.get(name)) {
             (Some(g), Some(m)) => {
                 for (file, want) in &g.artifacts {
-                    if m.artifacts.get(file) != Some(want) {
-                        diffs.push(format!("run {name}: {file} differs"));
+                    match m.artifacts.get(file) {
+                        None => diffs.push(format!("run {name}: {file} is not in the made lock")),
+                        Some(got) if got != want => {
+                            diffs.push(format!("run {name}: {file} differs"))
+                        }
+                        Some(_) => {}
                     }
+                }
+                for file in m.artifacts.keys().filter(|f| !g.artifacts.contains_key(*f)) {
+                    diffs.push(format!("run {name}: {file} is not in the golden lock"));
                 }
             }
             (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
@@ -446,8 +453,11 @@ pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
     rels.sort();
     rels.dedup();
     for rel in rels {
-        if golden.derived.get(rel) != made.derived.get(rel) {
-            diffs.push(format!("derived {rel} differs"));
+        match (golden.derived.get(rel), made.derived.get(rel)) {
+            (Some(_), None) => diffs.push(format!("derived {rel}: only in the golden lock")),
+            (None, Some(_)) => diffs.push(format!("derived {rel}: not in the golden lock")),
+            (g, m) if g != m => diffs.push(format!("derived {rel} differs")),
+            _ => {}
         }
     }
     if golden.manifests != made.manifests {
