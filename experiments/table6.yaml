@@ -55,17 +55,17 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.2221, 0.3424], reference: [0.0459, 0.1596]}}
-  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0574, 0.1719], reference: [0.0001, 0.1104]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0632, 0.1736], reference: [0.0403, 0.1497]}}
-  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.6635, 0.7838]}}
-  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.5697, 0.6915]}}
-  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.2221, 0.3424], reference: [0.0459, 0.1596], wide128: [0.1159, 0.2461]}}
+  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0574, 0.1719], reference: [0.0001, 0.1104], wide128: [0.1777, 0.3113]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0632, 0.1736], reference: [0.0403, 0.1497], wide128: [0.1447, 0.2671]}}
+  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.6635, 0.7838], wide128: [0.6207, 0.757]}}
+  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.5697, 0.6915], wide128: [0.367, 0.5059]}}
+  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784], wide128: [0.5403, 0.6674]}}
   # Table 6 read with Table 7's criterion (within 20 m for 10 consecutive steps at some point):
   # the paper never defines Table 6's success (SPEC §5); the strict reading above is the goal.
-  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535]}}
-  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896]}}
-  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959]}}
+  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535], wide128: [0.7538, 0.884]}}
+  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896], wide128: [0.6526, 0.7878]}}
+  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959], wide128: [0.7286, 0.8511]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}
