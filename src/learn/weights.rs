@@ -115,9 +115,53 @@ pub fn header_metadata(path: &Path) -> Option<String> {
     meta.metadata().as_ref()?.get("repro").cloned()
 }
 
+/// The first key the JSON object `header` names twice at its top level (a tensor or
+/// `__metadata__`): a JSON parser keeps one of them silently, so a file that names a tensor
+/// twice could mean two different networks. A scan of strings and nesting, no parse.
+fn repeated_key(header: &[u8]) -> Option<String> {
+    let mut keys = std::collections::BTreeSet::new();
+    let (mut depth, mut i) = (0usize, 0usize);
+    while i < header.len() {
+        match header[i] {
+            b'{' | b'[' => depth += 1,
+            b'}' | b']' => depth = depth.saturating_sub(1),
+            b'"' => {
+                let start = i + 1;
+                i += 1;
+                while i < header.len() && header[i] != b'"' {
+                    i += if header[i] == b'\\' { 2 } else { 1 };
+                }
+                let text = &header[start..i.min(header.len())];
+                let after = header[(i + 1).min(header.len())..]
+                    .iter()
+                    .find(|b| !b.is_ascii_whitespace());
+                if depth == 1 && after == Some(&b':') {
+                    let key = String::from_utf8_lossy(text).into_owned();
+                    if !keys.insert(key.clone()) {
+                        return Some(key);
+                    }
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
 impl<'a> Loaded<'a> {
     pub fn parse(file: &'a Path, bytes: &'a [u8]) -> Result<Self, WeightsError> {
         let bad = |e| WeightsError::invalid(file, format!("not a safetensors file: {e:?}"));
+        let header = bytes
+            .get(..8)
+            .and_then(|n| usize::try_from(u64::from_le_bytes(n.try_into().ok()?)).ok())
+            .and_then(|n| bytes.get(8..8usize.checked_add(n)?));
+        if let Some(key) = header.and_then(repeated_key) {
+            return Err(WeightsError::invalid(
+                file,
+                format!("its header names `{key}` twice"),
+            ));
+        }
         let tensors = SafeTensors::deserialize(bytes).map_err(bad)?;
         let (_, header) = SafeTensors::read_metadata(bytes).map_err(bad)?;
         let metadata = header
@@ -345,6 +389,45 @@ mod tests {
             .unwrap()
             .to_string()
             .contains("not a safetensors file"));
+    }
+
+    /// Issue 24, item 13: a header that names a tensor twice is refused, naming it.
+    #[test]
+    fn a_header_naming_a_tensor_twice_is_refused() {
+        assert_eq!(repeated_key(br#"{"a": {"x": [1]}, "b": {"a": 2}}"#), None);
+        assert_eq!(
+            repeated_key(br#"{"a": {"s": "}\"{"}, "a" : {}}"#),
+            Some("a".into())
+        );
+        let dir = crate::io::TempDir::new();
+        let arch = Arch {
+            inputs: vec![10],
+            hidden: vec![4],
+            output: 2,
+        };
+        let info = ActorInfo {
+            target_offset_range: None,
+            obstacle_offset_range: None,
+            dt: None,
+            task: Task::Tracking,
+            obs_dim: 10,
+            hidden: vec![4],
+        };
+        let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
+        let path = dir.path().join("actor.safetensors");
+        save_actor(&path, &net, &info).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let n = u64::from_le_bytes(bytes[..8].try_into().unwrap()) as usize;
+        let header = std::str::from_utf8(&bytes[8..8 + n]).unwrap();
+        // Rename the second tensor to the first's name: same length, so offsets stay.
+        let twice = header.replacen("\"l0.bias\"", "\"l1.bias\"", 1);
+        assert_ne!(twice, header);
+        let mut file = bytes[..8].to_vec();
+        file.extend_from_slice(twice.as_bytes());
+        file.extend_from_slice(&bytes[8 + n..]);
+        std::fs::write(&path, file).unwrap();
+        let err = load_actor(&path).err().unwrap().to_string();
+        assert!(err.contains("its header names `l1.bias` twice"), "{err}");
     }
 
     /// Issue 24, item 7: a weight that is not finite is refused on load, by tensor.
