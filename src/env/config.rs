@@ -1,5 +1,7 @@
 //! The constants of the world and of the rewards (SPEC §1, §3). `Default` is SPEC's value for
-//! every field; a manifest may override any of them.
+//! every field. A manifest's `world:` overrides four of them (`proximity_unit`,
+//! `target_offset_range`, `obstacle_offset_range`, `dt`); `repro train` flags a few more for the
+//! learning study (`collision_reward`, `braking_reward`, `target_spawn_within`).
 
 use serde::{Deserialize, Serialize};
 

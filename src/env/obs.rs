@@ -1,5 +1,6 @@
 //! Observation encodings (Eq. 2, Eq. 13, Table 1; SPEC §2). Every entry lies in [−1, 1] or
-//! [0, 1]; offsets keep their sign and are scaled by the sensor range.
+//! [0, 1]; offsets keep their sign and are scaled by the sensor range, or by the range a world
+//! sets for d_target or d_obs (`EnvConfig::target_offset_range`, `obstacle_offset_range`).
 
 use super::config::EnvConfig;
 use super::geometry::Vec2;
