@@ -1598,3 +1598,25 @@ fn a_complete_store_is_run_again_without_work() {
         "{third}"
     );
 }
+
+/// From another folder, `repro plan` on a manifest by its full path reads the results of the
+/// manifest's repository, and says so (issue 25 item 4).
+#[test]
+fn plan_from_elsewhere_reads_the_manifests_results() {
+    let dir = repro::io::TempDir::new();
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
+    let out = ok(&repro(
+        &[
+            "plan",
+            &manifest.to_string_lossy(),
+            "--profile",
+            "reference",
+        ],
+        dir.path(),
+    ))
+    .clone();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("beside the manifests' folder"), "{said}");
+    let listed = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(listed.matches("  done     ").count(), 9, "{listed}");
+}

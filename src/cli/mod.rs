@@ -124,6 +124,35 @@ fn flag_of(field: &str) -> String {
     }
 }
 
+/// The results folder of a command on `manifest`: `--results` as given; without it, `results/`
+/// of the repository the manifest lies in (beside its `experiments/` folder) where that folder
+/// exists, said on stderr when it is not `./results`; else `./results`.
+fn results_for(
+    given: Option<std::path::PathBuf>,
+    manifest: &std::path::Path,
+) -> std::path::PathBuf {
+    use std::path::{Path, PathBuf};
+    if let Some(results) = given {
+        return results;
+    }
+    let here = PathBuf::from("results");
+    let beside = manifest
+        .parent()
+        .and_then(Path::parent)
+        .map(|repo| repo.join("results"))
+        .filter(|b| b.is_dir());
+    match beside {
+        Some(b) if std::fs::canonicalize(&b).ok() != std::fs::canonicalize(&here).ok() => {
+            eprintln!(
+                "results: {} (beside the manifests' folder; --results sets another)",
+                b.display()
+            );
+            b
+        }
+        _ => here,
+    }
+}
+
 /// The most threads (or jobs) a command may ask for: more than a machine has only slows it.
 const MAX_THREADS: u64 = 64;
 

@@ -16,9 +16,10 @@ pub struct Args {
     /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
-    /// The results folder; runs live in RESULTS/PROFILE/runs/NAME.
-    #[arg(long, default_value = "results")]
-    pub results: PathBuf,
+    /// The results folder; runs live in RESULTS/PROFILE/runs/NAME (default: `results/` of the
+    /// manifest's repository, beside its `experiments/`; else `./results`).
+    #[arg(long)]
+    pub results: Option<PathBuf>,
     /// Print one self-contained `repro train` command per run still to make, a line each, every
     /// path quoted for a POSIX shell (for GNU parallel or a Slurm job array).
     #[arg(long)]
@@ -34,6 +35,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         commands,
     } = args;
     check_profile(&profile)?;
+    let results = results_for(results, &manifest);
     if commands {
         check_command_path(&results)?;
     }

@@ -54,9 +54,10 @@ pub struct Args {
     /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
-    /// The results folder: profile P lives in RESULTS/P/.
-    #[arg(long, default_value = "results")]
-    pub results: PathBuf,
+    /// The results folder: profile P lives in RESULTS/P/ (default: `results/` of the first
+    /// manifest's repository, beside its `experiments/`; else `./results`).
+    #[arg(long)]
+    pub results: Option<PathBuf>,
     /// Runs made side by side, one thread each (1 to 64; results do not depend on it).
     #[arg(long, default_value_t = 2, value_parser = super::threads())]
     pub jobs: usize,
@@ -80,6 +81,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         yes,
     } = args;
     check_profile(&profile)?;
+    let results = results_for(results, &manifests[0]);
     let loaded = manifests
         .iter()
         .map(|p| Manifest::load_for(p, &profile))
