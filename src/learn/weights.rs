@@ -391,6 +391,24 @@ mod tests {
             .contains("not a safetensors file"));
     }
 
+    /// A 10-4-2 tracking actor's layer sizes and description.
+    fn small_tracking_actor() -> (Arch, ActorInfo) {
+        let info = ActorInfo {
+            target_offset_range: None,
+            obstacle_offset_range: None,
+            dt: None,
+            task: Task::Tracking,
+            obs_dim: 10,
+            hidden: vec![4],
+        };
+        let arch = Arch {
+            inputs: vec![10],
+            hidden: vec![4],
+            output: 2,
+        };
+        (arch, info)
+    }
+
     /// Issue 24, item 13: a header that names a tensor twice is refused, naming it.
     #[test]
     fn a_header_naming_a_tensor_twice_is_refused() {
@@ -400,19 +418,7 @@ mod tests {
             Some("a".into())
         );
         let dir = crate::io::TempDir::new();
-        let arch = Arch {
-            inputs: vec![10],
-            hidden: vec![4],
-            output: 2,
-        };
-        let info = ActorInfo {
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
-            task: Task::Tracking,
-            obs_dim: 10,
-            hidden: vec![4],
-        };
+        let (arch, info) = small_tracking_actor();
         let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
         let path = dir.path().join("actor.safetensors");
         save_actor(&path, &net, &info).unwrap();
@@ -434,19 +440,7 @@ mod tests {
     #[test]
     fn a_non_finite_weight_is_refused_by_name() {
         let dir = crate::io::TempDir::new();
-        let arch = Arch {
-            inputs: vec![10],
-            hidden: vec![4],
-            output: 2,
-        };
-        let info = ActorInfo {
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
-            task: Task::Tracking,
-            obs_dim: 10,
-            hidden: vec![4],
-        };
+        let (arch, info) = small_tracking_actor();
         for (tensor, value) in [(0, f32::NAN), (3, f32::INFINITY)] {
             let mut net = Mlp::new(arch.clone(), Output::Tanh, &mut Streams::new(0, "w").get(0));
             let name = net.params()[tensor].0.clone();
