@@ -66,14 +66,7 @@ fn main() {
     for p in last.weights.iter_mut().chain([&mut last.bias]) {
         p.values.fill(0.0);
     }
-    let info = ActorInfo {
-        task: Task::Tracking,
-        obs_dim: Task::Tracking.obs_dim(),
-        hidden,
-        target_offset_range: None,
-        obstacle_offset_range: None,
-        dt: None,
-    };
+    let info = ActorInfo::new(Task::Tracking, hidden, &EnvConfig::default());
     let thrust_max = EnvConfig::default().thrust_max;
     report(
         "eval.tracking.10k",

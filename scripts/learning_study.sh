@@ -18,6 +18,19 @@ cd "$(dirname "$0")/.."
 variants=${1:-scripts/learning_study.variants}
 bin=${REPRO:-target/release/repro}
 [ -x "$bin" ] || cargo build --release --quiet
+# The world flags the binary declares (`repro world`: --proximity-unit, --dt, …): a variant's
+# evaluation runs in the world its training flags set.
+mapfile -t world_flags < <("$bin" world | cut -f1)
+# The world flags among a training command's extra words, each with its value.
+world_of() {
+  local words=("$@") kept=() i f
+  for ((i = 0; i + 1 < ${#words[@]}; i++)); do
+    for f in "${world_flags[@]}"; do
+      [ "${words[i]}" = "$f" ] && kept+=("$f" "${words[i + 1]}")
+    done
+  done
+  echo "${kept[*]}"
+}
 # The study's folder (STUDY_OUT, default work/study).
 out=${STUDY_OUT:-work/study}
 mkdir -p "$out"
@@ -65,7 +78,8 @@ one() {
     --snapshots "$(IFS=,; echo "${snaps[*]}")" $flags > "$dir.log" 2>&1
   # The evaluation world: the world flags of the training command.
   local world
-  world=$(echo "$flags" | grep -o -- '--\(proximity-unit\|target-offset-range\|obstacle-offset-range\|collision-reward\|braking-reward\|dt\|target-within\) [^ ]*' | tr '\n' ' ' || true)
+  # shellcheck disable=SC2086 # the extra flags are words
+  world=$(world_of $flags)
   for at in "${snaps[@]}" "$steps"; do
     local actor="$dir/actor-$at.safetensors"
     [ "$at" = "$steps" ] && actor="$dir/actor.safetensors"

@@ -50,6 +50,10 @@ enum Command {
     PlotStudy(cli::report::PlotStudyArgs),
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate(cli::evaluate::Args),
+    /// List the world settings (departures from SPEC's world) that `train`, `evaluate` and
+    /// `rollout` take as flags and a manifest's `world:` takes as fields, one per line:
+    /// flag, field, description (with SPEC's value), tab-separated.
+    World(cli::world::Args),
 }
 
 fn main() -> ExitCode {
@@ -65,6 +69,7 @@ fn main() -> ExitCode {
         Command::Plan(a) => cli::plan::run(a),
         Command::PlotStudy(a) => cli::report::plot_study(a),
         Command::Evaluate(a) => cli::evaluate::run(a),
+        Command::World(a) => cli::world::run(a),
     };
     match done {
         Ok(()) => ExitCode::SUCCESS,

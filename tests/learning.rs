@@ -46,14 +46,7 @@ fn each_algorithm_beats_zero_and_random() {
         spec.replay_capacity = STEPS as usize;
         let mut trainer = Trainer::new(spec.clone());
         trainer.run(|_| {});
-        let info = ActorInfo {
-            task: Task::Search,
-            obs_dim: Task::Search.obs_dim(),
-            hidden: spec.agent.hidden.clone(),
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
-        };
+        let info = ActorInfo::new(Task::Search, spec.agent.hidden.clone(), &cfg);
         let actor = ActorPolicy::new(trainer.agent.actor.clone(), info, cfg.thrust_max);
         let learned = Metrics::of(
             &evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>).unwrap(),

@@ -3,7 +3,7 @@
 
 use std::error::Error;
 
-use repro::env::{EnvConfig, Task};
+use repro::env::{EnvConfig, Task, WorldOverlay};
 use repro::learn::agent::Algorithm;
 
 pub mod evaluate;
@@ -14,113 +14,68 @@ pub mod rollout;
 pub mod run;
 pub mod train;
 pub mod verify;
+pub mod world;
 
-/// Departures from SPEC §1's world, for experiments (docs/LEARNING.md).
+/// The world flags of `repro train`, `evaluate` and `rollout`: departures from SPEC's world
+/// (`WorldOverlay` declares them and their help).
 #[derive(clap::Args)]
+#[command(next_help_heading = "World (departures from SPEC's)")]
 pub struct WorldArgs {
-    /// Sampling interval Δt in s (SPEC §1: 0.1).
-    #[arg(long, allow_hyphen_values = true)]
-    dt: Option<f64>,
-    /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1: anywhere).
-    #[arg(long, allow_hyphen_values = true)]
-    target_within: Option<f64>,
-    /// The unit of d in the proximity reward 5/(d + 0.5), m (SPEC §3, an open reading: 1 reads
-    /// metres, the default; 200 sensor ranges; 800 arena sides).
-    #[arg(long, allow_hyphen_values = true)]
-    proximity_unit: Option<f64>,
-    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long, allow_hyphen_values = true)]
-    target_offset_range: Option<f64>,
-    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long, allow_hyphen_values = true)]
-    obstacle_offset_range: Option<f64>,
-    /// The reward of a collision, the terminal penalty of every task (paper: −200).
-    #[arg(long, allow_hyphen_values = true)]
-    collision_reward: Option<f64>,
-    /// A shaping reward for flying too fast towards a wall or disc to stop short of the safety
-    /// distance, per step, scaled by the overshoot (not the paper's; SPEC: 0, off).
-    #[arg(long, allow_hyphen_values = true)]
-    braking_reward: Option<f64>,
+    #[command(flatten)]
+    flags: WorldOverlay,
 }
 
 impl WorldArgs {
-    /// The world for `policy`: these flags, and for a trained actor the input ranges and time
-    /// step its file records wherever no flag sets them (a flag that contradicts the file is
-    /// refused later, by the actor's check). Says on stderr what it took from the file.
+    /// The world for `policy`: these flags, and for a trained actor the settings its file
+    /// records wherever no flag sets them (a flag that contradicts the file is refused later,
+    /// by the actor's check). Says on stderr what it took from the file.
     fn config_for(&self, policy: &repro::policy::PolicySpec) -> Result<EnvConfig, Box<dyn Error>> {
-        let mut cfg = self.config()?;
+        let own = self.config()?;
         let repro::policy::PolicySpec::Actor(actor) = policy else {
-            return Ok(cfg);
+            return Ok(own);
         };
-        let info = actor.info();
-        let mut taken = Vec::new();
-        if self.target_offset_range.is_none() {
-            if let Some(r) = info.target_offset_range {
-                cfg.target_offset_range = Some(r);
-                taken.push(format!("--target-offset-range {r}"));
-            }
+        let taken = actor.info().world.without(&self.flags);
+        if taken.is_empty() {
+            return Ok(own);
         }
-        if self.obstacle_offset_range.is_none() {
-            if let Some(r) = info.obstacle_offset_range {
-                cfg.obstacle_offset_range = Some(r);
-                taken.push(format!("--obstacle-offset-range {r}"));
-            }
-        }
-        if self.dt.is_none() {
-            if let Some(dt) = info.dt {
-                cfg.dt = dt;
-                taken.push(format!("--dt {dt}"));
-            }
-        }
-        if !taken.is_empty() {
-            cfg.validate()
-                .map_err(|(field, msg)| usage(format!("--policy: {}: {msg}", flag_of(field))))?;
-            eprintln!(
-                "world: {}, as the actor's file records (the unit of r_pro is not recorded: \
-                 give --proximity-unit for its returns)",
-                taken.join(" ")
-            );
-        }
+        let cfg = self.flags.over(&taken).config();
+        cfg.validate()
+            .map_err(|(field, msg)| usage(format!("--policy: {}: {msg}", flag_of(field))))?;
+        eprintln!(
+            "world: {}, as the actor's file records (the unit of r_pro is not recorded: give \
+             --proximity-unit for its returns)",
+            taken.to_flags().join(" ")
+        );
         Ok(cfg)
     }
 
     fn config(&self) -> Result<EnvConfig, Box<dyn Error>> {
-        let mut cfg = EnvConfig::default();
-        cfg.dt = self.dt.unwrap_or(cfg.dt);
-        cfg.target_spawn_within = self.target_within;
-        cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
-        cfg.target_offset_range = self.target_offset_range;
-        cfg.obstacle_offset_range = self.obstacle_offset_range;
-        cfg.collision_reward = self.collision_reward.unwrap_or(cfg.collision_reward);
-        cfg.braking_reward = self.braking_reward.unwrap_or(cfg.braking_reward);
+        let cfg = self.flags.config();
         cfg.validate()
             .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
         Ok(cfg)
     }
 }
 
-/// The `repro train` flag that sets a spec field, for errors (`target_spawn_within` is
-/// `--target-within`); a field without a flag is named as a field.
+/// The `repro train` flag that sets a spec field, for errors; a field without a flag is named
+/// as a field.
 fn flag_of(field: &str) -> String {
-    match field {
-        "target_spawn_within" => "--target-within".to_string(),
-        "steps"
-        | "batch"
-        | "hidden"
-        | "warmup"
-        | "replay_capacity"
-        | "gamma"
-        | "exploration_sigma"
-        | "reward_scale"
-        | "dt"
-        | "proximity_unit"
-        | "target_offset_range"
-        | "obstacle_offset_range"
-        | "collision_reward"
-        | "braking_reward" => {
-            format!("--{}", field.replace('_', "-"))
-        }
-        other => format!("spec field `{other}`"),
+    const TRAINING: [&str; 8] = [
+        "steps",
+        "batch",
+        "hidden",
+        "warmup",
+        "replay_capacity",
+        "gamma",
+        "exploration_sigma",
+        "reward_scale",
+    ];
+    if let Some(flag) = WorldOverlay::flag_of(field) {
+        flag
+    } else if TRAINING.contains(&field) {
+        format!("--{}", field.replace('_', "-"))
+    } else {
+        format!("spec field `{field}`")
     }
 }
 

@@ -1,7 +1,6 @@
 //! The constants of the world and of the rewards (SPEC §1, §3). `Default` is SPEC's value for
-//! every field. A manifest's `world:` overrides four of them (`proximity_unit`,
-//! `target_offset_range`, `obstacle_offset_range`, `dt`); `repro train` flags a few more for the
-//! learning study (`collision_reward`, `braking_reward`, `target_spawn_within`).
+//! every field. The few a study may change (a manifest's `world:`, the world flags of `repro
+//! train`, `evaluate` and `rollout`) are the fields of `overlay::WorldOverlay`.
 
 use serde::{Deserialize, Serialize};
 

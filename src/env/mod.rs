@@ -31,13 +31,18 @@
 //! - truncation: the step limit (500 for search and tracking, 1000 otherwise); a learner
 //!   bootstraps through it.
 //!
-//! This module knows nothing of tensors, files or the command line; its randomness comes only
-//! from the generator handed to [`Env::reset_random`].
+//! ## Departures from SPEC's world ([`WorldOverlay`])
+//! The settings a manifest's `world:` or a world flag may change, declared once (the overlay
+//! declares its flags with clap's derive; the binary parses them).
+//!
+//! This module knows nothing of tensors or files and parses no command line; its randomness
+//! comes only from the generator handed to [`Env::reset_random`].
 
 pub mod config;
 pub mod coverage;
 pub mod geometry;
 pub mod obs;
+pub mod overlay;
 pub mod task;
 pub mod vec;
 pub mod world;
@@ -45,6 +50,7 @@ pub mod world;
 pub use config::EnvConfig;
 pub use geometry::Vec2;
 pub use obs::Observation;
+pub use overlay::WorldOverlay;
 pub use task::{Env, SpawnError, Start, StepOutcome, Task};
 pub use vec::{EpisodeStarts, StepContext, VecEnv};
 pub use world::{Body, World};

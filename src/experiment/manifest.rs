@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::env::{EnvConfig, Task};
+use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
 
@@ -29,9 +29,11 @@ pub struct Manifest {
     /// Evaluation settings of the paper profile; other profiles overlay them.
     pub evaluation: Evaluation,
     /// Departures from SPEC's world of the paper profile (none by default); other profiles
-    /// overlay them.
+    /// overlay them, field by field. They are part of every run's spec (and so its name), and
+    /// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world;
+    /// docs/CHOICES.md says which profile takes which, and why.
     #[serde(default)]
-    pub world: World,
+    pub world: WorldOverlay,
     /// Training seeds of the paper profile.
     pub seeds: Vec<u64>,
     /// Overlays by profile name: `paper`, `reference`, `smoke` (every manifest), `literal`
@@ -287,46 +289,6 @@ impl Seeds {
     }
 }
 
-/// Departures from SPEC's world (docs/CHOICES.md says which profile takes which, and why);
-/// absent fields keep SPEC's values. They are part of every run's spec (and so its name), and
-/// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct World {
-    /// The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an open reading:
-    /// 1 reads metres, 200 sensor ranges, 800 arena sides).
-    pub proximity_unit: Option<f64>,
-    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
-    pub target_offset_range: Option<f64>,
-    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
-    pub obstacle_offset_range: Option<f64>,
-    /// The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole period runs the
-    /// search and tracking actors in one world.
-    pub dt: Option<f64>,
-}
-
-impl World {
-    /// This overlay over `base`, field by field.
-    pub(super) fn over(&self, base: &World) -> World {
-        World {
-            proximity_unit: self.proximity_unit.or(base.proximity_unit),
-            target_offset_range: self.target_offset_range.or(base.target_offset_range),
-            obstacle_offset_range: self.obstacle_offset_range.or(base.obstacle_offset_range),
-            dt: self.dt.or(base.dt),
-        }
-    }
-
-    /// SPEC's world with these departures.
-    pub fn config(&self) -> EnvConfig {
-        let mut cfg = EnvConfig::default();
-        cfg.proximity_unit = self.proximity_unit.unwrap_or(cfg.proximity_unit);
-        cfg.target_offset_range = self.target_offset_range.or(cfg.target_offset_range);
-        cfg.obstacle_offset_range = self.obstacle_offset_range.or(cfg.obstacle_offset_range);
-        cfg.dt = self.dt.unwrap_or(cfg.dt);
-        cfg
-    }
-}
-
 /// Evaluation settings.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -347,7 +309,7 @@ pub struct Profile {
     pub evaluation: Evaluation,
     /// Departures from SPEC's world.
     #[serde(default)]
-    pub world: World,
+    pub world: WorldOverlay,
     /// Training seeds: one list for every algorithm, or one per algorithm (`{ddpg3c: [0, 1],
     /// td3: [0]}`), which must then name every algorithm the manifest needs and no other.
     pub seeds: Option<Seeds>,

@@ -7,7 +7,7 @@ use std::path::Path;
 use sha2::{Digest, Sha256};
 
 use super::manifest::{Manifest, Seeds, Training};
-use crate::env::EnvConfig;
+use crate::env::{EnvConfig, WorldOverlay};
 use crate::learn::train::{defaults, TrainSpec};
 
 /// A run a manifest needs, fully resolved.
@@ -37,7 +37,7 @@ impl Manifest {
         let overlay = self
             .profiles
             .get(profile)
-            .map(|p| p.world.clone())
+            .map(|p| p.world)
             .unwrap_or_default();
         overlay.over(&self.world).config()
     }
@@ -135,20 +135,11 @@ impl RunSpec {
     pub fn command(&self, dir: &Path) -> String {
         let t = &self.train;
         let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
-        let mut world = String::new();
-        let spec_world = EnvConfig::default();
-        if t.env.dt != spec_world.dt {
-            world += &format!(" --dt {}", t.env.dt);
-        }
-        if t.env.proximity_unit != spec_world.proximity_unit {
-            world += &format!(" --proximity-unit {}", t.env.proximity_unit);
-        }
-        if let Some(r) = t.env.target_offset_range {
-            world += &format!(" --target-offset-range {r}");
-        }
-        if let Some(r) = t.env.obstacle_offset_range {
-            world += &format!(" --obstacle-offset-range {r}");
-        }
+        let mut world: String = WorldOverlay::departures(&t.env)
+            .to_flags()
+            .iter()
+            .map(|w| format!(" {w}"))
+            .collect();
         if t.reward_scale != 1.0 {
             world += &format!(" --reward-scale {}", t.reward_scale);
         }

@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 
 use safetensors::tensor::{Dtype, SafeTensors, TensorView};
 
+use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::learn::nn::{Arch, Mlp, Output};
 
 #[derive(Debug, thiserror::Error)]
@@ -273,21 +274,27 @@ impl<'a> Loaded<'a> {
 #[serde(deny_unknown_fields)]
 pub struct ActorInfo {
     /// The task it was trained on; its observation decides the input.
-    pub task: crate::env::Task,
+    pub task: Task,
     pub obs_dim: usize,
     pub hidden: Vec<usize>,
-    /// The range its input d_target was normalized by, m, where it departs from SPEC's sensor
-    /// range (`EnvConfig::target_offset_range`); absent otherwise, as in files made before.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target_offset_range: Option<f64>,
-    /// The range its input d_obs was normalized by, m, where it departs from SPEC's sensor
-    /// range (`EnvConfig::obstacle_offset_range`); absent otherwise.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub obstacle_offset_range: Option<f64>,
-    /// The time step it was trained at, s, where it departs from SPEC's 0.1 s
-    /// (`EnvConfig::dt`); absent otherwise, as in files made before.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dt: Option<f64>,
+    /// The settings of the world it was trained in that change its inputs or how its actions
+    /// move the UAV (`WorldOverlay::inputs`: d_target's and d_obs's ranges, Δt), where they
+    /// depart from SPEC's; a setting at SPEC's value is absent, as in files made before it
+    /// existed.
+    #[serde(flatten)]
+    pub world: WorldOverlay,
+}
+
+impl ActorInfo {
+    /// The description of an actor of `task` with `hidden` widths trained in `world`.
+    pub fn new(task: Task, hidden: Vec<usize>, world: &EnvConfig) -> Self {
+        Self {
+            task,
+            obs_dim: task.obs_dim(),
+            hidden,
+            world: WorldOverlay::departures(&world.for_task(task)).inputs(),
+        }
+    }
 }
 
 /// Writes an actor with its description.
@@ -334,7 +341,6 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::Task;
     use crate::rng::Streams;
 
     #[test]
@@ -346,14 +352,7 @@ mod tests {
             output: 2,
         };
         let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
-        let info = ActorInfo {
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
-            task: Task::Tracking,
-            obs_dim: 10,
-            hidden: vec![16, 8],
-        };
+        let info = ActorInfo::new(Task::Tracking, vec![16, 8], &EnvConfig::default());
         let path = dir.path().join("actor.safetensors");
         save_actor(&path, &net, &info).unwrap();
         let (back, back_info) = load_actor(&path).unwrap();
@@ -370,9 +369,6 @@ mod tests {
         );
         // A file whose description does not match its tensors.
         let lying = ActorInfo {
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
             hidden: vec![32, 8],
             ..info
         };
@@ -391,16 +387,47 @@ mod tests {
             .contains("not a safetensors file"));
     }
 
+    /// The description's YAML is the one actor files have always held (the committed
+    /// reference's tracking and search actors): the world settings are its last keys, and only
+    /// those that change the actor's inputs, where they depart from SPEC's.
+    #[test]
+    fn a_description_writes_the_bytes_committed_actors_hold() {
+        let world = WorldOverlay {
+            proximity_unit: Some(200.0),
+            target_offset_range: Some(25.0),
+            obstacle_offset_range: Some(50.0),
+            ..Default::default()
+        }
+        .config();
+        let yaml =
+            |task| serde_yaml::to_string(&ActorInfo::new(task, vec![64, 64], &world)).unwrap();
+        assert_eq!(
+            yaml(Task::Tracking),
+            "task: tracking\nobs_dim: 10\nhidden:\n- 64\n- 64\ntarget_offset_range: 25.0\nobstacle_offset_range: 50.0\n"
+        );
+        assert_eq!(
+            yaml(Task::Search),
+            "task: search\nobs_dim: 6\nhidden:\n- 64\n- 64\nobstacle_offset_range: 50.0\n"
+        );
+        let at_dt = WorldOverlay {
+            dt: Some(0.125),
+            ..Default::default()
+        }
+        .config();
+        let info = ActorInfo::new(Task::Tracking, vec![4], &at_dt);
+        let text = serde_yaml::to_string(&info).unwrap();
+        assert_eq!(
+            text,
+            "task: tracking\nobs_dim: 10\nhidden:\n- 4\ndt: 0.125\n"
+        );
+        assert_eq!(serde_yaml::from_str::<ActorInfo>(&text).unwrap(), info);
+        let unknown = serde_yaml::from_str::<ActorInfo>(&format!("{text}colour: red\n"));
+        assert!(unknown.unwrap_err().to_string().contains("colour"));
+    }
+
     /// A 10-4-2 tracking actor's layer sizes and description.
     fn small_tracking_actor() -> (Arch, ActorInfo) {
-        let info = ActorInfo {
-            target_offset_range: None,
-            obstacle_offset_range: None,
-            dt: None,
-            task: Task::Tracking,
-            obs_dim: 10,
-            hidden: vec![4],
-        };
+        let info = ActorInfo::new(Task::Tracking, vec![4], &EnvConfig::default());
         let arch = Arch {
             inputs: vec![10],
             hidden: vec![4],

@@ -3,7 +3,8 @@
 use std::path::Path;
 
 use super::Policy;
-use crate::env::{EnvConfig, Observation, StepContext};
+use crate::env::overlay::Difference;
+use crate::env::{EnvConfig, Observation, StepContext, WorldOverlay};
 use crate::learn::nn::Mlp;
 use crate::learn::weights::{load_actor, ActorInfo, WeightsError};
 
@@ -35,47 +36,32 @@ impl ActorPolicy {
         Ok(Self::new(net, info, EnvConfig::default().thrust_max))
     }
 
-    /// Whether the world `cfg` encodes the observation this actor was trained on: an error
-    /// naming the setting where it does not.
+    /// Whether the world `cfg` encodes the observation this actor was trained on and steps as
+    /// it did (the settings of `WorldOverlay::inputs` its task reads): an error naming each
+    /// setting that differs, with both values, where it does not.
     pub fn check_world(&self, cfg: &EnvConfig) -> Result<(), String> {
-        let show = |r: Option<f64>| r.map_or("the sensor range".to_string(), |r| format!("{r} m"));
-        let info = &self.info;
-        let reads_target = info.task != crate::env::Task::Search;
-        let ranges = [
-            (
-                "d_target",
-                "--target-offset-range",
-                reads_target,
-                info.target_offset_range,
-                cfg.target_offset_range,
-            ),
-            (
-                "d_obs",
-                "--obstacle-offset-range",
-                true,
-                info.obstacle_offset_range,
-                cfg.obstacle_offset_range,
-            ),
-        ];
-        for (input, flag, read, trained, here) in ranges {
-            if read && trained != here {
-                return Err(format!(
-                    "the actor was trained with {input} normalized by {}, this world normalizes \
-                     it by {} ({flag})",
-                    show(trained),
-                    show(here)
-                ));
-            }
+        let task = self.info.task;
+        let trained = WorldOverlay::departures(&self.info.world.config().for_task(task)).inputs();
+        let here = WorldOverlay::departures(&cfg.for_task(task)).inputs();
+        let differences = trained.differences(&here);
+        if differences.is_empty() {
+            return Ok(());
         }
-        let trained_dt = info.dt.unwrap_or(EnvConfig::default().dt);
-        if trained_dt != cfg.dt {
-            return Err(format!(
-                "the actor was trained at a time step of {trained_dt} s, this world steps {} s \
-                 (--dt)",
-                cfg.dt
-            ));
-        }
-        Ok(())
+        let side = |pick: fn(&Difference) -> &Option<String>| {
+            let words: Vec<String> = differences
+                .iter()
+                .map(|d| match pick(d) {
+                    Some(v) => format!("{} {v}", d.flag),
+                    None => format!("no {} (SPEC's value)", d.flag),
+                })
+                .collect();
+            words.join(", ")
+        };
+        Err(format!(
+            "the actor was trained with {}; this world has {}",
+            side(|d| &d.here),
+            side(|d| &d.there)
+        ))
     }
 }
 
@@ -105,14 +91,13 @@ mod tests {
             hidden: vec![4],
             output: 2,
         };
-        let info = ActorInfo {
-            task,
-            obs_dim: task.obs_dim(),
-            hidden: vec![4],
+        let world = WorldOverlay {
             target_offset_range: Some(25.0),
             obstacle_offset_range,
             dt,
+            ..Default::default()
         };
+        let info = ActorInfo::new(task, vec![4], &world.config());
         ActorPolicy::new(Mlp::zeros(arch, Output::Tanh), info, 400.0)
     }
 
@@ -127,26 +112,32 @@ mod tests {
         };
         let trained = actor(Task::Tracking, Some(50.0), Some(0.125));
         assert_eq!(trained.check_world(&world), Ok(()));
-        let err = trained.check_world(&spec).unwrap_err();
-        assert!(
-            err.contains("d_target normalized by 25 m")
-                && err.contains("by the sensor range (--target-offset-range)"),
-            "{err}"
-        );
-        let err = trained
-            .check_world(&EnvConfig { dt: 0.1, ..world })
-            .unwrap_err();
+        // Rewards are not inputs: a world that pays otherwise runs the actor.
+        let paid = EnvConfig {
+            proximity_unit: 800.0,
+            collision_reward: -1000.0,
+            ..world
+        };
+        assert_eq!(trained.check_world(&paid), Ok(()));
         assert_eq!(
-            err,
-            "the actor was trained at a time step of 0.125 s, this world steps 0.1 s (--dt)"
+            trained.check_world(&spec).unwrap_err(),
+            "the actor was trained with --target-offset-range 25, --obstacle-offset-range 50, \
+             --dt 0.125; this world has no --target-offset-range (SPEC's value), no \
+             --obstacle-offset-range (SPEC's value), no --dt (SPEC's value)"
+        );
+        assert_eq!(
+            trained
+                .check_world(&EnvConfig { dt: 0.1, ..world })
+                .unwrap_err(),
+            "the actor was trained with --dt 0.125; this world has no --dt (SPEC's value)"
         );
         let err = actor(Task::Tracking, None, Some(0.125))
             .check_world(&world)
             .unwrap_err();
-        assert!(
-            err.contains("d_obs normalized by the sensor range")
-                && err.contains("50 m (--obstacle-offset-range)"),
-            "{err}"
+        assert_eq!(
+            err,
+            "the actor was trained with no --obstacle-offset-range (SPEC's value); this world \
+             has --obstacle-offset-range 50"
         );
         // A search actor reads no d_target; an actor without a recorded Δt was trained at SPEC's.
         let search = actor(Task::Search, None, None);

@@ -22,7 +22,7 @@ pub enum PolicySpec {
     /// Thrust rows from a CSV file.
     Thrusts(Thrusts),
     /// A trained actor (a `.safetensors` file written by training).
-    Actor(ActorPolicy),
+    Actor(Box<ActorPolicy>),
 }
 
 impl PolicySpec {
@@ -38,9 +38,9 @@ impl PolicySpec {
             path if path.ends_with(".csv") => Self::Thrusts(
                 Thrusts::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?,
             ),
-            path if path.ends_with(".safetensors") => Self::Actor(
+            path if path.ends_with(".safetensors") => Self::Actor(Box::new(
                 ActorPolicy::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?,
-            ),
+            )),
             other => {
                 return Err(format!(
                     "unknown policy `{other}`: expected zero, random, pursuit, lawnmower, \
@@ -81,7 +81,7 @@ impl PolicySpec {
                 Box::new(Pursuit::new(*cfg)),
             )),
             Self::Thrusts(r) => Box::new(r.clone()),
-            Self::Actor(a) => Box::new(a.clone()),
+            Self::Actor(a) => Box::new(a.as_ref().clone()),
         }
     }
 }

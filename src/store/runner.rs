@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::env::{EnvConfig, SpawnError};
+use crate::env::SpawnError;
 use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::learn::train::{Curves, TrainSpec, Trainer};
 use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
@@ -293,14 +293,7 @@ fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<
 
 /// The description saved with the trainer's actor.
 pub fn actor_info(t: &Trainer) -> ActorInfo {
-    ActorInfo {
-        task: t.spec.task,
-        obs_dim: t.spec.task.obs_dim(),
-        hidden: t.spec.agent.hidden.clone(),
-        target_offset_range: t.spec.env.target_offset_range,
-        obstacle_offset_range: t.spec.env.obstacle_offset_range,
-        dt: (t.spec.env.dt != EnvConfig::default().dt).then_some(t.spec.env.dt),
-    }
+    ActorInfo::new(t.spec.task, t.spec.agent.hidden.clone(), &t.spec.env)
 }
 
 /// The curves as CSV: one row per finished episode, one per block of target-Q updates.

@@ -92,6 +92,31 @@ fn a_world_overlay_reaches_every_run_and_its_name() {
     }
 }
 
+/// Every world setting a flag takes, a manifest's `world:` takes too: the learning study's
+/// rewards and the target's spawn reach the run, its name and its command.
+#[test]
+fn a_manifest_world_takes_every_world_setting() {
+    let text = GOOD.replace(
+        "seeds: [0]}",
+        "seeds: [0], world: {collision_reward: -1000, target_spawn_within: 200}}",
+    );
+    let m = Manifest::parse(&text, Path::new("m.yaml")).unwrap();
+    let runs = m.resolve("smoke");
+    assert!(runs.iter().all(|r| r.train.env.collision_reward == -1000.0
+        && r.train.env.target_spawn_within == Some(200.0)));
+    let command = runs[0].command(Path::new("d"));
+    assert!(
+        command.contains(" --target-within 200 --collision-reward -1000 "),
+        "{command}"
+    );
+    let near = text.replace("target_spawn_within: 200", "target_spawn_within: 1");
+    let e = check(&near);
+    assert!(
+        e.contains("field `profiles.smoke.world.target_spawn_within`"),
+        "{e}"
+    );
+}
+
 #[test]
 fn a_budget_per_task_gives_each_task_its_steps_and_search_ignores_tracking_settings() {
     let two_tasks = search_and_tracking();

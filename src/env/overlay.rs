@@ -1,0 +1,340 @@
+//! Departures from SPEC's world: the one home of every world setting a study may change.
+//!
+//! [`WorldOverlay`] is at once a manifest's `world:` (serde), the world flags of `repro train`,
+//! `evaluate` and `rollout` (clap's derive: this module declares the flags, the binary parses
+//! them) and what a trained actor's file records of the world it saw. Each field is named as
+//! the [`EnvConfig`] field it sets, and every operation here (applying, layering, reading the
+//! departures back out of a config, writing flags) walks the fields through serde and clap
+//! rather than by name, so adding a setting is one field with its doc comment (and the env code
+//! that reads it); the round-trip test below fails for a field that does not reach the config,
+//! the flags or the spec's bytes.
+
+use serde::{Deserialize, Serialize};
+use serde_yaml::{Mapping, Value};
+
+use super::EnvConfig;
+
+/// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md §1–§3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(deny_unknown_fields)]
+pub struct WorldOverlay {
+    /// The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an open reading:
+    /// 1 reads metres, the default; 200 sensor ranges; 800 arena sides).
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub proximity_unit: Option<f64>,
+    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_offset_range: Option<f64>,
+    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_offset_range: Option<f64>,
+    /// The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole period runs the
+    /// search and tracking actors in one world.
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dt: Option<f64>,
+    /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1:
+    /// anywhere).
+    #[arg(long = "target-within", allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target_spawn_within: Option<f64>,
+    /// The reward of a collision, the terminal penalty of every task (paper: −200).
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub collision_reward: Option<f64>,
+    /// A shaping reward for flying too fast towards a wall or disc to stop short of the safety
+    /// distance, per step, scaled by the overshoot (not the paper's; SPEC: 0, off).
+    #[arg(long, allow_hyphen_values = true)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub braking_reward: Option<f64>,
+}
+
+/// A setting in which two overlays differ: its flag and each side's value (absent: SPEC's).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Difference {
+    pub flag: String,
+    pub here: Option<String>,
+    pub there: Option<String>,
+}
+
+/// One setting of the overlay: its field (the [`EnvConfig`] field it sets) and its flag.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Setting {
+    pub field: String,
+    pub flag: String,
+    /// The first line of its doc comment.
+    pub about: String,
+}
+
+impl WorldOverlay {
+    /// Every setting, in declaration order, as clap declares it (a field's id is its name).
+    pub fn settings() -> Vec<Setting> {
+        let command = <Self as clap::Args>::augment_args(clap::Command::new("world"));
+        command
+            .get_arguments()
+            .map(|a| Setting {
+                field: a.get_id().to_string(),
+                flag: format!(
+                    "--{}",
+                    a.get_long().expect("every world setting is a long flag")
+                ),
+                about: a.get_help().map(|h| h.to_string()).unwrap_or_default(),
+            })
+            .collect()
+    }
+
+    /// The flag of `field`, if `field` is a world setting.
+    pub fn flag_of(field: &str) -> Option<String> {
+        Self::settings()
+            .into_iter()
+            .find(|s| s.field == field)
+            .map(|s| s.flag)
+    }
+
+    /// The settings given, in declaration order, as YAML values.
+    fn entries(&self) -> Mapping {
+        match serde_yaml::to_value(self).expect("an overlay serializes") {
+            Value::Mapping(m) => m,
+            other => unreachable!("an overlay serializes to a mapping, not {other:?}"),
+        }
+    }
+
+    fn from_entries(entries: Mapping) -> Self {
+        serde_yaml::from_value(Value::Mapping(entries))
+            .expect("entries come from an overlay's own fields")
+    }
+
+    /// This overlay over `base`, field by field: a setting given here wins.
+    pub fn over(&self, base: &WorldOverlay) -> WorldOverlay {
+        let mut entries = base.entries();
+        entries.extend(self.entries());
+        Self::from_entries(entries)
+    }
+
+    /// The settings given here that `other` does not give.
+    pub fn without(&self, other: &WorldOverlay) -> WorldOverlay {
+        let given = other.entries();
+        let mut entries = self.entries();
+        entries.retain(|k, _| !given.contains_key(k));
+        Self::from_entries(entries)
+    }
+
+    /// Whether no setting is given.
+    pub fn is_empty(&self) -> bool {
+        self.entries().is_empty()
+    }
+
+    /// `cfg` with these departures.
+    pub fn apply(&self, cfg: &EnvConfig) -> EnvConfig {
+        let Value::Mapping(mut fields) = serde_yaml::to_value(cfg).expect("a config serializes")
+        else {
+            unreachable!("a config serializes to a mapping")
+        };
+        fields.extend(self.entries());
+        serde_yaml::from_value(Value::Mapping(fields))
+            .expect("every world setting is an EnvConfig field of the same type")
+    }
+
+    /// SPEC's world with these departures.
+    pub fn config(&self) -> EnvConfig {
+        self.apply(&EnvConfig::default())
+    }
+
+    /// The settings in which `cfg` departs from SPEC's world: `departures(&o.config()) == o`
+    /// for an overlay `o` that gives no setting at SPEC's value.
+    pub fn departures(cfg: &EnvConfig) -> WorldOverlay {
+        let as_map = |c: &EnvConfig| match serde_yaml::to_value(c).expect("a config serializes") {
+            Value::Mapping(m) => m,
+            _ => unreachable!("a config serializes to a mapping"),
+        };
+        let (here, spec) = (as_map(cfg), as_map(&EnvConfig::default()));
+        let mut entries = Mapping::new();
+        for s in Self::settings() {
+            let key = Value::String(s.field);
+            match here.get(&key) {
+                Some(v) if !v.is_null() && spec.get(&key) != Some(v) => {
+                    entries.insert(key, v.clone());
+                }
+                _ => {}
+            }
+        }
+        Self::from_entries(entries)
+    }
+
+    /// The settings that change what an actor observes or how its actions move the UAV: what
+    /// its file records, and what a world that runs it must match. The others (rewards, the
+    /// target's spawn) change only the returns and the starts.
+    pub fn inputs(&self) -> WorldOverlay {
+        WorldOverlay {
+            target_offset_range: self.target_offset_range,
+            obstacle_offset_range: self.obstacle_offset_range,
+            dt: self.dt,
+            ..WorldOverlay::default()
+        }
+    }
+
+    /// The settings given, as the command-line words that set them (`--dt 0.125 …`).
+    pub fn to_flags(&self) -> Vec<String> {
+        let entries = self.entries();
+        let mut words = Vec::new();
+        for s in Self::settings() {
+            if let Some(v) = entries.get(Value::String(s.field)) {
+                words.push(s.flag);
+                words.push(show(v));
+            }
+        }
+        words
+    }
+
+    /// The settings in which `self` (here) and `other` (there) differ.
+    pub fn differences(&self, other: &WorldOverlay) -> Vec<Difference> {
+        let (a, b) = (self.entries(), other.entries());
+        Self::settings()
+            .into_iter()
+            .filter_map(|s| {
+                let key = Value::String(s.field);
+                let (x, y) = (a.get(&key), b.get(&key));
+                (x != y).then(|| Difference {
+                    flag: s.flag,
+                    here: x.map(show),
+                    there: y.map(show),
+                })
+            })
+            .collect()
+    }
+}
+
+/// A setting's value as a flag's word: a number as Rust prints it (`200`, `0.125`).
+fn show(v: &Value) -> String {
+    match v.as_f64() {
+        Some(x) => x.to_string(),
+        None => serde_yaml::to_string(v)
+            .expect("a value serializes")
+            .trim()
+            .to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Flags {
+        #[command(flatten)]
+        world: WorldOverlay,
+    }
+
+    /// Every setting given, each a value of its own that no field holds at SPEC's.
+    fn every_setting() -> WorldOverlay {
+        let mut entries = Mapping::new();
+        for (i, s) in WorldOverlay::settings().into_iter().enumerate() {
+            entries.insert(
+                Value::String(s.field),
+                Value::from(0.125 + i as f64 / 1024.0),
+            );
+        }
+        WorldOverlay::from_entries(entries)
+    }
+
+    #[test]
+    fn every_setting_goes_round_trip_through_flags_the_config_and_the_spec_bytes() {
+        let overlay = every_setting();
+        let settings = WorldOverlay::settings();
+        assert_eq!(
+            overlay.entries().len(),
+            settings.len(),
+            "serde and clap list the same fields"
+        );
+
+        // Overlay → flags → parsed overlay.
+        let mut argv = vec!["repro".to_string()];
+        argv.extend(overlay.to_flags());
+        assert_eq!(argv.len(), 1 + 2 * settings.len());
+        let parsed = Flags::try_parse_from(&argv).expect("the flags parse").world;
+        assert_eq!(parsed, overlay);
+
+        // → the config: every setting reaches its field, and reads back out as a departure.
+        let cfg = parsed.config();
+        assert_eq!(WorldOverlay::departures(&cfg), overlay);
+        let spec = EnvConfig::default();
+        for s in &settings {
+            let one = WorldOverlay::from_entries(
+                [(
+                    Value::String(s.field.clone()),
+                    overlay.entries()[s.field.as_str()].clone(),
+                )]
+                .into_iter()
+                .collect(),
+            );
+            assert_ne!(one.config(), spec, "{} changes the config", s.field);
+        }
+
+        // → the spec's bytes, and back as a manifest's `world:`.
+        let yaml = serde_yaml::to_string(&cfg).unwrap();
+        for s in &settings {
+            let value = show(&overlay.entries()[s.field.as_str()]);
+            assert!(
+                yaml.contains(&format!("{}: {value}", s.field)),
+                "{} in\n{yaml}",
+                s.field
+            );
+        }
+        let manifest_world: WorldOverlay =
+            serde_yaml::from_str(&serde_yaml::to_string(&overlay).unwrap()).unwrap();
+        assert_eq!(manifest_world, overlay);
+    }
+
+    #[test]
+    fn layering_keeps_the_upper_setting_and_spec_values_are_no_departure() {
+        let base = WorldOverlay {
+            dt: Some(0.125),
+            proximity_unit: Some(200.0),
+            ..Default::default()
+        };
+        let upper = WorldOverlay {
+            proximity_unit: Some(800.0),
+            ..Default::default()
+        };
+        let both = upper.over(&base);
+        assert_eq!((both.dt, both.proximity_unit), (Some(0.125), Some(800.0)));
+        assert_eq!(
+            both.without(&upper),
+            WorldOverlay {
+                dt: Some(0.125),
+                ..Default::default()
+            }
+        );
+        // A setting given at SPEC's value changes nothing, so it is no departure.
+        let at_spec = WorldOverlay {
+            dt: Some(EnvConfig::default().dt),
+            ..Default::default()
+        };
+        assert!(WorldOverlay::departures(&at_spec.config()).is_empty());
+        assert_eq!(
+            base.differences(&upper),
+            vec![
+                Difference {
+                    flag: "--proximity-unit".into(),
+                    here: Some("200".into()),
+                    there: Some("800".into()),
+                },
+                Difference {
+                    flag: "--dt".into(),
+                    here: Some("0.125".into()),
+                    there: None,
+                },
+            ]
+        );
+    }
+
+    #[test]
+    fn an_unknown_manifest_setting_is_refused() {
+        let e = serde_yaml::from_str::<WorldOverlay>("mass: 12").unwrap_err();
+        assert!(e.to_string().contains("unknown field `mass`"), "{e}");
+    }
+}
