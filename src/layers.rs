@@ -1,41 +1,66 @@
-//! The import rules of ARCHITECTURE.md, checked on the source: every `crate::…` path a file
-//! names outside its tests is read, and an edge a rule forbids, or a cycle between folders,
-//! fails the test, naming file and line. Tests (from a file's `#[cfg(test)]` on) may reach
-//! anything.
+//! The import rules of ARCHITECTURE.md, checked on the source. Every library path a file names
+//! outside its tests is read (`crate::…` in the library, `repro::…` in the binary, `use` groups
+//! `{a, b::{c, d}}` expanded), and an edge its folder's rule does not allow, or a cycle between
+//! folders, fails the test, naming file and line. Test items (`#[cfg(test)]` and what follows
+//! it, a test module's file) may reach anything. The sources are rustfmt's: an item that starts
+//! at some indentation ends at the first `}` or `;` line of the same indentation.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// What each folder (or top-level file) may import besides itself; `None`: anything.
-fn allowed(part: &str) -> Option<&'static [&'static str]> {
+/// What each folder (or top-level file) may import besides itself. A folder without a rule
+/// fails the check: a new part states its place.
+fn allowed(part: &str) -> &'static [&'static str] {
     match part {
         // The simulator knows nothing above it.
-        "env" => Some(&["rng", "io"]),
+        "env" => &["rng", "io"],
         // Learning knows the simulator, never a policy, an evaluation or a file layout.
-        "learn" => Some(&["env", "rng", "io"]),
-        "policy" => Some(&["env", "learn", "rng", "io"]),
-        "eval" => Some(&["env", "policy", "rng", "io"]),
-        "experiment" => Some(&["env", "eval", "learn", "policy", "io"]),
-        "rng" | "io" | "provenance" | "progress" => Some(&[]),
-        "stats" => Some(&["rng"]),
-        _ => None,
+        "learn" => &["env", "rng", "io"],
+        "policy" => &["env", "learn", "rng", "io"],
+        "eval" => &["env", "policy", "rng", "io"],
+        "experiment" => &["env", "eval", "learn", "policy", "io"],
+        // What is on disk knows nothing of what makes it or what it holds.
+        "store" => &["io", "progress", "provenance"],
+        // The pipeline makes the store: the only part above training and the store at once.
+        "make" => &[
+            "store",
+            "experiment",
+            "eval",
+            "policy",
+            "learn",
+            "env",
+            "io",
+            "progress",
+            "provenance",
+        ],
+        // The report reads the store; it never trains, and never makes what it reads.
+        "report" => &[
+            "store",
+            "experiment",
+            "eval",
+            "env",
+            "stats",
+            "io",
+            "provenance",
+        ],
+        "stats" => &["rng"],
+        "rng" | "io" | "provenance" | "progress" => &[],
+        // The binary parses, calls the library and prints.
+        "cli" => &[
+            "make",
+            "report",
+            "store",
+            "experiment",
+            "eval",
+            "policy",
+            "learn",
+            "env",
+            "io",
+            "progress",
+        ],
+        other => panic!("src/layers.rs: no rule for `{other}`: say what it may import"),
     }
 }
-
-/// Edges forbidden at a finer grain, as (importing module prefix, imported module prefix):
-/// the report reads the store (its paths and lock) and never trains; in the store, only `make`
-/// and `runner` reach training; the store's paths and lock know no training.
-const FORBIDDEN: [(&str, &str); 9] = [
-    ("report", "learn"),
-    ("report", "store::make"),
-    ("report", "store::runner"),
-    ("report", "store::derive"),
-    ("report", "store::verify"),
-    ("report", "store::estimate"),
-    ("store::layout", "learn"),
-    ("store::lock", "learn"),
-    ("store::derive", "learn::train"),
-];
 
 /// Every `.rs` file under `dir`.
 fn sources(dir: &Path) -> Vec<PathBuf> {
@@ -53,7 +78,7 @@ fn sources(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// The module path of a source file (`src/store/lock.rs` → `store::lock`, `src/env/mod.rs` →
-/// `env`).
+/// `env`); the binary's files are `cli` (`src/main.rs` → `cli`).
 fn module_of(src: &Path, file: &Path) -> String {
     let rel = file.strip_prefix(src).unwrap().with_extension("");
     let parts: Vec<String> = rel
@@ -61,7 +86,10 @@ fn module_of(src: &Path, file: &Path) -> String {
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .filter(|c| c != "mod")
         .collect();
-    parts.join("::")
+    match parts.join("::").as_str() {
+        "main" => "cli".to_string(),
+        other => other.to_string(),
+    }
 }
 
 /// The folder (or top-level file) a module belongs to.
@@ -69,33 +97,127 @@ fn part(module: &str) -> &str {
     module.split("::").next().unwrap_or(module)
 }
 
-/// The module paths a line names as `crate::a::b` (lower-case segments: a type ends the path;
-/// a function's name may end it, which no rule minds).
-fn named(line: &str) -> Vec<String> {
-    line.match_indices("crate::")
-        .map(|(i, m)| {
-            let mut segments = Vec::new();
-            for seg in line[i + m.len()..].split("::") {
-                let name: String = seg
-                    .chars()
-                    .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
-                    .collect();
-                let whole = name.len() == seg.len();
-                if !name.is_empty() {
-                    segments.push(name);
-                }
-                if !whole {
-                    break;
-                }
+/// The lines of `text` that are code outside tests, numbered from 1: comments go, and so does
+/// every item a `#[cfg(test)]` marks, up to its end.
+fn code_lines(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    let mut skipping: Option<usize> = None; // the indentation of the test item being skipped
+    for (n, raw) in text.lines().enumerate() {
+        let indent = raw.len() - raw.trim_start().len();
+        let line = raw.trim_start();
+        if let Some(at) = skipping {
+            let ends = indent == at && (line.starts_with('}') || line.ends_with(';'));
+            if ends {
+                skipping = None;
             }
-            segments.join("::")
+            continue;
+        }
+        if line.starts_with("#[cfg(test)]") {
+            skipping = Some(indent);
+            continue;
+        }
+        if line.starts_with("//") {
+            continue;
+        }
+        let code = match line.find("//") {
+            Some(i) => &raw[..indent + i],
+            None => raw,
+        };
+        out.push((n + 1, code.to_string()));
+    }
+    out
+}
+
+/// `text` up to the `;` that closes the `use` at its start (a `use` may span lines).
+fn use_statement(text: &str) -> &str {
+    &text[..text.find(';').unwrap_or(text.len())]
+}
+
+/// The paths a `use` tree names: `a::{b, c::{d, e}}` → `a::b`, `a::c::d`, `a::c::e`.
+fn expand(tree: &str) -> Vec<String> {
+    let tree: String = tree.chars().filter(|c| !c.is_whitespace()).collect();
+    let Some(open) = tree.find('{') else {
+        return vec![tree];
+    };
+    let prefix = tree[..open].trim_end_matches("::");
+    let inner = &tree[open + 1..tree.rfind('}').unwrap_or(tree.len())];
+    let (mut depth, mut start, mut items) = (0, 0, Vec::new());
+    for (i, c) in inner.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&inner[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.push(&inner[start..]);
+    items
+        .into_iter()
+        .filter(|i| !i.is_empty())
+        .flat_map(expand)
+        .map(|p| match (p.as_str(), prefix) {
+            ("self", _) => prefix.to_string(),
+            (_, "") => p,
+            _ => format!("{prefix}::{p}"),
         })
         .collect()
 }
 
-/// Whether module `m` is `prefix` or inside it.
-fn within(m: &str, prefix: &str) -> bool {
-    m == prefix || m.starts_with(&format!("{prefix}::"))
+/// A path's module part: its lower-case segments up to the first that is not one (a type, a
+/// function call's parenthesis, `self`).
+fn module_part(path: &str) -> String {
+    let mut segments = Vec::new();
+    for seg in path.split("::") {
+        let name: String = seg
+            .chars()
+            .take_while(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || *c == '_')
+            .collect();
+        let whole = name.len() == seg.len();
+        if !name.is_empty() && name != "self" {
+            segments.push(name);
+        }
+        if !whole {
+            break;
+        }
+    }
+    segments.join("::")
+}
+
+/// The library modules a piece of code names through `root` (`crate` or `repro`), `use`
+/// groups expanded.
+fn named(code: &str, root: &str) -> Vec<String> {
+    let head = format!("{root}::");
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = code[from..].find(&head).map(|i| i + from) {
+        from = i + head.len();
+        // A name that merely ends in the root (`microcrate::`) is not the root.
+        let before = code[..i].chars().last();
+        if before.is_some_and(|c| c.is_ascii_alphanumeric() || c == '_') {
+            continue;
+        }
+        let tail = &code[from..];
+        let token = tail
+            .find(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
+            .unwrap_or(tail.len());
+        let tree = if tail[token..].starts_with('{') {
+            use_statement(tail)
+        } else {
+            &tail[..token]
+        };
+        out.extend(
+            expand(tree)
+                .iter()
+                .map(|p| module_part(p))
+                .filter(|m| !m.is_empty()),
+        );
+    }
+    // `a::{self, X}` names `a` twice.
+    out.dedup();
+    out
 }
 
 /// Every import edge outside tests, as (file, line, importing module, imported module).
@@ -104,17 +226,32 @@ fn edges() -> Vec<(String, usize, String, String)> {
     let mut out = Vec::new();
     for file in sources(&src) {
         let module = module_of(&src, &file);
-        if module == "layers" || module == "main" || part(&module) == "cli" {
+        let test_file = module.ends_with("::tests") || module == "learn::dfdx_oracle";
+        if module == "layers" || module == "lib" || test_file {
             continue;
         }
+        let root = if part(&module) == "cli" {
+            "repro"
+        } else {
+            "crate"
+        };
         let text = std::fs::read_to_string(&file).unwrap();
         let rel = file.strip_prefix(&src).unwrap().display().to_string();
-        for (n, line) in text.lines().enumerate() {
-            if line.starts_with("#[cfg(test)]") {
-                break;
+        let lines = code_lines(&text);
+        let mut k = 0;
+        while k < lines.len() {
+            let (n, mut code) = lines[k].clone();
+            k += 1;
+            // A `use` may span lines: it is read to its `;`.
+            let is_use = ["use ", "pub use ", "pub(crate) use "]
+                .iter()
+                .any(|u| code.trim_start().starts_with(u));
+            while is_use && !code.contains(';') && k < lines.len() {
+                code.push_str(&lines[k].1);
+                k += 1;
             }
-            for to in named(line).into_iter().filter(|t| !t.is_empty()) {
-                out.push((format!("src/{rel}"), n + 1, module.clone(), to));
+            for to in named(&code, root) {
+                out.push((format!("src/{rel}"), n, module.clone(), to));
             }
         }
     }
@@ -123,24 +260,13 @@ fn edges() -> Vec<(String, usize, String, String)> {
 
 /// Every edge that breaks a rule, as `file:line: module -> module`.
 fn violations(edges: &[(String, usize, String, String)]) -> Vec<String> {
-    let mut out = Vec::new();
-    for (file, line, from, to) in edges {
-        if part(from) == part(to)
-            && !FORBIDDEN
-                .iter()
-                .any(|(a, b)| within(from, a) && within(to, b))
-        {
-            continue;
-        }
-        let by_part = allowed(part(from)).is_some_and(|ok| !ok.contains(&part(to)));
-        let by_rule = FORBIDDEN
-            .iter()
-            .any(|(a, b)| within(from, a) && within(to, b));
-        if by_part || by_rule {
-            out.push(format!("{file}:{line}: {from} -> {to}"));
-        }
-    }
-    out
+    edges
+        .iter()
+        .filter(|(_, _, from, to)| {
+            part(from) != part(to) && !allowed(part(from)).contains(&part(to))
+        })
+        .map(|(file, line, from, to)| format!("{file}:{line}: {from} -> {to}"))
+        .collect()
 }
 
 /// The cycles between folders, each as `a -> b -> … -> a`.
@@ -179,31 +305,54 @@ fn folder_cycles(edges: &[(String, usize, String, String)]) -> Vec<String> {
 #[test]
 fn imports_follow_the_architecture() {
     let edges = edges();
-    assert!(edges.len() > 50, "the check reads the sources");
+    assert!(edges.len() > 100, "the check reads the sources");
+    let from_cli = edges.iter().filter(|e| part(&e.2) == "cli").count();
+    assert!(
+        from_cli > 20,
+        "the check reads the binary: {from_cli} edges"
+    );
     assert_eq!(violations(&edges), Vec::<String>::new());
     assert_eq!(folder_cycles(&edges), Vec::<String>::new());
 }
 
 #[test]
-fn the_check_sees_an_edge_a_rule_and_a_cycle() {
+fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
     assert_eq!(
-        named("use crate::store::runner::{self, X}; crate::env::Task; crate::learn::nn::Mlp::new"),
-        ["store::runner", "env", "learn::nn"]
+        named(
+            "use crate::{env::Task, make::runner::{self, X}}; crate::learn::nn::Mlp::new",
+            "crate"
+        ),
+        ["env", "make::runner", "learn::nn"]
     );
+    assert_eq!(
+        named("use repro::store::lock::Lock;", "repro"),
+        ["store::lock"]
+    );
+    assert!(named("microcrate::env::x()", "crate").is_empty());
+    let text = "use crate::env::Task;\n// crate::learn in a comment\n#[cfg(test)]\nfn helper() {\n    crate::make::x();\n}\nfn code() {\n    crate::io::y(); // crate::stats\n}\n#[cfg(test)]\nmod tests {\n    use crate::report;\n}\n";
+    let kept: Vec<String> = code_lines(text)
+        .into_iter()
+        .flat_map(|(_, l)| named(&l, "crate"))
+        .collect();
+    // A function's name may end a path (`io::y`): no rule minds, rules are per folder.
+    assert_eq!(kept, ["env", "io::y"]);
     let src = Path::new("/p/src");
     assert_eq!(
         module_of(src, Path::new("/p/src/report/data.rs")),
         "report::data"
     );
     assert_eq!(module_of(src, Path::new("/p/src/env/mod.rs")), "env");
+    assert_eq!(module_of(src, Path::new("/p/src/main.rs")), "cli");
     let edge = |from: &str, to: &str| ("f.rs".to_string(), 1, from.to_string(), to.to_string());
     let bad = [
         edge("env", "policy"),
+        edge("report::data", "make::queue"),
         edge("report::data", "learn::train"),
+        edge("store::layout", "experiment::manifest"),
         edge("store::lock", "learn::weights"),
     ];
-    assert_eq!(violations(&bad).len(), 3);
-    assert!(violations(&[edge("store::make", "learn::train")]).is_empty());
+    assert_eq!(violations(&bad).len(), bad.len(), "{:?}", violations(&bad));
+    assert!(violations(&[edge("make::queue", "learn::train")]).is_empty());
     let cycle = [edge("eval", "policy"), edge("policy::scripted", "eval")];
     assert_eq!(
         folder_cycles(&cycle).len(),

@@ -10,6 +10,7 @@ pub mod io;
 #[cfg(test)]
 mod layers;
 pub mod learn;
+pub mod make;
 pub mod policy;
 pub mod progress;
 pub mod provenance;

@@ -73,7 +73,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             format!(
                 "  estimate for the {} still to make: {} on one job\n",
                 repro::io::count_of(todo.len(), "run"),
-                repro::store::estimate::fmt_duration(repro::store::estimate::estimate_left(
+                repro::make::estimate::fmt_duration(repro::make::estimate::estimate_left(
                     &todo, &root
                 ))
             )

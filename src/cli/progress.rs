@@ -8,8 +8,8 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
+use repro::make::estimate::fmt_duration;
 use repro::progress::{Event, Sink};
-use repro::store::estimate::fmt_duration;
 
 /// h:mm:ss, as a person reads a countdown.
 fn clock(d: Duration) -> String {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use repro::experiment::manifest::Manifest;
 use repro::io::count_of;
-use repro::store::estimate::fmt_duration;
+use repro::make::estimate::fmt_duration;
 
 use super::*;
 
@@ -21,7 +21,7 @@ fn confirm_work(
     jobs: usize,
     yes: bool,
 ) -> Result<(), Box<dyn Error>> {
-    let (runs, seconds) = repro::store::estimate::work_left(manifests, profile, results, jobs);
+    let (runs, seconds) = repro::make::estimate::work_left(manifests, profile, results, jobs);
     if yes || seconds <= ASK_ABOVE_SECONDS {
         return Ok(());
     }
@@ -89,7 +89,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     confirm_work(&loaded, &profile, &results, jobs, yes)?;
     let progress = super::progress::sink();
     for (path, m) in manifests.iter().zip(&loaded) {
-        let report = repro::store::make::run(path, m, &profile, &results, jobs, remake, &progress)?;
+        let report = repro::make::queue::run(path, m, &profile, &results, jobs, remake, &progress)?;
         eprintln!(
             "{} made, {} reused; lock: {}",
             report.made.len(),

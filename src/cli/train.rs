@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use repro::env::Task;
 use repro::learn::agent::Algorithm;
 use repro::learn::train::{defaults, TrainSpec};
-use repro::store::runner::{self, RunOptions};
+use repro::make::runner::{self, RunOptions};
 
 use super::*;
 

@@ -30,9 +30,9 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     let mut problems = repro::store::lock::verify(&results)?;
     if let Some(profile) = reevaluate {
         check_profile(&profile)?;
-        use repro::store::verify::Kernel;
-        match repro::store::verify::same_kernel(&results.join(&profile))? {
-            Kernel::Same => problems.extend(repro::store::verify::reevaluate(
+        use repro::store::golden::Kernel;
+        match repro::store::golden::same_kernel(&results.join(&profile))? {
+            Kernel::Same => problems.extend(repro::make::reevaluate::reevaluate(
                 &results,
                 &profile,
                 &super::progress::sink(),
@@ -71,7 +71,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         {
             continue;
         }
-        let dirty = repro::store::lock::dirty_runs(&dir)?;
+        let dirty = repro::store::golden::dirty_runs(&dir)?;
         if let Some((run, commit)) = dirty.first() {
             eprintln!(
                 "note: {}: {} of a binary built from a tree with uncommitted changes (first \
@@ -103,8 +103,8 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
         made,
         experiments,
     } = args;
-    use repro::store::verify::Comparison;
-    match repro::store::verify::compare_with_golden(&golden, &made)? {
+    use repro::store::golden::Comparison;
+    match repro::store::golden::compare_with_golden(&golden, &made)? {
         Comparison::Same => {
             eprintln!(
                 "{} and {} lock the same bytes",

@@ -439,6 +439,26 @@ impl Reproduces {
         };
         (kind, number.parse().unwrap_or(u32::MAX))
     }
+
+    /// The item as one lower-case word ("Table 7" → `table7`): the folder of what is derived
+    /// for it (`store::layout::derived_dir`).
+    pub fn stem(&self) -> String {
+        self.paper.to_lowercase().replace(' ', "")
+    }
+}
+
+impl ScriptedRow {
+    /// The tag of the world this row runs in, as its task reads it: none in SPEC's world, else
+    /// the first 8 hex of the sha256 of that world's YAML, so that a profile whose world
+    /// changes makes its yardsticks again instead of keeping those of the world before.
+    pub fn world_tag(&self, world: &EnvConfig) -> Option<String> {
+        use sha2::{Digest, Sha256};
+        let world = world.for_task(self.task);
+        (world != EnvConfig::default()).then(|| {
+            let yaml = serde_yaml::to_string(&world).expect("a world serializes");
+            format!("{:x}", Sha256::digest(yaml.as_bytes()))[..8].to_string()
+        })
+    }
 }
 
 /// A manifest that cannot be read, parsed or validated.

@@ -153,8 +153,12 @@ impl ItemData {
             let seeds = crate::experiment::runs::seeds(&specs);
             for &method in &wp.methods {
                 for &seed in &seeds {
-                    let file =
-                        profile_dir.join(layout::method_metrics_path(&manifest, method, seed));
+                    let rel = layout::method_metrics_path(
+                        &manifest.reproduces.stem(),
+                        method.name(),
+                        seed,
+                    );
+                    let file = profile_dir.join(rel);
                     if file.exists() {
                         methods.push((method, seed, read_yaml(&file)?));
                     }
@@ -164,7 +168,12 @@ impl ItemData {
         let mut scripted = Vec::new();
         let world = manifest.world_config(profile);
         for row in &manifest.scripted {
-            let file = profile_dir.join(layout::scripted_metrics_path(&manifest, row, &world));
+            let rel = layout::scripted_metrics_path(
+                &manifest.reproduces.stem(),
+                row.policy.name(),
+                row.world_tag(&world).as_deref(),
+            );
+            let file = profile_dir.join(rel);
             if file.exists() {
                 scripted.push((row.policy.name().to_string(), read_yaml(&file)?));
             }

@@ -9,6 +9,7 @@
 mod cells;
 pub mod data;
 pub mod figures;
+mod format;
 pub mod readings;
 pub mod render;
 pub mod study;

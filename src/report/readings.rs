@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use polars::prelude::*;
 
-use super::render::{claim_order, heading};
+use super::format::{claim_order, heading};
 use super::{ClaimResult, ClaimVerdict, Report};
 use crate::experiment::manifest::Metric;
 

@@ -5,9 +5,6 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::env::EnvConfig;
-use crate::experiment::manifest::{Manifest, Method, ScriptedRow};
-
 /// A run's final actor.
 pub const ACTOR_FILE: &str = "actor.safetensors";
 /// A run's final critics.
@@ -87,6 +84,28 @@ pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
     results.join(profile).join(LOCK_FILE)
 }
 
+/// A manifest's key in a lock: its folder's name and its file's (`experiments/table6.yaml`),
+/// the same wherever it was given from (`experiments/table6.yaml`, `/abs/repo/experiments/…`,
+/// `../repo/experiments/…`), so that one manifest is one entry.
+pub fn manifest_key(manifest: &Path) -> String {
+    let whole = std::fs::canonicalize(manifest).unwrap_or_else(|_| manifest.to_path_buf());
+    let file = whole.file_name().unwrap_or_default().to_string_lossy();
+    match whole
+        .parent()
+        .and_then(Path::file_name)
+        .map(|d| d.to_string_lossy())
+    {
+        Some(dir) => format!("{dir}/{file}"),
+        None => file.into_owned(),
+    }
+}
+
+/// The manifest a lock's key names, in the repository whose `results/` folder is `results`
+/// (the folder beside it): the inverse of `manifest_key` for a store made from that repository.
+pub fn manifest_of_key(results: &Path, key: &str) -> PathBuf {
+    results.parent().unwrap_or(Path::new("")).join(key)
+}
+
 /// The folder of what is derived from a profile's runs (Table 7, Figures 9–10, scripted rows).
 pub const DERIVED_DIR: &str = "derived";
 /// The report's outputs in a profile's folder.
@@ -110,102 +129,85 @@ pub const PROFILE_ENTRIES: [&str; 8] = [
 /// Where `repro report` makes its outputs before it moves them into place.
 pub const REPORT_STAGING: &str = ".report-staging";
 
-/// The path under a profile's folder of what is derived for `manifest`: `derived/table7/…`.
-pub fn derived_dir(manifest: &Manifest) -> String {
-    format!(
-        "{DERIVED_DIR}/{}",
-        manifest.reproduces.paper.to_lowercase().replace(' ', "")
-    )
+/// The folder under a profile's folder of what is derived for a paper item (its stem,
+/// `table7`): `derived/table7`.
+pub fn derived_dir(item: &str) -> String {
+    format!("{DERIVED_DIR}/{item}")
 }
 
-/// The metrics file of a scripted row, relative to the profile's folder.
-/// In SPEC's world (as the row's task reads it) the name is `scripted-<policy>`; in another it
-/// ends with the first 8 hex of the sha256 of that world, so that a profile whose world changes
-/// makes its yardsticks again instead of keeping those of the world before.
-pub fn scripted_metrics_path(manifest: &Manifest, row: &ScriptedRow, world: &EnvConfig) -> String {
-    use sha2::{Digest, Sha256};
-    let world = world.for_task(row.task);
-    let suffix = if world == EnvConfig::default() {
-        String::new()
-    } else {
-        let yaml = serde_yaml::to_string(&world).expect("a world serializes");
-        format!(
-            "-{}",
-            &format!("{:x}", Sha256::digest(yaml.as_bytes()))[..8]
-        )
-    };
+/// The metrics file of a scripted row (`policy`, in the world `world_tag` names, none for
+/// SPEC's), relative to the profile's folder.
+pub fn scripted_metrics_path(item: &str, policy: &str, world_tag: Option<&str>) -> String {
+    let suffix = world_tag.map(|t| format!("-{t}")).unwrap_or_default();
     format!(
-        "{}/scripted-{}{suffix}.metrics.yaml",
-        derived_dir(manifest),
-        row.policy.name()
+        "{}/scripted-{policy}{suffix}.metrics.yaml",
+        derived_dir(item)
     )
 }
 
 /// The metrics file of a whole-period method for one seed, relative to the profile's folder.
-pub fn method_metrics_path(manifest: &Manifest, method: Method, seed: u64) -> String {
-    format!(
-        "{}/{}-s{seed}.metrics.yaml",
-        derived_dir(manifest),
-        method.name()
-    )
+pub fn method_metrics_path(item: &str, method: &str, seed: u64) -> String {
+    format!("{}/{method}-s{seed}.metrics.yaml", derived_dir(item))
 }
 
 /// What made a whole-period method's metrics and traces of one seed (the actors' hashes, the
 /// protocol, the world, the scenarios), relative to the profile's folder.
-pub fn method_inputs_path(manifest: &Manifest, method: Method, seed: u64) -> String {
-    format!(
-        "{}/{}-s{seed}.inputs.yaml",
-        derived_dir(manifest),
-        method.name()
-    )
+pub fn method_inputs_path(item: &str, method: &str, seed: u64) -> String {
+    format!("{}/{method}-s{seed}.inputs.yaml", derived_dir(item))
 }
 
 /// The trace of a whole-period method from a fixed start, relative to the profile's folder.
-pub fn trace_path(manifest: &Manifest, scenario: &Path, method: Method, seed: u64) -> String {
+pub fn trace_path(item: &str, scenario: &Path, method: &str, seed: u64) -> String {
     let name = scenario.file_stem().unwrap_or_default().to_string_lossy();
-    format!(
-        "{}/{name}-{}-s{seed}.csv",
-        derived_dir(manifest),
-        method.name()
-    )
+    format!("{}/{name}-{method}-s{seed}.csv", derived_dir(item))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::Task;
-    use crate::experiment::manifest::Scripted;
 
     #[test]
-    fn a_scripted_row_is_named_by_the_world_its_task_reads() {
-        let text = std::fs::read_to_string(
-            Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
-        )
-        .unwrap();
-        let m = Manifest::parse(&text, Path::new("table6.yaml")).unwrap();
-        let row = |policy, task| ScriptedRow {
-            policy,
-            task,
-            episodes: 10,
-        };
-        let (pursuit, lawnmower) = (
-            row(Scripted::Pursuit, Task::Tracking),
-            row(Scripted::Lawnmower, Task::Search),
-        );
-        let spec = EnvConfig::default();
-        let departed = EnvConfig {
-            proximity_unit: 200.0,
-            ..spec
-        };
-        let plain = "derived/table6/scripted-pursuit.metrics.yaml";
-        assert_eq!(scripted_metrics_path(&m, &pursuit, &spec), plain);
-        let named = scripted_metrics_path(&m, &pursuit, &departed);
-        assert!(named.starts_with("derived/table6/scripted-pursuit-") && named != plain);
-        assert_eq!(named.len(), plain.len() + 9, "{named}");
-        // Search reads neither the proximity unit nor the offset range.
+    fn a_manifest_has_one_key_wherever_it_is_given_from() {
+        let repo = crate::io::TempDir::new();
+        let experiments = repo.path().join("experiments");
+        std::fs::create_dir(&experiments).unwrap();
+        let file = experiments.join("table6.yaml");
+        std::fs::write(&file, "").unwrap();
+        assert_eq!(manifest_key(&file), "experiments/table6.yaml");
         assert_eq!(
-            scripted_metrics_path(&m, &lawnmower, &departed),
-            "derived/table6/scripted-lawnmower.metrics.yaml"
+            manifest_key(&experiments.join("..").join("experiments/table6.yaml")),
+            "experiments/table6.yaml"
+        );
+        assert_eq!(
+            manifest_key(Path::new("experiments/absent.yaml")),
+            "experiments/absent.yaml"
+        );
+        let results = repo.path().join("results");
+        assert_eq!(manifest_of_key(&results, "experiments/table6.yaml"), file);
+        assert_eq!(
+            manifest_of_key(Path::new("results"), "experiments/table6.yaml"),
+            Path::new("experiments/table6.yaml")
+        );
+    }
+
+    #[test]
+    fn derived_files_lie_in_their_items_folder() {
+        assert_eq!(
+            scripted_metrics_path("table6", "pursuit", None),
+            "derived/table6/scripted-pursuit.metrics.yaml"
+        );
+        assert_eq!(
+            scripted_metrics_path("table6", "pursuit", Some("0a1b2c3d")),
+            "derived/table6/scripted-pursuit-0a1b2c3d.metrics.yaml"
+        );
+        assert_eq!(
+            trace_path(
+                "fig9",
+                Path::new("experiments/scenarios/fig9a.yaml"),
+                "two_stage",
+                1
+            ),
+            "derived/fig9/fig9a-two_stage-s1.csv"
         );
     }
 }

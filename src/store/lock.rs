@@ -1,7 +1,7 @@
 //! The lock of a profile (`results/<profile>/repro.lock`, DVC's `dvc.lock` is the model): each
-//! manifest's runs and the sha256 and size of every artifact; the advisory lock that keeps two
-//! writers apart; `verify`, which re-hashes a store against its lock; and the comparison of two
-//! locks that CI's golden check uses. Nothing here trains or evaluates.
+//! manifest's runs and the sha256 and size of every artifact, read, recorded and written here;
+//! the advisory lock that keeps two writers apart; and `verify`, which re-hashes a store against
+//! its lock. Nothing here trains or evaluates.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::progress::{Event, Sink};
-use crate::store::layout::{PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK};
+use crate::store::layout::{
+    manifest_key, ARTIFACTS, PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK,
+};
 
 /// The schema of the lock files this binary writes. 1: the fields below without `schema`
 /// (read as they are); 2: with it. A lock of a later schema is refused.
@@ -28,7 +30,7 @@ pub struct Lock {
     /// The schema this lock is written in (`LOCK_SCHEMA`).
     #[serde(default = "schema_1")]
     pub schema: u32,
-    /// Manifest path (as given) → the runs it needs.
+    /// Manifest (`layout::manifest_key`: `experiments/table6.yaml`) → the runs it needs.
     pub manifests: BTreeMap<String, Vec<String>>,
     /// Run name → its artifacts.
     pub runs: BTreeMap<String, LockedRun>,
@@ -46,6 +48,46 @@ impl Default for Lock {
             runs: BTreeMap::new(),
             derived: BTreeMap::new(),
         }
+    }
+}
+
+impl Lock {
+    /// Records run `name`, of spec id `spec_sha256`, with the hash of each of its artifacts in
+    /// its folder `dir`.
+    pub fn record_run(
+        &mut self,
+        name: &str,
+        spec_sha256: &str,
+        dir: &Path,
+    ) -> Result<(), FileError> {
+        let mut artifacts = BTreeMap::new();
+        for file in ARTIFACTS {
+            artifacts.insert(file.to_string(), hash_file(&dir.join(file))?);
+        }
+        let run = LockedRun {
+            spec_sha256: spec_sha256.to_string(),
+            artifacts,
+        };
+        self.runs.insert(name.to_string(), run);
+        Ok(())
+    }
+
+    /// Records a derived artifact, `rel` under the profile's folder `profile_dir`.
+    pub fn record_derived(&mut self, profile_dir: &Path, rel: &str) -> Result<(), FileError> {
+        let hash = hash_file(&profile_dir.join(rel))?;
+        self.derived.insert(rel.to_string(), hash);
+        Ok(())
+    }
+
+    /// Records the runs the manifest at `manifest` needs, under its key (wherever it was given
+    /// from).
+    pub fn record_manifest(&mut self, manifest: &Path, runs: Vec<String>) {
+        self.manifests.insert(manifest_key(manifest), runs);
+    }
+
+    /// Writes the lock to `path`, atomically.
+    pub fn save(&self, path: &Path) -> Result<(), FileError> {
+        crate::io::write_yaml(path, self).map_err(|e| file_error(path, e))
     }
 }
 
@@ -415,102 +457,6 @@ pub fn verify(results: &Path) -> Result<Vec<String>, FileError> {
     Ok(problems)
 }
 
-/// The entries in which two locks differ: each run's and derived artifact's hash, and the
-/// manifests' run lists.
-pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
-    let mut diffs = Vec::new();
-    for (which, lock) in [("golden", golden), ("made", made)] {
-        if lock.runs.is_empty() {
-            diffs.push(format!(
-                "the {which} lock lists no run: nothing compared is not the same"
-            ));
-        }
-    }
-    let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
-    names.sort();
-    names.dedup();
-    for name in names {
-        match (golden.runs.get(name), made.runs.get(name)) {
-            (Some(g), Some(m)) => {
-                for (file, want) in &g.artifacts {
-                    match m.artifacts.get(file) {
-                        None => diffs.push(format!("run {name}: {file} is not in the made lock")),
-                        Some(got) if got != want => {
-                            diffs.push(format!("run {name}: {file} differs"))
-                        }
-                        Some(_) => {}
-                    }
-                }
-                for file in m.artifacts.keys().filter(|f| !g.artifacts.contains_key(*f)) {
-                    diffs.push(format!("run {name}: {file} is not in the golden lock"));
-                }
-            }
-            (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
-            (None, _) => diffs.push(format!("run {name}: not in the golden lock")),
-        }
-    }
-    let mut rels: Vec<&String> = golden.derived.keys().chain(made.derived.keys()).collect();
-    rels.sort();
-    rels.dedup();
-    for rel in rels {
-        match (golden.derived.get(rel), made.derived.get(rel)) {
-            (Some(_), None) => diffs.push(format!("derived {rel}: only in the golden lock")),
-            (None, Some(_)) => diffs.push(format!("derived {rel}: not in the golden lock")),
-            (g, m) if g != m => diffs.push(format!("derived {rel} differs")),
-            _ => {}
-        }
-    }
-    if golden.manifests != made.manifests {
-        diffs.push("the manifests' run lists differ".to_string());
-    }
-    diffs
-}
-
-/// The provenance of each locked run of a profile, by run name.
-fn recorded_provenance(
-    profile_dir: &Path,
-) -> Result<Vec<(String, crate::provenance::Provenance)>, FileError> {
-    let lock = load_lock(&profile_dir.join(crate::store::layout::LOCK_FILE))?;
-    let mut out = Vec::new();
-    for name in lock.runs.keys() {
-        let file = profile_dir
-            .join(crate::store::layout::RUNS_DIR)
-            .join(name)
-            .join(PROVENANCE_FILE);
-        let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
-            .map_err(|e| file_error(&file, e))?;
-        let p: crate::provenance::Provenance =
-            serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
-        out.push((name.clone(), p));
-    }
-    Ok(out)
-}
-
-/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
-pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, FileError> {
-    let mut kernels: Vec<String> = recorded_provenance(profile_dir)?
-        .into_iter()
-        .map(|(_, p)| p.kernel)
-        .collect();
-    kernels.sort();
-    kernels.dedup();
-    Ok(kernels)
-}
-
-/// The runs of a profile made by a binary built from a tree with uncommitted changes (a
-/// commit recorded as `…-dirty`): a reader cannot rebuild that binary exactly. Run name and
-/// commit, sorted by name.
-pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, FileError> {
-    Ok(recorded_provenance(profile_dir)?
-        .into_iter()
-        .filter_map(|(name, p)| {
-            p.git_commit
-                .filter(|c| c.ends_with("-dirty"))
-                .map(|c| (name, c))
-        })
-        .collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -536,32 +482,6 @@ mod tests {
         l.derived
             .insert("derived/t/x.yaml".into(), artifact(derived));
         l
-    }
-
-    #[test]
-    fn compare_locks_names_each_difference() {
-        let golden = lock("aa", "dd");
-        assert!(compare_locks(&golden, &golden.clone()).is_empty());
-        assert_eq!(
-            compare_locks(&golden, &lock("ab", "dd")),
-            ["run run-a: actor.safetensors differs"]
-        );
-        assert_eq!(
-            compare_locks(&golden, &lock("aa", "de")),
-            ["derived derived/t/x.yaml differs"]
-        );
-        let mut extra = golden.clone();
-        extra
-            .runs
-            .insert("run-b".into(), golden.runs["run-a"].clone());
-        assert_eq!(
-            compare_locks(&golden, &extra),
-            ["run run-b: not in the golden lock"]
-        );
-        assert_eq!(
-            compare_locks(&extra, &golden),
-            ["run run-b: only in the golden lock"]
-        );
     }
 
     #[test]

@@ -317,3 +317,35 @@ fn mangled_manifests_are_errors_not_panics() {
         cases.len()
     );
 }
+
+#[test]
+fn a_scripted_row_is_named_by_the_world_its_task_reads() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
+    )
+    .unwrap();
+    let m = Manifest::parse(&text, Path::new("table6.yaml")).unwrap();
+    assert_eq!(m.reproduces.stem(), "table6");
+    let row = |policy, task| ScriptedRow {
+        policy,
+        task,
+        episodes: 10,
+    };
+    let (pursuit, lawnmower) = (
+        row(Scripted::Pursuit, Task::Tracking),
+        row(Scripted::Lawnmower, Task::Search),
+    );
+    let spec = EnvConfig::default();
+    let departed = EnvConfig {
+        proximity_unit: 200.0,
+        ..spec
+    };
+    assert_eq!(pursuit.world_tag(&spec), None);
+    let tag = pursuit.world_tag(&departed).unwrap();
+    assert!(
+        tag.len() == 8 && tag.chars().all(|c| c.is_ascii_hexdigit()),
+        "{tag}"
+    );
+    // Search reads neither the proximity unit nor the offset range.
+    assert_eq!(lawnmower.world_tag(&departed), None);
+}

@@ -214,9 +214,9 @@ fn traces(
             message: e.to_string(),
         })?;
         let trace = profile_dir.join(layout::trace_path(
-            &item.manifest,
+            &item.manifest.reproduces.stem(),
             s,
-            Method::TwoStage,
+            Method::TwoStage.name(),
             seed,
         ));
         if trace.exists() {
@@ -284,7 +284,12 @@ pub fn trajectories(
         // What the controller of every seed did from this start (the figure draws the first).
         let mut outcomes = Vec::new();
         for seed in crate::experiment::runs::seeds(item.runs.iter().map(|r| &r.spec)) {
-            let rel = layout::trace_path(&item.manifest, &scenario_file, Method::TwoStage, seed);
+            let rel = layout::trace_path(
+                &item.manifest.reproduces.stem(),
+                &scenario_file,
+                Method::TwoStage.name(),
+                seed,
+            );
             let path = profile_dir.join(rel);
             if path.exists() {
                 outcomes.push(format!(

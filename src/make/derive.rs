@@ -6,20 +6,20 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{file_error, StoreError};
+use super::{file_error, MakeError};
 use crate::env::{Env, EnvConfig, Task};
 use crate::eval::rollout::{rollout, trace_csv};
 use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::experiment::manifest::{Manifest, Method};
 use crate::experiment::runs::RunSpec;
 use crate::experiment::scenario::Scenario;
+use crate::make::runner::{RunError, EVAL_BATCH, EVAL_THREADS};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::progress::{Event, Sink};
 use crate::store::layout::{
     method_inputs_path, method_metrics_path, scripted_metrics_path, trace_path, ACTOR_FILE,
 };
 use crate::store::lock::{hash_file, Artifact};
-use crate::store::runner::{RunError, EVAL_BATCH, EVAL_THREADS};
 
 /// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
 /// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
@@ -39,8 +39,8 @@ pub(super) fn derive(
     profile_dir: &Path,
     locked: &BTreeMap<String, Artifact>,
     progress: &Sink,
-) -> Result<Vec<String>, StoreError> {
-    let is_locked = |rel: &str| -> Result<bool, StoreError> {
+) -> Result<Vec<String>, MakeError> {
+    let is_locked = |rel: &str| -> Result<bool, MakeError> {
         let file = profile_dir.join(rel);
         Ok(match locked.get(rel) {
             Some(want) if file.is_file() => hash_file(&file)? == *want,
@@ -61,7 +61,7 @@ pub(super) fn derive(
 }
 
 /// Whether `rel` under the profile's folder holds the bytes the lock recorded.
-type IsLocked<'a> = dyn Fn(&str) -> Result<bool, StoreError> + 'a;
+type IsLocked<'a> = dyn Fn(&str) -> Result<bool, MakeError> + 'a;
 
 /// The metrics in `file`, if they parse and were evaluated on `episodes` episodes of `seed`.
 fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
@@ -82,11 +82,15 @@ fn derive_scripted(
     profile_dir: &Path,
     is_locked: &IsLocked,
     progress: &Sink,
-) -> Result<Vec<String>, StoreError> {
+) -> Result<Vec<String>, MakeError> {
     let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
     let mut written = Vec::new();
     for row in &manifest.scripted {
-        let rel = scripted_metrics_path(manifest, row, cfg);
+        let rel = scripted_metrics_path(
+            &manifest.reproduces.stem(),
+            row.policy.name(),
+            row.world_tag(cfg).as_deref(),
+        );
         let file = profile_dir.join(&rel);
         let kept = is_locked(&rel)? && metrics_of(&file, row.episodes, eval_seed).is_some();
         if !kept {
@@ -138,7 +142,7 @@ fn derive_whole_period(
     profile_dir: &Path,
     is_locked: &IsLocked,
     progress: &Sink,
-) -> Result<Vec<String>, StoreError> {
+) -> Result<Vec<String>, MakeError> {
     let Some(wp) = &manifest.whole_period else {
         return Ok(Vec::new());
     };
@@ -154,7 +158,7 @@ fn derive_whole_period(
             .join(&run.name)
             .join(ACTOR_FILE)
     };
-    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, StoreError> {
+    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, MakeError> {
         let file = actor_file(task, seed);
         let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
         policy
@@ -198,12 +202,13 @@ fn derive_whole_period(
                 world: *cfg,
                 scenarios: scenarios.clone(),
             };
-            let metrics_rel = method_metrics_path(manifest, method, seed);
-            let inputs_rel = method_inputs_path(manifest, method, seed);
+            let item = manifest.reproduces.stem();
+            let metrics_rel = method_metrics_path(&item, method.name(), seed);
+            let inputs_rel = method_inputs_path(&item, method.name(), seed);
             let traces: Vec<String> = manifest
                 .scenarios
                 .iter()
-                .map(|scenario| trace_path(manifest, scenario, method, seed))
+                .map(|scenario| trace_path(&item, scenario, method.name(), seed))
                 .collect();
             let outputs: Vec<String> = [metrics_rel.clone(), inputs_rel.clone()]
                 .into_iter()

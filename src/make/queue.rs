@@ -8,16 +8,14 @@ use std::sync::{Arc, Mutex};
 
 use super::derive::derive;
 use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
-use super::{file_error, StoreError};
+use super::runner::{self, RunOptions};
+use super::{file_error, MakeError};
 use crate::experiment::manifest::Manifest;
 use crate::experiment::runs::RunSpec;
 use crate::io::count_of;
 use crate::progress::{Event, Sink};
-use crate::store::layout::{self, lock_path, Status, ARTIFACTS};
-use crate::store::lock::{
-    check_artifact, hash_file, lock_profile, names_in, read_lock, Lock, LockedRun,
-};
-use crate::store::runner::{self, RunOptions};
+use crate::store::layout::{self, lock_path, Status};
+use crate::store::lock::{check_artifact, lock_profile, names_in, read_lock, Lock};
 
 /// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
 /// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
@@ -29,7 +27,7 @@ fn check_reused(
     lock: &Lock,
     remake: bool,
     progress: &Sink,
-) -> Result<(), StoreError> {
+) -> Result<(), MakeError> {
     for r in runs {
         let dir = root.join(&r.name);
         if Status::of(&dir) != Status::Done {
@@ -65,7 +63,7 @@ fn check_reused(
 /// metrics' own protocol; metrics of an older schema or another protocol are evaluated again
 /// anyway). The curves and critics cannot be checked without training again: they are taken
 /// with the actor they came with.
-fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), StoreError> {
+fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeError> {
     if let Some(link) = crate::store::lock::links_in_run(dir) {
         return Err(file_error(
             &link,
@@ -130,7 +128,7 @@ pub fn run(
     jobs: usize,
     remake: bool,
     progress: &Sink,
-) -> Result<RunReport, StoreError> {
+) -> Result<RunReport, MakeError> {
     let profile_dir = results.join(profile);
     let _held = lock_profile(&profile_dir, progress)?;
     // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
@@ -180,7 +178,7 @@ pub fn run(
             .collect(),
     ));
     let finished = Mutex::new(0usize);
-    let failure: Mutex<Option<StoreError>> = Mutex::new(None);
+    let failure: Mutex<Option<MakeError>> = Mutex::new(None);
     std::thread::scope(|s| {
         for _ in 0..jobs {
             s.spawn(|| loop {
@@ -247,20 +245,8 @@ pub fn run(
     }
     let lock_file = lock_path(results, profile);
     let mut lock = read_lock(&lock_file)?;
-    let names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
     for r in &runs {
-        let dir = root.join(&r.name);
-        let mut artifacts = BTreeMap::new();
-        for name in ARTIFACTS {
-            artifacts.insert(name.to_string(), hash_file(&dir.join(name))?);
-        }
-        lock.runs.insert(
-            r.name.clone(),
-            LockedRun {
-                spec_sha256: r.id.clone(),
-                artifacts,
-            },
-        );
+        lock.record_run(&r.name, &r.id, &root.join(&r.name))?;
     }
     let world = manifest.world_config(profile);
     let locked_derived = lock.derived.clone();
@@ -273,12 +259,10 @@ pub fn run(
         &locked_derived,
         progress,
     )? {
-        let hash = hash_file(&profile_dir.join(&rel))?;
-        lock.derived.insert(rel, hash);
+        lock.record_derived(&profile_dir, &rel)?;
     }
-    lock.manifests
-        .insert(manifest_path.display().to_string(), names);
-    crate::io::write_yaml(&lock_file, &lock).map_err(|e| file_error(&lock_file, e))?;
+    lock.record_manifest(manifest_path, runs.iter().map(|r| r.name.clone()).collect());
+    lock.save(&lock_file)?;
     Ok(RunReport {
         made: todo.iter().map(|r| r.name.clone()).collect(),
         reused: reused.iter().map(|r| r.name.clone()).collect(),

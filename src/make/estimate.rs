@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use crate::experiment::runs::RunSpec;
-use crate::store::runner;
+use crate::make::runner;
 
 /// A rough time for a training run on one thread of this project's machine with a second job
 /// beside it (as `repro run` makes runs). Per update: a fixed 1.2 ms plus 0.15 ms per critic (the

@@ -1,0 +1,31 @@
+//! The pipeline that makes a results store: one run into its folder (`runner`), a manifest's
+//! runs under a profile as a queue over jobs, then recorded in the profile's lock (`queue`),
+//! what is derived from the runs (`derive`), how long what is left takes (`estimate`) and the
+//! re-evaluation of committed actors (`reevaluate`). What the store is on disk (its paths, its
+//! lock) is `store`'s; this part writes it.
+
+use std::path::Path;
+
+use crate::store::lock::FileError;
+use runner::RunError;
+
+pub mod derive;
+pub mod estimate;
+pub mod queue;
+pub mod reevaluate;
+pub mod runner;
+
+/// What went wrong making a store: a run (its training or evaluation), or a file of the store.
+#[derive(Debug, thiserror::Error)]
+pub enum MakeError {
+    #[error(transparent)]
+    Run(#[from] RunError),
+    /// A file of the store, named with what is wrong with it.
+    #[error(transparent)]
+    File(#[from] FileError),
+}
+
+/// A file of the store that cannot be read, written, parsed or trusted, as a `MakeError`.
+pub(crate) fn file_error(file: &Path, message: impl std::fmt::Display) -> MakeError {
+    FileError::at(file, message).into()
+}

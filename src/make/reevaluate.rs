@@ -1,0 +1,76 @@
+//! Re-evaluation of a profile's committed actors: the metrics they give now, byte for byte
+//! against the committed ones (on the kernel the runs recorded: `store::golden::same_kernel`).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::runner::{self, RunError};
+use super::{file_error, MakeError};
+use crate::eval::Metrics;
+use crate::experiment::manifest::Manifest;
+use crate::experiment::runs::RunSpec;
+use crate::policy::ActorPolicy;
+use crate::store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE};
+use crate::store::lock::read_lock;
+
+/// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
+/// evaluation episodes, and returns the runs whose metrics differ from their `metrics.yaml`,
+/// byte for byte. The lock's manifests are read from the repository `results` lies in
+/// (`layout::manifest_of_key`).
+/// Says on `progress` which run it re-evaluates, and how far it is.
+pub fn reevaluate(
+    results: &Path,
+    profile: &str,
+    progress: &crate::progress::Sink,
+) -> Result<Vec<String>, MakeError> {
+    let profile_dir = results.join(profile);
+    let lock_file = lock_path(results, profile);
+    if !lock_file.is_file() {
+        return Err(file_error(&lock_file, "no lock: nothing to re-evaluate"));
+    }
+    let lock = read_lock(&lock_file)?;
+    let mut runs: BTreeMap<String, RunSpec> = BTreeMap::new();
+    for key in lock.manifests.keys() {
+        let manifest = manifest_of_key(results, key);
+        let m = Manifest::load(&manifest).map_err(|e| file_error(&manifest, e))?;
+        runs.extend(m.resolve(profile).into_iter().map(|r| (r.name.clone(), r)));
+    }
+    if runs.is_empty() {
+        return Err(file_error(
+            &lock_file,
+            "its manifests need no runs: nothing to re-evaluate",
+        ));
+    }
+    let mut problems = Vec::new();
+    for (i, (name, r)) in runs.iter().enumerate() {
+        let dir = profile_dir.join(crate::store::layout::RUNS_DIR).join(name);
+        let actor = ActorPolicy::load(&dir.join(ACTOR_FILE)).map_err(RunError::from)?;
+        let file = dir.join(METRICS_FILE);
+        let committed = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        // A run shared by manifests with different evaluation counts was evaluated by the one
+        // that made it: take the count from its metrics.
+        let episodes = serde_yaml::from_str::<Metrics>(&committed)
+            .map_err(|e| file_error(&file, e))?
+            .episodes;
+        progress(&crate::progress::Event::Note(format!(
+            "re-evaluating {name} on {episodes} episodes ({} of {})",
+            i + 1,
+            runs.len()
+        )));
+        let metrics = runner::evaluate_actor(
+            &r.train,
+            &actor,
+            episodes,
+            r.eval_seed,
+            runner::EVAL_THREADS,
+        )?;
+        let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
+        if made != committed {
+            problems.push(format!(
+                "{}: the actor re-evaluated gives other metrics than these",
+                file.display()
+            ));
+        }
+    }
+    Ok(problems)
+}

@@ -1,0 +1,262 @@
+//! How the report writes a number, a cell, a band, a claim's verdict, a row's name and a
+//! figure's caption: the pure text of REPORT.md, apart from its layout (`render`).
+
+use std::fmt::Write as _;
+
+use super::{ClaimResult, ClaimVerdict, Interval, Value};
+use crate::experiment::manifest::Metric;
+
+/// How a metric's number is written.
+pub(super) fn fmt_metric(metric: Metric, x: f64) -> String {
+    match metric {
+        m if m.is_rate() => format!("{:.2} %", 100.0 * x),
+        Metric::ConvergenceStep => fmt_steps(x),
+        Metric::ConvergenceReward => format!("{x:.1}"),
+        _ => format!("{x:.2}"),
+    }
+}
+
+/// Env steps as the paper writes them (~2.8 M).
+pub(super) fn fmt_steps(x: f64) -> String {
+    if x.abs() >= 1e6 {
+        format!("{:.2} M", x / 1e6)
+    } else if x.abs() >= 1e3 {
+        format!("{:.1} k", x / 1e3)
+    } else {
+        format!("{x:.0}")
+    }
+}
+
+/// A metric's column heading.
+pub(super) fn heading(metric: Metric) -> &'static str {
+    match metric {
+        Metric::CollisionRate => "collision rate",
+        Metric::TrackingSuccess => "tracking success rate",
+        Metric::ReachedSafely => "reached, no collision (Table 7's criterion)",
+        Metric::Coverage => "coverage rate",
+        Metric::ConvergenceReward => "convergence reward",
+        Metric::ConvergenceStep => "convergence step",
+        Metric::StepsToFind => "steps to find",
+        Metric::StepsToTrack => "steps to track (no collision)",
+        Metric::FinalQ => "target Q, last 10 % of training",
+    }
+}
+
+pub(super) fn fmt_value(metric: Metric, v: &Value) -> String {
+    let e = &v.estimate;
+    let steps = metric.is_steps_to();
+    if let Some((seeds, budget)) = v.not_converged {
+        let of = seeds + v.per_seed.len();
+        let mut s = format!(
+            "**not converged** within {} steps ({seeds} of {of} seeds)",
+            fmt_steps(budget as f64)
+        );
+        if !v.per_seed.is_empty() {
+            let _ = write!(
+                s,
+                "; the others at {}",
+                v.per_seed
+                    .iter()
+                    .map(|(_, x)| fmt_steps(*x))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        return s;
+    }
+    if e.mean.is_nan() {
+        let (count, of) = v.counts.unwrap_or_default();
+        return format!("**never** (in {count} / {of} episodes)");
+    }
+    let mut s = format!("**{}**", fmt_metric(metric, e.mean));
+    let interval = match v.interval {
+        Interval::Bootstrap(n) if n < 2 => None,
+        _ => Some(format!(
+            " [{}, {}]",
+            fmt_metric(metric, e.low),
+            fmt_metric(metric, e.high)
+        )),
+    };
+    s.push_str(&interval.unwrap_or_default());
+    match v.counts {
+        Some((count, of)) if steps => {
+            let _ = write!(s, " (in {count} / {of} episodes)");
+        }
+        Some((count, of)) => {
+            let _ = write!(s, " ({count} / {of})");
+        }
+        None => {}
+    }
+    s
+}
+
+pub(super) fn fmt_wall(seconds: f64) -> String {
+    if seconds < 60.0 {
+        format!("{seconds:.1} s")
+    } else if seconds < 3600.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else {
+        format!("{:.2} h", seconds / 3600.0)
+    }
+}
+
+/// A figure's caption in the report.
+pub(super) fn caption(file: &str) -> String {
+    let name = file
+        .trim_start_matches("figures/")
+        .trim_end_matches(".png")
+        .trim_end_matches(".gif");
+    match name {
+        "figure7" | "figure8" => format!(
+            "{}: (a) episode reward and (b) target Q of DDPG, TD3 and DDPG-3C against env \
+             steps, EMA-smoothed (s = 0.95), mean over seeds with the min–max band.",
+            if name == "figure7" {
+                "Figure 7, search stage"
+            } else {
+                "Figure 8, tracking stage"
+            }
+        ),
+        "whole-period" => "One whole-period episode of the two-stage controller, every 10th \
+                           step (the paper shows videos)."
+            .to_string(),
+        scenario => format!(
+            "Figure {} ({scenario}): the two-stage DDPG-3C controller from the fixed start, \
+             at three instants: searching, just after detection, tracking.",
+            scenario
+                .trim_start_matches("fig")
+                .trim_end_matches(char::is_alphabetic)
+        ),
+    }
+}
+
+/// A claim's rows with our means, in the claimed order: "DDPG 12.51 % > TD3 3.46 %".
+pub(super) fn claim_order(c: &ClaimResult) -> String {
+    let order: Vec<String> = c
+        .order
+        .iter()
+        .map(|(row, v)| {
+            let x = v
+                .as_ref()
+                .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
+            format!("{} {x}", row_label(row, false))
+        })
+        .collect();
+    order.join(" > ")
+}
+
+pub(super) fn fmt_band(metric: Metric, [lo, hi]: [f64; 2]) -> String {
+    format!("[{}, {}]", fmt_metric(metric, lo), fmt_metric(metric, hi))
+}
+
+pub(super) fn claim_word(v: ClaimVerdict) -> &'static str {
+    match v {
+        ClaimVerdict::Reproduced => "**reproduced** (intervals apart)",
+        ClaimVerdict::OrderOnly => "**order only** (means in order, intervals overlap)",
+        ClaimVerdict::NotReproduced => "**not reproduced**",
+        ClaimVerdict::NotMeasured => "not measured (runs missing)",
+        ClaimVerdict::NotConverged => "not measured (a row did not converge within its budget)",
+        ClaimVerdict::Undefined => {
+            "not measured (undefined: a row's metric never happened in any episode)"
+        }
+    }
+}
+
+pub(super) fn row_label(name: &str, scripted: bool) -> String {
+    let label = match name {
+        "ddpg" => "DDPG",
+        "td3" => "TD3",
+        "ddpg3c" => "DDPG-3C",
+        "two_stage" => "two-stage",
+        "single_stage" => "single-stage",
+        other => other,
+    };
+    if scripted {
+        format!("*{label}* (scripted)")
+    } else {
+        label.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stats::Estimate;
+
+    fn value(mean: f64, interval: Interval, counts: Option<(u64, u64)>) -> Value {
+        Value {
+            estimate: Estimate {
+                mean,
+                low: mean - 0.01,
+                high: mean + 0.01,
+            },
+            interval,
+            counts,
+            per_seed: vec![(Some(0), mean)],
+            not_converged: None,
+        }
+    }
+
+    #[test]
+    fn numbers_are_written_as_the_paper_writes_them() {
+        assert_eq!(fmt_metric(Metric::CollisionRate, 0.0951), "9.51 %");
+        assert_eq!(fmt_metric(Metric::ConvergenceStep, 2_800_000.0), "2.80 M");
+        assert_eq!(fmt_metric(Metric::ConvergenceReward, 1234.56), "1234.6");
+        assert_eq!(fmt_metric(Metric::StepsToTrack, 61.234), "61.23");
+        assert_eq!(
+            (fmt_steps(400_000.0), fmt_steps(999.0)),
+            ("400.0 k".into(), "999".into())
+        );
+        assert_eq!(fmt_band(Metric::Coverage, [0.8, 0.9]), "[80.00 %, 90.00 %]");
+        assert_eq!(
+            (fmt_wall(5.0), fmt_wall(90.0), fmt_wall(7200.0)),
+            ("5.0 s".into(), "1.5 min".into(), "2.00 h".into())
+        );
+    }
+
+    #[test]
+    fn a_cell_says_its_interval_counts_and_what_never_happened_or_converged() {
+        let rate = value(0.5, Interval::Wilson, Some((50, 100)));
+        assert_eq!(
+            fmt_value(Metric::TrackingSuccess, &rate),
+            "**50.00 %** [49.00 %, 51.00 %] (50 / 100)"
+        );
+        let steps = value(61.0, Interval::Wilson, Some((90, 100)));
+        assert_eq!(
+            fmt_value(Metric::StepsToTrack, &steps),
+            "**61.00** [60.99, 61.01] (in 90 / 100 episodes)"
+        );
+        // One seed: no bootstrap interval to show.
+        let one_seed = value(3.0, Interval::Bootstrap(1), None);
+        assert_eq!(fmt_value(Metric::FinalQ, &one_seed), "**3.00**");
+        let never = Value {
+            estimate: Estimate {
+                mean: f64::NAN,
+                low: f64::NAN,
+                high: f64::NAN,
+            },
+            ..value(0.0, Interval::Wilson, Some((0, 100)))
+        };
+        assert_eq!(
+            fmt_value(Metric::StepsToFind, &never),
+            "**never** (in 0 / 100 episodes)"
+        );
+        let late = Value {
+            not_converged: Some((2, 400_000)),
+            per_seed: vec![(Some(1), 206_000.0)],
+            ..value(206_000.0, Interval::Bootstrap(1), None)
+        };
+        assert_eq!(
+            fmt_value(Metric::ConvergenceStep, &late),
+            "**not converged** within 400.0 k steps (2 of 3 seeds); the others at 206.0 k"
+        );
+    }
+
+    #[test]
+    fn rows_and_figures_are_named_for_a_reader() {
+        assert_eq!(row_label("ddpg3c", false), "DDPG-3C");
+        assert_eq!(row_label("pursuit", true), "*pursuit* (scripted)");
+        assert!(caption("figures/figure8.png").starts_with("Figure 8, tracking stage: "));
+        assert!(caption("figures/fig10b.png").starts_with("Figure 10 (fig10b): "));
+        assert!(claim_word(ClaimVerdict::NotReproduced).contains("not reproduced"));
+    }
+}

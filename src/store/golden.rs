@@ -1,0 +1,206 @@
+//! What a profile's runs recorded of the binary that made them (their provenance: the kernel,
+//! a dirty tree), and a made lock against a golden one under the kernel policy: bytes are
+//! compared only where this machine's matmul kernel is the one the runs recorded, since
+//! training and evaluation are bit-exact per kernel only.
+
+use std::path::Path;
+
+use crate::provenance::Provenance;
+use crate::store::layout::{LOCK_FILE, PROVENANCE_FILE, RUNS_DIR};
+use crate::store::lock::{load_lock, FileError, Lock};
+
+/// Whether this machine runs the matmul kernel the runs under a profile recorded.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// The one they recorded: bytes are comparable.
+    Same,
+    /// Another: says which they recorded and which runs here.
+    Other(String),
+}
+
+/// Whether this machine runs the matmul kernel the runs under `profile_dir` recorded.
+pub fn same_kernel(profile_dir: &Path) -> Result<Kernel, FileError> {
+    let recorded = recorded_kernels(profile_dir)?;
+    let here = crate::provenance::kernel().1;
+    Ok(if recorded == [here.clone()] {
+        Kernel::Same
+    } else {
+        Kernel::Other(format!(
+            "its runs recorded kernel {recorded:?}, this machine's gemm runs {here}"
+        ))
+    })
+}
+
+/// What comparing a made lock with a golden one found.
+#[derive(Debug, PartialEq)]
+pub enum Comparison {
+    /// Both lock the same bytes.
+    Same,
+    /// Entries differ although the kernel is the recorded one: a real difference.
+    Differ(Vec<String>),
+    /// Entries differ on another kernel, where bit-exactness is not expected: the made results
+    /// are to be checked against the profile's bands instead.
+    OtherKernel { differing: usize, why: String },
+}
+
+/// Compares the lock of `made` (a freshly made profile folder) with that of `golden` (the
+/// committed one), under the kernel policy.
+pub fn compare_with_golden(golden: &Path, made: &Path) -> Result<Comparison, FileError> {
+    let read = |dir: &Path| load_lock(&dir.join(LOCK_FILE));
+    let diffs = compare_locks(&read(golden)?, &read(made)?);
+    if diffs.is_empty() {
+        return Ok(Comparison::Same);
+    }
+    Ok(match same_kernel(golden)? {
+        Kernel::Same => Comparison::Differ(diffs),
+        Kernel::Other(why) => Comparison::OtherKernel {
+            differing: diffs.len(),
+            why,
+        },
+    })
+}
+
+/// The entries in which two locks differ: each run's and derived artifact's hash, and the
+/// manifests' run lists.
+pub fn compare_locks(golden: &Lock, made: &Lock) -> Vec<String> {
+    let mut diffs = Vec::new();
+    for (which, lock) in [("golden", golden), ("made", made)] {
+        if lock.runs.is_empty() {
+            diffs.push(format!(
+                "the {which} lock lists no run: nothing compared is not the same"
+            ));
+        }
+    }
+    let mut names: Vec<&String> = golden.runs.keys().chain(made.runs.keys()).collect();
+    names.sort();
+    names.dedup();
+    for name in names {
+        match (golden.runs.get(name), made.runs.get(name)) {
+            (Some(g), Some(m)) => {
+                for (file, want) in &g.artifacts {
+                    match m.artifacts.get(file) {
+                        None => diffs.push(format!("run {name}: {file} is not in the made lock")),
+                        Some(got) if got != want => {
+                            diffs.push(format!("run {name}: {file} differs"))
+                        }
+                        Some(_) => {}
+                    }
+                }
+                for file in m.artifacts.keys().filter(|f| !g.artifacts.contains_key(*f)) {
+                    diffs.push(format!("run {name}: {file} is not in the golden lock"));
+                }
+            }
+            (Some(_), None) => diffs.push(format!("run {name}: only in the golden lock")),
+            (None, _) => diffs.push(format!("run {name}: not in the golden lock")),
+        }
+    }
+    let mut rels: Vec<&String> = golden.derived.keys().chain(made.derived.keys()).collect();
+    rels.sort();
+    rels.dedup();
+    for rel in rels {
+        match (golden.derived.get(rel), made.derived.get(rel)) {
+            (Some(_), None) => diffs.push(format!("derived {rel}: only in the golden lock")),
+            (None, Some(_)) => diffs.push(format!("derived {rel}: not in the golden lock")),
+            (g, m) if g != m => diffs.push(format!("derived {rel} differs")),
+            _ => {}
+        }
+    }
+    if golden.manifests != made.manifests {
+        diffs.push("the manifests' run lists differ".to_string());
+    }
+    diffs
+}
+
+/// The provenance of each locked run of a profile, by run name.
+fn recorded_provenance(profile_dir: &Path) -> Result<Vec<(String, Provenance)>, FileError> {
+    let lock = load_lock(&profile_dir.join(LOCK_FILE))?;
+    let mut out = Vec::new();
+    for name in lock.runs.keys() {
+        let file = profile_dir.join(RUNS_DIR).join(name).join(PROVENANCE_FILE);
+        let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
+            .map_err(|e| FileError::at(&file, e))?;
+        let p: Provenance = serde_yaml::from_str(&text).map_err(|e| FileError::at(&file, e))?;
+        out.push((name.clone(), p));
+    }
+    Ok(out)
+}
+
+/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
+pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, FileError> {
+    let mut kernels: Vec<String> = recorded_provenance(profile_dir)?
+        .into_iter()
+        .map(|(_, p)| p.kernel)
+        .collect();
+    kernels.sort();
+    kernels.dedup();
+    Ok(kernels)
+}
+
+/// The runs of a profile made by a binary built from a tree with uncommitted changes (a
+/// commit recorded as `…-dirty`): a reader cannot rebuild that binary exactly. Run name and
+/// commit, sorted by name.
+pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, FileError> {
+    Ok(recorded_provenance(profile_dir)?
+        .into_iter()
+        .filter_map(|(name, p)| {
+            p.git_commit
+                .filter(|c| c.ends_with("-dirty"))
+                .map(|c| (name, c))
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::store::lock::{Artifact, LockedRun};
+
+    fn artifact(sha: &str) -> Artifact {
+        Artifact {
+            sha256: sha.into(),
+            size: 1,
+        }
+    }
+
+    fn lock(actor: &str, derived: &str) -> Lock {
+        let mut l = Lock::default();
+        l.manifests
+            .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
+        l.runs.insert(
+            "run-a".into(),
+            LockedRun {
+                spec_sha256: "s".into(),
+                artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
+            },
+        );
+        l.derived
+            .insert("derived/t/x.yaml".into(), artifact(derived));
+        l
+    }
+
+    #[test]
+    fn compare_locks_names_each_difference() {
+        let golden = lock("aa", "dd");
+        assert!(compare_locks(&golden, &golden.clone()).is_empty());
+        assert_eq!(
+            compare_locks(&golden, &lock("ab", "dd")),
+            ["run run-a: actor.safetensors differs"]
+        );
+        assert_eq!(
+            compare_locks(&golden, &lock("aa", "de")),
+            ["derived derived/t/x.yaml differs"]
+        );
+        let mut extra = golden.clone();
+        extra
+            .runs
+            .insert("run-b".into(), golden.runs["run-a"].clone());
+        assert_eq!(
+            compare_locks(&golden, &extra),
+            ["run run-b: not in the golden lock"]
+        );
+        assert_eq!(
+            compare_locks(&extra, &golden),
+            ["run run-b: only in the golden lock"]
+        );
+    }
+}
