@@ -286,3 +286,23 @@ fn derive_whole_period(
     }
     Ok(written)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A derived file is kept only for the protocol it was made on: the same episode count and
+    /// evaluation seed.
+    #[test]
+    fn derived_metrics_are_reused_only_on_their_own_protocol() {
+        let dir = crate::io::TempDir::new();
+        let file = dir.path().join("scripted-pursuit.metrics.yaml");
+        assert!(metrics_of(&file, 0, 3).is_none(), "none made yet");
+        crate::io::write_yaml(&file, &Metrics::of(&[], 3)).unwrap();
+        assert!(metrics_of(&file, 0, 3).is_some());
+        assert!(metrics_of(&file, 10, 3).is_none(), "other episodes");
+        assert!(metrics_of(&file, 0, 4).is_none(), "another seed");
+        std::fs::write(&file, "not: [metrics").unwrap();
+        assert!(metrics_of(&file, 0, 3).is_none(), "unreadable: made again");
+    }
+}

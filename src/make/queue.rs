@@ -268,3 +268,80 @@ pub fn run(
         reused: reused.iter().map(|r| r.name.clone()).collect(),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::env::Task;
+    use crate::learn::agent::Algorithm;
+    use crate::learn::train::TrainSpec;
+
+    /// A small run's spec, and a folder under a fresh store that holds a finished run of it
+    /// (files of made-up bytes: nothing here trains or evaluates).
+    fn done_run() -> (crate::io::TempDir, RunSpec, std::path::PathBuf) {
+        let store = crate::io::TempDir::new();
+        let r = RunSpec::new(
+            TrainSpec::new(Task::Tracking, Algorithm::Td3, 1000, 16, 0),
+            10,
+            0,
+        );
+        let dir = store.path().join(&r.name);
+        std::fs::create_dir_all(&dir).unwrap();
+        for file in layout::ARTIFACTS {
+            std::fs::write(dir.join(file), format!("{file} bytes")).unwrap();
+        }
+        let spec = serde_yaml::to_string(&r.train).unwrap();
+        std::fs::write(dir.join(layout::SPEC_FILE), spec).unwrap();
+        assert_eq!(Status::of(&dir), Status::Done);
+        (store, r, dir)
+    }
+
+    fn quiet() -> Sink {
+        std::sync::Arc::new(|_: &Event| {})
+    }
+
+    #[test]
+    fn a_done_run_that_is_not_what_the_lock_recorded_is_refused_or_made_again() {
+        let (store, r, dir) = done_run();
+        let mut lock = Lock::default();
+        lock.record_run(&r.name, &r.id, &dir).unwrap();
+        let runs = [r.clone()];
+        assert!(check_reused(&runs, store.path(), &lock, false, &quiet()).is_ok());
+        std::fs::write(dir.join(layout::ACTOR_FILE), "other bytes").unwrap();
+        let e = check_reused(&runs, store.path(), &lock, false, &quiet())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("actor.safetensors: not reused: ") && e.contains("--remake"),
+            "{e}"
+        );
+        assert!(dir.is_dir(), "refused, nothing removed");
+        check_reused(&runs, store.path(), &lock, true, &quiet()).unwrap();
+        assert!(!dir.exists(), "with --remake the run is made again");
+    }
+
+    #[test]
+    fn a_run_the_lock_does_not_list_is_adopted_only_with_its_own_spec_and_no_link() {
+        let (store, r, dir) = done_run();
+        // Its metrics are not readable as metrics: no protocol to re-evaluate on, so the
+        // spec alone decides.
+        let empty = Lock::default();
+        let runs = [r.clone()];
+        check_reused(&runs, store.path(), &empty, false, &quiet()).unwrap();
+        std::fs::write(dir.join(layout::SPEC_FILE), "task: search\n").unwrap();
+        let e = check_reused(&runs, store.path(), &empty, false, &quiet())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("spec.yaml: not adopted: not the spec of run"), "{e}");
+        std::fs::write(
+            dir.join(layout::SPEC_FILE),
+            serde_yaml::to_string(&r.train).unwrap(),
+        )
+        .unwrap();
+        std::os::unix::fs::symlink("/etc/hostname", dir.join("extra")).unwrap();
+        let e = check_reused(&runs, store.path(), &empty, false, &quiet())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not adopted: a link in a run folder"), "{e}");
+    }
+}
