@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{ok, repro};
+use common::{ok, repro, text};
 
 fn scenario(name: &str) -> String {
     let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
@@ -1619,4 +1619,23 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
     assert!(said.contains("beside the manifests' folder"), "{said}");
     let listed = String::from_utf8_lossy(&out.stdout);
     assert_eq!(listed.matches("  done     ").count(), 9, "{listed}");
+}
+
+/// From a folder inside the repository, `repro check` reads the repository's manifests and
+/// results, and says so; from a folder outside any, it names the flag to give (issue 25 item 4).
+#[test]
+fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag() {
+    let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
+    let out = ok(&repro(&["check", "--profile", "smoke"], &docs)).clone();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("(the repository above; --experiments sets another)"), "{said}");
+    assert!(said.contains("every checked cell of profile smoke is within its band"), "{said}");
+    let elsewhere = repro::io::TempDir::new();
+    let out = repro(&["check", "--profile", "smoke"], elsewhere.path());
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("--experiments: no folder experiments/ here or in a repository above"),
+        "{}",
+        text(&out)
+    );
 }

@@ -108,6 +108,44 @@ fn results_for(
     }
 }
 
+/// A folder of the repository (`results`, `experiments`) for a command that reads no manifest:
+/// `given` as given; without it `./NAME` where it exists, else NAME in the nearest folder above
+/// the working directory that holds both `experiments/` and `results/` (said on stderr), else
+/// `./NAME`, refused with a hint when it is not a folder.
+fn repo_folder(
+    given: Option<std::path::PathBuf>,
+    name: &str,
+) -> Result<std::path::PathBuf, Box<dyn Error>> {
+    use std::path::PathBuf;
+    if let Some(dir) = given {
+        return Ok(dir);
+    }
+    let here = PathBuf::from(name);
+    if here.is_dir() {
+        return Ok(here);
+    }
+    let cwd = std::env::current_dir()?;
+    let repo = cwd
+        .ancestors()
+        .skip(1)
+        .find(|d| d.join("experiments").is_dir() && d.join("results").is_dir());
+    match repo {
+        Some(repo) => {
+            let dir = repo.join(name);
+            eprintln!(
+                "{name}: {} (the repository above; --{name} sets another)",
+                dir.display()
+            );
+            Ok(dir)
+        }
+        None => Err(usage(format!(
+            "--{name}: no folder {name}/ here or in a repository above {}; run in the \
+             repository, or give --{name}",
+            cwd.display()
+        ))),
+    }
+}
+
 /// The most threads (or jobs) a command may ask for: more than a machine has only slows it.
 const MAX_THREADS: u64 = 64;
 

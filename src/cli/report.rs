@@ -10,26 +10,27 @@ use super::*;
 /// Where a report reads from.
 #[derive(clap::Args)]
 pub struct StoreArgs {
-    /// The results folder: profile P lives in RESULTS/P/.
-    #[arg(long, default_value = "results")]
-    results: PathBuf,
+    /// The results folder: profile P lives in RESULTS/P/ [default: results/ here, or of the
+    /// repository above]
+    #[arg(long)]
+    results: Option<PathBuf>,
     /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
     /// wide128, wide400) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     profile: String,
-    /// The folder of the manifests.
-    #[arg(long, default_value = "experiments")]
-    experiments: PathBuf,
+    /// The folder of the manifests [default: experiments/ here, or of the repository above]
+    #[arg(long)]
+    experiments: Option<PathBuf>,
 }
 
 impl StoreArgs {
-    fn report(&self) -> Result<repro::report::Report, Box<dyn Error>> {
+    /// The report of the profile, and the results folder it read.
+    fn report(&self) -> Result<(repro::report::Report, PathBuf), Box<dyn Error>> {
         check_profile(&self.profile)?;
-        Ok(repro::report::Report::build(
-            &self.experiments,
-            &self.results,
-            &self.profile,
-        )?)
+        let experiments = repo_folder(self.experiments.clone(), "experiments")?;
+        let results = repo_folder(self.results.clone(), "results")?;
+        let report = repro::report::Report::build(&experiments, &results, &self.profile)?;
+        Ok((report, results))
     }
 }
 
@@ -81,12 +82,12 @@ pub struct ReportArgs {
 /// `repro report`.
 pub fn report(args: ReportArgs) -> Result<(), Box<dyn Error>> {
     let ReportArgs { store, check } = args;
-    let report = store.report()?;
-    let written = repro::report::write(&report, &store.results)?;
+    let (report, results) = store.report()?;
+    let written = repro::report::write(&report, &results)?;
     eprintln!(
         "wrote {} files under {}",
         written.len(),
-        store.results.join(&store.profile).display()
+        results.join(&store.profile).display()
     );
     if check {
         gate(&report)?;
@@ -102,7 +103,7 @@ pub struct CheckArgs {
 
 /// `repro check`.
 pub fn check(args: CheckArgs) -> Result<(), Box<dyn Error>> {
-    gate(&args.store.report()?)
+    gate(&args.store.report()?.0)
 }
 
 #[derive(clap::Args)]

@@ -7,9 +7,10 @@ use super::*;
 
 #[derive(clap::Args)]
 pub struct VerifyArgs {
-    /// The results folder: profile P lives in RESULTS/P/.
-    #[arg(long, default_value = "results")]
-    pub results: PathBuf,
+    /// The results folder: profile P lives in RESULTS/P/ [default: results/ here, or of the
+    /// repository above]
+    #[arg(long)]
+    pub results: Option<PathBuf>,
     /// Also re-evaluate the final actors of PROFILE's runs on their evaluation episodes:
     /// the metrics must come out byte for byte as committed.
     #[arg(long, value_name = "PROFILE")]
@@ -27,6 +28,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         reevaluate,
         allow_kernel_skip,
     } = args;
+    let results = repo_folder(results, "results")?;
     let mut problems = repro::store::lock::verify(&results)?;
     if let Some(profile) = reevaluate {
         check_profile(&profile)?;
@@ -91,9 +93,10 @@ pub struct CompareLockArgs {
     pub golden: PathBuf,
     /// The freshly made profile folder, e.g. /tmp/x/smoke.
     pub made: PathBuf,
-    /// The folder of the manifests (for the bands, when the kernels differ).
-    #[arg(long, default_value = "experiments")]
-    pub experiments: PathBuf,
+    /// The folder of the manifests (for the bands, when the kernels differ) [default:
+    /// experiments/ here, or of the repository above]
+    #[arg(long)]
+    pub experiments: Option<PathBuf>,
 }
 
 /// `repro compare-lock`.
@@ -133,6 +136,7 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
         .to_string_lossy()
         .into_owned();
     let results = made.parent().ok_or("the made folder has no parent")?;
+    let experiments = repo_folder(experiments, "experiments")?;
     super::report::gate(&repro::report::Report::build(
         &experiments,
         results,

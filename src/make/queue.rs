@@ -332,7 +332,10 @@ mod tests {
         let e = check_reused(&runs, store.path(), &empty, false, &quiet())
             .unwrap_err()
             .to_string();
-        assert!(e.contains("spec.yaml: not adopted: not the spec of run"), "{e}");
+        assert!(
+            e.contains("spec.yaml: not adopted: not the spec of run"),
+            "{e}"
+        );
         std::fs::write(
             dir.join(layout::SPEC_FILE),
             serde_yaml::to_string(&r.train).unwrap(),
