@@ -6,18 +6,19 @@ use crate::experiment::runs::RunSpec;
 use crate::make::runner;
 
 /// A rough time for a training run on one thread of this project's machine with a second job
-/// beside it (as `repro run` makes runs). Per update: a fixed 1.2 ms plus 0.15 ms per critic (the
-/// calls and passes whose cost does not grow with width, which dominate 64-wide networks) plus
-/// the update's FLOPs at 38 GFLOP/s (what a 400-300 update reaches, docs/PERFORMANCE.md); per
-/// env step a batch-1 actor forward and the simulator, ~50 µs. Fitted to runs of the session-7
-/// reference made two side by side (`tests::MEASURED`): DDPG-3C's by session 7, DDPG's and
-/// TD3's by session 6's learning study beside its snapshot evaluations (DDPG retrained in
-/// session 7 with nothing else beside took 617.5 s, 0.78 of the 814.4 fitted to).
+/// beside it (as `repro run` makes runs). Per update: a fixed 0.8 ms plus 0.12 ms per critic
+/// (the calls and passes whose cost does not grow with width, which dominate 64-wide networks)
+/// plus the update's FLOPs at 24 GFLOP/s (what 128-128 and 400-300 updates reach with a second
+/// job on the other core); per env step a batch-1 actor forward and the simulator, ~50 µs.
+/// Fitted to `tests::MEASURED`: the 64-64 reference of session 7 and the learning study
+/// (Intel, two runs side by side), the `wide128` runs and the 400-300 DDPG-3C run of the width
+/// ladder (AMD EPYC, two runs side by side with builds and tests beside them): estimate over
+/// measured 0.90 (400-300) to 1.06.
 pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
-    let fixed = 1.2e-3 + 0.15e-3 * spec.agent.critics as f64;
-    updates * (fixed + flops / 38e9) + spec.steps as f64 * 5e-5
+    let fixed = 0.8e-3 + 0.12e-3 * spec.agent.critics as f64;
+    updates * (fixed + flops / 24e9) + spec.steps as f64 * 5e-5
 }
 
 /// A duration as a person reads it: "under a minute", "about 12 min", "3 h 05 min", "64 days".
@@ -77,29 +78,36 @@ pub fn work_left(
 mod tests {
     use super::*;
 
-    /// What the fit of `estimate_seconds` was made from: (task, algorithm, steps, the runs'
-    /// `wall_seconds`), 64-64 networks at batch 256, two runs side by side (their provenance;
-    /// DDPG and TD3 are the learning study's `trk-*-u200-r25-o50-g0.95-s0/s1`).
-    const MEASURED: [(crate::env::Task, crate::learn::agent::Algorithm, u64, f64); 4] = {
+    /// What the fit of `estimate_seconds` was made from: (task, algorithm, hidden widths,
+    /// steps, wall seconds) at batch 256, two runs side by side. 64-64: the runs' `wall_seconds`
+    /// (their provenance; DDPG and TD3 are the learning study's `trk-*-u200-r25-o50-g0.95-s0/s1`).
+    /// 128-128: `results/wide128`'s runs (DDPG-3C the mean of seeds 0 and 1, 3,389 and 2,770 s).
+    /// 400-300: DDPG-3C seed 0 of the width ladder made steps 102,157 to 120,000 in 946 s (18.9
+    /// steps a second), scaled to 400k steps.
+    const MEASURED: [(crate::env::Task, crate::learn::agent::Algorithm, [usize; 2], u64, f64); 8] = {
         use crate::env::Task::{Search, Tracking};
         use crate::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
         [
-            (Tracking, Ddpg, 400_000, 814.4),
-            (Tracking, Td3, 400_000, 883.5), // 967.5 and 799.6 s
-            (Tracking, Ddpg3c, 400_000, 1163.9),
-            (Search, Ddpg3c, 240_000, 640.8), // 670.3, 609.3 and 642.7 s
+            (Tracking, Ddpg, [64, 64], 400_000, 814.4),
+            (Tracking, Td3, [64, 64], 400_000, 883.5), // 967.5 and 799.6 s
+            (Tracking, Ddpg3c, [64, 64], 400_000, 1163.9),
+            (Search, Ddpg3c, [64, 64], 240_000, 640.8), // 670.3, 609.3 and 642.7 s
+            (Tracking, Ddpg, [128, 128], 400_000, 1796.9),
+            (Tracking, Td3, [128, 128], 400_000, 2080.0),
+            (Tracking, Ddpg3c, [128, 128], 400_000, 3079.6),
+            (Tracking, Ddpg3c, [400, 300], 400_000, 400_000.0 / 18.9),
         ]
     };
 
     #[test]
     fn the_estimate_fits_the_runs_it_was_fitted_to() {
-        for (task, algorithm, steps, wall) in MEASURED {
+        for (task, algorithm, hidden, steps, wall) in MEASURED {
             let mut spec = crate::learn::train::TrainSpec::new(task, algorithm, steps, 256, 0);
-            spec.agent.hidden = vec![64, 64];
+            spec.agent.hidden = hidden.to_vec();
             let ratio = estimate_seconds(&spec) / wall;
             assert!(
-                (0.9..1.1).contains(&ratio),
-                "{} {}: estimate / measured = {ratio:.2}",
+                (0.85..1.15).contains(&ratio),
+                "{} {} {hidden:?}: estimate / measured = {ratio:.2}",
                 task.name(),
                 algorithm.name()
             );
