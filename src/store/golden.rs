@@ -153,30 +153,7 @@ pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, FileError
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::store::lock::{Artifact, LockedRun};
-
-    fn artifact(sha: &str) -> Artifact {
-        Artifact {
-            sha256: sha.into(),
-            size: 1,
-        }
-    }
-
-    fn lock(actor: &str, derived: &str) -> Lock {
-        let mut l = Lock::default();
-        l.manifests
-            .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
-        l.runs.insert(
-            "run-a".into(),
-            LockedRun {
-                spec_sha256: "s".into(),
-                artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
-            },
-        );
-        l.derived
-            .insert("derived/t/x.yaml".into(), artifact(derived));
-        l
-    }
+    use crate::store::lock::tests::lock;
 
     #[test]
     fn compare_locks_names_each_difference() {

@@ -458,7 +458,7 @@ pub fn verify(results: &Path) -> Result<Vec<String>, FileError> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     fn artifact(sha: &str) -> Artifact {
@@ -468,7 +468,8 @@ mod tests {
         }
     }
 
-    fn lock(actor: &str, derived: &str) -> Lock {
+    /// A lock of one run (its actor's hash `actor`) and one derived file (hash `derived`).
+    pub(crate) fn lock(actor: &str, derived: &str) -> Lock {
         let mut l = Lock::default();
         l.manifests
             .insert("experiments/table6.yaml".into(), vec!["run-a".into()]);
