@@ -1628,8 +1628,14 @@ fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag()
     let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
     let out = ok(&repro(&["check", "--profile", "smoke"], &docs)).clone();
     let said = String::from_utf8_lossy(&out.stderr);
-    assert!(said.contains("(the repository above; --experiments sets another)"), "{said}");
-    assert!(said.contains("every checked cell of profile smoke is within its band"), "{said}");
+    assert!(
+        said.contains("(the repository above; --experiments sets another)"),
+        "{said}"
+    );
+    assert!(
+        said.contains("every checked cell of profile smoke is within its band"),
+        "{said}"
+    );
     let elsewhere = repro::io::TempDir::new();
     let out = repro(&["check", "--profile", "smoke"], elsewhere.path());
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));

@@ -84,7 +84,13 @@ mod tests {
     /// 128-128: `results/wide128`'s runs (DDPG-3C the mean of seeds 0 and 1, 3,389 and 2,770 s).
     /// 400-300: DDPG-3C seed 0 of the width ladder made steps 102,157 to 120,000 in 946 s (18.9
     /// steps a second), scaled to 400k steps.
-    const MEASURED: [(crate::env::Task, crate::learn::agent::Algorithm, [usize; 2], u64, f64); 8] = {
+    const MEASURED: [(
+        crate::env::Task,
+        crate::learn::agent::Algorithm,
+        [usize; 2],
+        u64,
+        f64,
+    ); 8] = {
         use crate::env::Task::{Search, Tracking};
         use crate::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
         [

@@ -100,34 +100,25 @@ pub(super) fn fmt_wall(seconds: f64) -> String {
     }
 }
 
-/// A figure's caption in the report.
-pub(super) fn caption(file: &str) -> String {
-    let name = file
-        .trim_start_matches("figures/")
-        .trim_end_matches(".png")
-        .trim_end_matches(".gif");
-    match name {
-        "figure7" | "figure8" => format!(
-            "{}: (a) episode reward and (b) target Q of DDPG, TD3 and DDPG-3C against env \
-             steps, EMA-smoothed (s = 0.95), mean over seeds with the min–max band.",
-            if name == "figure7" {
-                "Figure 7, search stage"
-            } else {
-                "Figure 8, tracking stage"
-            }
-        ),
-        "whole-period" => "One whole-period episode of the two-stage controller, every 10th \
-                           step (the paper shows videos)."
-            .to_string(),
-        scenario => format!(
-            "Figure {} ({scenario}): the two-stage DDPG-3C controller from the fixed start, \
-             at three instants: searching, just after detection, tracking.",
-            scenario
-                .trim_start_matches("fig")
-                .trim_end_matches(char::is_alphabetic)
-        ),
-    }
+/// The caption of a training-curves figure (Figures 7, 8) of `task`'s stage.
+pub(super) fn curves_caption(paper: &str, task: &str) -> String {
+    format!(
+        "{paper}, {task} stage: (a) episode reward and (b) target Q of DDPG, TD3 and DDPG-3C \
+         against env steps, EMA-smoothed (s = 0.95), mean over seeds with the min–max band."
+    )
 }
+
+/// The caption of a trajectory figure (Figures 9, 10) from the fixed start `scenario`.
+pub(super) fn trajectory_caption(paper: &str, scenario: &str) -> String {
+    format!(
+        "{paper} ({scenario}): the two-stage DDPG-3C controller from the fixed start, at three \
+         instants: searching, just after detection, tracking."
+    )
+}
+
+/// The caption of the whole-period animation.
+pub(super) const ANIMATION_CAPTION: &str =
+    "One whole-period episode of the two-stage controller, every 10th step (the paper shows videos).";
 
 /// A claim's rows with our means, in the claimed order: "DDPG 12.51 % > TD3 3.46 %".
 pub(super) fn claim_order(c: &ClaimResult) -> String {
@@ -255,8 +246,10 @@ mod tests {
     fn rows_and_figures_are_named_for_a_reader() {
         assert_eq!(row_label("ddpg3c", false), "DDPG-3C");
         assert_eq!(row_label("pursuit", true), "*pursuit* (scripted)");
-        assert!(caption("figures/figure8.png").starts_with("Figure 8, tracking stage: "));
-        assert!(caption("figures/fig10b.png").starts_with("Figure 10 (fig10b): "));
+        assert!(
+            curves_caption("Figure 8", "tracking").starts_with("Figure 8, tracking stage: (a) ")
+        );
+        assert!(trajectory_caption("Figure 10", "fig10b").starts_with("Figure 10 (fig10b): the "));
         assert!(claim_word(ClaimVerdict::NotReproduced).contains("not reproduced"));
     }
 }

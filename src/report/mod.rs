@@ -255,17 +255,12 @@ pub fn write(report: &Report, results: &Path) -> Result<Vec<String>, Error> {
     Ok(written)
 }
 
-/// A figure of the report: its file under the profile's folder, and what the report says
-/// under it beyond the caption (a trajectory's outcome: found, tracked, crashed).
+/// A figure of the report: its file under the profile's folder, its caption, and what the
+/// report says under it beyond the caption (a trajectory's outcome: found, tracked, crashed).
 pub struct Figure {
     pub file: String,
+    pub caption: String,
     pub note: Option<String>,
-}
-
-impl Figure {
-    fn plain(file: String) -> Self {
-        Self { file, note: None }
-    }
 }
 
 /// Makes the report of `profile_dir`'s store under `staging`.
@@ -273,30 +268,41 @@ fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<Stri
     let figures_dir = staging.join(crate::store::layout::FIGURES_DIR);
     let mut figures: Vec<Figure> = Vec::new();
     let mut animated = false;
+    let figure_file = |name: &str| format!("{}/{name}", crate::store::layout::FIGURES_DIR);
     for item in &report.items {
-        let paper = &item.manifest.reproduces.paper;
-        if item.manifest.reproduces.item().0 != ItemKind::Figure {
+        let reproduces = &item.manifest.reproduces;
+        if reproduces.item().0 != ItemKind::Figure {
             continue;
         }
-        let stem = paper.to_lowercase().replace(' ', "");
         if item.manifest.scenarios.is_empty() {
-            let file = figures_dir.join(format!("{stem}.png"));
-            if figures::training_curves(item, &file)? {
-                figures.push(Figure::plain(format!("figures/{stem}.png")));
+            let name = format!("{}.png", reproduces.stem());
+            if figures::training_curves(item, &figures_dir.join(&name))? {
+                let task = item.manifest.needs.first().map_or("", |n| n.task.name());
+                figures.push(Figure {
+                    file: figure_file(&name),
+                    caption: format::curves_caption(&reproduces.paper, task),
+                    note: None,
+                });
             }
             continue;
         }
         for (file, outcome) in figures::trajectories(item, profile_dir, &figures_dir)? {
             let name = file.file_name().unwrap_or_default().to_string_lossy();
+            let scenario = file.file_stem().unwrap_or_default().to_string_lossy();
             figures.push(Figure {
-                file: format!("figures/{name}"),
+                file: figure_file(&name),
+                caption: format::trajectory_caption(&reproduces.paper, &scenario),
                 note: Some(outcome),
             });
         }
         if !animated {
-            let file = figures_dir.join("whole-period.gif");
-            if figures::animation(item, profile_dir, &file)?.is_some() {
-                figures.push(Figure::plain("figures/whole-period.gif".to_string()));
+            let name = "whole-period.gif";
+            if figures::animation(item, profile_dir, &figures_dir.join(name))?.is_some() {
+                figures.push(Figure {
+                    file: figure_file(name),
+                    caption: format::ANIMATION_CAPTION.to_string(),
+                    note: None,
+                });
                 animated = true;
             }
         }

@@ -7,8 +7,8 @@ use std::path::Path;
 use polars::prelude::*;
 
 use super::format::{
-    caption, claim_order, claim_word, fmt_band, fmt_metric, fmt_steps, fmt_value, fmt_wall,
-    heading, row_label,
+    claim_order, claim_word, fmt_band, fmt_metric, fmt_steps, fmt_value, fmt_wall, heading,
+    row_label,
 };
 use super::{ClaimVerdict, Figure, Interval, Report, Table, Verdict};
 
@@ -275,7 +275,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         let _ = writeln!(out, "\n## Figures\n");
         for f in figures {
             let file = &f.file;
-            let _ = writeln!(out, "![{file}]({file})\n\n*{}*\n", caption(file));
+            let _ = writeln!(out, "![{file}]({file})\n\n*{}*\n", f.caption);
             if let Some(note) = &f.note {
                 let _ = writeln!(out, "{note}\n");
             }
