@@ -68,7 +68,7 @@ pub struct Claim {
     /// The metric that decides it.
     pub metric: Metric,
     /// Rows from the largest value to the smallest.
-    pub descending: Vec<String>,
+    pub descending: Vec<Row>,
 }
 
 /// A scripted controller's row: evaluated once (it does not depend on a training seed) on
@@ -322,7 +322,7 @@ pub struct Profile {
 #[serde(deny_unknown_fields)]
 pub struct Check {
     /// The row: an algorithm (`ddpg`, `td3`, `ddpg3c`) or a method (`two_stage`, `single_stage`).
-    pub row: String,
+    pub row: Row,
     /// The metric of the column (`collision_rate`, `coverage`, `tracking_success`, …).
     pub metric: Metric,
     /// The paper's value.
@@ -359,8 +359,82 @@ fn known_profiles() -> String {
     format!("{PROFILES:?} or the optional {OPTIONAL_PROFILES:?}")
 }
 
-/// Rows a check may name.
-pub const ROWS: [&str; 5] = ["ddpg", "td3", "ddpg3c", "two_stage", "single_stage"];
+/// A row of a table: a learned algorithm, a whole-period method, or a scripted controller (a
+/// yardstick, never checked). A manifest writes it by name (`ddpg3c`, `two_stage`, `pursuit`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum Row {
+    Algorithm(Algorithm),
+    Method(Method),
+    Scripted(Scripted),
+}
+
+impl Row {
+    /// The rows a check or a claim may name, in the order a table shows them.
+    pub const CHECKED: [Row; 5] = [
+        Row::Algorithm(Algorithm::Ddpg),
+        Row::Algorithm(Algorithm::Td3),
+        Row::Algorithm(Algorithm::Ddpg3c),
+        Row::Method(Method::TwoStage),
+        Row::Method(Method::SingleStage),
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Row::Algorithm(a) => a.name(),
+            Row::Method(m) => m.name(),
+            Row::Scripted(s) => s.name(),
+        }
+    }
+
+    /// How a reader calls it: `DDPG-3C`, `two-stage`, `pursuit`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Row::Algorithm(Algorithm::Ddpg) => "DDPG",
+            Row::Algorithm(Algorithm::Td3) => "TD3",
+            Row::Algorithm(Algorithm::Ddpg3c) => "DDPG-3C",
+            Row::Method(Method::TwoStage) => "two-stage",
+            Row::Method(Method::SingleStage) => "single-stage",
+            Row::Scripted(s) => s.name(),
+        }
+    }
+
+    pub fn is_scripted(self) -> bool {
+        matches!(self, Row::Scripted(_))
+    }
+}
+
+impl TryFrom<String> for Row {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Self, String> {
+        let scripted = [
+            Scripted::Lawnmower,
+            Scripted::Pursuit,
+            Scripted::TwoStageScripted,
+        ];
+        Row::CHECKED
+            .into_iter()
+            .chain(scripted.map(Row::Scripted))
+            .find(|r| r.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Row::CHECKED.iter().map(|r| r.name()).collect();
+                format!("unknown row `{name}`; expected one of {names:?}")
+            })
+    }
+}
+
+impl From<Row> for String {
+    fn from(row: Row) -> String {
+        row.name().to_string()
+    }
+}
+
+impl std::fmt::Display for Row {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// A metric a check or a claim names: what manifests parse into and what the report computes,
 /// formats and heads its columns with (`report::cells`, `report::render`).

@@ -2,7 +2,7 @@
 //! against the paper's value and the bands, and the paper's claims decided on them.
 
 use crate::eval::{Metrics, Rate};
-use crate::experiment::manifest::{Manifest, Metric, ROWS};
+use crate::experiment::manifest::{Manifest, Metric, Row as RowName};
 use crate::stats::{bootstrap_mean, Estimate};
 
 use super::data::{ItemData, RunData};
@@ -176,9 +176,8 @@ fn pool(samples: Vec<(Option<u64>, Sample)>, stream: u64) -> Option<Value> {
 /// A row of a table: a learned algorithm, a whole-period method, or a scripted controller.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
-    pub name: String,
-    /// Scripted rows are a yardstick, never one of the paper's rows.
-    pub scripted: bool,
+    /// Which row; a scripted one is a yardstick, never one of the paper's rows.
+    pub row: RowName,
     pub cells: Vec<Cell>,
 }
 
@@ -259,7 +258,7 @@ pub struct ClaimResult {
     pub says: String,
     pub metric: Metric,
     /// The rows from the largest claimed to the smallest, with ours.
-    pub order: Vec<(String, Option<Value>)>,
+    pub order: Vec<(RowName, Option<Value>)>,
 }
 
 /// How a claim fares on our runs.
@@ -309,71 +308,70 @@ fn stream_of(item: &str, row: &str, metric: Metric) -> u64 {
     u64::from_le_bytes(h[..8].try_into().expect("8 bytes"))
 }
 
-/// The learned runs of an algorithm row: those of the first task that lists it.
-fn runs_of<'a>(item: &'a ItemData, algorithm: &str) -> Vec<&'a RunData> {
+/// The learned runs of an algorithm row: those of the first task that lists it (none for
+/// another row).
+fn runs_of(item: &ItemData, row: RowName) -> Vec<&RunData> {
+    let RowName::Algorithm(algorithm) = row else {
+        return Vec::new();
+    };
     let task = item
         .manifest
         .needs
         .iter()
-        .find(|n| n.algorithms.iter().any(|a| a.name() == algorithm))
+        .find(|n| n.algorithms.contains(&algorithm))
         .map(|n| n.task);
     item.runs
         .iter()
-        .filter(|r| Some(r.spec.train.task) == task && r.spec.train.algorithm.name() == algorithm)
+        .filter(|r| Some(r.spec.train.task) == task && r.spec.train.algorithm == algorithm)
         .collect()
 }
 
 /// Ours for `row` and `metric` in `item`.
-pub(super) fn value(item: &ItemData, row: &str, metric: Metric) -> Option<Value> {
-    let samples: Vec<(Option<u64>, Sample)> =
-        if let Some((_, m)) = item.scripted.iter().find(|(name, _)| name == row) {
-            sample(metric, m, None)
-                .map(|s| (None, s))
-                .into_iter()
-                .collect()
-        } else if item.methods.iter().any(|(m, _, _)| m.name() == row) {
-            item.methods
-                .iter()
-                .filter(|(m, _, _)| m.name() == row)
-                .filter_map(|(_, seed, m)| Some((Some(*seed), sample(metric, m, None)?)))
-                .collect()
-        } else {
-            runs_of(item, row)
-                .into_iter()
-                .filter_map(|r| {
-                    Some((
-                        Some(r.spec.train.seed),
-                        sample(metric, &r.metrics, Some(r))?,
-                    ))
-                })
-                .collect()
-        };
+pub(super) fn value(item: &ItemData, row: RowName, metric: Metric) -> Option<Value> {
+    let samples: Vec<(Option<u64>, Sample)> = match row {
+        RowName::Scripted(policy) => item
+            .scripted
+            .iter()
+            .filter(|(p, _)| *p == policy)
+            .filter_map(|(_, m)| Some((None, sample(metric, m, None)?)))
+            .collect(),
+        RowName::Method(method) => item
+            .methods
+            .iter()
+            .filter(|(m, _, _)| *m == method)
+            .filter_map(|(_, seed, m)| Some((Some(*seed), sample(metric, m, None)?)))
+            .collect(),
+        RowName::Algorithm(_) => runs_of(item, row)
+            .into_iter()
+            .filter_map(|r| {
+                Some((
+                    Some(r.spec.train.seed),
+                    sample(metric, &r.metrics, Some(r))?,
+                ))
+            })
+            .collect(),
+    };
     pool(
         samples,
-        stream_of(&item.manifest.reproduces.paper, row, metric),
+        stream_of(&item.manifest.reproduces.paper, row.name(), metric),
     )
 }
 
 /// The rows of a table: its whole-period methods, or else its algorithms; then its scripted
 /// controllers.
-fn row_names(m: &Manifest) -> Vec<(String, bool)> {
-    let mut rows: Vec<String> = match &m.whole_period {
-        Some(wp) => wp.methods.iter().map(|x| x.name().to_string()).collect(),
+fn row_names(m: &Manifest) -> Vec<RowName> {
+    let mut rows: Vec<RowName> = match &m.whole_period {
+        Some(wp) => wp.methods.iter().map(|&x| RowName::Method(x)).collect(),
         None => m
             .needs
             .iter()
-            .flat_map(|n| n.algorithms.iter().map(|a| a.name().to_string()))
+            .flat_map(|n| n.algorithms.iter().map(|&a| RowName::Algorithm(a)))
             .collect(),
     };
-    rows.sort_by_key(|r| ROWS.iter().position(|x| x == r));
+    rows.sort_by_key(|r| RowName::CHECKED.iter().position(|x| x == r));
     rows.dedup();
-    let mut out: Vec<(String, bool)> = rows.into_iter().map(|r| (r, false)).collect();
-    out.extend(
-        m.scripted
-            .iter()
-            .map(|s| (s.policy.name().to_string(), true)),
-    );
-    out
+    rows.extend(m.scripted.iter().map(|s| RowName::Scripted(s.policy)));
+    rows
 }
 
 pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
@@ -386,28 +384,24 @@ pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
     }
     let rows = row_names(m)
         .into_iter()
-        .map(|(name, scripted)| {
+        .map(|row| {
             let cells = columns
                 .iter()
                 .map(|metric| {
                     let check = m
                         .checks
                         .iter()
-                        .find(|c| c.row == name && c.metric == *metric);
+                        .find(|c| c.row == row && c.metric == *metric);
                     Cell {
                         metric: *metric,
                         paper: check.map(|c| c.paper),
-                        ours: value(item, &name, *metric),
+                        ours: value(item, row, *metric),
                         band: check.and_then(|c| c.bands.get(profile).copied()),
                         paper_band: check.and_then(|c| c.bands.get("paper").copied()),
                     }
                 })
                 .collect();
-            Row {
-                name,
-                scripted,
-                cells,
-            }
+            Row { row, cells }
         })
         .collect();
     Table {
@@ -457,7 +451,7 @@ mod tests {
             metric: Metric::FinalQ,
             order: values
                 .into_iter()
-                .map(|v| ("ddpg".to_string(), v))
+                .map(|v| (RowName::Algorithm(crate::learn::agent::Algorithm::Ddpg), v))
                 .collect(),
         };
         let apart = claim(vec![Some(value(3.0, 2.5, 3.5)), Some(value(1.0, 0.5, 1.5))]);

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use polars::prelude::*;
 
 use crate::eval::Metrics;
-use crate::experiment::manifest::{Manifest, Method};
+use crate::experiment::manifest::{Manifest, Method, Scripted};
 use crate::experiment::runs::RunSpec;
 use crate::provenance::Provenance;
 use crate::stats::{ema, Convergence, EMA_S};
@@ -118,8 +118,8 @@ pub struct ItemData {
     pub missing: Vec<String>,
     /// Whole-period metrics per (method, seed).
     pub methods: Vec<(Method, u64, Metrics)>,
-    /// Scripted rows: (policy name, metrics).
-    pub scripted: Vec<(String, Metrics)>,
+    /// Scripted rows: (controller, metrics).
+    pub scripted: Vec<(Scripted, Metrics)>,
 }
 
 impl ItemData {
@@ -175,7 +175,7 @@ impl ItemData {
             );
             let file = profile_dir.join(rel);
             if file.exists() {
-                scripted.push((row.policy.name().to_string(), read_yaml(&file)?));
+                scripted.push((row.policy, read_yaml(&file)?));
             }
         }
         Ok(Self {

@@ -178,11 +178,7 @@ fn legend_row(
 
 /// Figures 7 and 8: (a) reward and (b) target Q, one PNG with both panels.
 pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> {
-    let mut algorithms: Vec<&str> = item
-        .runs
-        .iter()
-        .map(|r| r.spec.train.algorithm.name())
-        .collect();
+    let mut algorithms: Vec<_> = item.runs.iter().map(|r| r.spec.train.algorithm).collect();
     algorithms.dedup();
     if algorithms.is_empty() {
         return Ok(false);
@@ -200,10 +196,10 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
                 let curves: Vec<&Curve> = item
                     .runs
                     .iter()
-                    .filter(|r| r.spec.train.algorithm.name() == a)
+                    .filter(|r| r.spec.train.algorithm == a)
                     .map(|r| if q { &r.q } else { &r.reward })
                     .collect();
-                (a.to_string(), band(&curves, total))
+                (a.name().to_string(), band(&curves, total))
             })
             .collect()
     };
@@ -211,7 +207,7 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
     let seeds = item
         .runs
         .iter()
-        .filter(|r| r.spec.train.algorithm.name() == algorithms[0])
+        .filter(|r| r.spec.train.algorithm == algorithms[0])
         .count();
     let task = item.runs[0].spec.train.task.name();
     let paper = &item.manifest.reproduces.paper;
@@ -229,7 +225,8 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
             (16, 10),
             (FONT, 20),
         ))?;
-        legend_row(&top, &algorithms, 1120)?;
+        let names: Vec<&str> = algorithms.iter().map(|a| a.name()).collect();
+        legend_row(&top, &names, 1120)?;
         let panels = body.split_evenly((1, 2));
         curve_panel(
             &panels[0],

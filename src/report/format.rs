@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::{ClaimResult, ClaimVerdict, Interval, Value};
-use crate::experiment::manifest::Metric;
+use crate::experiment::manifest::{Metric, Row};
 
 /// How a metric's number is written.
 pub(super) fn fmt_metric(metric: Metric, x: f64) -> String {
@@ -129,7 +129,7 @@ pub(super) fn claim_order(c: &ClaimResult) -> String {
             let x = v
                 .as_ref()
                 .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
-            format!("{} {x}", row_label(row, false))
+            format!("{} {x}", row_label(*row))
         })
         .collect();
     order.join(" > ")
@@ -152,19 +152,11 @@ pub(super) fn claim_word(v: ClaimVerdict) -> &'static str {
     }
 }
 
-pub(super) fn row_label(name: &str, scripted: bool) -> String {
-    let label = match name {
-        "ddpg" => "DDPG",
-        "td3" => "TD3",
-        "ddpg3c" => "DDPG-3C",
-        "two_stage" => "two-stage",
-        "single_stage" => "single-stage",
-        other => other,
-    };
-    if scripted {
-        format!("*{label}* (scripted)")
+pub(super) fn row_label(row: Row) -> String {
+    if row.is_scripted() {
+        format!("*{}* (scripted)", row.label())
     } else {
-        label.to_string()
+        row.label().to_string()
     }
 }
 
@@ -244,8 +236,9 @@ mod tests {
 
     #[test]
     fn rows_and_figures_are_named_for_a_reader() {
-        assert_eq!(row_label("ddpg3c", false), "DDPG-3C");
-        assert_eq!(row_label("pursuit", true), "*pursuit* (scripted)");
+        let row = |name: &str| Row::try_from(name.to_string()).unwrap();
+        assert_eq!(row_label(row("ddpg3c")), "DDPG-3C");
+        assert_eq!(row_label(row("pursuit")), "*pursuit* (scripted)");
         assert!(
             curves_caption("Figure 8", "tracking").starts_with("Figure 8, tracking stage: (a) ")
         );

@@ -133,7 +133,7 @@ impl Report {
                     order: c
                         .descending
                         .iter()
-                        .map(|row| (row.clone(), cells::value(item, row, c.metric)))
+                        .map(|&row| (row, cells::value(item, row, c.metric)))
                         .collect(),
                 });
             }
@@ -163,7 +163,7 @@ impl Report {
                         "{} ({}): {} {}",
                         item.manifest.reproduces.paper,
                         item.manifest_path.display(),
-                        row.name,
+                        row.row,
                         c.metric.name()
                     );
                     match (c.verdict(), &c.ours) {

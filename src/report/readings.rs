@@ -204,6 +204,8 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::manifest::Row;
+    use crate::learn::agent::Algorithm;
     use crate::report::{Interval, Value};
     use crate::stats::Estimate;
 
@@ -214,7 +216,7 @@ mod tests {
             metric: Metric::CollisionRate,
             order: means
                 .iter()
-                .zip(["ddpg", "td3"])
+                .zip([Algorithm::Ddpg, Algorithm::Td3])
                 .map(|(&mean, row)| {
                     let v = Value {
                         estimate: Estimate {
@@ -227,7 +229,7 @@ mod tests {
                         per_seed: vec![],
                         not_converged: None,
                     };
-                    (row.to_string(), Some(v))
+                    (Row::Algorithm(row), Some(v))
                 })
                 .collect(),
         }

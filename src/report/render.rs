@@ -11,6 +11,7 @@ use super::format::{
     row_label,
 };
 use super::{ClaimVerdict, Figure, Interval, Report, Table, Verdict};
+use crate::experiment::manifest::Row;
 
 /// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
 /// another profile's (its links then lead from that report's folder to this one's).
@@ -57,7 +58,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     }
     out.push('\n');
     for row in &t.rows {
-        let _ = write!(out, "| {} |", row_label(&row.name, row.scripted));
+        let _ = write!(out, "| {} |", row_label(row.row));
         for c in &row.cells {
             let mut parts = Vec::new();
             if let Some(p) = c.paper {
@@ -135,7 +136,7 @@ fn episodes_per_seed(item: &super::data::ItemData) -> String {
         .filter(|r| r.metrics.episodes != asked)
         .map(|r| {
             (
-                row_label(r.spec.train.algorithm.name(), false),
+                row_label(Row::Algorithm(r.spec.train.algorithm)),
                 r.metrics.episodes,
             )
         })
@@ -371,9 +372,9 @@ pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
     let (mut s_row, mut s_metric, mut s_seed, mut s_value) = (vec![], vec![], vec![], vec![]);
     for r in &t.rows {
         for c in &r.cells {
-            row.push(r.name.clone());
+            row.push(r.row.name());
             metric.push(c.metric.name());
-            scripted.push(r.scripted);
+            scripted.push(r.row.is_scripted());
             paper.push(c.paper);
             let v = c.ours.as_ref();
             mean.push(v.map(|v| v.estimate.mean));
@@ -392,7 +393,7 @@ pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
             pb_high.push(c.paper_band.map(|b| b[1]));
             agreement.push(c.agreement().word());
             for (seed, x) in v.map_or(&[][..], |v| &v.per_seed[..]) {
-                s_row.push(r.name.clone());
+                s_row.push(r.row.name());
                 s_metric.push(c.metric.name());
                 s_seed.push(*seed);
                 s_value.push(*x);

@@ -170,10 +170,10 @@ impl Manifest {
             }
         }
         for (i, c) in self.checks.iter().enumerate() {
-            if !ROWS.contains(&c.row.as_str()) {
+            if c.row.is_scripted() {
                 return err(
                     &format!("checks[{i}].row"),
-                    format!("unknown row `{}`; expected one of {ROWS:?}", c.row),
+                    format!("{}: a scripted row is a yardstick, never checked", c.row),
                 );
             }
             if !c.paper.is_finite() {
@@ -204,10 +204,10 @@ impl Manifest {
                     "an order needs at least two rows".into(),
                 );
             }
-            if let Some(r) = c.descending.iter().find(|r| !ROWS.contains(&r.as_str())) {
+            if let Some(r) = c.descending.iter().find(|r| r.is_scripted()) {
                 return err(
                     &format!("claims[{i}].descending"),
-                    format!("unknown row `{r}`; expected one of {ROWS:?}"),
+                    format!("{r}: a scripted row is a yardstick, never part of a claim"),
                 );
             }
         }
