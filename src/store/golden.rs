@@ -47,9 +47,14 @@ pub enum Comparison {
 /// committed one), under the kernel policy.
 pub fn compare_with_golden(golden: &Path, made: &Path) -> Result<Comparison, FileError> {
     let read = |dir: &Path| load_lock(&dir.join(LOCK_FILE));
-    let diffs = compare_locks(&read(golden)?, &read(made)?);
+    let (golden_lock, made_lock) = (read(golden)?, read(made)?);
+    let diffs = compare_locks(&golden_lock, &made_lock);
     if diffs.is_empty() {
         return Ok(Comparison::Same);
+    }
+    // A lock of no run records no kernel: nothing was compared, on any kernel.
+    if golden_lock.runs.is_empty() || made_lock.runs.is_empty() {
+        return Ok(Comparison::Differ(diffs));
     }
     Ok(match same_kernel(golden)? {
         Kernel::Same => Comparison::Differ(diffs),
