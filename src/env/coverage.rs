@@ -4,11 +4,24 @@
 
 use super::geometry::Vec2;
 
+/// `BELOW[n]`: the n lowest bits set, so that cells `lo..hi` of a row are
+/// `BELOW[hi] & !BELOW[lo]`.
+const BELOW: [u128; 129] = {
+    let mut t = [0u128; 129];
+    let mut n = 1;
+    while n <= 128 {
+        t[n] = u128::MAX >> (128 - n);
+        n += 1;
+    }
+    t
+};
+
 #[derive(Clone, Debug)]
 pub struct Coverage {
     rows: Vec<u128>,
-    /// Scratch: the disc's half-width on each row it spans, in cells.
-    half: Vec<f64>,
+    /// Scratch: the first cell of the disc on each row it spans, and one past its last.
+    lo: Vec<i32>,
+    hi: Vec<i32>,
     covered: u32,
     side: usize,
     cell_bits: u64,
@@ -23,7 +36,8 @@ impl Coverage {
         );
         Self {
             rows: vec![0; side],
-            half: vec![0.0; side],
+            lo: vec![0; side],
+            hi: vec![0; side],
             covered: 0,
             side,
             cell_bits: cell.to_bits(),
@@ -42,25 +56,30 @@ impl Coverage {
     /// Marks every cell whose centre is within `range` of `p`; returns how many were new.
     ///
     /// Works in cell units with cell (i, j)'s centre at (i, j): per row the covered cells are the
-    /// interval |i − x| ≤ √(r² − (j − y)²), one mask. Rounding is done by integer conversion,
-    /// which is much faster than `f64::floor` / `ceil` without SSE4.1 (the hot spot of the
-    /// simulator).
+    /// interval |i − x| ≤ √(r² − (j − y)²), one mask. Compiled twice, the same bits either way:
+    /// with AVX2 (and SSE4.1's rounding, POPCNT) where the CPU has them, the first pass then four
+    /// rows at a time (the hot spot of the simulator); else for any CPU.
     pub fn mark(&mut self, p: Vec2, range: f64) -> u32 {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("popcnt") {
-            // SAFETY: the CPU has the instructions `mark_popcnt` is compiled for.
-            return unsafe { self.mark_popcnt(p, range) };
+        if std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("popcnt")
+        {
+            // SAFETY: the CPU has the instructions `mark_avx2` is compiled for.
+            return unsafe { self.mark_avx2(p, range) };
         }
         self.mark_any(p, range)
     }
 
-    /// `mark_any` compiled with the POPCNT instruction; the same result bit for bit.
+    /// `mark_any` compiled with AVX2, SSE4.1 and POPCNT; the same result bit for bit (no
+    /// instruction here fuses a multiply and an add, and rounding is exact either way).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "popcnt")]
-    unsafe fn mark_popcnt(&mut self, p: Vec2, range: f64) -> u32 {
+    #[target_feature(enable = "avx2,sse4.1,popcnt")]
+    unsafe fn mark_avx2(&mut self, p: Vec2, range: f64) -> u32 {
         self.mark_any(p, range)
     }
 
+    // `max(0.0).min(…)`, not `clamp`: `max` turns a NaN into 0, `clamp` would keep it.
+    #[allow(clippy::manual_clamp)]
     #[inline(always)]
     fn mark_any(&mut self, p: Vec2, range: f64) -> u32 {
         let inv = 1.0 / self.cell();
@@ -71,32 +90,40 @@ impl Coverage {
             return 0;
         }
         let rows = (j_hi - j_lo + 1) as usize;
-        // Pass 1, branch-free so that it vectorizes: the half-width of the disc on each row.
-        let mut half = std::mem::take(&mut self.half);
-        for (k, h) in half[..rows].iter_mut().enumerate() {
+        // Pass 1, branch-free so that it vectorizes: each row's interval of cells [lo, hi)
+        // (empty where lo >= hi). A row the disc only grazes (r² − dy² < 0) has h = 0 and would
+        // mark the cell under x, which is within range only if exactly on the circle: the exact
+        // predicate empties it otherwise.
+        let (mut lo, mut hi) = (std::mem::take(&mut self.lo), std::mem::take(&mut self.hi));
+        let right = last as f64;
+        for (k, (lo, hi)) in lo[..rows].iter_mut().zip(&mut hi[..rows]).enumerate() {
             let dy = (j_lo + k as i64) as f64 - y;
-            *h = (r * r - dy * dy).max(0.0).sqrt();
+            let h = (r * r - dy * dy).max(0.0).sqrt();
+            let grazes = h == 0.0 && dy * dy > r * r;
+            let first = (x - h).ceil().max(0.0).min(128.0);
+            // One past the last cell.
+            let end = if grazes {
+                0.0
+            } else {
+                (x + h).floor().min(right) + 1.0
+            };
+            let end = end.max(0.0).min(128.0);
+            // SAFETY: both are whole numbers in [0, 128] (`max` turns a NaN into 0), which i32
+            // holds; the bounds change no interval of a UAV inside the arena.
+            (*lo, *hi) = unsafe { (first.to_int_unchecked(), end.to_int_unchecked()) };
         }
-        // Pass 2: one interval mask per row. A row the disc only grazes (h2 < 0 above) has
-        // h = 0 and marks at most the cell under x, which is then within range only if exactly
-        // on the circle; test it with the exact predicate.
+        // Pass 2: one interval mask per row, `BELOW[end] & !BELOW[start]`.
         let mut new = 0;
-        for (k, &h) in half[..rows].iter().enumerate() {
-            let j = j_lo + k as i64;
-            let (i_lo, i_hi) = (ceil(x - h).max(0), floor(x + h).min(last));
-            if i_lo > i_hi {
+        for (k, (&lo, &hi)) in lo[..rows].iter().zip(&hi[..rows]).enumerate() {
+            if lo >= hi {
                 continue;
             }
-            let dy = j as f64 - y;
-            if h == 0.0 && dy * dy > r * r {
-                continue;
-            }
-            let mask = (u128::MAX >> (127 - i_hi)) & (u128::MAX << i_lo);
-            let row = &mut self.rows[j as usize];
+            let mask = BELOW[hi as usize] & !BELOW[lo as usize];
+            let row = &mut self.rows[j_lo as usize + k];
             new += (mask & !*row).count_ones();
             *row |= mask;
         }
-        self.half = half;
+        (self.lo, self.hi) = (lo, hi);
         self.covered += new;
         new
     }
@@ -182,6 +209,33 @@ mod tests {
         }
         assert_eq!(total as usize, expected.iter().filter(|&&c| c).count());
         assert_eq!(cov.covered(), total);
+    }
+
+    /// The AVX2 build of the marking (where this CPU has it) and the portable one cover the
+    /// same cells and count the same, step for step, across the arena and past its edges.
+    #[test]
+    fn both_builds_of_the_marking_agree_cell_for_cell() {
+        use rand::Rng as _;
+        let mut rng = crate::rng::Streams::new(0, "coverage-builds").get(0);
+        let (mut dispatched, mut portable) = (Coverage::new(80, 10.0), Coverage::new(80, 10.0));
+        for step in 0..20_000 {
+            if step % 500 == 0 {
+                dispatched.clear();
+                portable.clear();
+            }
+            let p = Vec2::new(rng.gen_range(-30.0..830.0), rng.gen_range(-30.0..830.0));
+            let range = if step % 7 == 0 {
+                200.0
+            } else {
+                rng.gen_range(0.0..260.0)
+            };
+            assert_eq!(
+                dispatched.mark(p, range),
+                portable.mark_any(p, range),
+                "step {step}"
+            );
+            assert_eq!(dispatched.rows, portable.rows, "step {step}");
+        }
     }
 
     #[test]
