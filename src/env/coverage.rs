@@ -114,12 +114,12 @@ impl Coverage {
         }
         // Pass 2: one interval mask per row, `BELOW[end] & !BELOW[start]`.
         let mut new = 0;
-        for (k, (&lo, &hi)) in lo[..rows].iter().zip(&hi[..rows]).enumerate() {
+        let spanned = &mut self.rows[j_lo as usize..=j_hi as usize];
+        for ((row, &lo), &hi) in spanned.iter_mut().zip(&lo[..rows]).zip(&hi[..rows]) {
             if lo >= hi {
                 continue;
             }
             let mask = BELOW[hi as usize] & !BELOW[lo as usize];
-            let row = &mut self.rows[j_lo as usize + k];
             new += (mask & !*row).count_ones();
             *row |= mask;
         }
