@@ -361,3 +361,30 @@ fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
         folder_cycles(&cycle)
     );
 }
+
+/// ARCHITECTURE.md's table of what each part may import is this file's rules, row for row.
+#[test]
+fn the_architecture_table_is_these_rules() {
+    let doc =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("ARCHITECTURE.md"))
+            .unwrap();
+    let mut rows = 0;
+    for line in doc.lines().filter(|l| l.starts_with("| `")) {
+        let cells: Vec<&str> = line.split('|').map(str::trim).collect();
+        let names = |cell: &str| -> Vec<String> {
+            cell.split(',')
+                .filter_map(|w| w.split('`').nth(1).map(str::to_string))
+                .collect()
+        };
+        let (parts, allowed_here) = (names(cells[1]), names(cells[2]));
+        for part in parts {
+            let mut want: Vec<&str> = allowed(&part).to_vec();
+            let mut have: Vec<&str> = allowed_here.iter().map(String::as_str).collect();
+            want.sort_unstable();
+            have.sort_unstable();
+            assert_eq!(have, want, "ARCHITECTURE.md's row for `{part}`");
+            rows += 1;
+        }
+    }
+    assert_eq!(rows, 14, "every part has its row");
+}
