@@ -9,7 +9,8 @@
 #
 #   scripts/width_ladder.sh LANE...      LANE = hidden:algorithm:seed, e.g. 400,300:ddpg3c:0
 #
-# Lanes run one after another on one thread; run the script twice for two lanes side by side.
+# Lanes run one after another, each on THREADS threads (default 1; the bytes are the same on
+# one or two); run the script twice for two lanes side by side.
 # Snapshot rows go to work/wide/study-rows.csv, in the learning study's format. `scripts/width_ladder.sh --adopt` copies the
 # finished runs into results/<profile>/runs/; then `repro run experiments/table6.yaml --profile
 # <profile>` evaluates and locks them once all of a profile's runs are there.
@@ -100,7 +101,7 @@ for lane in "$@"; do
   mkdir -p "$dir"
   if [ ! -f "$dir/metrics.yaml" ]; then
     "$trainer_bin" train --task tracking --algorithm "$algorithm" --steps "$steps" --batch 256 \
-      --hidden "$hidden" --seed "$seed" --threads 1 --eval-episodes 10000 --eval-seed 0 \
+      --hidden "$hidden" --seed "$seed" --threads "${THREADS:-1}" --eval-episodes 10000 --eval-seed 0 \
       --snapshots "$snaps" --gamma 0.95 "${world[@]}" --out "$dir" > "$dir.log" 2>&1 &
     trainer=$!
     while kill -0 "$trainer" 2> /dev/null; do
