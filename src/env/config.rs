@@ -121,6 +121,9 @@ fn is_zero(reward: &f64) -> bool {
 /// The largest reward of one step or event, in either sign (SPEC's largest is 300): returns of
 /// 1,000 steps stay far inside f32 even at the largest reward scale.
 pub const MAX_REWARD: f64 = 1e4;
+/// The smallest `target_spawn_within`, m: a smaller disc around the UAV is too rare a draw in
+/// the arena for the spawner's rejection sampling.
+pub const MIN_TARGET_SPAWN_WITHIN: f64 = 20.0;
 /// The shortest time step, s.
 pub const MIN_DT: f64 = 1e-3;
 /// The distance one step at full speed may cover where the safety margin is smaller, m.
@@ -202,6 +205,15 @@ impl EnvConfig {
             if let Some(d) = value.filter(|d| !(d.is_finite() && *d > 0.0)) {
                 return Err((field, format!("must be a finite number > 0, got {d}")));
             }
+        }
+        if let Some(r) = self
+            .target_spawn_within
+            .filter(|r| *r < MIN_TARGET_SPAWN_WITHIN)
+        {
+            return Err((
+                "target_spawn_within",
+                format!("{r} m is too close to draw; at least {MIN_TARGET_SPAWN_WITHIN} m"),
+            ));
         }
         let side = self.arena / self.cell;
         if (side - side.round()).abs() > 1e-9 || !(1.0..=128.0).contains(&side.round()) {

@@ -102,9 +102,6 @@ pub const MAX_REWARD_SCALE: f32 = 100.0;
 pub const MAX_BATCH: usize = 65_536;
 /// The most memory the replay buffer may take, bytes (the machines have 24 GiB).
 pub const MAX_REPLAY_BYTES: usize = 8 << 30;
-/// The smallest `target_spawn_within`, m: a smaller disc around the UAV is too rare a draw in
-/// the arena for the spawner's rejection sampling.
-pub const MIN_TARGET_SPAWN_WITHIN: f64 = 20.0;
 
 impl TrainSpec {
     /// Whether the spec describes a run that can be made and that updates its networks; the
@@ -178,14 +175,6 @@ impl TrainSpec {
         }
         if self.max_steps == 0 {
             return err("max_steps", "must be positive".into());
-        }
-        if let Some(r) = self.env.target_spawn_within {
-            if r < MIN_TARGET_SPAWN_WITHIN {
-                return err(
-                    "target_spawn_within",
-                    format!("{r} m is too close to draw; at least {MIN_TARGET_SPAWN_WITHIN} m"),
-                );
-            }
         }
         Ok(())
     }

@@ -7,6 +7,7 @@
 //! (`figures`). The same store gives the same bytes.
 
 mod cells;
+mod csv;
 pub mod data;
 pub mod figures;
 mod format;

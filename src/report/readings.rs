@@ -194,11 +194,7 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
         "item" => item, "claim" => says, "metric" => metric, "profile" => profile,
         "verdict" => verdict, "means_in_claimed_order" => order, "across_readings" => robust,
     )?;
-    let mut buf = Vec::new();
-    CsvWriter::new(&mut buf)
-        .include_header(true)
-        .finish(&mut df)?;
-    Ok(String::from_utf8(buf).expect("polars writes UTF-8"))
+    super::csv::write(&mut df)
 }
 
 #[cfg(test)]

@@ -1,16 +1,14 @@
-//! The report as text: `REPORT.md` and one CSV per table (with a second CSV of per-seed
-//! values), written with polars. No timestamps: the same store gives the same bytes.
+//! The report as text: `REPORT.md`'s layout, and the files it writes with the tables' CSVs
+//! (`csv`). No timestamps: the same store gives the same bytes.
 
 use std::fmt::Write as _;
 use std::path::Path;
-
-use polars::prelude::*;
 
 use super::format::{
     claim_order, claim_word, fmt_band, fmt_metric, fmt_steps, fmt_value, fmt_wall, heading,
     row_label,
 };
-use super::{ClaimVerdict, Figure, Interval, Report, Table, Verdict};
+use super::{ClaimVerdict, Figure, Report, Table, Verdict};
 use crate::experiment::manifest::Row;
 
 /// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
@@ -362,66 +360,6 @@ fn docs_file(report: &Report, name: &str) -> std::path::PathBuf {
         .join(name)
 }
 
-/// The CSV of a table (one line per cell) and of its per-seed values.
-pub fn table_csv(t: &Table) -> PolarsResult<(String, String)> {
-    let (mut row, mut metric, mut scripted) = (vec![], vec![], vec![]);
-    let (mut paper, mut mean, mut low, mut high) = (vec![], vec![], vec![], vec![]);
-    let (mut interval, mut count, mut of) = (vec![], vec![], vec![]);
-    let (mut band_low, mut band_high, mut verdict) = (vec![], vec![], vec![]);
-    let (mut pb_low, mut pb_high, mut agreement) = (vec![], vec![], vec![]);
-    let (mut s_row, mut s_metric, mut s_seed, mut s_value) = (vec![], vec![], vec![], vec![]);
-    for r in &t.rows {
-        for c in &r.cells {
-            row.push(r.row.name());
-            metric.push(c.metric.name());
-            scripted.push(r.row.is_scripted());
-            paper.push(c.paper);
-            let v = c.ours.as_ref();
-            mean.push(v.map(|v| v.estimate.mean));
-            low.push(v.map(|v| v.estimate.low));
-            high.push(v.map(|v| v.estimate.high));
-            interval.push(v.map(|v| match v.interval {
-                Interval::Wilson => "wilson".to_string(),
-                Interval::Bootstrap(n) => format!("bootstrap over {n} seeds"),
-            }));
-            count.push(v.and_then(|v| v.counts.map(|c| c.0)));
-            of.push(v.and_then(|v| v.counts.map(|c| c.1)));
-            band_low.push(c.band.map(|b| b[0]));
-            band_high.push(c.band.map(|b| b[1]));
-            verdict.push(c.verdict().word());
-            pb_low.push(c.paper_band.map(|b| b[0]));
-            pb_high.push(c.paper_band.map(|b| b[1]));
-            agreement.push(c.agreement().word());
-            for (seed, x) in v.map_or(&[][..], |v| &v.per_seed[..]) {
-                s_row.push(r.row.name());
-                s_metric.push(c.metric.name());
-                s_seed.push(*seed);
-                s_value.push(*x);
-            }
-        }
-    }
-    // The profile's band under a fixed name (the profile is the report's), so that the paper
-    // profile's band and the paper's band never share a column name.
-    let mut cells = df!(
-        "row" => row, "metric" => metric, "scripted" => scripted, "paper" => paper,
-        "mean" => mean, "low" => low, "high" => high, "interval" => interval,
-        "count" => count, "episodes" => of,
-        "profile_band_low" => band_low, "profile_band_high" => band_high,
-        "verdict" => verdict, "paper_band_low" => pb_low, "paper_band_high" => pb_high,
-        "agreement_with_paper" => agreement,
-    )?;
-    let mut seeds = df!(
-        "row" => s_row, "metric" => s_metric, "seed" => s_seed, "value" => s_value,
-    )?;
-    Ok((write_csv(&mut cells)?, write_csv(&mut seeds)?))
-}
-
-fn write_csv(df: &mut DataFrame) -> PolarsResult<String> {
-    let mut buf = Vec::new();
-    CsvWriter::new(&mut buf).include_header(true).finish(df)?;
-    Ok(String::from_utf8(buf).expect("polars writes UTF-8"))
-}
-
 /// Writes `REPORT.md` and `tables/*.csv` under `profile_dir`, atomically, and returns the
 /// paths written, relative to it.
 pub fn write(
@@ -447,7 +385,7 @@ pub fn write(
             .unwrap_or_default()
             .to_string_lossy()
             .into_owned();
-        let (cells, seeds) = table_csv(t).map_err(|e| super::data::DataError {
+        let (cells, seeds) = super::csv::table(t).map_err(|e| super::data::DataError {
             file: profile_dir.join(crate::store::layout::TABLES_DIR),
             message: e.to_string(),
         })?;

@@ -125,14 +125,9 @@ impl Manifest {
                 .validate()
                 .map_err(|(f, m)| (format!("profiles.{p}.world.{f}"), m))?;
             for r in &runs {
-                r.train.validate().map_err(|(f, m)| {
-                    // A world setting the training checks (the target's spawn) is the world's.
-                    let part = match WorldOverlay::flag_of(&f) {
-                        Some(_) => "world",
-                        None => "training",
-                    };
-                    (format!("profiles.{p}.{part}.{f}"), m)
-                })?;
+                r.train
+                    .validate()
+                    .map_err(|(f, m)| (format!("profiles.{p}.training.{f}"), m))?;
                 crate::eval::check_episodes(r.eval_episodes)
                     .map_err(|e| (format!("profiles.{p}.evaluation.episodes"), e.to_string()))?;
             }
