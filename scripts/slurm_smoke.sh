@@ -8,8 +8,9 @@
 #   scripts/slurm_smoke.sh [MANIFEST [PROFILE]]     (default experiments/table6.yaml smoke)
 #
 # Needs root (it starts munged, slurmctld and slurmd) and installs slurm-wlm and munge with apt
-# where they are missing. Everything it starts is stopped on exit; it writes only under a temp
-# folder. Prints `slurm: same lock` and exits 0 when the two locks agree.
+# where they are missing; exits 3, saying why, where it cannot. Everything it starts is stopped
+# on exit; it writes only under a temp folder. Prints `slurm: same lock` and exits 0 when the
+# two locks agree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 manifest=${1:-experiments/table6.yaml}
@@ -18,8 +19,11 @@ bin=${REPRO:-target/release/repro}
 [ -x "$bin" ] || cargo build --release --quiet
 bin=$(realpath "$bin")
 
+# Exit status 3: this machine cannot run the cluster (not root, or the packages cannot be had).
+[ "$(id -u)" = 0 ] || { echo "slurm: needs root to start munged, slurmctld and slurmd" >&2; exit 3; }
 if ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurm-wlm munge > /dev/null
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q slurm-wlm munge > /dev/null \
+    || { echo "slurm: apt-get could not install slurm-wlm and munge" >&2; exit 3; }
 fi
 
 tmp=$(mktemp -d)
@@ -27,7 +31,11 @@ pids=()
 stop() {
   scancel --quiet --user=root 2> /dev/null || true
   for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done
-  wait 2> /dev/null || true
+  # The daemons are not this shell's children: wait until each is gone before removing their
+  # folders.
+  for p in "${pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$p" 2> /dev/null || break; sleep 0.2; done
+  done
   rm -rf "$tmp"
 }
 trap stop EXIT
