@@ -96,10 +96,7 @@ impl WorldOverlay {
 
     /// The settings given, in declaration order, as YAML values.
     fn entries(&self) -> Mapping {
-        match serde_yaml::to_value(self).expect("an overlay serializes") {
-            Value::Mapping(m) => m,
-            other => unreachable!("an overlay serializes to a mapping, not {other:?}"),
-        }
+        mapping_of(self)
     }
 
     fn from_entries(entries: Mapping) -> Self {
@@ -129,10 +126,7 @@ impl WorldOverlay {
 
     /// `cfg` with these departures.
     pub fn apply(&self, cfg: &EnvConfig) -> EnvConfig {
-        let Value::Mapping(mut fields) = serde_yaml::to_value(cfg).expect("a config serializes")
-        else {
-            unreachable!("a config serializes to a mapping")
-        };
+        let mut fields = mapping_of(cfg);
         fields.extend(self.entries());
         serde_yaml::from_value(Value::Mapping(fields))
             .expect("every world setting is an EnvConfig field of the same type")
@@ -146,11 +140,7 @@ impl WorldOverlay {
     /// The settings in which `cfg` departs from SPEC's world: `departures(&o.config()) == o`
     /// for an overlay `o` that gives no setting at SPEC's value.
     pub fn departures(cfg: &EnvConfig) -> WorldOverlay {
-        let as_map = |c: &EnvConfig| match serde_yaml::to_value(c).expect("a config serializes") {
-            Value::Mapping(m) => m,
-            _ => unreachable!("a config serializes to a mapping"),
-        };
-        let (here, spec) = (as_map(cfg), as_map(&EnvConfig::default()));
+        let (here, spec) = (mapping_of(cfg), mapping_of(&EnvConfig::default()));
         let mut entries = Mapping::new();
         for s in Self::settings() {
             let key = Value::String(s.field);
@@ -204,6 +194,14 @@ impl WorldOverlay {
                 })
             })
             .collect()
+    }
+}
+
+/// A struct's fields as a YAML mapping, in declaration order.
+fn mapping_of(value: &impl Serialize) -> Mapping {
+    match serde_yaml::to_value(value).expect("a struct serializes") {
+        Value::Mapping(m) => m,
+        other => unreachable!("a struct serializes to a mapping, not {other:?}"),
     }
 }
 
