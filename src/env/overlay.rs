@@ -65,7 +65,7 @@ pub struct Difference {
 pub struct Setting {
     pub field: String,
     pub flag: String,
-    /// The first line of its doc comment.
+    /// Its help: the first paragraph of its doc comment.
     pub about: String,
 }
 

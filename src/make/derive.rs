@@ -182,6 +182,7 @@ fn derive_whole_period(
                 .sha256,
         );
     }
+    let item = manifest.reproduces.stem();
     let mut written = Vec::new();
     for seed in crate::experiment::runs::seeds(runs) {
         let (episodes, eval_seed) = runs
@@ -202,7 +203,6 @@ fn derive_whole_period(
                 world: *cfg,
                 scenarios: scenarios.clone(),
             };
-            let item = manifest.reproduces.stem();
             let metrics_rel = method_metrics_path(&item, method.name(), seed);
             let inputs_rel = method_inputs_path(&item, method.name(), seed);
             let traces: Vec<String> = manifest

@@ -111,6 +111,12 @@ mod tests {
             let mut spec = crate::learn::train::TrainSpec::new(task, algorithm, steps, 256, 0);
             spec.agent.hidden = hidden.to_vec();
             let ratio = estimate_seconds(&spec) / wall;
+            // `cargo test estimate -- --nocapture` prints the fit, run by run.
+            eprintln!(
+                "{} {} {hidden:?}: estimate / measured = {ratio:.2}",
+                task.name(),
+                algorithm.name()
+            );
             assert!(
                 (0.85..1.15).contains(&ratio),
                 "{} {} {hidden:?}: estimate / measured = {ratio:.2}",
