@@ -1,7 +1,8 @@
 //! Update throughput of DDPG, TD3 and DDPG-3C (Table 2 networks, 400-300) at batch 256 and
 //! 1024 on one and two threads, the actor's forward at batch 1 and 1024, the f32 matmul peak of
 //! this machine, and the achieved GFLOP/s (the matmuls `nn` computes, `update_flops`) and its
-//! share of that peak on as many threads.
+//! share of that peak on as many threads. Where the CPU runs the native kernel (AVX-512F), the
+//! updates, the peak and the shares once more on it, as `….native.…` lines.
 //! Prints one `name: value unit` line per figure.
 //!
 //! Run: `cargo bench --bench update` (or `scripts/bench.sh`). Arguments filter the figures by
@@ -11,6 +12,7 @@ use std::time::Instant;
 
 use dfdx::prelude::*;
 use repro::learn::agent::{Agent, Algorithm};
+use repro::learn::nn::Kernel;
 use repro::learn::replay::Batch;
 use repro::rng::Streams;
 
@@ -34,13 +36,13 @@ fn batch(n: usize) -> Batch {
     }
 }
 
-fn time_updates(algo: Algorithm, n: usize, threads: usize) -> f64 {
+fn time_updates(algo: Algorithm, n: usize, threads: usize, kernel: Kernel) -> f64 {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let mut agent = Agent::new(algo.config(), OBS, 0);
+        let mut agent = Agent::new(algo.config(), OBS, 0).on(kernel);
         let b = batch(n);
         let mut noise = Streams::new(0, "noise").get(0);
         for _ in 0..3 {
@@ -74,21 +76,52 @@ fn time_forward(n: usize, threads: usize) -> f64 {
     })
 }
 
-fn peak(threads: usize) -> f64 {
+/// GFLOP/s of a 2048² f32 matmul on `threads` threads through the kernel's `gemm` (dfdx's
+/// matmul for the portable kernel, the same call dfdx makes).
+fn peak(threads: usize, kernel: Kernel) -> f64 {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let dev = Cpu::default();
         let n = 2048;
-        let a: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(vec![0.5; n * n], (n, n));
-        let b: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(vec![0.25; n * n], (n, n));
-        let _ = a.clone().matmul(b.clone());
+        let (a, b) = (vec![0.5f32; n * n], vec![0.25f32; n * n]);
+        let mut c = vec![0.0f32; n * n];
+        let dev = Cpu::default();
+        let ta: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(a.clone(), (n, n));
+        let tb: Tensor<(usize, usize), f32, _> = dev.tensor_from_vec(b.clone(), (n, n));
+        let mut once = || match kernel {
+            Kernel::Portable => drop(ta.clone().matmul(tb.clone())),
+            // SAFETY: three distinct n × n buffers, row-major strides.
+            Kernel::Native => unsafe {
+                gemm_native::gemm(
+                    n,
+                    n,
+                    n,
+                    c.as_mut_ptr(),
+                    1,
+                    n as isize,
+                    false,
+                    a.as_ptr(),
+                    1,
+                    n as isize,
+                    b.as_ptr(),
+                    1,
+                    n as isize,
+                    0.0,
+                    1.0,
+                    false,
+                    false,
+                    false,
+                    gemm_native::Parallelism::Rayon(threads),
+                )
+            },
+        };
+        once();
         let reps = 5;
         let started = Instant::now();
         for _ in 0..reps {
-            let _ = a.clone().matmul(b.clone());
+            once();
         }
         2.0 * (n * n * n) as f64 * reps as f64 / started.elapsed().as_secs_f64() / 1e9
     })
@@ -100,41 +133,43 @@ fn main() {
         .filter(|a| !a.starts_with("--"))
         .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
-    let mut peaks = [0.0; 3];
-    for threads in [1, 2] {
-        let name = format!("peak.matmul.t{threads}");
-        peaks[threads] = peak(threads);
-        if wanted(&name) {
-            println!("{name}: {:.1} GFLOP/s", peaks[threads]);
-        }
-    }
-    for n in [1, 1024] {
+    // Each kernel this CPU runs, with its line prefix.
+    let kernels: Vec<(Kernel, &str)> = [(Kernel::Portable, ""), (Kernel::Native, "native.")]
+        .into_iter()
+        .filter(|(k, _)| k.unavailable().is_none())
+        .collect();
+    for &(kernel, prefix) in &kernels {
+        let mut peaks = [0.0; 3];
         for threads in [1, 2] {
-            let name = format!("forward.actor.b{n}.t{threads}");
+            let name = format!("peak.{prefix}matmul.t{threads}");
+            peaks[threads] = peak(threads, kernel);
             if wanted(&name) {
-                println!("{name}: {:.1} µs", time_forward(n, threads) * 1e6);
+                println!("{name}: {:.1} GFLOP/s", peaks[threads]);
             }
         }
-    }
-    for algo in Algorithm::ALL {
-        for n in [256, 1024] {
-            for threads in [1, 2] {
-                let name = format!("update.{}.b{n}.t{threads}", algo.name());
-                if !wanted(&name) {
-                    continue;
+        if kernel.is_portable() {
+            for n in [1, 1024] {
+                for threads in [1, 2] {
+                    let name = format!("forward.actor.b{n}.t{threads}");
+                    if wanted(&name) {
+                        println!("{name}: {:.1} µs", time_forward(n, threads) * 1e6);
+                    }
                 }
-                let secs = time_updates(algo, n, threads);
-                println!("{name}: {:.2} ms", secs * 1e3);
-                let gflops = algo.config().update_flops(OBS, n) / secs / 1e9;
-                println!(
-                    "gflops.{}.b{n}.t{threads}: {gflops:.1} GFLOP/s",
-                    algo.name()
-                );
-                println!(
-                    "of_peak.{}.b{n}.t{threads}: {:.0} %",
-                    algo.name(),
-                    100.0 * gflops / peaks[threads]
-                );
+            }
+        }
+        for algo in Algorithm::ALL {
+            for n in [256, 1024] {
+                for threads in [1, 2] {
+                    let what = format!("{prefix}{}.b{n}.t{threads}", algo.name());
+                    if !wanted(&format!("update.{what}")) {
+                        continue;
+                    }
+                    let secs = time_updates(algo, n, threads, kernel);
+                    println!("update.{what}: {:.2} ms", secs * 1e3);
+                    let gflops = algo.config().update_flops(OBS, n) / secs / 1e9;
+                    println!("gflops.{what}: {gflops:.1} GFLOP/s");
+                    println!("of_peak.{what}: {:.0} %", 100.0 * gflops / peaks[threads]);
+                }
             }
         }
     }

@@ -16,12 +16,28 @@ pub struct Provenance {
     pub cpu_model: String,
     /// The SIMD features gemm chooses among, as detected.
     pub cpu_features: Vec<String>,
-    /// The matmul kernel gemm runs on those features: `fma`, `avx`, `sse` or `scalar`.
+    /// The matmul kernel gemm runs on those features: `fma`, `avx`, `sse` or `scalar` (the
+    /// portable kernel, gemm 0.15), or `NATIVE_KERNEL`.
     pub kernel: String,
     pub threads: usize,
     pub wall_seconds: f64,
     /// The command line that made the result.
     pub command: Vec<String>,
+}
+
+/// What a run on the native kernel (`--kernel native`: gemm 0.19, AVX-512F CPUs only) records
+/// as its kernel.
+pub const NATIVE_KERNEL: &str = "native-avx512f";
+
+/// The kernels this machine runs, by their recorded names: the portable kernel's (`kernel`),
+/// and `NATIVE_KERNEL` where the CPU has AVX-512F.
+pub fn kernels_here() -> Vec<String> {
+    let (features, portable) = kernel();
+    let mut here = vec![portable];
+    if features.iter().any(|f| f == "avx512f") {
+        here.push(NATIVE_KERNEL.to_string());
+    }
+    here
 }
 
 /// The SIMD features gemm selects its kernel by, and the kernel it selects.
@@ -87,6 +103,14 @@ impl Provenance {
             command: std::env::args_os()
                 .map(|a| a.to_string_lossy().into_owned())
                 .collect(),
+        }
+    }
+
+    /// The provenance of a result made on the native kernel.
+    pub fn on_native_kernel(self) -> Self {
+        Self {
+            kernel: NATIVE_KERNEL.to_string(),
+            ..self
         }
     }
 }

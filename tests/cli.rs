@@ -741,7 +741,8 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
-    let cases: Vec<(Vec<String>, &str)> = vec![
+    let mut cases: Vec<(Vec<String>, &str)> = vec![
+        (train(&["--kernel", "fast"]), "--kernel"),
         (
             evaluate(&["--episodes", "18446744073709551615"]),
             "--episodes",
@@ -781,6 +782,12 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
             "--profile",
         ),
     ];
+    // The native kernel where the CPU cannot run it.
+    let native_runs_here = repro::learn::nn::Kernel::Native.unavailable().is_none();
+    if !native_runs_here {
+        cases.push((train(&["--kernel", "native"]), "--kernel native: "));
+        cases.push((evaluate(&["--kernel", "native"]), "--kernel native: "));
+    }
     let before = snapshot(d);
     for (args, names) in &cases {
         let out = repro_args(args, d);
@@ -790,7 +797,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert_eq!(snapshot(d), before, "{args:?} changed files");
     }
-    assert_eq!(cases.len(), 19);
+    assert_eq!(cases.len(), if native_runs_here { 20 } else { 22 });
 }
 
 /// Manifests a user could get wrong: refused with exit status 2 naming the file and field.

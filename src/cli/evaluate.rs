@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use repro::env::Task;
 use repro::eval::{evaluate, EvalSpec, Metrics};
+use repro::learn::nn::Kernel;
 use repro::learn::train::defaults;
 use repro::policy::PolicySpec;
 
@@ -82,6 +83,10 @@ pub struct Args {
     /// Write the metrics as YAML here.
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The matmul of a trained actor's network: portable (dfdx 0.13's bytes) or native
+    /// (gemm 0.19's AVX-512 kernel, refused on a CPU without AVX-512F).
+    #[arg(long, value_enum, default_value_t = Kernel::Portable)]
+    pub kernel: Kernel,
     #[command(flatten)]
     pub world: WorldArgs,
 }
@@ -96,8 +101,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         threads,
         batch,
         out,
+        kernel,
         world,
     } = args;
+    if let Some(reason) = kernel.unavailable() {
+        return Err(usage(format!("--kernel {}: {reason}", kernel.name())));
+    }
+    let policy = policy.on(kernel);
     let cfg = world.config_for(&policy)?;
     policy
         .check(task, &cfg)

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use repro::env::Task;
 use repro::learn::agent::Algorithm;
+use repro::learn::nn::Kernel;
 use repro::learn::train::{defaults, TrainSpec};
 use repro::make::runner::{self, RunOptions};
 
@@ -67,6 +68,10 @@ pub struct Args {
     /// units (SPEC: 1).
     #[arg(long)]
     pub reward_scale: Option<f32>,
+    /// The networks' matmul: portable (dfdx 0.13's bytes) or native (gemm 0.19's AVX-512
+    /// kernel, refused on a CPU without AVX-512F; its runs are named apart).
+    #[arg(long, value_enum, default_value_t = Kernel::Portable)]
+    pub kernel: Kernel,
     #[command(flatten)]
     pub world: WorldArgs,
 }
@@ -92,6 +97,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         gamma,
         exploration_sigma,
         reward_scale,
+        kernel,
         world,
     } = args;
     let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
@@ -101,6 +107,10 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
     spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
     spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
+    spec.kernel = kernel;
+    if let Some(reason) = kernel.unavailable() {
+        return Err(usage(format!("--kernel {}: {reason}", kernel.name())));
+    }
     spec.env = world.config()?.for_task(task);
     spec.validate()
         .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
+use crate::learn::nn::Kernel;
 
 /// A manifest as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -185,6 +186,9 @@ pub struct Training {
     /// The discount γ (SPEC §4: 0.99, the TD3 authors' default, not the paper's): one for every
     /// task or one per task, like `steps`.
     pub gamma: Option<PerTask<f32>>,
+    /// The networks' matmul: `portable` (dfdx's bytes, the default) or `native` (AVX-512 CPUs
+    /// only; its runs are named apart).
+    pub kernel: Option<Kernel>,
 }
 
 /// A setting for every task (`400000`), or one per task (`{search: 200000, tracking: 400000}`),

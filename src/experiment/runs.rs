@@ -58,6 +58,7 @@ impl Manifest {
             replay_capacity: o.replay_capacity.or(base.replay_capacity),
             reward_scale: o.reward_scale.or(base.reward_scale),
             gamma: o.gamma.or_else(|| base.gamma.clone()),
+            kernel: o.kernel.or(base.kernel),
         }
     }
 
@@ -101,6 +102,7 @@ impl Manifest {
                 train.warmup = training.warmup.unwrap_or(train.warmup);
                 train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
                 train.reward_scale = training.reward_scale.unwrap_or(train.reward_scale);
+                train.kernel = training.kernel.unwrap_or_default();
                 // A per-task γ that leaves `task` out is refused by `validate`.
                 if let Some(g) = training.gamma.as_ref().and_then(|g| g.of(task)) {
                     train.agent.gamma = g;
@@ -146,6 +148,9 @@ impl RunSpec {
         let spec_gamma = t.algorithm.config().gamma;
         if t.agent.gamma != spec_gamma {
             world += &format!(" --gamma {}", t.agent.gamma);
+        }
+        if !t.kernel.is_portable() {
+            world += &format!(" --kernel {}", t.kernel.name());
         }
         format!(
             "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",

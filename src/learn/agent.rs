@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::learn::adam::Adam;
-use crate::learn::nn::{Activations, Arch, Mlp, Output, Wants, CHUNK};
+use crate::learn::nn::{Activations, Arch, Kernel, Mlp, Output, Wants, CHUNK};
 use crate::learn::replay::Batch;
 use crate::rng::{purpose, Rng, Streams};
 
@@ -293,6 +293,18 @@ impl Agent {
             cfg,
             updates: 0,
         }
+    }
+
+    /// The agent with every network (targets too) on `kernel`.
+    pub fn on(mut self, kernel: Kernel) -> Self {
+        for net in [&mut self.actor, &mut self.actor_target]
+            .into_iter()
+            .chain(&mut self.critics)
+            .chain(&mut self.critic_targets)
+        {
+            net.kernel = kernel;
+        }
+        self
     }
 
     /// The deterministic action μ(s) on the tanh scale for a batch of states `[n, obs_dim]`,

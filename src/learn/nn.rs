@@ -17,10 +17,16 @@
 //! ways and requires equal bits, so runs made before this module existed still reproduce.
 //! What it does not do is what dfdx computes and throws away: gradients of inputs nobody asks
 //! for, and of the critic's weights while the actor steps through it.
+//!
+//! # Kernels
+//! That holds for the `portable` kernel, every network's default. A network `on` the `native`
+//! kernel runs the same calls through `gemm` 0.19 with its AVX-512 kernels (faster where the CPU
+//! has AVX-512F, other roundings): its numbers are its own, deterministic per kernel and CPU
+//! path like the portable ones, and a run made on it is named apart (`TrainSpec::kernel`).
 
-use gemm::Parallelism;
 use rand::Rng as _;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use crate::rng::Rng;
 
@@ -90,12 +96,64 @@ pub struct Layer {
     pub bias: Param,
 }
 
+/// The matmul a network runs on.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Kernel {
+    /// `gemm` 0.15, as dfdx 0.13 calls it: dfdx's bytes (its FMA kernel on an x86-64 CPU with
+    /// FMA, AVX-512 or not).
+    #[default]
+    Portable,
+    /// `gemm` 0.19 with its AVX-512 kernels: only on a CPU with AVX-512F; other bytes.
+    Native,
+}
+
+impl Kernel {
+    pub fn is_portable(&self) -> bool {
+        *self == Kernel::Portable
+    }
+
+    /// Its name in flags, manifests and specs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Portable => "portable",
+            Kernel::Native => "native",
+        }
+    }
+
+    /// Why this CPU cannot run the kernel, if it cannot: the native kernel needs AVX-512F
+    /// (elsewhere gemm 0.19 would fall back to its FMA kernel, a third set of bytes under the
+    /// native kernel's name).
+    pub fn unavailable(self) -> Option<String> {
+        match self {
+            Kernel::Portable => None,
+            Kernel::Native if has_avx512f() => None,
+            Kernel::Native => Some(
+                "the native kernel needs a CPU with AVX-512F, which this one lacks: use the \
+                 portable kernel"
+                    .into(),
+            ),
+        }
+    }
+}
+
+fn has_avx512f() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx512f");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
 /// A multilayer perceptron.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mlp {
     pub arch: Arch,
     pub output: Output,
     pub layers: Vec<Layer>,
+    /// The matmul its passes run on (`portable` unless set with `on`).
+    pub kernel: Kernel,
 }
 
 /// Every layer's output (after its activation) of one forward pass, kept for the backward pass;
@@ -170,7 +228,15 @@ impl Mlp {
             arch,
             output,
             layers,
+            kernel: Kernel::Portable,
         }
+    }
+
+    /// The network on `kernel`. Refusing a kernel the CPU lacks is the caller's
+    /// (`Kernel::unavailable`); a network on it would run gemm 0.19's fallback.
+    pub fn on(mut self, kernel: Kernel) -> Self {
+        self.kernel = kernel;
+        self
     }
 
     /// Every parameter with its name, in a fixed order: layer by layer, weights then bias.
@@ -245,9 +311,9 @@ impl Mlp {
                 "input part {i}: [rows, width] values"
             );
             if i == 0 {
-                z = matmul_by_transpose(x, w);
+                z = matmul_by_transpose(self.kernel, x, w);
             } else {
-                let y = matmul_by_transpose(x, w);
+                let y = matmul_by_transpose(self.kernel, x, w);
                 z.iter_mut().zip(&y).for_each(|(z, y)| *z += y);
             }
         }
@@ -314,7 +380,7 @@ impl Mlp {
                     let pairs = inputs.iter().zip(&layer.weights);
                     let grad = |(x, w): (&&[f32], &Param)| {
                         let mut dw = vec![0.0f32; w.len()];
-                        grad_of_weight(x, &g, rows, &mut dw);
+                        grad_of_weight(self.kernel, x, &g, rows, &mut dw);
                         dw
                     };
                     if wants.params {
@@ -326,7 +392,7 @@ impl Mlp {
                 || {
                     below.map(|w| {
                         let mut dx = vec![0.0f32; rows * w.dims[1]];
-                        grad_of_input(&g, w, &mut dx);
+                        grad_of_input(self.kernel, &g, w, &mut dx);
                         dx
                     })
                 },
@@ -369,7 +435,7 @@ fn times_derivative(g: &mut [f32], y: &[f32], df: impl Fn(f32) -> f32 + Sync) {
 /// `x·Wᵀ` for x `[rows, in]`, W `[out, in]`, in a new buffer `[rows, out]`: dfdx's forward
 /// matmul of `x` by `W.permute()`, whose strides are `[1, in]`. The buffer starts
 /// uninitialized: without `accum`, gemm writes every element and reads none.
-fn matmul_by_transpose(x: &[f32], w: &Param) -> Vec<f32> {
+fn matmul_by_transpose(kernel: Kernel, x: &[f32], w: &Param) -> Vec<f32> {
     let (out, inp) = (w.dims[0], w.dims[1]);
     let rows = x.len() / inp;
     let mut y = Vec::with_capacity(rows * out);
@@ -382,6 +448,7 @@ fn matmul_by_transpose(x: &[f32], w: &Param) -> Vec<f32> {
     // full (contiguous strides, no accumulation) before `set_len` exposes them.
     unsafe {
         matmul_into(
+            kernel,
             (rows, inp, out),
             false,
             x,
@@ -397,10 +464,11 @@ fn matmul_by_transpose(x: &[f32], w: &Param) -> Vec<f32> {
 
 /// `dx += g·W` for g `[rows, out]`, W `[out, in]`, dx `[rows, in]`: dfdx's gradient of a
 /// matmul's left operand.
-fn grad_of_input(g: &[f32], w: &Param, dx: &mut [f32]) {
+fn grad_of_input(kernel: Kernel, g: &[f32], w: &Param, dx: &mut [f32]) {
     let (out, inp) = (w.dims[0], w.dims[1]);
     let rows = g.len() / out;
     matmul(
+        kernel,
         (rows, out, inp),
         true,
         g,
@@ -414,10 +482,11 @@ fn grad_of_input(g: &[f32], w: &Param, dx: &mut [f32]) {
 
 /// `dW += (xᵀ·g)ᵀ` for x `[rows, in]`, g `[rows, out]`, dW `[out, in]`: dfdx's gradient of the
 /// permuted weight, written through the permutation's strides.
-fn grad_of_weight(x: &[f32], g: &[f32], rows: usize, dw: &mut [f32]) {
+fn grad_of_weight(kernel: Kernel, x: &[f32], g: &[f32], rows: usize, dw: &mut [f32]) {
     let inp = x.len() / rows;
     let out = g.len() / rows;
     matmul(
+        kernel,
         (inp, rows, out),
         true,
         x,
@@ -433,6 +502,7 @@ fn grad_of_weight(x: &[f32], g: &[f32], rows: usize, dw: &mut [f32]) {
 /// by `[row, column]` strides.
 #[allow(clippy::too_many_arguments)]
 fn matmul(
+    kernel: Kernel,
     dims: (usize, usize, usize),
     accum: bool,
     a: &[f32],
@@ -448,7 +518,7 @@ fn matmul(
         strides: cstr,
     };
     // SAFETY: `c` is initialized and borrowed mutably, so it overlaps neither operand.
-    unsafe { matmul_into(dims, accum, a, astr, b, bstr, dst) }
+    unsafe { matmul_into(kernel, dims, accum, a, astr, b, bstr, dst) }
 }
 
 /// A matmul's destination: `len` values at `ptr`, reached through `[row, column]` strides.
@@ -459,13 +529,15 @@ struct Dst {
 }
 
 /// `matmul` into a raw destination, with the arguments dfdx 0.13's `MatMulImpl<f32> for Cpu`
-/// passes to `gemm`, on the current rayon pool. `gemm` splits only output tiles across
-/// threads, so the result does not depend on the thread count.
+/// passes to `gemm`, on the current rayon pool, through `kernel`'s `gemm`. Either splits only
+/// output tiles across threads, so the result does not depend on the thread count.
 ///
 /// # Safety
 /// `c.ptr` is valid for writes of `c.len` values that overlap neither operand, and initialized
 /// when `accum`.
+#[allow(clippy::too_many_arguments)]
 unsafe fn matmul_into(
+    kernel: Kernel,
     (m, k, n): (usize, usize, usize),
     accum: bool,
     a: &[f32],
@@ -479,29 +551,107 @@ unsafe fn matmul_into(
     assert!(last(astr, m, k) < a.len() && last(bstr, k, n) < b.len());
     assert!(last(c.strides, m, n) < c.len);
     let cstr = c.strides;
+    let threads = rayon::current_num_threads();
+    // The same arguments to either crate's `gemm` (one signature).
+    macro_rules! call {
+        ($gemm:path, $parallelism:expr) => {
+            $gemm(
+                m,
+                n,
+                k,
+                c.ptr,
+                cstr[1] as isize,
+                cstr[0] as isize,
+                accum,
+                a.as_ptr(),
+                astr[1] as isize,
+                astr[0] as isize,
+                b.as_ptr(),
+                bstr[1] as isize,
+                bstr[0] as isize,
+                if accum { 1.0 } else { 0.0 },
+                1.0,
+                false,
+                false,
+                false,
+                $parallelism,
+            )
+        };
+    }
     // SAFETY: the asserts keep every element the strides reach inside its buffer; the caller
     // vouches for the destination.
     unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            c.ptr,
-            cstr[1] as isize,
-            cstr[0] as isize,
-            accum,
-            a.as_ptr(),
-            astr[1] as isize,
-            astr[0] as isize,
-            b.as_ptr(),
-            bstr[1] as isize,
-            bstr[0] as isize,
-            if accum { 1.0 } else { 0.0 },
-            1.0,
-            false,
-            false,
-            false,
-            Parallelism::Rayon(rayon::current_num_threads()),
+        match kernel {
+            Kernel::Portable => call!(gemm::gemm, gemm::Parallelism::Rayon(threads)),
+            Kernel::Native => call!(gemm_native::gemm, gemm_native::Parallelism::Rayon(threads)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::Streams;
+
+    fn close(a: &[f32], b: &[f32], what: &str) {
+        assert_eq!(a.len(), b.len(), "{what}");
+        let scale = a.iter().fold(1e-6f32, |m, x| m.max(x.abs()));
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!((x - y).abs() <= 1e-4 * scale, "{what}[{i}]: {x} vs {y}");
+        }
+    }
+
+    /// The native kernel computes the portable kernel's network, outputs and every gradient,
+    /// within float rounding (on a CPU without AVX-512F through gemm 0.19's FMA fallback): the
+    /// arguments reach either crate's `gemm` alike, strides and accumulation included.
+    #[test]
+    fn both_kernels_compute_the_same_network_within_rounding() {
+        let arch = Arch {
+            inputs: vec![10, 2],
+            hidden: vec![40, 30],
+            output: 1,
+        };
+        let portable = Mlp::new(arch, Output::Linear, &mut Streams::new(3, "kernels").get(0));
+        let native = portable.clone().on(Kernel::Native);
+        let rows = 37;
+        let mut rng = Streams::new(3, "kernels.inputs").get(0);
+        let mut draw =
+            |n: usize| -> Vec<f32> { (0..n).map(|_| rng.gen_range(-1.0..1.0)).collect() };
+        let (s, a) = (draw(rows * 10), draw(rows * 2));
+        let parts: [&[f32]; 2] = [&s, &a];
+        let wants = Wants {
+            params: true,
+            input: Some(1),
+        };
+        let (tp, tn) = (
+            portable.forward_traced(&parts, rows),
+            native.forward_traced(&parts, rows),
         );
+        close(tp.output(), tn.output(), "output");
+        let grad_out = draw(rows);
+        let gp = portable.backward(&parts, &tp, &grad_out, wants);
+        let gn = native.backward(&parts, &tn, &grad_out, wants);
+        for (i, (p, n)) in gp.params.iter().zip(&gn.params).enumerate() {
+            close(p, n, &format!("parameter {i}'s gradient"));
+        }
+        close(
+            gp.input.as_deref().unwrap(),
+            gn.input.as_deref().unwrap(),
+            "the action's gradient",
+        );
+    }
+
+    /// The native kernel is refused exactly where the CPU lacks AVX-512F; the portable one
+    /// never.
+    #[test]
+    fn the_native_kernel_is_refused_without_avx512f() {
+        assert_eq!(Kernel::Portable.unavailable(), None);
+        match Kernel::Native.unavailable() {
+            Some(reason) => {
+                assert!(!has_avx512f());
+                assert!(reason.contains("AVX-512F"), "{reason}");
+            }
+            None => assert!(has_avx512f()),
+        }
     }
 }

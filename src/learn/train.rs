@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::env::{Env, EnvConfig, EpisodeStarts, Task};
 use crate::learn::agent::{Agent, AgentConfig, Algorithm};
+use crate::learn::nn::Kernel;
 use crate::learn::replay::{Replay, Transition};
 use crate::rng::{purpose, Rng, Streams};
 
@@ -47,6 +48,11 @@ pub struct TrainSpec {
     pub reward_scale: f32,
     pub replay_capacity: usize,
     pub seed: u64,
+    /// The networks' matmul. Left out of a spec's YAML when portable, so that runs made before
+    /// the field existed keep their names; a native run is another spec, so another name, and
+    /// the two kernels' bytes never meet in one lock.
+    #[serde(default, skip_serializing_if = "Kernel::is_portable")]
+    pub kernel: Kernel,
 }
 
 /// SPEC §4's values where a spec, a manifest or `repro train` leaves a setting out: one place
@@ -84,6 +90,7 @@ impl TrainSpec {
             reward_scale: 1.0,
             replay_capacity: defaults::REPLAY_CAPACITY,
             seed,
+            kernel: Kernel::Portable,
         }
     }
 }
@@ -236,7 +243,7 @@ impl Trainer {
         starts.reset(&mut env, 0).expect("a valid world spawns");
         let obs = env.observe().for_task(spec.task).to_vec();
         Self {
-            agent: Agent::new(spec.agent.clone(), obs_dim, spec.seed),
+            agent: Agent::new(spec.agent.clone(), obs_dim, spec.seed).on(spec.kernel),
             replay: Replay::new(
                 spec.replay_capacity.min(spec.steps.max(1) as usize),
                 obs_dim,
@@ -404,11 +411,22 @@ mod tests {
         })
     }
 
+    /// On either kernel, with whatever path this CPU gives it (the native kernel, where the
+    /// CPU lacks AVX-512F, is gemm 0.19's FMA fallback: refused by the commands, run here so
+    /// that its plumbing is held to determinism on any machine).
     #[test]
     fn same_seed_same_bytes_on_one_or_two_threads() {
-        for algorithm in Algorithm::ALL {
-            let spec = tiny(Task::Tracking, algorithm);
+        for (algorithm, kernel) in Algorithm::ALL
+            .into_iter()
+            .map(|a| (a, Kernel::Portable))
+            .chain([(Algorithm::Ddpg3c, Kernel::Native)])
+        {
+            let spec = TrainSpec {
+                kernel,
+                ..tiny(Task::Tracking, algorithm)
+            };
             let a = run(&spec, 1);
+            assert_eq!(a.agent.critics[0].kernel, kernel);
             assert!(!a.curves.episodes.is_empty() && !a.curves.q.is_empty());
             assert_eq!(
                 fingerprint(&a),

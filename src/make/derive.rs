@@ -13,7 +13,7 @@ use crate::eval::{evaluate, EvalSpec, Metrics};
 use crate::experiment::manifest::{Manifest, Method};
 use crate::experiment::runs::RunSpec;
 use crate::experiment::scenario::Scenario;
-use crate::make::runner::{RunError, EVAL_BATCH, EVAL_THREADS};
+use crate::make::runner::{self, RunError, EVAL_BATCH, EVAL_THREADS};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::progress::{Event, Sink};
 use crate::store::layout::{
@@ -146,25 +146,29 @@ fn derive_whole_period(
     let Some(wp) = &manifest.whole_period else {
         return Ok(Vec::new());
     };
-    let actor_file = |task: Task, seed: u64| {
-        let run = runs
-            .iter()
+    let run_of = |task: Task, seed: u64| {
+        runs.iter()
             .find(|r| {
                 r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
             })
-            .expect("validation guarantees the runs");
+            .expect("validation guarantees the runs")
+    };
+    let actor_file = |task: Task, seed: u64| {
         profile_dir
             .join(crate::store::layout::RUNS_DIR)
-            .join(&run.name)
+            .join(&run_of(task, seed).name)
             .join(ACTOR_FILE)
     };
+    // On the kernel the run trained on.
     let actor = |task: Task, seed: u64| -> Result<ActorPolicy, MakeError> {
         let file = actor_file(task, seed);
+        let kernel = run_of(task, seed).train.kernel;
+        runner::check_kernel(kernel)?;
         let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
         policy
             .check_world(cfg)
             .map_err(|message| file_error(&file, message))?;
-        Ok(policy)
+        Ok(policy.on(kernel))
     };
     let scenario_path = |scenario: &Path| {
         manifest_path

@@ -8,6 +8,7 @@ use std::time::Instant;
 
 use crate::env::SpawnError;
 use crate::eval::{evaluate, EvalSpec, Metrics};
+use crate::learn::nn::Kernel;
 use crate::learn::train::{Curves, TrainSpec, Trainer};
 use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
 use crate::policy::{ActorPolicy, Policy};
@@ -38,6 +39,16 @@ pub enum RunError {
         file.display()
     )]
     OtherSpec { file: PathBuf },
+    #[error("kernel {}: {reason}", kernel.name())]
+    Kernel { kernel: Kernel, reason: String },
+}
+
+/// Refuses a kernel this CPU cannot run, before anything is trained or evaluated on it.
+pub fn check_kernel(kernel: Kernel) -> Result<(), RunError> {
+    match kernel.unavailable() {
+        Some(reason) => Err(RunError::Kernel { kernel, reason }),
+        None => Ok(()),
+    }
 }
 
 fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
@@ -242,6 +253,7 @@ pub fn train_and_evaluate(
         write_yaml(dir, METRICS_FILE, &m)?;
         return Ok(Some(m));
     }
+    check_kernel(spec.kernel)?;
     let started = Instant::now();
     let Some(trainer) = train(spec, dir, opts)? else {
         return Ok(None);
@@ -249,7 +261,12 @@ pub fn train_and_evaluate(
     write_results(&trainer, dir)?;
     let wall = started.elapsed().as_secs_f64();
     write_yaml(dir, SPEC_FILE, spec)?;
-    write_yaml(dir, PROVENANCE_FILE, &Provenance::here(opts.threads, wall))?;
+    let provenance = Provenance::here(opts.threads, wall);
+    let provenance = match spec.kernel {
+        Kernel::Portable => provenance,
+        Kernel::Native => provenance.on_native_kernel(),
+    };
+    write_yaml(dir, PROVENANCE_FILE, &provenance)?;
     let actor = ActorPolicy::new(
         trainer.agent.actor.clone(),
         actor_info(&trainer),
@@ -282,6 +299,8 @@ pub fn evaluate_actor(
         threads,
         batch: EVAL_BATCH,
     };
+    check_kernel(spec.kernel)?;
+    let actor = actor.clone().on(spec.kernel);
     let records = evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>)?;
     Ok(Metrics::of(&records, eval_seed))
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 use super::Policy;
 use crate::env::overlay::Difference;
 use crate::env::{EnvConfig, Observation, StepContext, WorldOverlay};
-use crate::learn::nn::Mlp;
+use crate::learn::nn::{Kernel, Mlp};
 use crate::learn::weights::{load_actor, ActorInfo, WeightsError};
 
 /// A trained actor acting deterministically: thrust = μ(s)·F_max, one batched forward for all
@@ -27,6 +27,12 @@ impl ActorPolicy {
     }
 
     /// What the actor was trained on, as its file records it.
+    /// The policy with its network on `kernel` (the caller refuses a kernel the CPU lacks).
+    pub fn on(mut self, kernel: Kernel) -> Self {
+        self.net.kernel = kernel;
+        self
+    }
+
     pub fn info(&self) -> &ActorInfo {
         &self.info
     }

@@ -6,6 +6,7 @@ use std::path::Path;
 use super::scripted::{Lawnmower, Pursuit};
 use super::{ActorPolicy, Policy, Random, Thrusts, TwoStage, Zero};
 use crate::env::EnvConfig;
+use crate::learn::nn::Kernel;
 
 /// A policy named on the command line or in a manifest.
 #[derive(Clone)]
@@ -68,6 +69,14 @@ impl PolicySpec {
             ));
         }
         a.check_world(cfg)
+    }
+
+    /// The spec with a trained actor's network on `kernel` (the others run no network).
+    pub fn on(self, kernel: Kernel) -> Self {
+        match self {
+            Self::Actor(a) => Self::Actor(Box::new(a.on(kernel))),
+            other => other,
+        }
     }
 
     pub fn build(&self, cfg: &EnvConfig, seed: u64) -> Box<dyn Policy> {

@@ -18,17 +18,19 @@ pub enum Kernel {
     Other(String),
 }
 
-/// Whether this machine runs the matmul kernel the runs under `profile_dir` recorded.
+/// Whether this machine runs every matmul kernel the runs under `profile_dir` recorded.
 pub fn same_kernel(profile_dir: &Path) -> Result<Kernel, FileError> {
     let recorded = recorded_kernels(profile_dir)?;
-    let here = crate::provenance::kernel().1;
-    Ok(if recorded == [here.clone()] {
-        Kernel::Same
-    } else {
-        Kernel::Other(format!(
-            "its runs recorded kernel {recorded:?}, this machine's gemm runs {here}"
-        ))
-    })
+    let here = crate::provenance::kernels_here();
+    Ok(
+        if !recorded.is_empty() && recorded.iter().all(|k| here.contains(k)) {
+            Kernel::Same
+        } else {
+            Kernel::Other(format!(
+                "its runs recorded kernel {recorded:?}, this machine runs {here:?}"
+            ))
+        },
+    )
 }
 
 /// What comparing a made lock with a golden one found.

@@ -1,7 +1,8 @@
 //! The manifest's parsing and validation, on the committed manifests and on broken copies.
 
 use super::*;
-use crate::experiment::runs::{run_id, sh_quote};
+use crate::experiment::runs::{run_id, sh_quote, RunSpec};
+use crate::learn::train::TrainSpec;
 
 const GOOD: &str = "reproduces: {paper: Table 6, section: '5.2', what: tracking evaluation}
 needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]
@@ -349,4 +350,41 @@ fn a_scripted_row_is_named_by_the_world_its_task_reads() {
     );
     // Search reads neither the proximity unit nor the offset range.
     assert_eq!(lawnmower.world_tag(&departed), None);
+}
+
+/// A profile's `kernel: native` reaches its runs, their command and their names (another spec,
+/// so another run: the kernels' bytes never share a lock entry), while the portable runs'
+/// specs leave the field out (the names of runs made before it existed); an unknown kernel is
+/// refused naming the field.
+#[test]
+fn a_profile_kernel_names_its_runs_apart() {
+    let text = GOOD.replace(
+        "  paper: {}",
+        "  paper: {}\n  wide400: {training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500, kernel: native}, evaluation: {episodes: 50}, seeds: [0]}",
+    );
+    let m = Manifest::parse(&text, Path::new("m.yaml")).unwrap();
+    let (native, smoke) = (m.resolve("wide400"), m.resolve("smoke"));
+    assert!(native.iter().all(|r| r.train.kernel == Kernel::Native));
+    assert!(smoke.iter().all(|r| r.train.kernel == Kernel::Portable));
+    for (n, s) in native.iter().zip(&smoke) {
+        assert_ne!(n.name, s.name);
+        assert_eq!(
+            TrainSpec {
+                kernel: Kernel::Portable,
+                ..n.train.clone()
+            },
+            s.train,
+            "the kernel is all that differs"
+        );
+        let yaml = |r: &RunSpec| serde_yaml::to_string(&r.train).unwrap();
+        assert!(yaml(n).contains("\nkernel: native\n"), "{}", yaml(n));
+        assert!(!yaml(s).contains("kernel"), "{}", yaml(s));
+        assert!(n.command(Path::new("d")).contains(" --kernel native "));
+        assert!(!s.command(Path::new("d")).contains("--kernel"));
+    }
+    let e = check(&text.replace("kernel: native", "kernel: fast"));
+    assert!(
+        e.contains("profiles.wide400.training.kernel") && e.contains("portable"),
+        "{e}"
+    );
 }
