@@ -836,6 +836,10 @@ fn bad_manifests_are_refused_by_field() {
             table6.replace("seeds: [0, 1, 2]", &format!("seeds: {deep}")),
             "nested deeper",
         ),
+        (
+            table6.replace("hidden: [400, 300]", "hidden: [400, 300], kernel: fast"),
+            "training.kernel",
+        ),
     ];
     for (i, (text, names)) in cases.iter().enumerate() {
         assert_ne!(text, &table6, "case {i} changed the manifest");
@@ -855,6 +859,46 @@ fn bad_manifests_are_refused_by_field() {
             started.elapsed()
         );
     }
+}
+
+/// A profile on the native kernel, on a CPU without AVX-512F, is refused before any job starts,
+/// naming the manifest, the profile and the field; nothing is written.
+#[test]
+fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
+    if repro::learn::nn::Kernel::Native.unavailable().is_none() {
+        return; // this CPU runs the native kernel: nothing to refuse
+    }
+    let dir = repro::io::TempDir::new();
+    let table6 = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
+    )
+    .unwrap();
+    let smoke = "    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}";
+    assert!(table6.contains(smoke));
+    let native = table6.replace(
+        smoke,
+        "    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500, kernel: native}",
+    );
+    std::fs::write(dir.path().join("m.yaml"), native).unwrap();
+    let out = repro(
+        &[
+            "run",
+            "m.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--yes",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("m.yaml: profile smoke: training.kernel native: ") && err.contains("AVX-512F"),
+        "{err}"
+    );
+    assert!(!dir.path().join("r").exists(), "nothing is written");
 }
 
 /// `repro plan --commands` quotes what a shell would read otherwise: a results folder named to

@@ -45,6 +45,35 @@ fn confirm_work(
     }
 }
 
+/// Refuses, before any job starts, a profile whose runs still to make need a matmul kernel this
+/// CPU lacks (a finished run needs none).
+fn check_kernels(
+    paths: &[PathBuf],
+    manifests: &[Manifest],
+    profile: &str,
+    results: &Path,
+) -> Result<(), Box<dyn Error>> {
+    let runs = repro::store::layout::runs_dir(results, profile);
+    for (path, m) in paths.iter().zip(manifests) {
+        let pending = m.resolve(profile).into_iter().find(|r| {
+            r.train.kernel.unavailable().is_some()
+                && repro::store::layout::Status::of(&runs.join(&r.name))
+                    != repro::store::layout::Status::Done
+        });
+        if let Some(run) = pending {
+            let kernel = run.train.kernel;
+            return Err(usage(format!(
+                "{}: profile {profile}: training.kernel {}: {} (run {})",
+                path.display(),
+                kernel.name(),
+                kernel.unavailable().unwrap_or_default(),
+                run.name
+            )));
+        }
+    }
+    Ok(())
+}
+
 #[derive(clap::Args)]
 pub struct Args {
     /// One or more manifests, made in the order given (all are parsed before any runs).
@@ -86,6 +115,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|p| Manifest::load_for(p, &profile))
         .collect::<Result<Vec<_>, _>>()?;
+    check_kernels(&manifests, &loaded, &profile, &results)?;
     confirm_work(&loaded, &profile, &results, jobs, yes)?;
     let progress = super::progress::sink();
     for (path, m) in manifests.iter().zip(&loaded) {
