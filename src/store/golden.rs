@@ -20,17 +20,21 @@ pub enum Kernel {
 
 /// Whether this machine runs every matmul kernel the runs under `profile_dir` recorded.
 pub fn same_kernel(profile_dir: &Path) -> Result<Kernel, FileError> {
-    let recorded = recorded_kernels(profile_dir)?;
-    let here = crate::provenance::kernels_here();
-    Ok(
-        if !recorded.is_empty() && recorded.iter().all(|k| here.contains(k)) {
-            Kernel::Same
-        } else {
-            Kernel::Other(format!(
-                "its runs recorded kernel {recorded:?}, this machine runs {here:?}"
-            ))
-        },
-    )
+    Ok(kernel_policy(
+        &recorded_kernels(profile_dir)?,
+        &crate::provenance::kernels_here(),
+    ))
+}
+
+/// `Same` where every kernel of `recorded` (at least one) is among those `here` runs.
+fn kernel_policy(recorded: &[String], here: &[String]) -> Kernel {
+    if !recorded.is_empty() && recorded.iter().all(|k| here.contains(k)) {
+        Kernel::Same
+    } else {
+        Kernel::Other(format!(
+            "its runs recorded kernel {recorded:?}, this machine runs {here:?}"
+        ))
+    }
 }
 
 /// What comparing a made lock with a golden one found.
@@ -161,6 +165,35 @@ pub fn dirty_runs(profile_dir: &Path) -> Result<Vec<(String, String)>, FileError
 mod tests {
     use super::*;
     use crate::store::lock::tests::lock;
+
+    /// Bytes are compared only where this machine runs every kernel the runs recorded: a
+    /// portable profile on a CPU that also runs the native kernel, not a native profile on one
+    /// that does not, nor a profile of both kernels there.
+    #[test]
+    fn bytes_are_compared_only_on_every_recorded_kernel() {
+        let names = |k: &[&str]| k.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        let native = crate::provenance::NATIVE_KERNEL;
+        let both = names(&["fma", native]);
+        assert_eq!(kernel_policy(&names(&["fma"]), &both), Kernel::Same);
+        assert_eq!(kernel_policy(&both, &both), Kernel::Same);
+        for (recorded, here) in [
+            (names(&[native]), names(&["fma"])),
+            (both.clone(), names(&["fma"])),
+            (names(&["fma"]), names(&["avx"])),
+            (Vec::new(), both.clone()),
+        ] {
+            assert!(
+                matches!(kernel_policy(&recorded, &here), Kernel::Other(_)),
+                "{recorded:?} on {here:?}"
+            );
+        }
+        let here = crate::provenance::kernels_here();
+        assert_eq!(
+            here[0],
+            crate::provenance::kernel().1,
+            "the portable kernel first"
+        );
+    }
 
     #[test]
     fn compare_locks_names_each_difference() {
