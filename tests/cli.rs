@@ -426,6 +426,32 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
     assert_eq!(lock("a"), lock("b"));
     assert!(lock("a").contains("sha256:"));
     ok(&repro(&["verify", "--results", "a"], dir.path()));
+    // A run whose binary was built from a dirty tree is noted (the lock leaves provenance out,
+    // so the bytes still verify), with the way to remake it cleanly.
+    let b_runs = dir.path().join("b/smoke/runs");
+    let first = std::fs::read_dir(&b_runs)
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap()
+        .path();
+    let provenance = first.join("provenance.yaml");
+    let text = std::fs::read_to_string(&provenance).unwrap();
+    let commit = text.lines().find(|l| l.starts_with("git_commit:")).unwrap();
+    std::fs::write(
+        &provenance,
+        text.replace(commit, "git_commit: abc1234-dirty"),
+    )
+    .unwrap();
+    let noted = ok(&repro(&["verify", "--results", "b"], dir.path()))
+        .stderr
+        .clone();
+    let noted = String::from_utf8_lossy(&noted);
+    assert!(
+        noted.contains("of a binary built from a tree with uncommitted changes")
+            && noted.contains("`scripts/remake_clean.sh smoke`"),
+        "{noted}"
+    );
     // Flip one byte of one artifact.
     let runs = dir.path().join("a/smoke/runs");
     let run_dir = std::fs::read_dir(&runs)

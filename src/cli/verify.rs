@@ -75,10 +75,12 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         }
         let dirty = repro::store::golden::dirty_runs(&dir)?;
         if let Some((run, commit)) = dirty.first() {
+            let name = profile.file_name().to_string_lossy().into_owned();
             eprintln!(
                 "note: {}: {} of a binary built from a tree with uncommitted changes (first \
                  {run}, {commit}): the bytes are checked, but that binary cannot be rebuilt \
-                 exactly",
+                 exactly; `scripts/remake_clean.sh {name}` remakes them from a clean commit \
+                 and adopts their provenance where the bytes are the same",
                 dir.display(),
                 repro::io::count_of(dirty.len(), "run"),
             );
