@@ -134,11 +134,10 @@ fn main() {
         .collect();
     let wanted = |name: &str| filter.is_empty() || filter.iter().any(|f| name.contains(f.as_str()));
     // Each kernel this CPU runs, with its line prefix.
-    let kernels: Vec<(Kernel, &str)> = [(Kernel::Portable, ""), (Kernel::Native, "native.")]
+    for (kernel, prefix) in [(Kernel::Portable, ""), (Kernel::Native, "native.")]
         .into_iter()
         .filter(|(k, _)| k.unavailable().is_none())
-        .collect();
-    for &(kernel, prefix) in &kernels {
+    {
         let mut peaks = [0.0; 3];
         for threads in [1, 2] {
             let name = format!("peak.{prefix}matmul.t{threads}");

@@ -104,9 +104,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         kernel,
         world,
     } = args;
-    if let Some(reason) = kernel.unavailable() {
-        return Err(usage(format!("--kernel {}: {reason}", kernel.name())));
-    }
+    check_kernel_flag(kernel)?;
     let policy = policy.on(kernel);
     let cfg = world.config_for(&policy)?;
     policy

@@ -187,6 +187,14 @@ fn usage(message: impl Into<String>) -> Box<dyn Error> {
     Box::new(Usage(message.into()))
 }
 
+/// `--kernel`'s value, refused as a usage error where this CPU cannot run it.
+fn check_kernel_flag(kernel: repro::learn::nn::Kernel) -> Result<(), Box<dyn Error>> {
+    match kernel.unavailable() {
+        Some(reason) => Err(usage(format!("--kernel {}: {reason}", kernel.name()))),
+        None => Ok(()),
+    }
+}
+
 /// 2 for bad input (a flag, a manifest, a scenario), 1 for anything else.
 pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
     let bad_input = e.is::<Usage>() || e.is::<repro::experiment::InputError>();

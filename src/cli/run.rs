@@ -55,18 +55,17 @@ fn check_kernels(
 ) -> Result<(), Box<dyn Error>> {
     let runs = repro::store::layout::runs_dir(results, profile);
     for (path, m) in paths.iter().zip(manifests) {
-        let pending = m.resolve(profile).into_iter().find(|r| {
-            r.train.kernel.unavailable().is_some()
-                && repro::store::layout::Status::of(&runs.join(&r.name))
-                    != repro::store::layout::Status::Done
+        let refused = m.resolve(profile).into_iter().find_map(|r| {
+            let reason = r.train.kernel.unavailable()?;
+            let done = repro::store::layout::Status::of(&runs.join(&r.name))
+                == repro::store::layout::Status::Done;
+            (!done).then_some((r, reason))
         });
-        if let Some(run) = pending {
-            let kernel = run.train.kernel;
+        if let Some((run, reason)) = refused {
             return Err(usage(format!(
-                "{}: profile {profile}: training.kernel {}: {} (run {})",
+                "{}: profile {profile}: training.kernel {}: {reason} (run {})",
                 path.display(),
-                kernel.name(),
-                kernel.unavailable().unwrap_or_default(),
+                run.train.kernel.name(),
                 run.name
             )));
         }

@@ -108,9 +108,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
     spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
     spec.kernel = kernel;
-    if let Some(reason) = kernel.unavailable() {
-        return Err(usage(format!("--kernel {}: {reason}", kernel.name())));
-    }
+    check_kernel_flag(kernel)?;
     spec.env = world.config()?.for_task(task);
     spec.validate()
         .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;

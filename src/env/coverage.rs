@@ -89,31 +89,29 @@ impl Coverage {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,sse4.1,popcnt")]
     unsafe fn mark_avx2(&mut self, p: Vec2, range: f64) -> u32 {
-        let Some(spanned) = self.spans(p, range) else {
-            return 0;
-        };
         // SAFETY: the CPU has the instructions `fill_avx2` is compiled for.
-        let new = unsafe {
-            fill_avx2(
-                &mut self.rows[spanned.clone()],
-                &self.lo[..spanned.len()],
-                &self.hi[..spanned.len()],
-            )
-        };
-        self.covered += new;
-        new
+        self.mark_with(p, range, |rows, lo, hi| unsafe { fill_avx2(rows, lo, hi) })
     }
 
     /// The marking for any CPU.
     fn mark_any(&mut self, p: Vec2, range: f64) -> u32 {
+        self.mark_with(p, range, fill_any)
+    }
+
+    /// Both passes, the second by `fill`; inlined into each build so that the first pass is
+    /// compiled with that build's instructions.
+    #[inline(always)]
+    fn mark_with(
+        &mut self,
+        p: Vec2,
+        range: f64,
+        fill: impl FnOnce(&mut [u128], &[i32], &[i32]) -> u32,
+    ) -> u32 {
         let Some(spanned) = self.spans(p, range) else {
             return 0;
         };
-        let new = fill_any(
-            &mut self.rows[spanned.clone()],
-            &self.lo[..spanned.len()],
-            &self.hi[..spanned.len()],
-        );
+        let rows = spanned.len();
+        let new = fill(&mut self.rows[spanned], &self.lo[..rows], &self.hi[..rows]);
         self.covered += new;
         new
     }

@@ -26,13 +26,13 @@ impl ActorPolicy {
         }
     }
 
-    /// What the actor was trained on, as its file records it.
     /// The policy with its network on `kernel` (the caller refuses a kernel the CPU lacks).
     pub fn on(mut self, kernel: Kernel) -> Self {
         self.net.kernel = kernel;
         self
     }
 
+    /// What the actor was trained on, as its file records it.
     pub fn info(&self) -> &ActorInfo {
         &self.info
     }
