@@ -4,6 +4,9 @@
 # store must lock the committed bytes exactly (`repro compare-lock`: "lock the same bytes", on
 # the kernel the runs recorded); only then is each run's provenance.yaml, which the lock leaves
 # out (it holds the wall time), copied over the committed one. Nothing else in results/ changes.
+# Only the runs whose provenance names a dirty commit are trained again: the clean ones are put in
+# the remade store as they are, and `repro run` adopts them as it adopts a cluster's runs
+# (their spec checked, their actor re-evaluated against their metrics).
 #
 #   scripts/remake_clean.sh PROFILE [JOBS]      e.g. scripts/remake_clean.sh literal
 #
@@ -25,6 +28,18 @@ cargo build --release
 bin=target/release/repro
 out=work/remake
 # The manifests the committed lock names (`experiments/<file>.yaml:` keys of its `manifests:`).
+# The committed runs made from a clean tree, seeded into the remade store.
+mkdir -p "$out/$profile/runs"
+dirty=0
+for run in "$committed"/runs/*/; do
+    name=$(basename "$run")
+    if grep -q -- "-dirty" "$run/provenance.yaml"; then
+        dirty=$((dirty + 1))
+    elif [ ! -e "$out/$profile/runs/$name" ]; then
+        cp -R "$run" "$out/$profile/runs/$name"
+    fi
+done
+echo "$dirty runs of $committed name a dirty commit: they are remade" >&2
 mapfile -t manifests < <(sed -n 's/^  \(experiments\/[A-Za-z0-9_.-]*\.yaml\):$/\1/p' "$committed/repro.lock")
 [ ${#manifests[@]} -gt 0 ] || { echo "$committed/repro.lock names no manifest" >&2; exit 1; }
 "$bin" run "${manifests[@]}" --profile "$profile" --results "$out" --jobs "$jobs" --yes
@@ -38,7 +53,11 @@ for run in "$out/$profile"/runs/*/; do
         { echo "$name: the remade run names a dirty commit" >&2; exit 1; }
     [ -d "$committed/runs/$name" ] || { echo "$name: not a committed run" >&2; exit 1; }
 done
-for run in "$out/$profile"/runs/*/; do
-    cp "$run/provenance.yaml" "$committed/runs/$(basename "$run")/provenance.yaml"
+copied=0
+for run in "$committed"/runs/*/; do
+    name=$(basename "$run")
+    grep -q -- "-dirty" "$run/provenance.yaml" || continue
+    cp "$out/$profile/runs/$name/provenance.yaml" "$run/provenance.yaml"
+    copied=$((copied + 1))
 done
-echo "copied the clean provenance of $(ls -d "$out/$profile"/runs/*/ | wc -l) runs into $committed" >&2
+echo "copied the clean provenance of $copied runs into $committed" >&2
