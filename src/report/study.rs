@@ -73,9 +73,22 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     let [a, b, c] = panels(task).map(|(column, _)| number(column));
     let (a, b, c) = (a?, b?, c?);
     let mut series = Series::new();
+    // The row each drawn point came from: one row a variant and budget.
+    let mut row_of = BTreeMap::new();
     for i in 0..variants.len() {
         let chosen = only.is_empty() || only.iter().any(|p| variants[i].starts_with(p.as_str()));
         if tasks[i] == task && chosen {
+            if let Some(first) = row_of.insert((variants[i].as_str(), steps[i].to_bits()), i + 2) {
+                return Err(DataError {
+                    file: csv.to_path_buf(),
+                    message: format!(
+                        "row {}: variant {} at {} steps again (first in row {first}): one row a variant and budget",
+                        i + 2,
+                        variants[i],
+                        steps[i]
+                    ),
+                });
+            }
             if !(0.0..=MAX_STEPS).contains(&steps[i]) {
                 return Err(DataError {
                     file: csv.to_path_buf(),
@@ -303,5 +316,27 @@ mod tests {
         assert!(std::fs::metadata(&lit).unwrap().len() > 1000);
         let none = study_curves(&csv, "tracking", &only("c"), &[], &b).unwrap_err();
         assert!(none.message.contains("starting c"), "{}", none.message);
+    }
+
+    #[test]
+    fn refuses_a_second_row_of_a_variant_at_the_same_budget() {
+        let dir = crate::io::TempDir::new();
+        let csv = dir.path().join("study.csv");
+        let row = "a,tracking,td3,64-64,0,,100,0.2,0.0,0.1,,0.9,0.4,-10.5\n";
+        std::fs::write(
+            &csv,
+            format!("variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return\n{row}{row}"),
+        )
+        .unwrap();
+        let out = dir.path().join("tracking.png");
+        let e = study_curves(&csv, "tracking", &[], &[], &out).unwrap_err();
+        assert_eq!(e.file, csv);
+        assert!(
+            e.message
+                .contains("row 3: variant a at 100 steps again (first in row 2)"),
+            "{}",
+            e.message
+        );
+        assert!(!out.exists());
     }
 }
