@@ -27,19 +27,20 @@ fi
 cargo build --release
 bin=target/release/repro
 out=work/remake
-# The manifests the committed lock names (`experiments/<file>.yaml:` keys of its `manifests:`).
-# The committed runs made from a clean tree, seeded into the remade store.
+# The committed runs made from a clean tree are seeded into the remade store; the dirty ones
+# are listed, to be remade.
 mkdir -p "$out/$profile/runs"
-dirty=0
+dirty=()
 for run in "$committed"/runs/*/; do
     name=$(basename "$run")
     if grep -q -- "-dirty" "$run/provenance.yaml"; then
-        dirty=$((dirty + 1))
+        dirty+=("$name")
     elif [ ! -e "$out/$profile/runs/$name" ]; then
         cp -R "$run" "$out/$profile/runs/$name"
     fi
 done
-echo "$dirty runs of $committed name a dirty commit: they are remade" >&2
+echo "${#dirty[@]} runs of $committed name a dirty commit: they are remade" >&2
+# The manifests the committed lock names (`experiments/<file>.yaml:` keys of its `manifests:`).
 mapfile -t manifests < <(sed -n 's/^  \(experiments\/[A-Za-z0-9_.-]*\.yaml\):$/\1/p' "$committed/repro.lock")
 [ ${#manifests[@]} -gt 0 ] || { echo "$committed/repro.lock names no manifest" >&2; exit 1; }
 "$bin" run "${manifests[@]}" --profile "$profile" --results "$out" --jobs "$jobs" --yes
@@ -53,11 +54,7 @@ for run in "$out/$profile"/runs/*/; do
         { echo "$name: the remade run names a dirty commit" >&2; exit 1; }
     [ -d "$committed/runs/$name" ] || { echo "$name: not a committed run" >&2; exit 1; }
 done
-copied=0
-for run in "$committed"/runs/*/; do
-    name=$(basename "$run")
-    grep -q -- "-dirty" "$run/provenance.yaml" || continue
-    cp "$out/$profile/runs/$name/provenance.yaml" "$run/provenance.yaml"
-    copied=$((copied + 1))
+for name in "${dirty[@]}"; do
+    cp "$out/$profile/runs/$name/provenance.yaml" "$committed/runs/$name/provenance.yaml"
 done
-echo "copied the clean provenance of $copied runs into $committed" >&2
+echo "copied the clean provenance of ${#dirty[@]} runs into $committed" >&2
