@@ -36,7 +36,8 @@ profiles:
     why: >-
       The reference with Table 2's 400-300 networks (issue 22's width ladder,
       docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
-      (batch 256, not the paper's 1024; a run costs about 6 hours on one core here); DDPG-3C
+      (batch 256, not the paper's 1024; a DDPG-3C run costs 1.7 h on both cores of a
+      quiet machine here, 3.2 h on one core beside another run); DDPG-3C
       on seeds 0 and 1, TD3 and DDPG on seed 0.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}

@@ -46,7 +46,8 @@ profiles:
     why: >-
       The reference with Table 2's 400-300 networks (issue 22's width ladder,
       docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
-      (batch 256, not the paper's 1024; a run costs about 6 hours on one core here); DDPG-3C
+      (batch 256, not the paper's 1024; a DDPG-3C run costs 1.7 h on both cores of a
+      quiet machine here, 3.2 h on one core beside another run); DDPG-3C
       on seeds 0 and 1, TD3 and DDPG on seed 0.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
@@ -55,9 +56,9 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-80.4, 14.0], reference: [2702.5, 4698.9], wide128: [2461.7, 3894.5]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-54.9, 20.1], reference: [2614.3, 4627.2], wide128: [2173.4, 3285.1]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-146.5, -64.7], reference: [2826.3, 4346.9], wide128: [2678.3, 4042.5]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-80.4, 14.0], reference: [2702.5, 4698.9], wide128: [2461.7, 3894.5], wide400: [1661.2, 2818.1]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-54.9, 20.1], reference: [2614.3, 4627.2], wide128: [2173.4, 3285.1], wide400: [1392.0, 2113.0]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-146.5, -64.7], reference: [2826.3, 4346.9], wide128: [2678.3, 4042.5], wide400: [1877.7, 2841.6]}}
   - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], literal: [147848.2, 251338.8], reference: [238152.0, 517847.0]}}
   - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], literal: [122280.7, 258843.3], reference: [263960.2, 511305.8]}}
   - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], literal: [148425.9, 251150.1], reference: [282293.3, 505645.7]}}

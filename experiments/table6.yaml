@@ -46,7 +46,8 @@ profiles:
     why: >-
       The reference with Table 2's 400-300 networks (issue 22's width ladder,
       docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
-      (batch 256, not the paper's 1024; a run costs about 6 hours on one core here); DDPG-3C
+      (batch 256, not the paper's 1024; a DDPG-3C run costs 1.7 h on both cores of a
+      quiet machine here, 3.2 h on one core beside another run); DDPG-3C
       on seeds 0 and 1, TD3 and DDPG on seed 0.
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
@@ -55,17 +56,17 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.2221, 0.3424], reference: [0.0459, 0.1596], wide128: [0.1159, 0.2461]}}
-  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0574, 0.1719], reference: [0.0001, 0.1104], wide128: [0.1777, 0.3113]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0632, 0.1736], reference: [0.0403, 0.1497], wide128: [0.1447, 0.2671]}}
-  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.6635, 0.7838], wide128: [0.6207, 0.757]}}
-  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.5697, 0.6915], wide128: [0.367, 0.5059]}}
-  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784], wide128: [0.5403, 0.6674]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.2221, 0.3424], reference: [0.0459, 0.1596], wide128: [0.1159, 0.2461], wide400: [0.3029, 0.4408]}}
+  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0574, 0.1719], reference: [0.0001, 0.1104], wide128: [0.1777, 0.3113], wide400: [0.2068, 0.3418]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0632, 0.1736], reference: [0.0403, 0.1497], wide128: [0.1447, 0.2671], wide400: [0.3009, 0.4276]}}
+  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.6635, 0.7838], wide128: [0.6207, 0.757], wide400: [0.2611, 0.398]}}
+  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.5697, 0.6915], wide128: [0.367, 0.5059], wide400: [0.0037, 0.1228]}}
+  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784], wide128: [0.5403, 0.6674], wide400: [0.2107, 0.3354]}}
   # Table 6 read with Table 7's criterion (within 20 m for 10 consecutive steps at some point):
   # the paper never defines Table 6's success (SPEC §5); the strict reading above is the goal.
-  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535], wide128: [0.7538, 0.884]}}
-  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896], wide128: [0.6526, 0.7878]}}
-  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959], wide128: [0.7286, 0.8511]}}
+  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535], wide128: [0.7538, 0.884], wide400: [0.544, 0.6821]}}
+  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896], wide128: [0.6526, 0.7878], wide400: [0.4319, 0.5711]}}
+  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959], wide128: [0.7286, 0.8511], wide400: [0.5196, 0.6469]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}
