@@ -72,6 +72,11 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     let (variants, tasks, steps) = (text("variant")?, text("task")?, number("steps")?);
     let [a, b, c] = panels(task).map(|(column, _)| number(column));
     let (a, b, c) = (a?, b?, c?);
+    // An error at data row `i` (row `i + 2` of the file: the header is row 1).
+    let bad_row = |i: usize, what: String| DataError {
+        file: csv.to_path_buf(),
+        message: format!("row {}: {what}", i + 2),
+    };
     let mut series = Series::new();
     // The row each drawn point came from: one row a variant and budget.
     let mut row_of = BTreeMap::new();
@@ -79,35 +84,31 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
         let chosen = only.is_empty() || only.iter().any(|p| variants[i].starts_with(p.as_str()));
         if tasks[i] == task && chosen {
             if let Some(first) = row_of.insert((variants[i].as_str(), steps[i].to_bits()), i + 2) {
-                return Err(DataError {
-                    file: csv.to_path_buf(),
-                    message: format!(
-                        "row {}: variant {} at {} steps again (first in row {first}): one row a variant and budget",
-                        i + 2,
-                        variants[i],
-                        steps[i]
+                return Err(bad_row(
+                    i,
+                    format!(
+                        "variant {} at {} steps again (first in row {first}): one row a variant and budget",
+                        variants[i], steps[i]
                     ),
-                });
+                ));
             }
             if !(0.0..=MAX_STEPS).contains(&steps[i]) {
-                return Err(DataError {
-                    file: csv.to_path_buf(),
-                    message: format!(
-                        "row {}: steps {} is not a count of env steps from 0 to {MAX_STEPS}",
-                        i + 2,
+                return Err(bad_row(
+                    i,
+                    format!(
+                        "steps {} is not a count of env steps from 0 to {MAX_STEPS}",
                         steps[i]
                     ),
-                });
+                ));
             }
             for (value, (column, _)) in [a[i], b[i], c[i]].iter().zip(panels(task)) {
                 if value.is_infinite() || value.abs() > MAX_VALUE {
-                    return Err(DataError {
-                        file: csv.to_path_buf(),
-                        message: format!(
-                            "row {}: {column} {value} is not a value to draw (at most {MAX_VALUE} in size)",
-                            i + 2
+                    return Err(bad_row(
+                        i,
+                        format!(
+                            "{column} {value} is not a value to draw (at most {MAX_VALUE} in size)"
                         ),
-                    });
+                    ));
                 }
             }
             series
