@@ -7,6 +7,8 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
+    # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
+    chosen_on_seeds: [0, 1]
     training: {steps: 240000, batch: 256, hidden: [64, 64]}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-

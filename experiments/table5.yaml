@@ -7,6 +7,8 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
+    # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
+    chosen_on_seeds: [0, 1]
     training: {steps: 400000, batch: 256, hidden: [64, 64], gamma: 0.95}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
@@ -49,6 +51,30 @@ profiles:
       (batch 256, not the paper's 1024; a DDPG-3C run costs 1.7 h on both cores of a
       quiet machine here, 3.2 h on one core beside another run); DDPG-3C
       on seeds 0 and 1, TD3 and DDPG on seed 0.
+  long-reference:
+    training: {steps: 3200000, batch: 256, hidden: [64, 64], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [], td3: [], ddpg3c: [0, 1]}
+    why: >-
+      The reference at the paper's step budget (issue 34, docs/LEARNING.md): 3.2 M env steps,
+      about Table 5's convergence step of DDPG-3C (~3 M), with the reference's world, gamma,
+      64-64 networks and batch 256, so that a difference from the reference is the budget
+      alone; DDPG-3C on seeds 0 and 1.
+  long-literal:
+    training: {steps: 3200000, batch: 256, hidden: [64, 64]}
+    seeds: {ddpg: [], td3: [0], ddpg3c: [0, 1]}
+    why: >-
+      The literal reading (d in r_pro in metres, SPEC's world and gamma) at the paper's step
+      budget (issue 34, docs/LEARNING.md): 3.2 M env steps, 16 times the literal profile's,
+      to ask whether the paper's reward as printed learns to track given the paper's budget;
+      DDPG-3C on seeds 0 and 1, TD3 on seed 0.
+  long-b1024:
+    training: {steps: 3200000, batch: 1024, hidden: [64, 64], gamma: 0.95}
+    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+    seeds: {ddpg: [], td3: [], ddpg3c: [0]}
+    why: >-
+      long-reference at the paper's batch 1024 (Table 2; about 4 times the work of an update
+      at batch 256), DDPG-3C on seed 0 (issue 34).
   smoke:
     training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
     evaluation: {episodes: 50}

@@ -11,6 +11,8 @@ seeds: [0, 1, 2]
 profiles:
   paper: {}
   reference:
+    # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
+    chosen_on_seeds: [0, 1]
     training:
       steps: {search: 240000, tracking: 400000, single_stage: 400000}
       gamma: {search: 0.99, tracking: 0.95, single_stage: 0.99}

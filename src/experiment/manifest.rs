@@ -319,6 +319,10 @@ pub struct Profile {
     pub seeds: Option<Seeds>,
     /// Why the profile departs from the paper, where it does.
     pub why: Option<String>,
+    /// The training seeds its settings were chosen on (the learning study's): the report also
+    /// decides every claim without them, so that a verdict does not rest on the seeds that
+    /// picked the settings.
+    pub chosen_on_seeds: Option<Vec<u64>>,
 }
 
 /// One checked cell: the paper's value and the band ours must fall in, per profile.
@@ -351,7 +355,14 @@ pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 /// beside its own tables, in this order: `literal` reads SPEC's world as the paper prints it (d
 /// in r_pro in metres) for the tables where the reading matters; `wide128` and `wide400` are the
 /// reference with wider networks (128-128, and Table 2's 400-300) for the tracking items.
-pub const OPTIONAL_PROFILES: [&str; 3] = ["literal", "wide128", "wide400"];
+pub const OPTIONAL_PROFILES: [&str; 6] = [
+    "literal",
+    "wide128",
+    "wide400",
+    "long-reference",
+    "long-literal",
+    "long-b1024",
+];
 
 /// Whether some manifest may define `profile`.
 pub fn is_known_profile(profile: &str) -> bool {

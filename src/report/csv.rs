@@ -23,8 +23,8 @@ pub fn table(t: &Table) -> PolarsResult<(String, String)> {
             low.push(v.map(|v| v.estimate.low));
             high.push(v.map(|v| v.estimate.high));
             interval.push(v.map(|v| match v.interval {
-                Interval::Wilson => "wilson".to_string(),
-                Interval::Bootstrap(n) => format!("bootstrap over {n} seeds"),
+                Interval::Wilson => "wilson over episodes".to_string(),
+                Interval::Seeds(n) => format!("student t over {n} seeds"),
             }));
             count.push(v.and_then(|v| v.counts.map(|c| c.0)));
             of.push(v.and_then(|v| v.counts.map(|c| c.1)));

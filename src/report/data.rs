@@ -123,6 +123,23 @@ pub struct ItemData {
 }
 
 impl ItemData {
+    /// The item without the runs and whole-period results of `seeds`.
+    pub fn without_seeds(&self, seeds: &[u64]) -> Self {
+        let mut item = self.clone();
+        item.runs.retain(|r| !seeds.contains(&r.spec.train.seed));
+        item.methods.retain(|(_, seed, _)| !seeds.contains(seed));
+        item
+    }
+
+    /// The manifest's file stem (`table6`): the name of the item's CSVs and figures.
+    pub fn stem(&self) -> String {
+        self.manifest_path
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned()
+    }
+
     pub fn load(manifest_path: &Path, profile_dir: &Path, profile: &str) -> Result<Self, Error> {
         let manifest = Manifest::load(manifest_path)?;
         let mut runs = Vec::new();

@@ -4,7 +4,8 @@
 //!   env steps, one line per algorithm, the mean over seeds with a min–max band;
 //! - Figures 9 and 10: the two-stage traces from each fixed start, three snapshots each
 //!   (searching, just after detection, tracking), and an animation of one whole-period episode
-//!   (`arena`).
+//!   (`arena`);
+//! - under each table, its seeds: each seed's value, the interval and the paper's (`seeds`).
 
 use std::path::Path;
 use std::sync::Once;
@@ -243,7 +244,9 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
 }
 
 mod arena;
+mod seeds;
 pub use arena::{animation, trajectories};
+pub use seeds::{has_seeds, per_seed, per_seed_file};
 
 #[cfg(test)]
 mod tests {

@@ -3,8 +3,9 @@
 
 use std::fmt::Write as _;
 
-use super::{ClaimResult, ClaimVerdict, Interval, Value};
+use super::{Answer, ClaimResult, ClaimVerdict, Pair, Value};
 use crate::experiment::manifest::{Metric, Row};
+use crate::stats::seeds::{TestKind, MAX_SEEDS};
 
 /// How a metric's number is written.
 pub(super) fn fmt_metric(metric: Metric, x: f64) -> String {
@@ -69,15 +70,14 @@ pub(super) fn fmt_value(metric: Metric, v: &Value) -> String {
         return format!("**never** (in {count} / {of} episodes)");
     }
     let mut s = format!("**{}**", fmt_metric(metric, e.mean));
-    let interval = match v.interval {
-        Interval::Bootstrap(n) if n < 2 => None,
-        _ => Some(format!(
+    if v.interval.shown() {
+        let _ = write!(
+            s,
             " [{}, {}]",
             fmt_metric(metric, e.low),
             fmt_metric(metric, e.high)
-        )),
-    };
-    s.push_str(&interval.unwrap_or_default());
+        );
+    }
     match v.counts {
         Some((count, of)) if steps => {
             let _ = write!(s, " (in {count} / {of} episodes)");
@@ -125,7 +125,7 @@ pub(super) fn claim_order(c: &ClaimResult) -> String {
     let order: Vec<String> = c
         .order
         .iter()
-        .map(|(row, v)| {
+        .map(|(row, v, _)| {
             let x = v
                 .as_ref()
                 .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
@@ -141,14 +141,73 @@ pub(super) fn fmt_band(metric: Metric, [lo, hi]: [f64; 2]) -> String {
 
 pub(super) fn claim_word(v: ClaimVerdict) -> &'static str {
     match v {
-        ClaimVerdict::Reproduced => "**reproduced** (intervals apart)",
-        ClaimVerdict::OrderOnly => "**order only** (means in order, intervals overlap)",
-        ClaimVerdict::NotReproduced => "**not reproduced**",
+        ClaimVerdict::Reproduced => "**reproduced** (every pair in the claimed order, significant)",
+        ClaimVerdict::Contradicted => "**contradicted** (a pair significantly reversed)",
+        ClaimVerdict::Undecided => "**undecided** (the seeds cannot tell)",
         ClaimVerdict::NotMeasured => "not measured (runs missing)",
         ClaimVerdict::NotConverged => "not measured (a row did not converge within its budget)",
         ClaimVerdict::Undefined => {
             "not measured (undefined: a row's metric never happened in any episode)"
         }
+    }
+}
+
+/// A pair's test, as the report states it: "DDPG > TD3: undecided (Welch's t on seed means,
+/// t = 1.10, df 2.0, p = 0.39, Holm p = 0.77; P(DDPG > TD3) = 0.67 [0.22, 1.00]; seeds per arm
+/// to decide: 14 for ours, 230 for the paper's)".
+pub(super) fn pair_text(p: &Pair) -> String {
+    let (hi, lo) = (p.higher.label(), p.lower.label());
+    let mut s = format!("{hi} > {lo}: {}", p.answer.word());
+    match (p.test, p.p_holm) {
+        (Some(t), Some(holm)) => {
+            let _ = write!(
+                s,
+                " ({}, t = {:.2}, df {:.1}, {}, Holm {}",
+                t.kind.name(),
+                t.t,
+                t.df,
+                fmt_p(t.p),
+                fmt_p(holm)
+            );
+        }
+        _ => s.push_str(" (fewer than two seeds a row: no test"),
+    }
+    let e = &p.improvement;
+    let _ = write!(
+        s,
+        "; P({hi} > {lo}) = {:.2} [{:.2}, {:.2}]",
+        e.mean, e.low, e.high
+    );
+    if p.answer == Answer::Undecided {
+        let seeds = |n: Option<u64>| match n {
+            None => "none".to_string(),
+            Some(n) if n > MAX_SEEDS => format!("more than {MAX_SEEDS}"),
+            Some(n) => n.to_string(),
+        };
+        let _ = write!(
+            s,
+            "; seeds {} to decide at power 0.8: {} for our difference",
+            if p.test.is_some_and(|t| t.kind == TestKind::Paired) {
+                "(pairs)"
+            } else {
+                "per arm"
+            },
+            seeds(p.seeds_observed)
+        );
+        if p.seeds_paper.is_some() {
+            let _ = write!(s, ", {} for the paper's", seeds(p.seeds_paper));
+        }
+    }
+    s.push(')');
+    s
+}
+
+/// A p-value as stated: "p = 0.012" to three decimals, or "p < 0.001".
+pub(super) fn fmt_p(p: f64) -> String {
+    if p < 0.001 {
+        "p < 0.001".to_string()
+    } else {
+        format!("p = {p:.3}")
     }
 }
 
@@ -163,6 +222,8 @@ pub(super) fn row_label(row: Row) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::report::Interval;
+    use crate::stats::seeds::TTest;
     use crate::stats::Estimate;
 
     fn value(mean: f64, interval: Interval, counts: Option<(u64, u64)>) -> Value {
@@ -203,13 +264,13 @@ mod tests {
             fmt_value(Metric::TrackingSuccess, &rate),
             "**50.00 %** [49.00 %, 51.00 %] (50 / 100)"
         );
-        let steps = value(61.0, Interval::Wilson, Some((90, 100)));
+        let steps = value(61.0, Interval::Seeds(3), Some((90, 100)));
         assert_eq!(
             fmt_value(Metric::StepsToTrack, &steps),
             "**61.00** [60.99, 61.01] (in 90 / 100 episodes)"
         );
-        // One seed: no bootstrap interval to show.
-        let one_seed = value(3.0, Interval::Bootstrap(1), None);
+        // One seed: no interval to show.
+        let one_seed = value(3.0, Interval::Seeds(1), None);
         assert_eq!(fmt_value(Metric::FinalQ, &one_seed), "**3.00**");
         let never = Value {
             estimate: Estimate {
@@ -226,7 +287,7 @@ mod tests {
         let late = Value {
             not_converged: Some((2, 400_000)),
             per_seed: vec![(Some(1), 206_000.0)],
-            ..value(206_000.0, Interval::Bootstrap(1), None)
+            ..value(206_000.0, Interval::Seeds(1), None)
         };
         assert_eq!(
             fmt_value(Metric::ConvergenceStep, &late),
@@ -243,6 +304,48 @@ mod tests {
             curves_caption("Figure 8", "tracking").starts_with("Figure 8, tracking stage: (a) ")
         );
         assert!(trajectory_caption("Figure 10", "fig10b").starts_with("Figure 10 (fig10b): the "));
-        assert!(claim_word(ClaimVerdict::NotReproduced).contains("not reproduced"));
+        assert!(claim_word(ClaimVerdict::Contradicted).contains("contradicted"));
+    }
+
+    #[test]
+    fn a_pair_states_its_test_improvement_and_seeds_needed() {
+        let row = |name: &str| Row::try_from(name.to_string()).unwrap();
+        let mut pair = Pair {
+            higher: row("ddpg"),
+            lower: row("td3"),
+            test: Some(TTest {
+                kind: TestKind::Welch,
+                t: 1.0958,
+                df: 2.0413,
+                p: 0.38553,
+            }),
+            p_holm: Some(0.77106),
+            answer: Answer::Undecided,
+            improvement: Estimate {
+                mean: 2.0 / 3.0,
+                low: 0.25,
+                high: 1.0,
+            },
+            seeds_observed: Some(14),
+            seeds_paper: Some(MAX_SEEDS + 1),
+        };
+        assert_eq!(
+            pair_text(&pair),
+            "DDPG > TD3: undecided (Welch's t on seed means, t = 1.10, df 2.0, p = 0.386, \
+             Holm p = 0.771; P(DDPG > TD3) = 0.67 [0.25, 1.00]; seeds per arm to decide at \
+             power 0.8: 14 for our difference, more than 100000 for the paper's)"
+        );
+        pair.answer = Answer::Reproduced;
+        pair.p_holm = Some(0.0004);
+        pair.test = None;
+        assert_eq!(
+            pair_text(&pair),
+            "DDPG > TD3: reproduced (fewer than two seeds a row: no test; \
+             P(DDPG > TD3) = 0.67 [0.25, 1.00])"
+        );
+        assert_eq!(
+            (fmt_p(0.0004), fmt_p(0.0123)),
+            ("p < 0.001".into(), "p = 0.012".into())
+        );
     }
 }

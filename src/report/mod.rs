@@ -20,7 +20,9 @@ use std::path::{Path, PathBuf};
 use crate::experiment::manifest::{ItemKind, OPTIONAL_PROFILES};
 use data::ItemData;
 
-pub use cells::{Cell, ClaimResult, ClaimVerdict, Interval, Row, Table, Value, Verdict};
+pub use cells::{
+    Answer, Cell, ClaimResult, ClaimVerdict, Interval, Pair, Row, Table, Value, Verdict,
+};
 pub use data::Error;
 
 /// Everything the report shows for one profile.
@@ -34,9 +36,47 @@ pub struct Report {
     pub items: Vec<ItemData>,
     pub tables: Vec<Table>,
     pub claims: Vec<ClaimResult>,
+    /// The claims decided without the seeds the profile's settings were chosen on, where the
+    /// profile names them (`chosen_on_seeds`).
+    pub held_out: Option<HeldOut>,
     /// The optional profiles' reports whose stores exist (a required profile's report shows
     /// their tables beside its own; an optional profile's report has none).
     pub beside: Vec<Report>,
+}
+
+/// The claims decided on the seeds not used to choose the profile's settings.
+#[derive(Clone, Debug)]
+pub struct HeldOut {
+    /// The seeds left out.
+    pub chosen: Vec<u64>,
+    /// The claims in `Report::claims`' order, decided on the other seeds.
+    pub claims: Vec<ClaimResult>,
+}
+
+/// The claims of `item` (the report's item `index`), each decided pair by pair on its rows.
+fn claims_of(index: usize, item: &ItemData) -> Vec<ClaimResult> {
+    item.manifest
+        .claims
+        .iter()
+        .map(|c| {
+            let paper = |row| {
+                let mut checks = item.manifest.checks.iter();
+                checks
+                    .find(|k| k.row == row && k.metric == c.metric)
+                    .map(|k| k.paper)
+            };
+            ClaimResult::decide(
+                index,
+                &item.manifest.reproduces.paper,
+                c.says.clone(),
+                c.metric,
+                c.descending
+                    .iter()
+                    .map(|&row| (row, cells::value(item, row, c.metric), paper(row)))
+                    .collect(),
+            )
+        })
+        .collect()
 }
 
 /// The manifests under `experiments`, in name order.
@@ -126,19 +166,20 @@ impl Report {
             if item.manifest.reproduces.item().0 == ItemKind::Table {
                 tables.push(cells::table(i, item, profile));
             }
-            for c in &item.manifest.claims {
-                claims.push(ClaimResult {
-                    item: i,
-                    says: c.says.clone(),
-                    metric: c.metric,
-                    order: c
-                        .descending
-                        .iter()
-                        .map(|&row| (row, cells::value(item, row, c.metric)))
-                        .collect(),
-                });
-            }
+            claims.extend(claims_of(i, item));
         }
+        // The claims again without the seeds the profile's settings were chosen on.
+        let chosen_on = items
+            .iter()
+            .find_map(|i| i.manifest.profiles.get(profile)?.chosen_on_seeds.clone());
+        let held_out = chosen_on.map(|chosen| {
+            let claims = items
+                .iter()
+                .enumerate()
+                .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&chosen)))
+                .collect();
+            HeldOut { chosen, claims }
+        });
         Ok(Self {
             profile: profile.to_string(),
             profile_dir,
@@ -146,6 +187,7 @@ impl Report {
             items,
             tables,
             claims,
+            held_out,
             beside,
         })
     }
@@ -308,7 +350,16 @@ fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<Stri
             }
         }
     }
+    // Each table's seeds, drawn under the table (render links them on the same condition).
+    let mut per_seed = Vec::new();
+    for t in report.tables.iter().filter(|t| figures::has_seeds(t)) {
+        let item = &report.items[t.item];
+        let name = figures::per_seed_file(&item.stem());
+        figures::per_seed(t, &item.manifest.reproduces.paper, &staging.join(&name))?;
+        per_seed.push(name);
+    }
     let mut written = render::write(report, staging, &figures)?;
+    written.extend(per_seed);
     written.extend(figures.into_iter().map(|f| f.file));
     Ok(written)
 }

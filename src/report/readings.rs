@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use polars::prelude::*;
 
-use super::format::{claim_order, heading};
+use super::format::{claim_order, fmt_p, heading};
 use super::{ClaimResult, ClaimVerdict, Report};
 use crate::experiment::manifest::Metric;
 
@@ -59,20 +59,12 @@ pub fn claims_across(report: &Report) -> Vec<ClaimAcross<'_>> {
 pub fn verdict_word(v: ClaimVerdict) -> &'static str {
     match v {
         ClaimVerdict::Reproduced => "reproduced",
-        ClaimVerdict::OrderOnly => "order only",
-        ClaimVerdict::NotReproduced => "not reproduced",
+        ClaimVerdict::Contradicted => "contradicted",
+        ClaimVerdict::Undecided => "undecided",
         ClaimVerdict::NotMeasured => "not measured",
         ClaimVerdict::Undefined => "undefined",
         ClaimVerdict::NotConverged => "not converged",
     }
-}
-
-/// Whether a verdict decides the claim (it was measured on every row).
-fn decided(v: ClaimVerdict) -> bool {
-    matches!(
-        v,
-        ClaimVerdict::Reproduced | ClaimVerdict::OrderOnly | ClaimVerdict::NotReproduced
-    )
 }
 
 impl ClaimAcross<'_> {
@@ -81,16 +73,16 @@ impl ClaimAcross<'_> {
         self.readings
             .iter()
             .filter_map(|(p, c)| c.map(|c| (*p, c.verdict())))
-            .filter(|(_, v)| decided(*v))
+            .filter(|(_, v)| v.tested())
             .collect()
     }
 
-    /// One line: robust (one verdict under every reading that decides it), or which readings
+    /// One line: robust (one verdict under every reading that tests it), or which readings
     /// flip it away from the first reading's verdict.
     pub fn robustness(&self) -> String {
         let decided = self.decided();
         let Some(&(first, verdict)) = decided.first() else {
-            return "decided under no reading".to_string();
+            return "tested under no reading".to_string();
         };
         let flips: Vec<String> = decided
             .iter()
@@ -99,7 +91,7 @@ impl ClaimAcross<'_> {
             .collect();
         if flips.is_empty() {
             format!(
-                "robust: {} under every reading that decides it ({})",
+                "robust: {} under every reading that tests it ({})",
                 verdict_word(verdict),
                 decided.len()
             )
@@ -113,9 +105,27 @@ impl ClaimAcross<'_> {
     }
 }
 
-/// A claim's cell: the verdict and the ordered means.
+/// A claim's cell: the verdict, the seeds, the ordered means and each pair's answer with its
+/// p-value after Holm's adjustment.
 fn cell(c: &ClaimResult) -> String {
-    format!("**{}**: {}", verdict_word(c.verdict()), claim_order(c))
+    let mut s = format!("**{}**", verdict_word(c.verdict()));
+    if c.verdict().tested() {
+        let _ = write!(s, " at {}", crate::io::count_of(c.seeds(), "seed"));
+    }
+    let _ = write!(s, ": {}", claim_order(c));
+    for p in &c.pairs {
+        let _ = write!(
+            s,
+            "; {} > {} {}",
+            p.higher.label(),
+            p.lower.label(),
+            p.answer.word()
+        );
+        if let Some(holm) = p.p_holm {
+            let _ = write!(s, " ({})", fmt_p(holm));
+        }
+    }
+    s
 }
 
 /// The markdown section.
@@ -128,10 +138,13 @@ pub fn markdown(report: &Report, out: &mut String) {
     let _ = writeln!(
         out,
         "\n## The claims under every reading\n\n\
-         Each claim decided on the runs of every profile whose store exists, with the means in \
-         the claimed order (largest first): `{}` is this report's; the others are its optional \
-         readings (their reports say what each changes). A blank cell: the profile does not \
-         make that item. `tables/claims-by-reading.csv` has the same cells.\n",
+         Each claim decided on the runs of every profile whose store exists, by the same \
+         seed-level tests as above, with the means in the claimed order (largest first) and each \
+         pair's answer with its Holm-adjusted p-value: `{}` is this report's; the others are its \
+         optional readings (their reports say what each changes). A blank cell: the profile does \
+         not make that item. `tables/claims-by-reading.csv` has one line per claim, reading and \
+         pair, with the test, its statistic, the probability of improvement and the seeds \
+         needed.\n",
         report.profile
     );
     let _ = writeln!(
@@ -165,34 +178,64 @@ pub fn markdown(report: &Report, out: &mut String) {
     }
 }
 
-/// The CSV: one line per (claim, reading that has it).
+/// The CSV: one line per (claim, reading that has it, pair of the claim; one line with empty
+/// pair fields where the claim could not be tested).
 pub fn csv(report: &Report) -> PolarsResult<String> {
     let (mut item, mut says, mut metric, mut profile) = (vec![], vec![], vec![], vec![]);
-    let (mut verdict, mut order, mut robust) = (vec![], vec![], vec![]);
+    let (mut verdict, mut order, mut robust, mut seeds) = (vec![], vec![], vec![], vec![]);
+    let (mut pair, mut answer, mut test, mut t, mut df) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut p, mut p_holm, mut poi, mut poi_low, mut poi_high) =
+        (vec![], vec![], vec![], vec![], vec![]);
+    let (mut needed_ours, mut needed_paper) = (vec![], vec![]);
     for c in claims_across(report) {
         let line = c.robustness();
-        for (p, r) in &c.readings {
+        for (name, r) in &c.readings {
             let Some(r) = r else { continue };
-            item.push(c.item.clone());
-            says.push(c.says.clone());
-            metric.push(c.metric.name());
-            profile.push(p.to_string());
-            verdict.push(verdict_word(r.verdict()));
-            order.push(
-                r.order
-                    .iter()
-                    .map(|(row, v)| {
-                        format!("{row}={}", v.as_ref().map_or(f64::NAN, |v| v.estimate.mean))
-                    })
-                    .collect::<Vec<_>>()
-                    .join(";"),
-            );
-            robust.push(line.clone());
+            let none = [None];
+            let pairs: Vec<Option<&super::Pair>> = if r.pairs.is_empty() {
+                none.to_vec()
+            } else {
+                r.pairs.iter().map(Some).collect()
+            };
+            for x in pairs {
+                item.push(c.item.clone());
+                says.push(c.says.clone());
+                metric.push(c.metric.name());
+                profile.push(name.to_string());
+                verdict.push(verdict_word(r.verdict()));
+                seeds.push(r.seeds() as u64);
+                order.push(
+                    r.order
+                        .iter()
+                        .map(|(row, v, _)| {
+                            format!("{row}={}", v.as_ref().map_or(f64::NAN, |v| v.estimate.mean))
+                        })
+                        .collect::<Vec<_>>()
+                        .join(";"),
+                );
+                robust.push(line.clone());
+                pair.push(x.map(|x| format!("{}>{}", x.higher, x.lower)));
+                answer.push(x.map(|x| x.answer.word()));
+                test.push(x.and_then(|x| x.test).map(|t| t.kind.name()));
+                t.push(x.and_then(|x| x.test).map(|t| t.t));
+                df.push(x.and_then(|x| x.test).map(|t| t.df));
+                p.push(x.and_then(|x| x.test).map(|t| t.p));
+                p_holm.push(x.and_then(|x| x.p_holm));
+                poi.push(x.map(|x| x.improvement.mean));
+                poi_low.push(x.map(|x| x.improvement.low));
+                poi_high.push(x.map(|x| x.improvement.high));
+                needed_ours.push(x.and_then(|x| x.seeds_observed));
+                needed_paper.push(x.and_then(|x| x.seeds_paper));
+            }
         }
     }
     let mut df = df!(
         "item" => item, "claim" => says, "metric" => metric, "profile" => profile,
-        "verdict" => verdict, "means_in_claimed_order" => order, "across_readings" => robust,
+        "verdict" => verdict, "seeds" => seeds, "means_in_claimed_order" => order,
+        "pair" => pair, "answer" => answer, "test" => test, "t" => t, "df" => df, "p" => p,
+        "p_holm" => p_holm, "probability_of_improvement" => poi, "poi_low" => poi_low,
+        "poi_high" => poi_high, "seeds_to_decide_ours" => needed_ours,
+        "seeds_to_decide_paper" => needed_paper, "across_readings" => robust,
     )?;
     super::csv::write(&mut df)
 }
@@ -203,32 +246,26 @@ mod tests {
     use crate::experiment::manifest::Row;
     use crate::learn::agent::Algorithm;
     use crate::report::{Interval, Value};
-    use crate::stats::Estimate;
+    use crate::stats::seeds::t_interval;
 
-    fn claim(means: &[f64]) -> ClaimResult {
-        ClaimResult {
-            item: 0,
-            says: "a > b".into(),
-            metric: Metric::CollisionRate,
-            order: means
+    /// A claim "DDPG > TD3" decided on these per-seed values of the two rows.
+    fn claim(ddpg: &[f64], td3: &[f64]) -> ClaimResult {
+        let value = |xs: &[f64]| Value {
+            estimate: t_interval(xs, Some([0.0, 1.0])),
+            interval: Interval::Seeds(xs.len()),
+            counts: None,
+            per_seed: xs
                 .iter()
-                .zip([Algorithm::Ddpg, Algorithm::Td3])
-                .map(|(&mean, row)| {
-                    let v = Value {
-                        estimate: Estimate {
-                            mean,
-                            low: mean - 0.01,
-                            high: mean + 0.01,
-                        },
-                        interval: Interval::Wilson,
-                        counts: None,
-                        per_seed: vec![],
-                        not_converged: None,
-                    };
-                    (Row::Algorithm(row), Some(v))
-                })
+                .enumerate()
+                .map(|(s, &x)| (Some(s as u64), x))
                 .collect(),
-        }
+            not_converged: None,
+        };
+        let order = [(Algorithm::Ddpg, ddpg), (Algorithm::Td3, td3)]
+            .into_iter()
+            .map(|(a, xs)| (Row::Algorithm(a), Some(value(xs)), None))
+            .collect();
+        ClaimResult::decide(0, "Table 6", "a > b".into(), Metric::CollisionRate, order)
     }
 
     fn across<'a>(readings: Vec<(&'a str, Option<&'a ClaimResult>)>) -> ClaimAcross<'a> {
@@ -242,11 +279,21 @@ mod tests {
 
     #[test]
     fn a_claim_is_robust_or_names_the_readings_that_flip_it() {
-        let (apart, close, wrong) = (claim(&[0.5, 0.1]), claim(&[0.5, 0.495]), claim(&[0.1, 0.5]));
+        let apart = claim(&[0.50, 0.51, 0.49], &[0.10, 0.11, 0.09]);
+        let close = claim(&[0.50, 0.30, 0.40], &[0.45, 0.35, 0.38]);
+        let wrong = claim(&[0.10, 0.11, 0.09], &[0.50, 0.51, 0.49]);
+        assert_eq!(
+            (apart.verdict(), close.verdict(), wrong.verdict()),
+            (
+                ClaimVerdict::Reproduced,
+                ClaimVerdict::Undecided,
+                ClaimVerdict::Contradicted
+            )
+        );
         let robust = across(vec![("reference", Some(&apart)), ("wide128", Some(&apart))]);
         assert_eq!(
             robust.robustness(),
-            "robust: reproduced under every reading that decides it (2)"
+            "robust: reproduced under every reading that tests it (2)"
         );
         let flipped = across(vec![
             ("reference", Some(&apart)),
@@ -256,13 +303,13 @@ mod tests {
         ]);
         assert_eq!(
             flipped.robustness(),
-            "reproduced under `reference`; flipped by `wide128` (not reproduced), `wide400` (order only)"
+            "reproduced under `reference`; flipped by `wide128` (contradicted), `wide400` (undecided)"
         );
         let none = across(vec![("reference", None)]);
-        assert_eq!(none.robustness(), "decided under no reading");
+        assert_eq!(none.robustness(), "tested under no reading");
         assert_eq!(
             cell(&wrong),
-            "**not reproduced**: DDPG 10.00 % > TD3 50.00 %"
+            "**contradicted** at 3 seeds: DDPG 10.00 % > TD3 50.00 %; DDPG > TD3 contradicted (p < 0.001)"
         );
     }
 }

@@ -6,9 +6,14 @@ use std::path::Path;
 
 use super::format::{
     claim_order, claim_word, fmt_band, fmt_metric, fmt_steps, fmt_value, fmt_wall, heading,
-    row_label,
+    pair_text, row_label,
 };
-use super::{ClaimVerdict, Figure, Report, Table, Verdict};
+use super::{Answer, ClaimVerdict, Figure, Report, Table, Verdict};
+
+/// How many of the report's claims have verdict `v`.
+fn claims_with(report: &Report, v: ClaimVerdict) -> usize {
+    report.claims.iter().filter(|c| c.verdict() == v).count()
+}
 use crate::experiment::manifest::Row;
 
 /// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
@@ -16,11 +21,7 @@ use crate::experiment::manifest::Row;
 fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&Report>) {
     let item = &report.items[t.item];
     let m = &item.manifest;
-    let stem = item
-        .manifest_path
-        .file_stem()
-        .unwrap_or_default()
-        .to_string_lossy();
+    let stem = item.stem();
     let from = beside.map_or(&report.profile_dir, |b| &b.profile_dir);
     let manifest_link = crate::io::relative_path(from, &item.manifest_path);
     let tables = match beside {
@@ -78,16 +79,16 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
                     }
                 ));
             }
-            if let (Some(b), false) = (c.paper_band, report.profile == "paper") {
-                parts.push(format!(
-                    "paper band {}: {}",
-                    fmt_band(c.metric, b),
+            if let (Some(_), Some(_), false) = (c.paper, &c.ours, report.profile == "paper") {
+                parts.push(
                     match c.agreement() {
-                        Verdict::Within => "agrees",
-                        Verdict::Outside => "disagrees",
-                        v => v.word(),
+                        Verdict::Within => "agrees: the paper's value is inside our interval",
+                        Verdict::Outside => "disagrees: the paper's value is outside our interval",
+                        Verdict::NotConverged => "not converged: no agreement to state",
+                        _ => "one seed: no interval to hold the paper's value against",
                     }
-                ));
+                    .to_string(),
+                );
             }
             let _ = write!(out, " {} |", parts.join("<br>"));
         }
@@ -96,11 +97,21 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     let seeds = crate::experiment::runs::seeds(item.runs.iter().map(|r| &r.spec));
     let _ = writeln!(
         out,
-        "\nOurs: training seeds {seeds:?}, {} per seed; rates pooled over \
-         all episodes with a Wilson 95 % interval, other figures the mean over seeds with a 95 % \
-         bootstrap interval over seeds (none with one seed).",
+        "\nOurs: training seeds {seeds:?}, {} per seed; every learned figure is the mean over \
+         the training seeds with a 95 % Student's t interval over the seeds' values (a rate's \
+         clipped to [0 %, 100 %]; none with one seed): the run is the sample, not the episode \
+         (docs/CHOICES.md). Counts in parentheses are summed over seeds, for scale only.",
         episodes_per_seed(item)
     );
+    if beside.is_none() && crate::report::figures::has_seeds(t) {
+        let file = crate::report::figures::per_seed_file(&stem);
+        let _ = writeln!(
+            out,
+            "\n![{file}]({file})\n\n*{}: each training seed's value, our mean with its 95 % \
+             interval over seeds, and the paper's value.*\n",
+            m.reproduces.paper
+        );
+    }
     if let Some(s) = m.scripted.first() {
         let _ = writeln!(
             out,
@@ -150,6 +161,57 @@ fn episodes_per_seed(item: &super::data::ItemData) -> String {
     )
 }
 
+/// The claims decided again without the seeds the profile's settings were chosen on, beside
+/// their verdicts on every seed, and whether any verdict changes.
+fn held_out(report: &Report, h: &super::HeldOut, out: &mut String) {
+    let seeds = crate::experiment::runs::seeds(
+        report
+            .items
+            .iter()
+            .flat_map(|i| i.runs.iter().map(|r| &r.spec)),
+    );
+    let rest: Vec<u64> = seeds
+        .into_iter()
+        .filter(|s| !h.chosen.contains(s))
+        .collect();
+    let _ = writeln!(
+        out,
+        "\n## The claims on the seeds not used to choose the settings\n\n\
+         The `{p}` profile's settings were chosen on the learning study's training seeds \
+         {chosen:?} (docs/LEARNING.md, docs/CHOICES.md), and those seeds' runs are among this \
+         report's. Every claim decided again on seeds {rest:?} alone, by the same tests:\n\n\
+         | claim | item | every seed | seeds {rest:?} |\n|---|---|---|---|",
+        p = report.profile,
+        chosen = h.chosen,
+    );
+    let mut changed = Vec::new();
+    for (all, held) in report.claims.iter().zip(&h.claims) {
+        let (a, b) = (all.verdict(), held.verdict());
+        if a != b {
+            changed.push(all.says.clone());
+        }
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} |",
+            all.says,
+            report.items[all.item].manifest.reproduces.paper,
+            super::readings::verdict_word(a),
+            super::readings::verdict_word(b)
+        );
+    }
+    let _ = if changed.is_empty() {
+        writeln!(out, "\nNo verdict changes without seeds {:?}.", h.chosen)
+    } else {
+        writeln!(
+            out,
+            "\nWithout seeds {:?}, {} changes: {}.",
+            h.chosen,
+            crate::io::count_of(changed.len(), "verdict"),
+            changed.join("; ")
+        )
+    };
+}
+
 /// REPORT.md.
 pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let mut out = String::new();
@@ -168,41 +230,44 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
              docs/CHOICES.md)"
         ),
     };
-    let compared = count(&|c| c.paper_band.is_some() && c.ours.is_some());
+    let compared = count(&|c| matches!(c.agreement(), Verdict::Within | Verdict::Outside));
     let agree = count(&|c| c.agreement() == Verdict::Within);
-    let claims_ok = report
+    let pairs: Vec<&super::Pair> = report.claims.iter().flat_map(|c| &c.pairs).collect();
+    let answered = |a: Answer| pairs.iter().filter(|p| p.answer == a).count();
+    let tested = report
         .claims
         .iter()
-        .filter(|c| {
-            matches!(
-                c.verdict(),
-                ClaimVerdict::Reproduced | ClaimVerdict::OrderOnly
-            )
-        })
+        .filter(|c| c.verdict().tested())
         .count();
-    let measured = report
-        .claims
-        .iter()
-        .filter(|c| {
-            !matches!(
-                c.verdict(),
-                ClaimVerdict::NotMeasured | ClaimVerdict::Undefined | ClaimVerdict::NotConverged
-            )
-        })
-        .count();
+    let seeds = crate::experiment::runs::seeds(
+        report
+            .items
+            .iter()
+            .flat_map(|i| i.runs.iter().map(|r| &r.spec)),
+    );
     let _ = writeln!(
         out,
         "# Reproduction report: profile `{p}`\n\n\
+         **Headline** (training seeds {seeds:?}; seed-level tests, α = 0.05): of the paper's \
+         claims' {} pairs, **{} reproduced, {} contradicted, {} undecided**; the paper's value \
+         lies inside our 95 % interval in **{agree} of {compared}** cells.\n\n\
          Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
          from `{source}/` (it never trains); `repro check --profile {p}` gates on the bands \
          below.\n\n\
          - Cells checked against the `{p}` band: **{within} of {checked} within**{unconverged}.\n\
-         - Cells within the paper's band (does the reproduction agree with the paper?): \
-         **{agree} of {compared}**.\n\
-         - The paper's qualitative claims holding on our runs (at least in order): \
-         **{claims_ok} of {measured}** decided ({} not measured: runs missing or a metric undefined).",
-        report.claims.len() - measured,
+         - Cells that agree with the paper (its value inside our seed-level interval): \
+         **{agree} of {compared}** with an interval.\n\
+         - The paper's qualitative claims: **{} reproduced, {} contradicted, {} undecided** of \
+         {tested} tested ({} not measured: runs missing or a metric undefined).",
+        pairs.len(),
+        answered(Answer::Reproduced),
+        answered(Answer::Contradicted),
+        answered(Answer::Undecided),
+        claims_with(report, ClaimVerdict::Reproduced),
+        claims_with(report, ClaimVerdict::Contradicted),
+        claims_with(report, ClaimVerdict::Undecided),
+        report.claims.len() - tested,
         p = report.profile,
         source = report.profile_dir.display(),
     );
@@ -250,22 +315,33 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let _ = writeln!(
         out,
         "\n## The paper's claims, decided on our runs\n\n\
-         A claim orders rows by a metric. *Reproduced*: the means are in the claimed order and \
-         neighbouring 95 % intervals do not overlap; *order only*: the means are in order but \
-         the intervals overlap; *not reproduced*: the means are not in the claimed order.\n\n\
-         | claim | item | ours, in the claimed order (largest first) | verdict |\n|---|---|---|---|"
+         A claim orders rows by a metric; each neighbouring pair of its order is tested on the \
+         rows' per-seed values (Welch's t on seed means; a paired t by seed where both rows share \
+         their seeds and episodes, as Table 7's two controllers do), two-sided at α = 0.05, Holm's \
+         adjustment over the pairs of one claim. *Reproduced*: the claimed order, significant; \
+         *contradicted*: the reverse, significant; *undecided*: neither. Each pair also gives \
+         rliable's probability of improvement over runs with its 95 % stratified-bootstrap \
+         interval and, when undecided, the seeds per arm that would decide at power 0.8 our \
+         observed difference and the paper's (with our seeds' spread).\n\n\
+         | claim | item | ours, in the claimed order (largest first) | verdict | pairs |\n\
+         |---|---|---|---|---|"
     );
     for c in &report.claims {
         let item = &report.items[c.item];
+        let pairs: Vec<String> = c.pairs.iter().map(pair_text).collect();
         let _ = writeln!(
             out,
-            "| {} | {} | {} ({}) | {} |",
+            "| {} | {} | {} ({}) | {} | {} |",
             c.says,
             item.manifest.reproduces.paper,
             claim_order(c),
             heading(c.metric),
-            claim_word(c.verdict())
+            claim_word(c.verdict()),
+            pairs.join("<br>")
         );
+    }
+    if let Some(h) = &report.held_out {
+        held_out(report, h, &mut out);
     }
     if !report.beside.is_empty() {
         super::readings::markdown(report, &mut out);
@@ -379,12 +455,7 @@ pub fn write(
     };
     for t in &report.tables {
         let item = &report.items[t.item];
-        let stem = item
-            .manifest_path
-            .file_stem()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned();
+        let stem = item.stem();
         let (cells, seeds) = super::csv::table(t).map_err(|e| super::data::DataError {
             file: profile_dir.join(crate::store::layout::TABLES_DIR),
             message: e.to_string(),

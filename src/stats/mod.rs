@@ -1,10 +1,8 @@
 //! The statistics the report states: Eq. 19's smoothing, SPEC §5's convergence reward and step,
-//! and intervals: a percentile bootstrap over seeds for per-run figures, Wilson (in
-//! `eval::Rate`) for rates over pooled episodes.
+//! and (`seeds`) the seed-level intervals, tests, probability of
+//! improvement and power that decide the paper's claims with the training run as the sample.
 
-use rand::Rng as _;
-
-use crate::rng::Streams;
+pub mod seeds;
 
 /// Eq. 19, s = 0.95.
 pub const EMA_S: f64 = 0.95;
@@ -91,35 +89,8 @@ pub struct Estimate {
     pub high: f64,
 }
 
-/// Resamples of the percentile bootstrap.
+/// Resamples of the percentile bootstrap (`seeds::probability_of_improvement_interval`).
 pub const BOOTSTRAP_RESAMPLES: usize = 10_000;
-
-/// The mean of `values` (one per seed) with a 95 % percentile-bootstrap interval over seeds,
-/// drawn from stream `stream` of the `report.bootstrap` purpose (seed 0), so that the same
-/// values always give the same interval. One value gives the degenerate interval [x, x]: one
-/// seed says nothing about seed-to-seed spread, and the report says how many seeds it had.
-pub fn bootstrap_mean(values: &[f64], stream: u64) -> Estimate {
-    let n = values.len();
-    let mean = values.iter().sum::<f64>() / n as f64;
-    if n < 2 {
-        return Estimate {
-            mean,
-            low: mean,
-            high: mean,
-        };
-    }
-    let mut rng = Streams::new(0, crate::rng::purpose::REPORT_BOOTSTRAP).get(stream);
-    let mut means: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
-        .map(|_| (0..n).map(|_| values[rng.gen_range(0..n)]).sum::<f64>() / n as f64)
-        .collect();
-    means.sort_by(f64::total_cmp);
-    let at = |q: f64| means[((q * (BOOTSTRAP_RESAMPLES - 1) as f64).round()) as usize];
-    Estimate {
-        mean,
-        low: at(0.025),
-        high: at(0.975),
-    }
-}
 
 #[cfg(test)]
 mod tests {
@@ -185,25 +156,5 @@ mod tests {
         check_convergence(&[50, 95, 100], &[0.0, 10.0, 100.0], 100, Some((55.0, 100)));
         // No episode ended in the last 10 %.
         check_convergence(&[10, 20], &[1.0, 2.0], 100, None);
-    }
-
-    #[test]
-    fn bootstrap_is_deterministic_and_brackets_the_mean() {
-        let v = [1.0, 2.0, 6.0];
-        let a = bootstrap_mean(&v, 7);
-        assert_eq!(a, bootstrap_mean(&v, 7));
-        assert_eq!(a.mean, 3.0);
-        assert!(
-            a.low >= 1.0 && a.low < 3.0 && a.high > 3.0 && a.high <= 6.0,
-            "{a:?}"
-        );
-        assert_eq!(
-            bootstrap_mean(&[4.0], 0),
-            Estimate {
-                mean: 4.0,
-                low: 4.0,
-                high: 4.0
-            }
-        );
     }
 }

@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# Tracking runs of the optional profiles that study one axis of the reference (issue 22's width
+# ladder, issue 34's step budget), trained with snapshots that are evaluated on the learning
+# study's 1,000 episodes (evaluation seed 0) as soon as each is written, so that a run still
+# training already answers part of its question. Each lane's run is exactly a run of a manifest
+# profile (experiments/table6.yaml: the same training spec, so the same run name); a stopped
+# lane resumes from its checkpoint and skips what is measured.
+#
+#   scripts/lanes.sh LANE...      LANE = profile:algorithm:seed, e.g. long-literal:ddpg3c:0
+#   scripts/lanes.sh --adopt      copy the finished runs into results/<profile>/runs/
+#
+# Profiles (the settings below are the manifests' own; adoption checks the spec):
+#   wide128, wide400   the reference with 128-128 and 400-300 networks, 400k steps
+#   long-reference     the reference, 3.2 M steps (the paper's budget, Table 5)
+#   long-literal       the literal reading (SPEC's world, d in r_pro in metres, γ 0.99), 3.2 M
+#   long-b1024         long-reference at the paper's batch 1024
+# Lanes run one after another, each on THREADS threads (default 1; the bytes are the same on
+# one or two); run the script twice for two lanes side by side. Snapshot rows go to
+# work/lanes/study-rows.csv, in the learning study's format (results/study/study.csv); then
+# `repro run experiments/table5.yaml experiments/table6.yaml experiments/fig8.yaml --profile P`
+# evaluates and locks an adopted profile once all of its runs are there.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bin=${REPRO:-target/release/repro}
+out=work/lanes
+mkdir -p "$out"
+# Training resumes with the binary it started with (a copy kept beside the runs), so that a
+# rebuild while a run trains changes none of its bytes; snapshots are evaluated with `bin`.
+trainer_bin=$out/repro-train
+[ -x "$trainer_bin" ] || cp "$bin" "$trainer_bin"
+csv=$out/study-rows.csv
+[ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return" > "$csv"
+reference_world=(--proximity-unit 200 --target-offset-range 25 --obstacle-offset-range 50)
+
+# A profile's settings: hidden, steps, batch, snapshots, the world and γ flags, and the
+# learning study's name of the setting (the variant's stem).
+profile_settings() {
+  local every=40000 count=9
+  world=("${reference_world[@]}") gamma=(--gamma 0.95) batch=256 hidden=64,64 steps=400000
+  case $1 in
+    wide128) hidden=128,128 stem=u200-r25-o50-g0.95-h128x128 ;;
+    wide400) hidden=400,300 stem=u200-r25-o50-g0.95-h400x300 ;;
+    long-reference) steps=3200000 stem=u200-r25-o50-g0.95-3200k ;;
+    long-b1024) steps=3200000 batch=1024 stem=u200-r25-o50-g0.95-bs1024-3200k ;;
+    long-literal) steps=3200000 world=() gamma=() stem=literal-3200k ;;
+    *) echo "unknown profile: $1 (wide128, wide400, long-reference, long-literal, long-b1024)" >&2; exit 2 ;;
+  esac
+  [ "$steps" -gt 400000 ] && every=400000 count=7
+  snaps=$(seq -s, "$every" "$every" $((every * count)))
+}
+
+# A lane's fields are checked before any of them reaches a command: no data is evaluated.
+lane_dir() {
+  local profile=$1 algorithm=$2 seed=$3
+  [[ $profile =~ ^[a-z0-9-]+$ ]] || { echo "bad profile: $profile" >&2; exit 2; }
+  [[ $algorithm =~ ^(ddpg|td3|ddpg3c)$ ]] || { echo "bad algorithm: $algorithm" >&2; exit 2; }
+  [[ $seed =~ ^[0-9]+$ ]] || { echo "bad seed: $seed" >&2; exit 2; }
+  echo "$out/$profile/tracking-$algorithm-s$seed"
+}
+
+# Evaluates every snapshot of `dir` not yet measured.
+measure() {
+  local dir=$1 algorithm=$2 seed=$3 actor at variant flags
+  variant=trk-$algorithm-$stem-s$seed
+  flags="${world[*]} ${gamma[*]}"
+  flags=${flags# }
+  # The snapshots, and the final actor as the last point.
+  for actor in "$dir"/actor-*.safetensors "$dir"/actor.safetensors; do
+    [ -f "$actor" ] || continue
+    at=${actor##*/actor-}
+    at=${at%.safetensors}
+    [ "$actor" = "$dir/actor.safetensors" ] && at=$steps
+    [[ $at =~ ^[0-9]+$ ]] || continue
+    grep -q "^$variant,.*,$at," "$csv" && continue
+    "$bin" evaluate --task tracking --policy "$actor" --episodes 1000 --seed 0 --threads 1 \
+      --out "$dir/eval-$at.yaml" "${world[@]}" > /dev/null 2>&1
+    python3 - "$dir/eval-$at.yaml" "$variant,tracking,$algorithm,${hidden//,/-},$seed,${flags// /_},$at" >> "$csv" <<'PY'
+import sys, yaml
+m = yaml.safe_load(open(sys.argv[1]))
+rate = lambda k: f"{m[k]['rate']:.4f}" if k in m else ""
+print(",".join([sys.argv[2], rate("collisions"), rate("tracking_success"), rate("reached_any"),
+                rate("reached_safely"), rate("found"), f"{m['coverage']:.4f}",
+                f"{m['mean_return']:.2f}"]))
+PY
+  done
+}
+
+# Each finished run goes into its profile's store under its run name (the sha256 of its
+# spec.yaml, as `repro run` names it), without its snapshots and their evaluations.
+adopt() {
+  local dir profile algorithm seed id dest f
+  for dir in "$out"/*/tracking-*; do
+    [ -f "$dir/metrics.yaml" ] || continue
+    profile=$(basename "$(dirname "$dir")")
+    algorithm=$(sed -n 's/^algorithm: //p' "$dir/spec.yaml")
+    seed=$(sed -n 's/^seed: //p' "$dir/spec.yaml")
+    id=$(sha256sum < "$dir/spec.yaml" | cut -c1-12)
+    dest=results/$profile/runs/tracking-$algorithm-s$seed-$id
+    [ -e "$dest" ] && continue
+    rm -rf "$dest.adopting"
+    mkdir -p "$dest.adopting"
+    for f in actor.safetensors critics.safetensors episodes.csv q.csv spec.yaml provenance.yaml metrics.yaml; do
+      cp "$dir/$f" "$dest.adopting/$f"
+    done
+    mv "$dest.adopting" "$dest"
+    echo "adopted $dir as $dest"
+  done
+}
+
+if [ "${1:-}" = "--adopt" ]; then
+  adopt
+  exit 0
+fi
+
+for lane in "$@"; do
+  IFS=: read -r profile algorithm seed <<< "$lane"
+  dir=$(lane_dir "$profile" "$algorithm" "$seed")
+  profile_settings "$profile"
+  mkdir -p "$dir"
+  if [ ! -f "$dir/metrics.yaml" ]; then
+    "$trainer_bin" train --task tracking --algorithm "$algorithm" --steps "$steps" --batch "$batch" \
+      --hidden "$hidden" --seed "$seed" --threads "${THREADS:-1}" --eval-episodes 10000 --eval-seed 0 \
+      --snapshots "$snaps" "${gamma[@]}" "${world[@]}" --out "$dir" > "$dir.log" 2>&1 &
+    trainer=$!
+    while kill -0 "$trainer" 2> /dev/null; do
+      measure "$dir" "$algorithm" "$seed"
+      sleep 60
+    done
+    wait "$trainer"
+  fi
+  measure "$dir" "$algorithm" "$seed"
+  echo "done: $dir"
+done
