@@ -94,6 +94,10 @@ adopt() {
     profile=$(basename "$(dirname "$dir")")
     algorithm=$(sed -n 's/^algorithm: //p' "$dir/spec.yaml")
     seed=$(sed -n 's/^seed: //p' "$dir/spec.yaml")
+    # The destination is built from these: each is checked, never taken as a path (issue 38).
+    profile_settings "$profile"
+    [[ $algorithm =~ ^(ddpg|td3|ddpg3c)$ ]] || { echo "$dir/spec.yaml: bad algorithm: $algorithm" >&2; exit 2; }
+    [[ $seed =~ ^[0-9]+$ ]] || { echo "$dir/spec.yaml: bad seed: $seed" >&2; exit 2; }
     id=$(sha256sum < "$dir/spec.yaml" | cut -c1-12)
     dest=results/$profile/runs/tracking-$algorithm-s$seed-$id
     [ -e "$dest" ] && continue
@@ -122,11 +126,15 @@ for lane in "$@"; do
       --hidden "$hidden" --seed "$seed" --threads "${THREADS:-1}" --eval-episodes 10000 --eval-seed 0 \
       --snapshots "$snaps" "${gamma[@]}" "${world[@]}" --out "$dir" > "$dir.log" 2>&1 &
     trainer=$!
+    # Snapshots measured every minute; a trainer that stops is noticed within 5 s.
     while kill -0 "$trainer" 2> /dev/null; do
       measure "$dir" "$algorithm" "$seed"
-      sleep 60
+      for _ in 1 2 3 4 5 6 7 8 9 10 11 12; do
+        kill -0 "$trainer" 2> /dev/null || break
+        sleep 5
+      done
     done
-    wait "$trainer"
+    wait "$trainer" || { echo "training failed: $dir.log says:" >&2; tail -5 "$dir.log" >&2; exit 1; }
   fi
   measure "$dir" "$algorithm" "$seed"
   echo "done: $dir"

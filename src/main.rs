@@ -5,6 +5,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+#[macro_use]
 mod cli;
 
 #[derive(Parser)]
@@ -74,7 +75,7 @@ fn main() -> ExitCode {
     match done {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", repro::io::error_chain(e.as_ref()));
+            say!("error: {}", repro::io::error_chain(e.as_ref()));
             ExitCode::from(cli::exit_code(e.as_ref()))
         }
     }

@@ -1458,6 +1458,94 @@ fn a_closed_pipe_ends_quietly() {
     assert!(out.status.success() && !err.contains("panicked"), "{err}");
 }
 
+/// Issue 38: a reader that closes stderr (`2>&1 | head -1`) ends the messages, not the command:
+/// `train` (progress lines), `evaluate` and `verify` still finish and exit 0, where
+/// `eprintln!` panicked with exit 101.
+#[test]
+fn a_closed_stderr_ends_quietly() {
+    let dir = repro::io::TempDir::new();
+    let evaluate = [
+        "evaluate",
+        "--task",
+        "tracking",
+        "--policy",
+        "pursuit",
+        "--episodes",
+        "20",
+    ];
+    let verify = ["verify", "--results", "nothing-here"];
+    let train = tiny_train("1500", "t");
+    let commands: [Vec<String>; 3] = [
+        train,
+        evaluate.map(String::from).to_vec(),
+        verify.map(String::from).to_vec(),
+    ];
+    for args in commands {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
+            .args(&args)
+            .current_dir(dir.path())
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stderr.take());
+        let status = child.wait().unwrap();
+        let want = if args[0] == "verify" { 1 } else { 0 };
+        assert_eq!(status.code(), Some(want), "{args:?}");
+    }
+    assert!(dir.path().join("t/metrics.yaml").is_file());
+}
+
+/// Issue 38: a kill during the final evaluation keeps the training. The checkpoint outlives the
+/// evaluation, and the same command again evaluates the written actor without training again
+/// (before, the checkpoint was gone by then and the rerun trained from step 0).
+#[test]
+fn a_kill_during_the_final_evaluation_keeps_the_training() {
+    let dir = repro::io::TempDir::new();
+    let run = dir.path().join("t");
+    let mut long = tiny_train("1500", "t");
+    let at = long.iter().position(|a| a == "--eval-episodes").unwrap() + 1;
+    long[at] = "2000000".into();
+    long.extend(["--checkpoint-every".into(), "500".into()]);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args(&long)
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // provenance.yaml is the last file written before the final evaluation starts.
+    let started = std::time::Instant::now();
+    while !run.join("provenance.yaml").is_file() {
+        assert!(started.elapsed().as_secs() < 120, "training never finished");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(
+        !run.join("metrics.yaml").exists(),
+        "killed before its metrics"
+    );
+    assert!(run.join("scratch/checkpoint.safetensors").is_file());
+    let actor = std::fs::metadata(run.join("actor.safetensors"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let again = repro_args(&tiny_train("1500", "t"), dir.path());
+    let err = String::from_utf8_lossy(&ok(&again).stderr).into_owned();
+    assert!(!err.contains("steps/s"), "trained again: {err}");
+    let after = std::fs::metadata(run.join("actor.safetensors"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(actor, after, "the actor is the one trained before the kill");
+    assert!(run.join("metrics.yaml").is_file());
+    assert!(
+        !run.join("scratch/checkpoint.safetensors").exists(),
+        "dropped once evaluated"
+    );
+}
+
 /// `repro train --out` never overwrites a finished run of another spec, refuses a folder it
 /// cannot write before it trains, and on its own finished run does no work again.
 #[test]

@@ -393,7 +393,7 @@ fn locked_artifacts_change_only_through_run() {
         dir.path(),
     );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(text(&out).contains("a run locked by"), "{}", text(&out));
+    assert!(text(&out).contains("locked by"), "{}", text(&out));
     let file = metrics.to_string_lossy().into_owned();
     let out = repro(
         &[
@@ -410,13 +410,77 @@ fn locked_artifacts_change_only_through_run() {
         dir.path(),
     );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(
-        text(&out).contains("an artifact locked by"),
-        "{}",
-        text(&out)
-    );
+    assert!(text(&out).contains("locked by"), "{}", text(&out));
     assert_eq!(std::fs::read(&metrics).unwrap(), before);
     ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
+/// The third hostile pass (issue 38), item 1: every writer is behind the lock. `evaluate --out`
+/// onto the lock itself or into a store whose lock does not parse (the guard fails closed),
+/// `rollout --trace` onto a locked trace or curve, `evaluate --out` a folder and `train --out`
+/// the root are refused before any work, by flag, and nothing changes.
+#[test]
+fn every_writer_is_behind_the_lock() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let lock = dir.path().join("r/smoke/repro.lock");
+    let before = std::fs::read(&lock).unwrap();
+    let evaluate = |out: &Path| {
+        let out = out.to_string_lossy().into_owned();
+        let args = [
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "zero",
+            "--episodes",
+            "3",
+        ];
+        let mut args: Vec<&str> = args.to_vec();
+        args.extend(["--out", &out]);
+        repro(&args, dir.path())
+    };
+    let refused = |out: Output, says: &str| {
+        assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+        assert!(text(&out).contains(says), "{says}: {}", text(&out));
+    };
+    refused(evaluate(&lock), "locked by");
+    refused(
+        evaluate(&dir.path().join("r/smoke/.store-lock")),
+        "locked by",
+    );
+    let folder = dir.path().join("a-folder");
+    std::fs::create_dir(&folder).unwrap();
+    refused(evaluate(&folder), "a folder; name a file");
+    let trace = run.join("episodes.csv").to_string_lossy().into_owned();
+    let rollout = [
+        "rollout", "--task", "tracking", "--seed", "0", "--policy", "zero", "--trace", &trace,
+    ];
+    refused(repro(&rollout, dir.path()), "--trace");
+    let train = [
+        "train",
+        "--task",
+        "search",
+        "--algorithm",
+        "td3",
+        "--steps",
+        "600",
+    ];
+    let mut train: Vec<&str> = train.to_vec();
+    train.extend([
+        "--warmup", "500", "--batch", "8", "--hidden", "4,4", "--out", "/",
+    ]);
+    refused(repro(&train, dir.path()), "top-level system folder");
+    assert_eq!(std::fs::read(&lock).unwrap(), before);
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    // A lock that does not parse vouches for everything beside it.
+    std::fs::write(&lock, "not: [a lock").unwrap();
+    let metrics = run.join("metrics.yaml");
+    let kept = std::fs::read(&metrics).unwrap();
+    refused(evaluate(&metrics), "locked by");
+    assert_eq!(std::fs::read(&metrics).unwrap(), kept);
 }
 
 /// Item 15: `plan --commands` refuses a results path it cannot write into a command line

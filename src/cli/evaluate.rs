@@ -1,7 +1,7 @@
 //! A policy over seeded episodes, with SPEC §5's metrics.
 
 use std::error::Error;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use repro::env::Task;
 use repro::eval::{evaluate, EvalSpec, Metrics};
@@ -112,16 +112,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .map_err(|e| usage(format!("--policy: {e}")))?;
     repro::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
     if let Some(out) = &out {
-        if let Some(lock) = repro::store::lock::locked_by(out) {
-            return Err(usage(format!(
-                "--out {}: an artifact locked by {}; it changes only through `repro run`",
-                out.display(),
-                lock.display()
-            )));
-        }
-        let dir = out.parent().unwrap_or(Path::new("."));
-        repro::io::check_writable(dir)
-            .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
+        super::guard_output("--out", out, super::Output::File)?;
     }
     let spec = EvalSpec {
         task,
@@ -136,7 +127,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let records = evaluate(&spec, &|| policy.build(&cfg, seed))?;
     let m = Metrics::of(&records, seed);
     print_piped(&metrics_text(task, &m))?;
-    eprintln!(
+    say!(
         "{episodes} episodes in {:.2} s",
         started.elapsed().as_secs_f64()
     );

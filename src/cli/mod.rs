@@ -2,9 +2,57 @@
 //! the library, print), the flags they share, and how progress is drawn.
 
 use std::error::Error;
+use std::path::Path;
 
 use repro::env::{EnvConfig, Task, WorldOverlay};
 use repro::learn::agent::Algorithm;
+
+/// A line on stderr that never panics: a reader that closed the pipe ends the command's
+/// messages, not the command (`eprintln!` panics on a closed stderr; issue 38).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
+/// What an output flag names.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Output {
+    /// A file (`evaluate --out`, `rollout --trace`).
+    File,
+    /// A run's folder (`train --out`).
+    Folder,
+}
+
+/// The one guard of every file a command writes, checked before any work: not a locked artifact,
+/// nor a store's lock (`store::lock::locked_by`, which fails closed on a lock that does not
+/// parse); a file is not a folder; a folder is not the root or a top-level system folder; and the
+/// place is writable.
+pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn Error>> {
+    let refuse = |why: String| Err(usage(format!("{flag} {}: {why}", path.display())));
+    if let Some(lock) = repro::store::lock::locked_by(path) {
+        return refuse(format!(
+            "locked by {}; a locked artifact changes only through `repro run`",
+            lock.display()
+        ));
+    }
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    let depth = abs
+        .components()
+        .filter(|c| matches!(c, std::path::Component::Normal(_)))
+        .count();
+    let dir = match what {
+        Output::File if path.is_dir() => return refuse("a folder; name a file".into()),
+        Output::File => path.parent().unwrap_or(Path::new(".")),
+        Output::Folder if path.is_file() => return refuse("a file; name a folder".into()),
+        Output::Folder if depth < 2 => {
+            return refuse("the root or a top-level system folder; name a run's own folder".into())
+        }
+        Output::Folder => path,
+    };
+    repro::io::check_writable(dir).or_else(|e| refuse(format!("cannot write there: {e}")))
+}
 
 pub mod evaluate;
 pub mod plan;
@@ -41,7 +89,7 @@ impl WorldArgs {
         let cfg = self.flags.over(&taken).config();
         cfg.validate()
             .map_err(|(field, msg)| usage(format!("--policy: {}: {msg}", flag_of(field))))?;
-        eprintln!(
+        say!(
             "world: {}, as the actor's file records (the unit of r_pro is not recorded: give \
              --proximity-unit for its returns)",
             taken.to_flags().join(" ")
@@ -98,7 +146,7 @@ fn results_for(
         .filter(|b| b.is_dir());
     match beside {
         Some(b) if std::fs::canonicalize(&b).ok() != std::fs::canonicalize(&here).ok() => {
-            eprintln!(
+            say!(
                 "results: {} (beside the manifests' folder; --results sets another)",
                 b.display()
             );
@@ -132,7 +180,7 @@ fn repo_folder(
     match repo {
         Some(repo) => {
             let dir = repo.join(name);
-            eprintln!(
+            say!(
                 "{name}: {} (the repository above; --{name} sets another)",
                 dir.display()
             );

@@ -156,7 +156,7 @@ impl Lines {
                 *tenth = now;
                 let rate = (steps - *from) as f64 / started.elapsed().as_secs_f64().max(1e-9);
                 let left = Duration::from_secs_f64((total - steps) as f64 / rate.max(1e-9));
-                eprintln!(
+                say!(
                     "{run}: step {steps} of {total} ({} %), {rate:.0} steps/s, {} left, recent return {recent_return:.1}",
                     now * 10,
                     clock(left)
@@ -169,7 +169,7 @@ impl Lines {
             _ => {}
         }
         drop(runs);
-        eprintln!("{}", line(e));
+        say!("{}", line(e));
     }
 }
 

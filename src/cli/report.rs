@@ -52,7 +52,7 @@ pub(super) fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::er
             0 => String::new(),
             n => format!("; {n} not converged, so not held against a band"),
         };
-        eprintln!(
+        say!(
             "every checked cell of profile {p} is within its band ({} cells{unconverged})",
             gate.within
         );
@@ -84,7 +84,7 @@ pub fn report(args: ReportArgs) -> Result<(), Box<dyn Error>> {
     let ReportArgs { store, check } = args;
     let (report, results) = store.report()?;
     let written = repro::report::write(&report, &results)?;
-    eprintln!(
+    say!(
         "wrote {} files under {}",
         written.len(),
         results.join(&store.profile).display()
@@ -135,7 +135,7 @@ pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
         highlight,
     } = args;
     let n = repro::report::study::study_curves(&csv, task.name(), &only, &highlight, &out)?;
-    eprintln!(
+    say!(
         "drew {n} variants of {} into {}",
         task.name(),
         out.display()

@@ -46,6 +46,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         trace,
         world,
     } = args;
+    super::guard_output("--trace", &trace, super::Output::File)?;
     let cfg = world.config_for(&policy)?;
     let (mut env, episode) = match scenario {
         Some(path) => {
@@ -67,7 +68,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .map_err(|e| usage(format!("--policy: {e}")))?;
     let rows = rollout(&mut env, episode, policy.build(&cfg, seed).as_mut());
     if env.task() == Task::WholePeriod {
-        eprintln!("whole_period has no reward: the trace's reward column is 0 throughout");
+        say!("whole_period has no reward: the trace's reward column is 0 throughout");
     }
     repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
         .map_err(|e| format!("{}: {e}", trace.display()))?;
@@ -78,7 +79,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|c| format!("({:.1}, {:.1})", c.x, c.y))
         .collect();
-    eprintln!(
+    say!(
         "{} steps, return {:.2}, coverage {:.1} %, collided {}, obstacles [{}]: {}",
         last.step,
         rows.iter().map(|r| r.reward).sum::<f64>(),

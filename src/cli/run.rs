@@ -35,7 +35,10 @@ fn confirm_work(
     if !std::io::stdin().is_terminal() {
         return Err(usage(format!("{what}: pass --yes to start it")));
     }
-    eprint!("{what}. Start? [y/N] ");
+    {
+        use std::io::Write as _;
+        let _ = write!(std::io::stderr(), "{what}. Start? [y/N] ");
+    }
     let mut answer = String::new();
     std::io::stdin().read_line(&mut answer)?;
     if matches!(answer.trim(), "y" | "Y" | "yes") {
@@ -119,7 +122,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let progress = super::progress::sink();
     for (path, m) in manifests.iter().zip(&loaded) {
         let report = repro::make::queue::run(path, m, &profile, &results, jobs, remake, &progress)?;
-        eprintln!(
+        say!(
             "{} made, {} reused; lock: {}",
             report.made.len(),
             report.reused.len(),

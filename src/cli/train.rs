@@ -114,15 +114,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
     repro::eval::check_episodes(eval_episodes)
         .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
-    if let Some(lock) = repro::store::lock::locked_by(&out) {
-        return Err(usage(format!(
-            "--out {}: a run locked by {}; it changes only through `repro run` (--remake)",
-            out.display(),
-            lock.display()
-        )));
-    }
-    repro::io::check_writable(&out)
-        .map_err(|e| usage(format!("--out {}: cannot write there: {e}", out.display())))?;
+    super::guard_output("--out", &out, super::Output::Folder)?;
     let opts = RunOptions {
         threads,
         checkpoint_every,
@@ -133,7 +125,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     };
     match runner::train_and_evaluate(&spec, &out, &opts, eval_episodes, eval_seed)? {
         Some(m) => print_piped(&super::evaluate::metrics_text(task, &m))?,
-        None => eprintln!("stopped with a checkpoint in {}", out.display()),
+        None => say!("stopped with a checkpoint in {}", out.display()),
     }
     Ok(())
 }

@@ -46,7 +46,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
                 if !allow_kernel_skip {
                     return Err(format!("{why} (--allow-kernel-skip passes)").into());
                 }
-                eprintln!("warning: {why}");
+                say!("warning: {why}");
             }
         }
     }
@@ -64,7 +64,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         )
         .into());
     }
-    eprintln!("every locked artifact under {} matches", results.display());
+    say!("every locked artifact under {} matches", results.display());
     // Matching bytes say nothing of whether the binary can be rebuilt: say where it cannot.
     for profile in std::fs::read_dir(&results)?.filter_map(|e| e.ok()) {
         let dir = profile.path();
@@ -76,7 +76,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         let dirty = repro::store::golden::dirty_runs(&dir)?;
         if let Some((run, commit)) = dirty.first() {
             let name = profile.file_name().to_string_lossy().into_owned();
-            eprintln!(
+            say!(
                 "note: {}: {} of a binary built from a tree with uncommitted changes (first \
                  {run}, {commit}): the bytes are checked, but that binary cannot be rebuilt \
                  exactly; `scripts/remake_clean.sh {name}` remakes them from a clean commit \
@@ -111,7 +111,7 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
     use repro::store::golden::Comparison;
     match repro::store::golden::compare_with_golden(&golden, &made)? {
         Comparison::Same => {
-            eprintln!(
+            say!(
                 "{} and {} lock the same bytes",
                 golden.display(),
                 made.display()
@@ -127,7 +127,7 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
             )
             .into());
         }
-        Comparison::OtherKernel { differing, why } => eprintln!(
+        Comparison::OtherKernel { differing, why } => say!(
             "{differing} entries differ; {why}, so bit-exactness is not expected: checking the \
              bands instead"
         ),

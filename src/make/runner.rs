@@ -212,12 +212,33 @@ pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
         let file = dir.join(name);
         crate::io::write_atomic(&file, text.as_bytes()).map_err(io_error(&file))?;
     }
-    // The run is complete: its checkpoint (with the replay buffer) is no longer needed.
+    Ok(())
+}
+
+/// Drops the checkpoint (with its replay buffer) of a run whose metrics are written: only then
+/// is it no longer needed (a kill during the final evaluation resumes from the written results).
+fn drop_checkpoint(dir: &Path) -> Result<(), RunError> {
     let ckpt = checkpoint_path(dir);
     match std::fs::remove_file(&ckpt) {
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(io_error(&ckpt)(e)),
         _ => Ok(()),
     }
+}
+
+/// Whether `dir` holds a trained run: its results and `spec.yaml` and `provenance.yaml`, which
+/// are written after them, so that a run killed during its final evaluation is evaluated again,
+/// never trained again.
+fn trained(dir: &Path) -> bool {
+    [
+        ACTOR_FILE,
+        CRITICS_FILE,
+        EPISODES_FILE,
+        Q_FILE,
+        SPEC_FILE,
+        PROVENANCE_FILE,
+    ]
+    .iter()
+    .all(|f| dir.join(f).is_file())
 }
 
 /// Trains `spec` in `dir` (resuming), writes its results, `spec.yaml` and `provenance.yaml`,
@@ -238,19 +259,26 @@ pub fn train_and_evaluate(
             return Err(RunError::OtherSpec { file: spec_file });
         }
     }
-    if Status::of(dir) == Status::Done {
+    if Status::of(dir) == Status::Done || (spec_file.is_file() && trained(dir)) {
         let metrics = dir.join(METRICS_FILE);
         let made: Option<Metrics> = std::fs::read_to_string(&metrics)
             .ok()
             .and_then(|text| serde_yaml::from_str(&text).ok());
         if let Some(m) = made.filter(|m| m.episodes == episodes && m.seed == eval_seed) {
+            drop_checkpoint(dir)?;
             return Ok(Some(m));
         }
-        // Done, its metrics of another evaluation (episode count or seed), or unreadable (as
-        // those of an older schema): evaluate again, never retrain.
+        // Done, its metrics of another evaluation (episode count or seed), unreadable (as
+        // those of an older schema) or never written (killed while evaluating): evaluate
+        // again, never retrain.
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
+        (opts.progress)(&Event::Evaluating {
+            run: opts.label.clone(),
+            episodes,
+        });
         let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
         write_yaml(dir, METRICS_FILE, &m)?;
+        drop_checkpoint(dir)?;
         return Ok(Some(m));
     }
     check_kernel(spec.kernel)?;
@@ -278,6 +306,7 @@ pub fn train_and_evaluate(
     });
     let metrics = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
     write_yaml(dir, METRICS_FILE, &metrics)?;
+    drop_checkpoint(dir)?;
     Ok(Some(metrics))
 }
 

@@ -274,16 +274,27 @@ fn links_under(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// The lock of the profile that holds `path` as a locked run folder, a file of one, or a derived
-/// artifact; `None` where no lock vouches for it. `repro train --out` and `repro evaluate
-/// --out` refuse such a path: a locked artifact changes only through `repro run`.
+/// artifact, or the lock itself (or a store's writer lock) where `path` is one; `None` where no
+/// lock vouches for it. A lock that does not parse vouches for everything beside it: the guard
+/// fails closed. `repro train --out`, `repro evaluate --out` and `repro rollout --trace` refuse
+/// such a path: a locked artifact changes only through `repro run`.
 pub fn locked_by(path: &Path) -> Option<PathBuf> {
     let abs = std::path::absolute(path).ok()?;
+    let name = abs.file_name().map(|n| n.to_string_lossy().into_owned());
+    if matches!(
+        name.as_deref(),
+        Some(crate::store::layout::LOCK_FILE | STORE_LOCK)
+    ) {
+        return Some(abs);
+    }
     for profile in abs.ancestors().skip(1).take(3) {
         let lock_file = profile.join(crate::store::layout::LOCK_FILE);
         if !lock_file.is_file() {
             continue;
         }
-        let lock = read_lock(&lock_file).ok()?;
+        let Ok(lock) = read_lock(&lock_file) else {
+            return Some(lock_file);
+        };
         let rel = abs.strip_prefix(profile).ok()?;
         let parts: Vec<String> = rel
             .components()
