@@ -71,7 +71,8 @@ measure() {
     at=${at%.safetensors}
     [ "$actor" = "$dir/actor.safetensors" ] && at=$steps
     [[ $at =~ ^[0-9]+$ ]] || continue
-    grep -q "^$variant,.*,$at," "$csv" && continue
+    # The name and the steps compared as text, field by field (a name is never a pattern).
+    awk -F, -v name="$variant" -v steps="$at" '$1 == name && $7 == steps { found = 1 } END { exit !found }' "$csv" && continue
     "$bin" evaluate --task tracking --policy "$actor" --episodes 1000 --seed 0 --threads 1 \
       --out "$dir/eval-$at.yaml" "${world[@]}" > /dev/null 2>&1
     python3 - "$dir/eval-$at.yaml" "$variant,tracking,$algorithm,${hidden//,/-},$seed,${flags// /_},$at" >> "$csv" <<'PY'

@@ -16,6 +16,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 variants=${1:-scripts/learning_study.variants}
+[ -f "$variants" ] || { echo "$variants: no such variants file" >&2; exit 2; }
 bin=${REPRO:-target/release/repro}
 [ -x "$bin" ] || cargo build --release --quiet
 # The world flags the binary declares (`repro world`: --proximity-unit, --dt, …): a variant's
@@ -83,11 +84,11 @@ one() {
   for at in "${snaps[@]}" "$steps"; do
     local actor="$dir/actor-$at.safetensors"
     [ "$at" = "$steps" ] && actor="$dir/actor.safetensors"
-    grep -q "^$name,.*,$at," "$csv" && continue
+    measured "$name" "$at" && continue
     # shellcheck disable=SC2086
     "$bin" evaluate --task "$task" --policy "$actor" --episodes 1000 --seed 0 --threads 1 \
       --out "$dir/eval-$at.yaml" $world > /dev/null
-    python3 - "$dir/eval-$at.yaml" "$name,$task,$algorithm,${hidden/,/-},$seed,${flags// /_},$at" >> "$csv" <<'PY'
+    python3 - "$dir/eval-$at.yaml" "$name,$task,$algorithm,${hidden//,/-},$seed,${flags// /_},$at" >> "$csv" <<'PY'
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
 rate = lambda k: f"{m[k]['rate']:.4f}" if k in m else ""
@@ -100,6 +101,12 @@ PY
   echo "done: $name"
 }
 
+# Whether the study's CSV has a row of variant $1 at $2 steps: the name and the steps compared
+# as text, field by field (a name is never a pattern: `a.b` is not `aXb`).
+measured() {
+  awk -F, -v name="$1" -v steps="$2" '$1 == name && $7 == steps { found = 1 } END { exit !found }' "$csv"
+}
+
 worker() {
   while true; do
     local line="" name steps
@@ -110,7 +117,7 @@ worker() {
       check_variant "${fields[@]}" || exit 2
       name=${fields[0]} steps=${fields[5]}
       [ -e "$out/$name.done" ] && continue
-      grep -q "^$name,.*,$steps," "$csv" && continue
+      measured "$name" "$steps" && continue
       mkdir "$out/$name.claim" 2> /dev/null || continue
       echo "$BASHPID" > "$out/$name.claim/pid"
       line=$candidate

@@ -27,6 +27,9 @@ if ! command -v slurmctld > /dev/null || ! command -v munged > /dev/null; then
 fi
 
 tmp=$(mktemp -d)
+# The folder is spliced into the jobs' command line: plain characters only (issue 38: a TMPDIR
+# holding `$(…)` ran it).
+[[ $tmp =~ ^[A-Za-z0-9/._-]+$ ]] || { echo "slurm: temporary folder $tmp: only letters, digits and /._- may be spliced into a job" >&2; rm -rf "$tmp"; exit 2; }
 pids=()
 stop() {
   scancel --quiet --user=root 2> /dev/null || true
@@ -101,7 +104,10 @@ PATH=$tmp/bin:$PATH sbatch --quiet --wait --array=1-"$jobs" --cpus-per-task=1 \
   --wrap "sh -c \"\$(sed -n \${SLURM_ARRAY_TASK_ID}p $tmp/runs.txt)\""
 echo "slurm: $jobs array tasks done in $(( $(date +%s) - start )) s"
 # Back on the head node: `repro run` adopts the jobs' runs (checking each) and locks them.
-"$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" 2>&1 | tail -n 1
+adopted=$("$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" 2>&1 | tail -n 1)
+echo "$adopted"
+# The jobs made every run: the head node only adopts and locks them, it makes none.
+[[ $adopted == "0 made, "* ]] || { echo "slurm: the head node made runs itself; the jobs did not make them" >&2; exit 1; }
 # The same manifest made here, one job.
 "$bin" run "$manifest" --profile "$profile" --results "$tmp/local" 2>&1 | tail -n 1
 "$bin" compare-lock "$tmp/local/$profile" "$tmp/cluster/$profile"

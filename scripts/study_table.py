@@ -28,6 +28,6 @@ for name, snaps in variants.items():
             f"| {name} | {r['algorithm']} | {r['seed']} | {settings} | {label} | {int(r['steps']) // 1000}k "
             f"| {pct(r['collision_rate'])} "
             f"| {pct(r['tracking_success']) if task != 'search' else ''} "
-            f"| {pct(r['reached']) if task != 'search' else ''} "
+            f"| {pct(r['reached_any']) if task != 'search' else ''} "
             f"| {pct(r['coverage']) if task == 'search' else ''} |"
         )

@@ -93,6 +93,36 @@ fn data_is_never_code_nor_a_path_out() {
     }
 }
 
+/// The third hostile pass (issue 38), item 9: the study's scripts say what they cannot do and
+/// read what they wrote. A missing variants file is an error (it exited 0), and the study's table
+/// reads the committed study.csv (it failed on a column renamed by issue 22).
+#[test]
+fn the_study_scripts_refuse_a_missing_file_and_read_their_csv() {
+    let dir = repro::io::TempDir::new();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new("bash")
+        .arg(root.join("scripts/learning_study.sh"))
+        .arg(dir.path().join("no-such.variants"))
+        .env("REPRO", "/bin/true")
+        .env("STUDY_OUT", dir.path().join("study"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("no such variants file"),
+        "{}",
+        text(&out)
+    );
+    let out = Command::new("python3")
+        .arg(root.join("scripts/study_table.py"))
+        .arg(root.join("results/study/study.csv"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("| trk-td3-u20-s0 |"));
+}
+
 /// Items 3 and 4: a link in the store (an artifact, a run folder, a loop of links) is named by
 /// `verify`, refused by `run`, `report` and `check`, and never walked.
 #[test]
@@ -413,6 +443,73 @@ fn locked_artifacts_change_only_through_run() {
     assert!(text(&out).contains("locked by"), "{}", text(&out));
     assert_eq!(std::fs::read(&metrics).unwrap(), before);
     ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
+/// The third hostile pass (issue 38), item 2: a store is never written through a link (its
+/// `.store-lock`, its profile folder, its `runs/`), a lock's keys are names inside the store
+/// (an absolute path, a `..` or a run name with a slash is refused by key), and a lock that lists
+/// a run that is not there fails verify.
+#[test]
+fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let profile = dir.path().join("r/smoke");
+    let refused = |out: Output, says: &str| {
+        assert!(!out.status.success(), "passed: {}", text(&out));
+        assert!(text(&out).contains(says), "{says}: {}", text(&out));
+    };
+    // `.store-lock` a link to a file outside: refused, the file untouched.
+    let target = dir.path().join("target.txt");
+    std::fs::write(&target, "keep").unwrap();
+    std::fs::remove_file(profile.join(".store-lock")).unwrap();
+    std::os::unix::fs::symlink(&target, profile.join(".store-lock")).unwrap();
+    refused(run_smoke(dir.path()), "a link");
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
+    std::fs::remove_file(profile.join(".store-lock")).unwrap();
+    // The profile folder a link to a store elsewhere: refused, nothing written there.
+    let elsewhere = dir.path().join("elsewhere");
+    std::fs::rename(&profile, &elsewhere).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, &profile).unwrap();
+    refused(run_smoke(dir.path()), "a link");
+    assert!(!elsewhere.join(".store-lock").exists());
+    std::fs::remove_file(&profile).unwrap();
+    std::fs::rename(&elsewhere, &profile).unwrap();
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    // Lock keys that would lead out of the store.
+    let lock = profile.join("repro.lock");
+    let good = std::fs::read_to_string(&lock).unwrap();
+    let entry = "    sha256: 0000000000000000000000000000000000000000000000000000000000000000\n    size: 1\n";
+    for (bad, says) in [
+        (
+            format!("derived:\n  /etc/passwd:\n{entry}"),
+            "`/etc/passwd` is not a file under derived/",
+        ),
+        (
+            format!("derived:\n  derived/../../x:\n{entry}"),
+            "is not a file under derived/",
+        ),
+    ] {
+        let text = good.replacen("derived: {}\n", &bad, 1);
+        assert_ne!(text, good);
+        std::fs::write(&lock, text).unwrap();
+        refused(repro(&["verify", "--results", "r"], dir.path()), says);
+    }
+    let run = first_run(dir.path());
+    let name = run.file_name().unwrap().to_string_lossy().into_owned();
+    let outside = good.replace(&format!("  {name}:\n"), &format!("  ../{name}:\n"));
+    std::fs::write(&lock, outside).unwrap();
+    refused(
+        repro(&["verify", "--results", "r"], dir.path()),
+        "is not a run's name",
+    );
+    // A ghost: the lock lists a run whose folder is gone.
+    std::fs::write(&lock, &good).unwrap();
+    std::fs::rename(&run, dir.path().join("gone")).unwrap();
+    refused(
+        repro(&["verify", "--results", "r"], dir.path()),
+        "missing: ",
+    );
 }
 
 /// The third hostile pass (issue 38), item 1: every writer is behind the lock. `evaluate --out`

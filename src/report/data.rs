@@ -45,7 +45,20 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
             if values.null_count() > 0 {
                 return Err(data_error(path, format!("column `{name}`: empty cell")));
             }
-            Ok(values.into_no_null_iter().collect())
+            let values: Vec<f64> = values.into_no_null_iter().collect();
+            // A non-finite number is no result: refused when read, never drawn or averaged
+            // (an `inf` made the figures' axes spin; issue 38).
+            if let Some(row) = values.iter().position(|x| !x.is_finite()) {
+                return Err(data_error(
+                    path,
+                    format!(
+                        "column `{name}`, data row {}: {} is not a finite number",
+                        row + 1,
+                        values[row]
+                    ),
+                ));
+            }
+            Ok(values)
         })
         .collect()
 }
@@ -212,4 +225,26 @@ pub enum Error {
     Manifest(#[from] crate::experiment::manifest::ManifestError),
     #[error(transparent)]
     Data(#[from] DataError),
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 38: an `inf` laundered into a curve is refused when read, by file, column and row
+    /// (it made the figures' axes spin until killed).
+    #[test]
+    fn a_non_finite_number_in_a_curve_is_refused_by_row() {
+        let dir = crate::io::TempDir::new();
+        let q = dir.path().join("q.csv");
+        std::fs::write(&q, "step,mean_y\n1000,1.5\n2000,inf\n").unwrap();
+        let e = read_columns(&q, &["step", "mean_y"]).unwrap_err();
+        assert_eq!(e.file, q);
+        assert_eq!(
+            e.message,
+            "column `mean_y`, data row 2: inf is not a finite number"
+        );
+        std::fs::write(&q, "step,mean_y\n1000,1.5\n").unwrap();
+        assert_eq!(read_columns(&q, &["mean_y"]).unwrap(), vec![vec![1.5]]);
+    }
 }

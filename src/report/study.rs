@@ -110,6 +110,13 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
                         ),
                     ));
                 }
+                // A rate is a share of episodes: 2.5 or −1 is no rate, never drawn clipped.
+                if column != "mean_return" && !(0.0..=1.0).contains(value) && !value.is_nan() {
+                    return Err(bad_row(
+                        i,
+                        format!("{column} {value} is not a rate from 0 to 1"),
+                    ));
+                }
             }
             series
                 .entry(variants[i].clone())
@@ -317,6 +324,25 @@ mod tests {
         assert!(std::fs::metadata(&lit).unwrap().len() > 1000);
         let none = study_curves(&csv, "tracking", &only("c"), &[], &b).unwrap_err();
         assert!(none.message.contains("starting c"), "{}", none.message);
+    }
+
+    #[test]
+    fn refuses_a_rate_outside_0_to_1() {
+        let dir = crate::io::TempDir::new();
+        let csv = dir.path().join("study.csv");
+        std::fs::write(
+            &csv,
+            "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return\n\
+             a,tracking,td3,64-64,0,,40000,2.5,0.1,0.1,0.1,0.5,0.3,10.0\n",
+        )
+        .unwrap();
+        let e = read(&csv, "tracking", &[]).unwrap_err();
+        assert!(
+            e.message
+                .contains("row 2: collision_rate 2.5 is not a rate from 0 to 1"),
+            "{}",
+            e.message
+        );
     }
 
     #[test]

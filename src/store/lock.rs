@@ -176,7 +176,43 @@ pub fn read_lock(path: &Path) -> Result<Lock, FileError> {
     }
     let mut lock: Lock = serde_yaml::from_str(&text).map_err(|e| file_error(path, e))?;
     lock.schema = LOCK_SCHEMA;
+    lock.check_keys().map_err(|m| file_error(path, m))?;
     Ok(lock)
+}
+
+/// Whether `key` is a relative path of plain names inside the store: no root, no `..` or `.`,
+/// no empty part, no backslash (issue 38: a key is never a way out of the store).
+fn is_inner_path(key: &str) -> bool {
+    !key.is_empty()
+        && !key.contains('\\')
+        && key
+            .split('/')
+            .all(|part| !part.is_empty() && part != "." && part != "..")
+}
+
+impl Lock {
+    /// Every name the lock holds is a name inside the store: a run is one plain name, its
+    /// artifacts plain paths inside its folder, a derived artifact a plain path under
+    /// `derived/`.
+    fn check_keys(&self) -> Result<(), String> {
+        for (name, run) in &self.runs {
+            if !is_inner_path(name) || name.contains('/') {
+                return Err(format!(
+                    "runs: `{name}` is not a run's name (one plain name)"
+                ));
+            }
+            if let Some(f) = run.artifacts.keys().find(|f| !is_inner_path(f)) {
+                return Err(format!("runs.{name}: `{f}` is not a file inside the run"));
+            }
+        }
+        for key in self.derived.keys() {
+            let under = key.strip_prefix("derived/").is_some_and(is_inner_path);
+            if !under {
+                return Err(format!("derived: `{key}` is not a file under derived/"));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A profile's advisory lock, held while the value lives (the OS drops it if the process dies).
@@ -191,6 +227,22 @@ pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, 
     use std::io::Write as _;
     std::fs::create_dir_all(profile_dir).map_err(|e| file_error(profile_dir, e))?;
     let path = profile_dir.join(STORE_LOCK);
+    // The store is written, never through a link (issue 38): not the profile's folder, not its
+    // runs/ or derived/, not the writer's lock file.
+    for p in [
+        profile_dir.to_path_buf(),
+        profile_dir.join(crate::store::layout::RUNS_DIR),
+        profile_dir.join(crate::store::layout::DERIVED_DIR),
+        path.clone(),
+    ] {
+        if is_link(&p) {
+            return Err(file_error(
+                &p,
+                "a link: the store holds plain files and folders only, and is never written \
+                 through a link",
+            ));
+        }
+    }
     let mut file = std::fs::OpenOptions::new()
         .read(true)
         .write(true)
@@ -415,6 +467,18 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
     }
     for (name, run) in &lock.runs {
         let dir = runs.join(name);
+        if !dir.is_dir() || run.artifacts.is_empty() {
+            problems.push(format!(
+                "missing: {} (a run the lock lists{})",
+                dir.display(),
+                if run.artifacts.is_empty() {
+                    " with no artifact"
+                } else {
+                    ""
+                }
+            ));
+            continue;
+        }
         for (file, want) in &run.artifacts {
             problems.extend(check_artifact(&dir.join(file), want)?);
         }
