@@ -1281,33 +1281,43 @@ fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
     assert_eq!(log.matches(" of 3; left: ").count(), 3, "{log}");
 }
 
-/// Every profile reports, also on an empty store: what is missing shows as missing, and
-/// `check` counts it apart from what is outside its band.
+/// A profile reports on a store that holds only part of it: what is missing shows as missing,
+/// and `check` counts it apart from what is outside its band. (A store with nothing of the
+/// profile is refused: `a_report_of_nothing_names_what_the_store_holds`.)
 #[test]
-fn the_paper_profile_reports_on_an_empty_store() {
+fn a_partial_store_reports_what_is_missing() {
     let dir = repro::io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy();
+    ok(&repro(
+        &["run", &t6, "--profile", "smoke", "--results", "partial"],
+        dir.path(),
+    ));
     let args = [
         "--profile",
-        "paper",
+        "smoke",
         "--results",
-        "empty",
+        "partial",
         "--experiments",
         &exp,
     ];
     ok(&repro(&[&["report"][..], &args].concat(), dir.path()));
-    let md = std::fs::read_to_string(dir.path().join("empty/paper/REPORT.md")).unwrap();
-    assert!(md.contains("missing"), "{md}");
+    let md = std::fs::read_to_string(dir.path().join("partial/smoke/REPORT.md")).unwrap();
+    assert!(md.contains("**Missing runs**"), "{md}");
     let out = repro(&[&["check"][..], &args].concat(), dir.path());
     let err = String::from_utf8_lossy(&out.stderr);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("0 checked cells outside their bands"), "{err}");
     assert!(err.contains("without a result (missing)"), "{err}");
-    assert!(!stdout.contains("outside"), "{stdout}");
-    // One line per table, each run named once.
-    assert!(stdout.lines().count() <= 5, "{stdout}");
+    assert!(!stdout.contains("is outside"), "{stdout}");
+    // One line per table with missing runs, each run named once.
+    assert_eq!(
+        stdout.matches("checked cells have no result").count(),
+        3,
+        "{stdout}"
+    );
 }
 
 /// A report written under another results folder links to files that exist from there, and
@@ -1784,6 +1794,105 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
     assert!(said.contains("beside the manifests' folder"), "{said}");
     let listed = String::from_utf8_lossy(&out.stdout);
     assert_eq!(listed.matches("  done     ").count(), 9, "{listed}");
+}
+
+/// Issue 35: the store is found from the manifest's canonical path, whatever the working
+/// directory: `plan`, `run`, `report` and `check` from the repository's root, from its
+/// `experiments/` and from outside it use one store, say which, and write the same report bytes.
+#[test]
+fn one_store_and_one_report_from_any_folder() {
+    let dir = repro::io::TempDir::new();
+    let repo = dir.path().join("repo");
+    let exp = repo.join("experiments");
+    std::fs::create_dir_all(&exp).unwrap();
+    std::fs::create_dir_all(repo.join("results")).unwrap();
+    let t6 = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
+    )
+    .unwrap();
+    let t6 = t6.split("\nscripted:").next().unwrap().to_string();
+    std::fs::write(exp.join("table6.yaml"), t6).unwrap();
+    let made = ok(&repro(&["run", "table6.yaml", "--profile", "smoke"], &exp)).clone();
+    let said = String::from_utf8_lossy(&made.stderr);
+    assert!(said.contains("results: "), "{said}");
+    assert!(repo.join("results/smoke/repro.lock").is_file(), "{said}");
+    let report = repo.join("results/smoke/REPORT.md");
+    let mut reports = Vec::new();
+    for (at, manifest) in [
+        (repo.clone(), "experiments/table6.yaml".to_string()),
+        (exp.clone(), "table6.yaml".to_string()),
+        (
+            dir.path().to_path_buf(),
+            "repo/experiments/table6.yaml".to_string(),
+        ),
+    ] {
+        let plan = ok(&repro(&["plan", &manifest, "--profile", "smoke"], &at)).clone();
+        let listed = String::from_utf8_lossy(&plan.stdout);
+        assert_eq!(
+            listed.matches("  done     ").count(),
+            3,
+            "{}: {listed}",
+            at.display()
+        );
+        assert!(String::from_utf8_lossy(&plan.stderr).contains("results: "));
+        if at.starts_with(&repo) {
+            ok(&repro(&["report", "--profile", "smoke"], &at));
+            ok(&repro(&["check", "--profile", "smoke"], &at));
+            reports.push(std::fs::read(&report).unwrap());
+        }
+    }
+    assert_eq!(
+        reports[0], reports[1],
+        "the report depends on the working directory"
+    );
+    assert!(!String::from_utf8_lossy(&reports[0]).contains(&*dir.path().to_string_lossy()));
+}
+
+/// Issue 35: `report` and `check` on a store where nothing of the profile was made exit non-zero,
+/// naming the profiles the store holds and the command that makes one (report said "wrote 13
+/// files" and exited 0).
+#[test]
+fn a_report_of_nothing_names_what_the_store_holds() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let exp = exp.to_string_lossy();
+    std::fs::create_dir_all(dir.path().join("empty")).unwrap();
+    for command in ["report", "check"] {
+        let args = [
+            command,
+            "--profile",
+            "smoke",
+            "--results",
+            "empty",
+            "--experiments",
+            &exp,
+        ];
+        let out = repro(&args, dir.path());
+        assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+        assert!(
+            text(&out).contains("no runs of profile smoke (it holds no profile)")
+                && text(&out).contains("repro run experiments/*.yaml --profile smoke"),
+            "{}",
+            text(&out)
+        );
+    }
+    let results = Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    let results = results.to_string_lossy();
+    let args = [
+        "check",
+        "--profile",
+        "long-b1024",
+        "--results",
+        &results,
+        "--experiments",
+        &exp,
+    ];
+    let out = repro(&args, dir.path());
+    assert!(
+        text(&out).contains("it holds literal, reference, smoke"),
+        "{}",
+        text(&out)
+    );
 }
 
 /// From a folder inside the repository, `repro check` reads the repository's manifests and

@@ -93,6 +93,61 @@ fn data_is_never_code_nor_a_path_out() {
     }
 }
 
+/// The third hostile pass (issue 38), item 7: outputs that would collide are refused by name.
+/// Two manifests of one paper item in one `repro run` (they would overwrite each other's derived
+/// files), and a copy beside the original in the report's folder of manifests (reported twice);
+/// a manifest's duplicated scripted row and same-stem scenarios are `manifest::tests` cases.
+#[test]
+fn outputs_that_collide_are_refused_by_name() {
+    let dir = repro::io::TempDir::new();
+    let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
+    let exp = dir.path().join("exp");
+    std::fs::create_dir(&exp).unwrap();
+    std::fs::write(exp.join("a.yaml"), &t6).unwrap();
+    std::fs::write(exp.join("b.yaml"), &t6).unwrap();
+    let out = repro(
+        &[
+            "run",
+            "exp/a.yaml",
+            "exp/b.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+        ],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("both reproduce Table 6"),
+        "{}",
+        text(&out)
+    );
+    assert!(!dir.path().join("r").exists(), "nothing written");
+    ok(&repro(
+        &["run", "exp/a.yaml", "--profile", "smoke", "--results", "r"],
+        dir.path(),
+    ));
+    let out = repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--experiments",
+            "exp",
+        ],
+        dir.path(),
+    );
+    assert!(!out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("one manifest an item"),
+        "{}",
+        text(&out)
+    );
+}
+
 /// The third hostile pass (issue 38), item 9: the study's scripts say what they cannot do and
 /// read what they wrote. A missing variants file is an error (it exited 0), and the study's table
 /// reads the committed study.csv (it failed on a column renamed by issue 22).

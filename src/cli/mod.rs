@@ -128,32 +128,47 @@ fn flag_of(field: &str) -> String {
 }
 
 /// The results folder of a command on `manifest`: `--results` as given; without it, `results/`
-/// of the repository the manifest lies in (beside its `experiments/` folder) where that folder
-/// exists, said on stderr when it is not `./results`; else `./results`.
+/// of the repository the manifest lies in (the folder that holds the manifest's folder, found
+/// from its canonical path, so `cd experiments; repro plan table6.yaml` finds it too) where that
+/// folder exists; else `./results`. Said on stderr once, either way (`results: PATH`).
 fn results_for(
     given: Option<std::path::PathBuf>,
     manifest: &std::path::Path,
 ) -> std::path::PathBuf {
     use std::path::{Path, PathBuf};
-    if let Some(results) = given {
-        return results;
-    }
-    let here = PathBuf::from("results");
-    let beside = manifest
-        .parent()
-        .and_then(Path::parent)
-        .map(|repo| repo.join("results"))
-        .filter(|b| b.is_dir());
-    match beside {
-        Some(b) if std::fs::canonicalize(&b).ok() != std::fs::canonicalize(&here).ok() => {
-            say!(
-                "results: {} (beside the manifests' folder; --results sets another)",
-                b.display()
-            );
-            b
+    let (results, why) = match given {
+        Some(results) => (results, "--results"),
+        None => {
+            let beside = std::fs::canonicalize(manifest)
+                .ok()
+                .as_deref()
+                .and_then(Path::parent)
+                .and_then(Path::parent)
+                .map(|repo| repo.join("results"))
+                .filter(|b| b.is_dir());
+            match beside {
+                Some(b) => {
+                    // Relative to the working directory where it lies under it.
+                    let cwd = std::env::current_dir()
+                        .ok()
+                        .and_then(|d| d.canonicalize().ok());
+                    let shown = cwd
+                        .and_then(|cwd| b.strip_prefix(cwd).ok().map(Path::to_path_buf))
+                        .unwrap_or(b);
+                    (
+                        shown,
+                        "beside the manifests' folder; --results sets another",
+                    )
+                }
+                None => (
+                    PathBuf::from("results"),
+                    "no results/ beside the manifests' folder; --results sets another",
+                ),
+            }
         }
-        _ => here,
-    }
+    };
+    say!("results: {} ({why})", results.display());
+    results
 }
 
 /// A folder of the repository (`results`, `experiments`) for a command that reads no manifest:

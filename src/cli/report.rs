@@ -29,7 +29,34 @@ impl StoreArgs {
         check_profile(&self.profile)?;
         let experiments = repo_folder(self.experiments.clone(), "experiments")?;
         let results = repo_folder(self.results.clone(), "results")?;
-        let report = repro::report::Report::build(&experiments, &results, &self.profile)?;
+        let p = &self.profile;
+        if !repro::store::layout::lock_path(&results, p).is_file() {
+            // Nothing made for this profile: no report or check of nothing (issue 35).
+            let held: Vec<String> = std::fs::read_dir(&results)
+                .map(|l| {
+                    let mut names: Vec<String> = l
+                        .filter_map(|e| e.ok())
+                        .filter(|e| e.path().join(repro::store::layout::LOCK_FILE).is_file())
+                        .map(|e| e.file_name().to_string_lossy().into_owned())
+                        .collect();
+                    names.sort();
+                    names
+                })
+                .unwrap_or_default();
+            let holds = if held.is_empty() {
+                "it holds no profile".to_string()
+            } else {
+                format!("it holds {} (--profile)", held.join(", "))
+            };
+            return Err(format!(
+                "{}: no runs of profile {p} ({holds}); `repro run experiments/*.yaml --profile {p} \
+                 --results {}` makes them",
+                results.join(p).display(),
+                results.display()
+            )
+            .into());
+        }
+        let report = repro::report::Report::build(&experiments, &results, p)?;
         Ok((report, results))
     }
 }

@@ -117,6 +117,21 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|p| Manifest::load_for(p, &profile))
         .collect::<Result<Vec<_>, _>>()?;
+    // Two manifests of one paper item would write one item's derived files twice.
+    for (i, m) in loaded.iter().enumerate() {
+        if let Some(j) = loaded[..i]
+            .iter()
+            .position(|o| o.reproduces.paper == m.reproduces.paper)
+        {
+            return Err(usage(format!(
+                "{} and {} both reproduce {}: one manifest an item (their derived files would \
+                 overwrite each other)",
+                manifests[j].display(),
+                manifests[i].display(),
+                m.reproduces.paper
+            )));
+        }
+    }
     check_kernels(&manifests, &loaded, &profile, &results)?;
     confirm_work(&loaded, &profile, &results, jobs, yes)?;
     let progress = super::progress::sink();

@@ -152,6 +152,22 @@ impl Report {
             .collect::<Result<Vec<_>, _>>()?;
         items.retain(|i| i.manifest.defines(profile));
         items.sort_by_key(paper_order);
+        // One manifest a paper item: a copy beside the original would be reported twice.
+        if let Some(w) = items
+            .windows(2)
+            .find(|w| w[0].manifest.reproduces.paper == w[1].manifest.reproduces.paper)
+        {
+            return Err(Error::Data(data::DataError {
+                file: w[1].manifest_path.clone(),
+                message: format!(
+                    "reproduces {} as {} does: one manifest an item under {} (move a copy out \
+                     of the folder, or pass --experiments)",
+                    w[0].manifest.reproduces.paper,
+                    w[0].manifest_path.display(),
+                    experiments.display()
+                ),
+            }));
+        }
         let mut beside = Vec::new();
         if !OPTIONAL_PROFILES.contains(&profile) {
             for other in OPTIONAL_PROFILES {

@@ -10,6 +10,23 @@ use super::format::{
 };
 use super::{Answer, ClaimVerdict, Figure, Report, Table, Verdict};
 
+/// The profile's folder as the report names it: relative to the repository (the folder that
+/// holds the manifests' folder) wherever it lies inside it, so that the report is the same bytes
+/// from whatever folder it was made (issue 35); as given elsewhere.
+fn repository_relative(report: &Report) -> String {
+    let repo = std::fs::canonicalize(&report.experiments)
+        .ok()
+        .and_then(|e| e.parent().map(Path::to_path_buf));
+    let dir = std::fs::canonicalize(&report.profile_dir).ok();
+    match (repo, dir) {
+        (Some(repo), Some(dir)) => match dir.strip_prefix(&repo) {
+            Ok(rel) => rel.display().to_string(),
+            Err(_) => report.profile_dir.display().to_string(),
+        },
+        _ => report.profile_dir.display().to_string(),
+    }
+}
+
 /// How many of the report's claims have verdict `v`.
 fn claims_with(report: &Report, v: ClaimVerdict) -> usize {
     report.claims.iter().filter(|c| c.verdict() == v).count()
@@ -269,7 +286,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         claims_with(report, ClaimVerdict::Undecided),
         report.claims.len() - tested,
         p = report.profile,
-        source = report.profile_dir.display(),
+        source = repository_relative(report),
     );
     if let Some(why) = report
         .items

@@ -235,6 +235,8 @@ fn bad_manifests_name_the_field() {
         (GOOD.replace("seeds: [0, 1, 2]", "seeds: [0, 1, 0]"), "m.yaml: field `profiles.paper`: run tracking-ddpg-s0-"),
         (GOOD.replace("seeds: [0]}", "seeds: [0], world: {proximity_unit: 0}}"), "m.yaml: field `profiles.smoke.world.proximity_unit`: must be a finite number > 0"),
         (format!("{GOOD}scripted: [{{policy: spiral, task: search, episodes: 10}}]\n"), "m.yaml: scripted[0].policy: unknown variant `spiral`"),
+        (format!("{GOOD}scripted: [{{policy: pursuit, task: tracking, episodes: 10}}, {{policy: pursuit, task: tracking, episodes: 20}}]\n"), "m.yaml: field `scripted[1]`: pursuit again (first in scripted[0]): one row a controller"),
+        (format!("{GOOD}scenarios: [a/s.yaml, b/s.yaml]\n"), "m.yaml: field `scenarios[1]`: b/s.yaml has the file name of scenarios[0] (a/s.yaml): their traces would be one file"),
         (GOOD.replace("  reference:", "  literal: {}\n  referense:"), "m.yaml: field `profiles.referense`: unknown profile; expected one of [\"paper\", \"reference\", \"smoke\"] or the optional [\"literal\", \"wide128\", \"wide400\", \"long-reference\", \"long-literal\", \"long-b1024\"]"),
         (GOOD.replace("  smoke: {", "  literal: {seeds: []}\n  smoke: {"), "m.yaml: field `profiles.literal.seeds`: no seeds"),
         (GOOD.replace("bands: {paper:", "bands: {literal: [0.0, 1.0], paper:"), "m.yaml: field `checks[0].bands.literal`: a band of a profile the manifest does not define"),

@@ -209,6 +209,34 @@ impl Manifest {
         for (i, s) in self.scripted.iter().enumerate() {
             crate::eval::check_episodes(s.episodes)
                 .map_err(|e| (format!("scripted[{i}].episodes"), e.to_string()))?;
+            // One derived file a controller: a second row would overwrite the first's.
+            if let Some(j) = self.scripted[..i].iter().position(|t| t.policy == s.policy) {
+                return err(
+                    &format!("scripted[{i}]"),
+                    format!(
+                        "{} again (first in scripted[{j}]): one row a controller",
+                        s.policy.name()
+                    ),
+                );
+            }
+        }
+        // One trace a scenario's file stem: two scenarios of one stem would write one trace.
+        for (i, p) in self.scenarios.iter().enumerate() {
+            let stem = p.file_stem();
+            if let Some(j) = self.scenarios[..i]
+                .iter()
+                .position(|q| q.file_stem() == stem)
+            {
+                return err(
+                    &format!("scenarios[{i}]"),
+                    format!(
+                        "{} has the file name of scenarios[{j}] ({}): their traces would be one \
+                         file",
+                        p.display(),
+                        self.scenarios[j].display()
+                    ),
+                );
+            }
         }
         Ok(())
     }
