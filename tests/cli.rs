@@ -1848,6 +1848,75 @@ fn one_store_and_one_report_from_any_folder() {
     assert!(!String::from_utf8_lossy(&reports[0]).contains(&*dir.path().to_string_lossy()));
 }
 
+/// Issue 35: `--seeds` replaces a profile's seeds for one command: `repro run --seeds 0-4` makes
+/// five seeds per algorithm, the lock lists them, `plan --seeds` sees them done, and the report
+/// shows all five although the manifest names one; a bad list is refused by flag.
+#[test]
+fn more_seeds_in_one_flag() {
+    let dir = repro::io::TempDir::new();
+    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
+    let exp = exp.to_string_lossy().into_owned();
+    let run = |seeds: &str| {
+        let args = [
+            "run",
+            &t6,
+            "--profile",
+            "smoke",
+            "--results",
+            "x",
+            "--seeds",
+            seeds,
+        ];
+        repro(&args, dir.path())
+    };
+    ok(&run("0-4"));
+    let runs = std::fs::read_dir(dir.path().join("x/smoke/runs"))
+        .unwrap()
+        .count();
+    assert_eq!(runs, 15, "five seeds of three algorithms");
+    let plan = ok(&repro(
+        &[
+            "plan",
+            &t6,
+            "--profile",
+            "smoke",
+            "--results",
+            "x",
+            "--seeds",
+            "0-4",
+        ],
+        dir.path(),
+    ))
+    .clone();
+    let listed = String::from_utf8_lossy(&plan.stdout);
+    assert_eq!(listed.matches("  done     ").count(), 15, "{listed}");
+    ok(&repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "x",
+            "--experiments",
+            &exp,
+        ],
+        dir.path(),
+    ));
+    let md = std::fs::read_to_string(dir.path().join("x/smoke/REPORT.md")).unwrap();
+    assert!(md.contains("training seeds [0, 1, 2, 3, 4]"), "{md}");
+    for (bad, says) in [
+        ("4-2", "a range runs upwards"),
+        ("0,x", "`x` is not a seed"),
+        ("1,1", "seed 1 twice"),
+        ("0-100000000", "at most 100 seeds"),
+    ] {
+        let out = run(bad);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {}", text(&out));
+        assert!(text(&out).contains(says), "{bad}: {}", text(&out));
+    }
+}
+
 /// Issue 35: `report` and `check` on a store where nothing of the profile was made exit non-zero,
 /// naming the profiles the store holds and the command that makes one (report said "wrote 13
 /// files" and exited 0).

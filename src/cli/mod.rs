@@ -16,6 +16,57 @@ macro_rules! say {
     }};
 }
 
+/// `--seeds`'s value: training seeds in the order given.
+#[derive(Clone, Debug)]
+pub struct SeedList(pub Vec<u64>);
+
+/// `--seeds`: training seeds as a list of seeds and ranges, `0-9` or `0,2,5-7`, each seed once.
+fn parse_seeds(text: &str) -> Result<SeedList, String> {
+    let mut seeds = Vec::new();
+    for part in text.split(',') {
+        let number = |s: &str| {
+            s.trim()
+                .parse::<u64>()
+                .map_err(|_| format!("`{s}` is not a seed (a whole number from 0)"))
+        };
+        let (from, to) = match part.split_once('-') {
+            Some((a, b)) => (number(a)?, number(b)?),
+            None => (number(part)?, number(part)?),
+        };
+        if from > to {
+            return Err(format!("`{part}`: a range runs upwards (`0-9`)"));
+        }
+        if to - from >= repro::experiment::manifest::MAX_SEEDS as u64 {
+            return Err(format!(
+                "`{part}`: at most {} seeds",
+                repro::experiment::manifest::MAX_SEEDS
+            ));
+        }
+        for seed in from..=to {
+            if seeds.contains(&seed) {
+                return Err(format!("seed {seed} twice"));
+            }
+            seeds.push(seed);
+        }
+    }
+    Ok(SeedList(seeds))
+}
+
+/// The manifest at `path` for `profile`, its seeds replaced by `--seeds` where given.
+fn load_with_seeds(
+    path: &Path,
+    profile: &str,
+    seeds: Option<&SeedList>,
+) -> Result<repro::experiment::manifest::Manifest, Box<dyn Error>> {
+    let m = repro::experiment::manifest::Manifest::load_for(path, profile)?;
+    Ok(match seeds {
+        None => m,
+        Some(seeds) => m
+            .with_seeds(profile, &seeds.0, path)
+            .map_err(|e| usage(format!("--seeds: {e}")))?,
+    })
+}
+
 /// What an output flag names.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Output {

@@ -3,7 +3,6 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::experiment::manifest::Manifest;
 use repro::store::layout::Status;
 
 use super::*;
@@ -24,6 +23,10 @@ pub struct Args {
     /// path quoted for a POSIX shell (for GNU parallel or a Slurm job array).
     #[arg(long)]
     pub commands: bool,
+    /// Training seeds for every algorithm, replacing the profile's (`0-9`, `0,2,5-7`), as
+    /// `repro run --seeds` takes them.
+    #[arg(long, value_parser = super::parse_seeds)]
+    pub seeds: Option<SeedList>,
 }
 
 /// `repro plan`.
@@ -33,13 +36,14 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         profile,
         results,
         commands,
+        seeds,
     } = args;
     check_profile(&profile)?;
     let results = results_for(results, &manifest);
     if commands {
         check_command_path(&results)?;
     }
-    let m = Manifest::load_for(&manifest, &profile)?;
+    let m = load_with_seeds(&manifest, &profile, seeds.as_ref())?;
     let runs = m.resolve(&profile);
     let root = results.join(&profile).join(repro::store::layout::RUNS_DIR);
     let mut text = String::new();

@@ -99,6 +99,11 @@ pub struct Args {
     /// Start without asking even when the estimate exceeds two hours.
     #[arg(long)]
     pub yes: bool,
+    /// Training seeds for every algorithm, replacing the profile's for this command: a list of
+    /// seeds and ranges (`0-9`, `0,2,5-7`). The lock records the runs made, and the report
+    /// shows them.
+    #[arg(long, value_parser = super::parse_seeds)]
+    pub seeds: Option<SeedList>,
 }
 
 /// `repro run`.
@@ -110,12 +115,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         jobs,
         remake,
         yes,
+        seeds,
     } = args;
     check_profile(&profile)?;
     let results = results_for(results, &manifests[0]);
     let loaded = manifests
         .iter()
-        .map(|p| Manifest::load_for(p, &profile))
+        .map(|p| load_with_seeds(p, &profile, seeds.as_ref()))
         .collect::<Result<Vec<_>, _>>()?;
     // Two manifests of one paper item would write one item's derived files twice.
     for (i, m) in loaded.iter().enumerate() {

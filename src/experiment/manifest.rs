@@ -617,6 +617,7 @@ impl Manifest {
 }
 
 mod validate;
+pub use validate::MAX_SEEDS;
 
 #[cfg(test)]
 mod tests;

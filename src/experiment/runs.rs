@@ -62,6 +62,27 @@ impl Manifest {
         }
     }
 
+    /// The manifest with `profile`'s training seeds replaced by `seeds` for every algorithm
+    /// (`repro run --seeds`, and the report of a store made so), validated again: the field of
+    /// an error is the profile's `seeds`.
+    pub fn with_seeds(
+        mut self,
+        profile: &str,
+        seeds: &[u64],
+        file: &Path,
+    ) -> Result<Self, super::manifest::ManifestError> {
+        if let Some(p) = self.profiles.get_mut(profile) {
+            p.seeds = Some(Seeds::All(seeds.to_vec()));
+        }
+        self.validate()
+            .map_err(|(field, message)| super::manifest::ManifestError::Invalid {
+                file: file.to_path_buf(),
+                field,
+                message,
+            })?;
+        Ok(self)
+    }
+
     /// The runs of `profile`: one per (task, algorithm, seed), in manifest order.
     pub fn resolve(&self, profile: &str) -> Vec<RunSpec> {
         let env = self.world_config(profile);

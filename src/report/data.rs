@@ -135,6 +135,50 @@ pub struct ItemData {
     pub scripted: Vec<(Scripted, Metrics)>,
 }
 
+/// The runs of `manifest` under `profile` in the store at `profile_dir`: the manifest's own,
+/// and those the store's lock lists for it beyond them (made with `repro run --seeds`), each
+/// once, in the manifest's order of tasks, algorithms and seeds.
+fn runs_of(
+    manifest: &Manifest,
+    manifest_path: &Path,
+    profile_dir: &Path,
+    profile: &str,
+) -> Result<Vec<RunSpec>, Error> {
+    let own = manifest.resolve(profile);
+    if !manifest.defines(profile) {
+        return Ok(own);
+    }
+    let lock_file = profile_dir.join(layout::LOCK_FILE);
+    let lock = crate::store::lock::read_lock(&lock_file).map_err(|e| data_error(&lock_file, e))?;
+    let Some(listed) = lock.manifests.get(&layout::manifest_key(manifest_path)) else {
+        return Ok(own);
+    };
+    let mut seeds = crate::experiment::runs::seeds(&own);
+    for name in listed.iter().filter(|n| own.iter().all(|r| &r.name != *n)) {
+        let spec = profile_dir
+            .join(layout::RUNS_DIR)
+            .join(name)
+            .join(layout::SPEC_FILE);
+        // Only its seed is read here: the run's whole spec is the manifest's, checked by name.
+        #[derive(serde::Deserialize)]
+        struct Seeded {
+            seed: u64,
+        }
+        let run: Seeded = read_yaml(&spec)?;
+        seeds.push(run.seed);
+    }
+    seeds.sort_unstable();
+    seeds.dedup();
+    let wider = manifest
+        .clone()
+        .with_seeds(profile, &seeds, manifest_path)?
+        .resolve(profile);
+    Ok(wider
+        .into_iter()
+        .filter(|r| own.iter().any(|o| o.name == r.name) || listed.contains(&r.name))
+        .collect())
+}
+
 impl ItemData {
     /// The item without the runs and whole-period results of `seeds`.
     pub fn without_seeds(&self, seeds: &[u64]) -> Self {
@@ -157,7 +201,7 @@ impl ItemData {
         let manifest = Manifest::load(manifest_path)?;
         let mut runs = Vec::new();
         let mut missing = Vec::new();
-        let specs = manifest.resolve(profile);
+        let specs = runs_of(&manifest, manifest_path, profile_dir, profile)?;
         for spec in &specs {
             let dir = profile_dir
                 .join(crate::store::layout::RUNS_DIR)

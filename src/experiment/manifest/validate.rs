@@ -9,7 +9,7 @@ pub const MAX_SEEDS: usize = 100;
 
 impl Manifest {
     /// Checks what parsing cannot; the error names the field.
-    pub(super) fn validate(&self) -> Result<(), (String, String)> {
+    pub(crate) fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
         // The item becomes a folder name of the store (`derived/table7/`): a kind and a number,
         // nothing that could leave the store.
