@@ -1848,6 +1848,44 @@ fn one_store_and_one_report_from_any_folder() {
     assert!(!String::from_utf8_lossy(&reports[0]).contains(&*dir.path().to_string_lossy()));
 }
 
+/// Issue 35: `repro rollout --png` draws the episode with the report's arena code, and the trace
+/// stands alone: its obstacles are written beside it (`.obstacles.csv`), the same discs the
+/// command prints.
+#[test]
+fn an_episode_as_a_picture_and_a_trace_that_stands_alone() {
+    let dir = repro::io::TempDir::new();
+    let args = [
+        "rollout",
+        "--task",
+        "tracking",
+        "--seed",
+        "0",
+        "--episode",
+        "0",
+        "--policy",
+        "pursuit",
+        "--trace",
+        "e.csv",
+        "--png",
+        "e.png",
+    ];
+    let out = ok(&repro(&args, dir.path())).clone();
+    let png = std::fs::read(dir.path().join("e.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"), "a PNG");
+    let sidecar = std::fs::read_to_string(dir.path().join("e.obstacles.csv")).unwrap();
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(sidecar.starts_with("x,y,radius\n"), "{sidecar}");
+    for line in sidecar.lines().skip(1) {
+        let xy: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        assert!(
+            said.contains(&format!("({:.1}, {:.1})", xy[0], xy[1])),
+            "{said}"
+        );
+        assert_eq!(xy[2], 50.0);
+    }
+    assert!(said.contains("obstacles: e.obstacles.csv") && said.contains("picture: e.png"));
+}
+
 /// Issue 35: `--seeds` replaces a profile's seeds for one command: `repro run --seeds 0-4` makes
 /// five seeds per algorithm, the lock lists them, `plan --seeds` sees them done, and the report
 /// shows all five although the manifest names one; a bad list is refused by flag.

@@ -28,9 +28,14 @@ pub struct Args {
     /// Seed of the random start and of the random policy.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Where the trace goes.
+    /// Where the trace goes; the episode's obstacles go beside it, in TRACE's stem with
+    /// `.obstacles.csv` (x, y, radius in m), so that a trace stands alone.
     #[arg(long)]
     pub trace: PathBuf,
+    /// Also draw the episode as a PNG: the arena, obstacles, sensor range, both paths, the
+    /// starts and the end, a collision marked (the report's arena figure).
+    #[arg(long)]
+    pub png: Option<PathBuf>,
     #[command(flatten)]
     pub world: WorldArgs,
 }
@@ -44,10 +49,17 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         policy,
         seed,
         trace,
+        png,
         world,
     } = args;
     super::guard_output("--trace", &trace, super::Output::File)?;
+    let obstacles_file = trace.with_extension("obstacles.csv");
+    super::guard_output("--trace", &obstacles_file, super::Output::File)?;
+    if let Some(png) = &png {
+        super::guard_output("--png", png, super::Output::File)?;
+    }
     let cfg = world.config_for(&policy)?;
+    let scenario_name = scenario.as_ref().map(|p| p.display().to_string());
     let (mut env, episode) = match scenario {
         Some(path) => {
             let s = Scenario::load(&path, &cfg)?;
@@ -73,9 +85,26 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
         .map_err(|e| format!("{}: {e}", trace.display()))?;
     let last = rows.last().expect("a trace has its start row");
-    let obstacles: Vec<String> = env
-        .world()
-        .obstacles
+    let discs = &env.world().obstacles;
+    let mut sidecar = String::from("x,y,radius\n");
+    for c in discs {
+        sidecar += &format!("{},{},{}\n", c.x, c.y, cfg.obstacle_radius);
+    }
+    repro::io::write_atomic(&obstacles_file, sidecar.as_bytes())
+        .map_err(|e| format!("{}: {e}", obstacles_file.display()))?;
+    if let Some(png) = &png {
+        let centres: Vec<(f64, f64)> = discs.iter().map(|c| (c.x, c.y)).collect();
+        let title = format!(
+            "{}: {}",
+            env.task().name(),
+            match &scenario_name {
+                Some(s) => s.clone(),
+                None => format!("episode {episode} of seed {seed}"),
+            }
+        );
+        repro::report::figures::episode(&trace, &centres, &cfg, &title, png)?;
+    }
+    let obstacles: Vec<String> = discs
         .iter()
         .map(|c| format!("({:.1}, {:.1})", c.x, c.y))
         .collect();
@@ -88,5 +117,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         obstacles.join(", "),
         trace.display()
     );
+    say!("obstacles: {}", obstacles_file.display());
+    if let Some(png) = &png {
+        say!("picture: {}", png.display());
+    }
     Ok(())
 }

@@ -245,7 +245,7 @@ pub fn training_curves(item: &ItemData, file: &Path) -> Result<bool, DataError> 
 
 mod arena;
 mod seeds;
-pub use arena::{animation, trajectories};
+pub use arena::{animation, episode, trajectories};
 pub use seeds::{has_seeds, per_seed, per_seed_file};
 
 #[cfg(test)]

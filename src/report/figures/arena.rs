@@ -89,10 +89,12 @@ impl Trajectory {
 }
 
 /// SPEC §7's colours: obstacles dark green, target blue, target path and sensor range red, UAV
-/// path black.
+/// path black. The two reds are told apart by tone and line (issue 35): the target's path solid
+/// dark red, the sensor range a lighter red dashed circle.
 const OBSTACLE_GREEN: RGBColor = RGBColor(0, 100, 0);
 const TARGET_BLUE: RGBColor = RGBColor(0, 60, 220);
-const RED_PATH: RGBColor = RGBColor(220, 0, 0);
+const RED_PATH: RGBColor = RGBColor(190, 0, 0);
+const SENSOR_RED: RGBColor = RGBColor(240, 110, 110);
 
 /// The trajectory figures' legend, one row in pixel coordinates from (x, y), outside the arena
 /// so that it hides nothing.
@@ -119,7 +121,7 @@ fn arena_legend(
                 vec![(x, y), (x + 26, y)],
                 RED_PATH.stroke_width(3),
             ))?,
-            2 => area.draw(&Circle::new((x + 13, y), 9, RED_PATH.stroke_width(1)))?,
+            2 => area.draw(&Circle::new((x + 13, y), 9, SENSOR_RED.stroke_width(2)))?,
             3 => area.draw(&Circle::new((x + 13, y), 6, BLACK.filled()))?,
             4 => area.draw(&TriangleMarker::new((x + 13, y), 8, TARGET_BLUE.filled()))?,
             _ => area.draw(&Circle::new((x + 13, y), 9, OBSTACLE_GREEN.filled()))?,
@@ -128,6 +130,32 @@ fn arena_legend(
         x += 32 + 9 * label.len() as i32 + 24;
     }
     Ok(())
+}
+
+/// The stretches of a closed curve `points` that lie inside the square arena of side `side`, so
+/// that a circle cut by the arena's edge is drawn cut, not folded onto the edge (plotters clamps
+/// points outside the chart to its border).
+fn inside_stretches(points: &[(f64, f64)], side: f64) -> Vec<Vec<(f64, f64)>> {
+    let inside = |p: &(f64, f64)| (0.0..=side).contains(&p.0) && (0.0..=side).contains(&p.1);
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for p in points {
+        if inside(p) {
+            current.push(*p);
+        } else if !current.is_empty() {
+            out.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    // The curve is closed: a stretch through its first point joins the last one.
+    if out.len() > 1 && points.first().is_some_and(inside) && points.last().is_some_and(inside) {
+        let first = out.remove(0);
+        out.last_mut().expect("more than one").extend(first);
+    }
+    out.retain(|s| s.len() > 1);
+    out
 }
 
 fn disc(c: (f64, f64), r: f64) -> Vec<(f64, f64)> {
@@ -180,10 +208,14 @@ fn arena_panel(
         trace.uav[..=t].iter().copied(),
         BLACK.stroke_width(2),
     ))?;
-    chart.draw_series(std::iter::once(PathElement::new(
-        disc(trace.uav[t], cfg.sensor_range),
-        RED_PATH.stroke_width(1),
-    )))?;
+    for stretch in inside_stretches(&disc(trace.uav[t], cfg.sensor_range), side) {
+        chart.draw_series(DashedLineSeries::new(
+            stretch,
+            8,
+            5,
+            SENSOR_RED.stroke_width(2),
+        ))?;
+    }
     chart.draw_series(std::iter::once(Circle::new(
         trace.uav[t],
         6,
@@ -195,6 +227,60 @@ fn arena_panel(
         TARGET_BLUE.filled(),
     )))?;
     Ok(())
+}
+
+/// One episode of `repro rollout --png`: the whole trace in one arena, its start (hollow marks)
+/// and end, a collision marked with a cross, and what it did, drawn with the report's arena code.
+pub fn episode(
+    trace_file: &Path,
+    obstacles: &[(f64, f64)],
+    cfg: &EnvConfig,
+    title: &str,
+    file: &Path,
+) -> Result<(), DataError> {
+    let trace = Trajectory::read(trace_file)?;
+    let last = trace.uav.len() - 1;
+    let outcome = trace.outcome(obstacles, cfg);
+    atomic_draw(file, |tmp| {
+        let root = BitMapBackend::new(tmp, (900, 1000)).into_drawing_area();
+        root.fill(&WHITE)?;
+        let (top, body) = root.split_vertically(100);
+        top.draw(&Text::new(title.to_string(), (16, 8), (FONT, 20)))?;
+        top.draw(&Text::new(
+            format!(
+                "{}; the hollow marks are the starts{}",
+                outcome.replace("**", ""),
+                if trace.collided {
+                    ", the cross the collision"
+                } else {
+                    ""
+                }
+            ),
+            (16, 36),
+            (FONT, 17),
+        ))?;
+        arena_legend(&top, (16, 80))?;
+        arena_panel(&body, &format!("step {last}"), obstacles, &trace, last, cfg)?;
+        // The starts, hollow, and a collision's cross, on the same axes as the panel.
+        let side = cfg.arena;
+        let mut chart = ChartBuilder::on(&body)
+            .caption(format!("step {last}"), (FONT, 20))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(0.0..side, 0.0..side)?;
+        chart.draw_series([Circle::new(trace.uav[0], 7, BLACK.stroke_width(2))])?;
+        chart.draw_series([TriangleMarker::new(
+            trace.target[0],
+            9,
+            TARGET_BLUE.stroke_width(2),
+        )])?;
+        if trace.collided {
+            chart.draw_series([Cross::new(trace.uav[last], 10, RED_PATH.stroke_width(3))])?;
+        }
+        root.present()?;
+        Ok(())
+    })
 }
 
 /// The fixed starts of a figure and their two-stage traces (training seed: the first).
@@ -350,6 +436,23 @@ pub fn animation(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 35: a sensor circle cut by the arena's edge is drawn as the arcs inside it, never
+    /// folded onto the edge; a circle wholly inside is one closed stretch.
+    #[test]
+    fn a_circle_cut_by_the_edge_is_drawn_cut() {
+        let inside = inside_stretches(&disc((400.0, 400.0), 200.0), 800.0);
+        assert_eq!(inside.len(), 1);
+        assert_eq!(inside[0].len(), 73);
+        // Centred on the left wall: only the right half is inside, as one arc.
+        let cut = inside_stretches(&disc((0.0, 400.0), 200.0), 800.0);
+        assert_eq!(cut.len(), 1, "{cut:?}");
+        assert!(cut[0].iter().all(|p| p.0 >= 0.0));
+        // In a corner: one quarter arc.
+        let corner = inside_stretches(&disc((0.0, 0.0), 200.0), 800.0);
+        assert_eq!(corner.len(), 1);
+        assert!(corner[0].iter().all(|p| p.0 >= 0.0 && p.1 >= 0.0));
+    }
 
     #[test]
     fn a_crash_names_what_was_struck() {
