@@ -17,6 +17,8 @@ pub enum Event {
         steps: u64,
         total: u64,
         recent_return: f64,
+        /// The run's warm-up steps (random actions, no updates): no rate to show before them.
+        warmup: u64,
     },
     /// A run saved the actor of step `steps` to `file`.
     Snapshot {

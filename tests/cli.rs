@@ -1886,6 +1886,40 @@ fn an_episode_as_a_picture_and_a_trace_that_stands_alone() {
     assert!(said.contains("obstacles: e.obstacles.csv") && said.contains("picture: e.png"));
 }
 
+/// Issue 35's small ones: a warm-up line shows no rate (random actions without updates are far
+/// faster than training); a run's folder or its critics file as `--policy` says what to give.
+#[test]
+fn progress_and_policy_errors_say_what_they_mean() {
+    let dir = repro::io::TempDir::new();
+    let out = ok(&repro_args(&tiny_train("1500", "t"), dir.path())).clone();
+    let log = String::from_utf8_lossy(&out.stderr).into_owned();
+    let warm: Vec<&str> = log.lines().filter(|l| l.contains("warm-up")).collect();
+    assert!(!warm.is_empty(), "{log}");
+    assert!(warm.iter().all(|l| !l.contains("steps/s")), "{log}");
+    let policy = |p: &str| {
+        let args = [
+            "evaluate",
+            "--task",
+            "search",
+            "--episodes",
+            "2",
+            "--policy",
+            p,
+        ];
+        repro(&args, dir.path())
+    };
+    let out = policy("t");
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(text(&out).contains("is a run's folder: give its actor, t/actor.safetensors"));
+    let out = policy("t/critics.safetensors");
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        text(&out).contains("this is a critics file, not an actor"),
+        "{}",
+        text(&out)
+    );
+}
+
 /// Issue 35: `--seeds` replaces a profile's seeds for one command: `repro run --seeds 0-4` makes
 /// five seeds per algorithm, the lock lists them, `plan --seeds` sees them done, and the report
 /// shows all five although the manifest names one; a bad list is refused by flag.

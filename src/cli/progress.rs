@@ -69,11 +69,18 @@ impl Bars {
                 run,
                 steps,
                 recent_return,
+                warmup,
                 ..
             } => {
                 if let Some(bar) = bars.get(run) {
                     bar.set_position(*steps);
-                    if recent_return.is_finite() {
+                    if steps <= warmup {
+                        bar.set_message("warm-up: random actions, no updates yet");
+                    } else if recent_return.is_finite() {
+                        if bar.message().starts_with("warm-up") {
+                            // The warm-up's rate says nothing of training's.
+                            bar.reset_eta();
+                        }
                         bar.set_message(format!("return {recent_return:.1}"));
                     }
                 }
@@ -145,6 +152,7 @@ impl Lines {
                 steps,
                 total,
                 recent_return,
+                warmup,
             } => {
                 let Some((started, from, tenth)) = runs.get_mut(run) else {
                     return;
@@ -154,6 +162,26 @@ impl Lines {
                     return;
                 }
                 *tenth = now;
+                if steps <= warmup {
+                    // Random actions without updates run far faster than training: no rate or
+                    // time left from them (it read 1229974 steps/s).
+                    say!(
+                        "{run}: step {steps} of {total} ({} %), warm-up: random actions, no updates yet",
+                        now * 10
+                    );
+                    return;
+                }
+                if *from < *warmup {
+                    // The rate from the end of the warm-up: restart the clock at the first
+                    // line after it.
+                    *started = Instant::now();
+                    *from = *steps;
+                    say!(
+                        "{run}: step {steps} of {total} ({} %), warm-up done, recent return {recent_return:.1}",
+                        now * 10
+                    );
+                    return;
+                }
                 let rate = (steps - *from) as f64 / started.elapsed().as_secs_f64().max(1e-9);
                 let left = Duration::from_secs_f64((total - steps) as f64 / rate.max(1e-9));
                 say!(

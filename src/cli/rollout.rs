@@ -21,8 +21,8 @@ pub struct Args {
     /// Without a scenario: which random start (episode index under --seed).
     #[arg(long)]
     pub episode: Option<u64>,
-    /// zero, random, pursuit, lawnmower, two_stage_scripted, or a CSV of thrusts
-    /// (header `force_x,force_y`, N).
+    /// zero, random, pursuit, lawnmower, two_stage_scripted, a CSV of thrusts (header
+    /// `force_x,force_y`, N), or a trained actor (a run's `actor.safetensors`).
     #[arg(long, value_parser = PolicySpec::parse)]
     pub policy: PolicySpec,
     /// Seed of the random start and of the random policy.

@@ -314,6 +314,13 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
         }
     })?;
     let loaded = Loaded::parse(path, &bytes)?;
+    // A run's critics file has the actor's metadata but other tensors: say what it is.
+    if loaded.tensors.tensor("critic0/l0.bias").is_ok() {
+        return Err(WeightsError::invalid(
+            path,
+            "this is a critics file, not an actor; the run's actor is actor.safetensors beside it",
+        ));
+    }
     let info: ActorInfo = serde_yaml::from_str(loaded.metadata()?)
         .map_err(|e| WeightsError::invalid(path, format!("metadata: {e}")))?;
     crate::learn::agent::check_hidden(&info.hidden)

@@ -161,6 +161,7 @@ fn train_in_pool(
                 steps: trainer.steps(),
                 total: spec.steps,
                 recent_return: recent_return(&trainer),
+                warmup: spec.warmup,
             });
         }
     }

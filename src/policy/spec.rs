@@ -42,6 +42,12 @@ impl PolicySpec {
             path if path.ends_with(".safetensors") => Self::Actor(Box::new(
                 ActorPolicy::load(Path::new(path)).map_err(|e| crate::io::error_chain(&e))?,
             )),
+            folder if Path::new(folder).join("actor.safetensors").is_file() => {
+                return Err(format!(
+                    "`{folder}` is a run's folder: give its actor, {}",
+                    Path::new(folder).join("actor.safetensors").display()
+                ))
+            }
             other => {
                 return Err(format!(
                     "unknown policy `{other}`: expected zero, random, pursuit, lawnmower, \
