@@ -1140,8 +1140,8 @@ fn concurrent_runs_on_one_store_lose_nothing() {
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
 
-/// More than two hours of work does not start unasked: without a terminal, an error telling the
-/// estimate and `--yes`.
+/// More than two hours of work (15 minutes into a store that holds nothing of the profile)
+/// does not start unasked: without a terminal, an error telling the estimate and `--yes`.
 #[test]
 fn long_work_needs_a_yes() {
     let dir = repro::io::TempDir::new();
@@ -1161,6 +1161,29 @@ fn long_work_needs_a_yes() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("days") && err.contains("--yes"), "{err}");
     assert!(!dir.path().join("r").exists(), "nothing started");
+    // Issue 35: into a store that holds nothing of the profile, past 15 minutes (the
+    // reference's Table 6: about an hour) is asked too, naming the empty store.
+    let out = repro(
+        &[
+            "run",
+            &exp.to_string_lossy(),
+            "--profile",
+            "reference",
+            "--results",
+            "r",
+        ],
+        dir.path(),
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("holds nothing of profile reference to reuse") && err.contains("--yes"),
+        "{err}"
+    );
+    assert!(
+        !dir.path().join("r/reference/runs").exists(),
+        "nothing started"
+    );
 }
 
 /// A done run is evaluated again, never retrained, when a manifest asks for more evaluation

@@ -108,3 +108,49 @@ fn citations_are_read_as_written() {
     assert_eq!(citations("SPEC §2–§3, SPEC §9"), [2, 3, 9]);
     assert!(citations("the spec §4").is_empty());
 }
+
+/// Issue 35: docs/MANIFESTS.md documents the manifest schema: every field the manifest types
+/// have (read off manifests parsed and written back by the types, every optional field
+/// included) and every world setting is named there as `field`.
+#[test]
+fn the_manifest_schema_is_documented() {
+    use repro::experiment::manifest::Manifest;
+    let doc = std::fs::read_to_string(root().join("docs/MANIFESTS.md")).unwrap();
+    let mut fields = std::collections::BTreeSet::new();
+    let keys = |v: &serde_yaml::Value, out: &mut std::collections::BTreeSet<String>| {
+        if let Some(m) = v.as_mapping() {
+            out.extend(m.keys().filter_map(|k| k.as_str().map(String::from)));
+        }
+    };
+    for name in ["table6", "table7", "fig9"] {
+        let path = root().join(format!("experiments/{name}.yaml"));
+        let m = Manifest::load(&path).unwrap();
+        let v = serde_yaml::to_value(&m).unwrap();
+        keys(&v, &mut fields);
+        for part in ["reproduces", "training", "evaluation", "whole_period"] {
+            keys(&v[part], &mut fields);
+        }
+        for list in ["needs", "checks", "claims", "faults", "scripted"] {
+            if let Some(first) = v[list].as_sequence().and_then(|s| s.first()) {
+                keys(first, &mut fields);
+            }
+        }
+        let reference = &v["profiles"]["reference"];
+        keys(reference, &mut fields);
+        keys(&reference["training"], &mut fields);
+    }
+    fields.extend(
+        repro::env::WorldOverlay::settings()
+            .into_iter()
+            .map(|s| s.field.to_string()),
+    );
+    assert!(fields.len() > 30, "{fields:?}");
+    let missing: Vec<&String> = fields
+        .iter()
+        .filter(|f| !doc.contains(&format!("`{f}`")))
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "docs/MANIFESTS.md does not name {missing:?}"
+    );
+}

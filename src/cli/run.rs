@@ -11,9 +11,12 @@ use super::*;
 
 /// Work beyond this many seconds starts only when the user agrees (or passes `--yes`).
 const ASK_ABOVE_SECONDS: f64 = 2.0 * 3600.0;
+/// The same, into a store that holds nothing of the profile yet: 15 minutes.
+const ASK_FRESH_ABOVE_SECONDS: f64 = 15.0 * 60.0;
 
-/// Asks before `repro run` starts more than two hours of training: on a terminal, a question;
-/// elsewhere, an error unless `--yes` says so.
+/// Asks before `repro run` starts more than two hours of training, or more than 15 minutes into
+/// a store that holds nothing of the profile: on a terminal, a question; elsewhere, an error
+/// unless `--yes` says so.
 fn confirm_work(
     manifests: &[Manifest],
     profile: &str,
@@ -22,14 +25,30 @@ fn confirm_work(
     yes: bool,
 ) -> Result<(), Box<dyn Error>> {
     let (runs, seconds) = repro::make::estimate::work_left(manifests, profile, results, jobs);
-    if yes || seconds <= ASK_ABOVE_SECONDS {
+    // A store that holds nothing of the profile reuses nothing: a long start there is more
+    // often the wrong store than the wanted one (issue 35), so it is asked about sooner.
+    let fresh = !repro::store::layout::lock_path(results, profile).is_file();
+    let limit = if fresh {
+        ASK_FRESH_ABOVE_SECONDS
+    } else {
+        ASK_ABOVE_SECONDS
+    };
+    if yes || seconds <= limit {
         return Ok(());
     }
     let what = format!(
-        "{} to make, {} on {} by the estimate",
+        "{} to make, {} on {} by the estimate{}",
         count_of(runs, "run"),
         fmt_duration(seconds),
-        count_of(jobs.max(1), "job")
+        count_of(jobs.max(1), "job"),
+        if fresh {
+            format!(
+                ", into {}, which holds nothing of profile {profile} to reuse",
+                results.join(profile).display()
+            )
+        } else {
+            String::new()
+        }
     );
     use std::io::IsTerminal as _;
     if !std::io::stdin().is_terminal() {
