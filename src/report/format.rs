@@ -7,6 +7,21 @@ use super::{Answer, ClaimResult, ClaimVerdict, Pair, Value};
 use crate::experiment::manifest::{Metric, Row};
 use crate::stats::seeds::{TestKind, MAX_SEEDS};
 
+/// A path as a markdown link's target: every byte but letters, digits and `/._~-`
+/// percent-encoded, so that a folder's name (`md)[x](javascript:…)`) can never close the link or
+/// start another (issue 38).
+pub(super) fn link_target(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    for b in path.bytes() {
+        if b.is_ascii_alphanumeric() || b"/._~-".contains(&b) {
+            out.push(b as char);
+        } else {
+            out.push_str(&format!("%{b:02X}"));
+        }
+    }
+    out
+}
+
 /// How a metric's number is written.
 pub(super) fn fmt_metric(metric: Metric, x: f64) -> String {
     match metric {
@@ -238,6 +253,19 @@ mod tests {
             per_seed: vec![(Some(0), mean)],
             not_converged: None,
         }
+    }
+
+    #[test]
+    fn a_link_target_never_closes_the_link() {
+        assert_eq!(
+            link_target("../../experiments/table6.yaml"),
+            "../../experiments/table6.yaml"
+        );
+        assert_eq!(
+            link_target("md)[x](javascript:alert(1))/e"),
+            "md%29%5Bx%5D%28javascript%3Aalert%281%29%29/e"
+        );
+        assert_eq!(link_target("a b/é"), "a%20b/%C3%A9");
     }
 
     #[test]

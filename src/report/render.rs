@@ -6,7 +6,7 @@ use std::path::Path;
 
 use super::format::{
     claim_order, claim_word, fmt_band, fmt_metric, fmt_steps, fmt_value, fmt_wall, heading,
-    pair_text, row_label,
+    link_target, pair_text, row_label,
 };
 use super::{Answer, ClaimVerdict, Figure, Report, Table, Verdict};
 
@@ -40,12 +40,15 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     let m = &item.manifest;
     let stem = item.stem();
     let from = beside.map_or(&report.profile_dir, |b| &b.profile_dir);
-    let manifest_link = crate::io::relative_path(from, &item.manifest_path);
+    let manifest_link = link_target(&crate::io::relative_path(from, &item.manifest_path));
     let tables = match beside {
         None => "tables".to_string(),
         Some(b) => format!(
             "{}/tables",
-            crate::io::relative_path(&b.profile_dir, &report.profile_dir)
+            link_target(&crate::io::relative_path(
+                &b.profile_dir,
+                &report.profile_dir
+            ))
         ),
     };
     let title = match beside {
@@ -303,7 +306,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             .and_then(|i| i.manifest.profiles.get(&b.profile))
             .and_then(|p| p.why.clone())
             .unwrap_or_default();
-        let link = crate::io::relative_path(&report.profile_dir, &b.profile_dir);
+        let link = link_target(&crate::io::relative_path(
+            &report.profile_dir,
+            &b.profile_dir,
+        ));
         let _ = writeln!(
             out,
             "\nBeside {}: the same tables under the optional profile `{p}` ([its report]({link}/{})). {why}",
@@ -378,8 +384,14 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         "## The paper's faults, and the choices made\n\n\
          Where the paper is silent, [`docs/SPEC.md`]({spec}) fixes the constant; the \
          project's own choices are in [`docs/CHOICES.md`]({choices}).\n",
-        spec = crate::io::relative_path(&report.profile_dir, &docs_file(report, "SPEC.md")),
-        choices = crate::io::relative_path(&report.profile_dir, &docs_file(report, "CHOICES.md")),
+        spec = link_target(&crate::io::relative_path(
+            &report.profile_dir,
+            &docs_file(report, "SPEC.md")
+        )),
+        choices = link_target(&crate::io::relative_path(
+            &report.profile_dir,
+            &docs_file(report, "CHOICES.md")
+        )),
     );
     for item in &report.items {
         for f in &item.manifest.faults {

@@ -49,11 +49,18 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
         file: csv.to_path_buf(),
         message: e.to_string(),
     };
+    // A regular file only, read whole and bounded: a FIFO or a device is never opened (polars
+    // would block on a FIFO; issue 38).
+    let bytes =
+        crate::io::read_regular(csv, crate::io::MAX_INPUT_BYTES).map_err(|e| DataError {
+            file: csv.to_path_buf(),
+            message: e.to_string(),
+        })?;
     let df = CsvReadOptions::default()
         .with_has_header(true)
         .with_infer_schema_length(None)
-        .try_into_reader_with_file_path(Some(csv.to_path_buf()))
-        .and_then(|r| r.finish())
+        .into_reader_with_file_handle(std::io::Cursor::new(bytes))
+        .finish()
         .map_err(error)?;
     let text = |name: &str| -> Result<Vec<String>, DataError> {
         let c = df.column(name).map_err(error)?;
@@ -324,6 +331,17 @@ mod tests {
         assert!(std::fs::metadata(&lit).unwrap().len() > 1000);
         let none = study_curves(&csv, "tracking", &only("c"), &[], &b).unwrap_err();
         assert!(none.message.contains("starting c"), "{}", none.message);
+    }
+
+    /// Issue 38: a FIFO as the study's CSV is refused at once, never opened (it blocked).
+    #[test]
+    fn a_fifo_is_never_read() {
+        let dir = crate::io::TempDir::new();
+        let fifo = dir.path().join("study.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        assert!(made.is_ok_and(|s| s.success()), "mkfifo (coreutils)");
+        let e = read(&fifo, "tracking", &[]).unwrap_err();
+        assert!(e.message.contains("not a regular file"), "{}", e.message);
     }
 
     #[test]

@@ -180,8 +180,19 @@ impl Trainer {
                 "the checkpoint belongs to another training spec",
             ));
         }
-        let mut t = Trainer::new(spec);
         let bad = |m: &str| WeightsError::invalid(file, m.to_string());
+        // Every counter and number is checked before it is used: a hand-edited checkpoint is
+        // refused by what is wrong, never trained on (issue 38).
+        if c.step > spec.steps {
+            return Err(bad(&format!(
+                "step {} is past the run's budget of {} steps",
+                c.step, spec.steps
+            )));
+        }
+        if !c.q_sum.is_finite() {
+            return Err(bad("the Q curve's running sum is not a finite number"));
+        }
+        let mut t = Trainer::new(spec);
         let a = &mut t.agent;
         let prefixes = network_prefixes(a.critics.len());
         for (prefix, net) in prefixes.iter().zip(networks_mut(a)) {
@@ -199,6 +210,14 @@ impl Trainer {
                 opt.v[j] = loaded.f32(&adam_name(k, "v", &name))?;
                 if opt.m[j].len() != p.len() || opt.v[j].len() != p.len() {
                     return Err(bad("Adam moments of the wrong size"));
+                }
+                let finite = opt.m[j].iter().all(|x| x.is_finite());
+                if !finite || !opt.v[j].iter().all(|x| x.is_finite() && *x >= 0.0) {
+                    return Err(bad(&format!(
+                        "Adam moments `{}` or `{}`: not finite (or a negative second moment)",
+                        adam_name(k, "m", &name),
+                        adam_name(k, "v", &name)
+                    )));
                 }
             }
         }
@@ -225,6 +244,17 @@ impl Trainer {
         if term.len() != n || trunc.len() != n {
             return Err(bad("replay flags of the wrong length"));
         }
+        let replay_finite = [
+            &r.obs[..n * d],
+            &r.next_obs[..n * d],
+            &r.action[..n * 2],
+            &r.reward[..n],
+        ]
+        .iter()
+        .all(|col| col.iter().all(|x| x.is_finite()));
+        if !replay_finite {
+            return Err(bad("the replay holds a non-finite number"));
+        }
         r.terminated[..n].copy_from_slice(&term);
         r.truncated[..n].copy_from_slice(&trunc);
         r.len = n;
@@ -246,6 +276,24 @@ impl Trainer {
         ];
         if lens.iter().any(|&l| l != k) {
             return Err(bad("episode curve columns of unequal length"));
+        }
+        let max_steps = u64::from(t.spec.max_steps);
+        if let Some(i) = (0..k).find(|&i| lengths[i] == 0 || lengths[i] > max_steps) {
+            return Err(bad(&format!(
+                "episode {i} of the curve is {} steps long: 1 to {max_steps}",
+                lengths[i]
+            )));
+        }
+        let numbers = [&returns, &coverage, &distance];
+        if let Some(i) = (0..k).find(|&i| numbers.iter().any(|c| !c[i].is_finite())) {
+            return Err(bad(&format!(
+                "episode {i} of the curve holds a non-finite number"
+            )));
+        }
+        if (1..k).any(|i| steps[i] < steps[i - 1]) || steps.last().is_some_and(|&s| s > c.step) {
+            return Err(bad(
+                "the episode curve's steps run backwards or past the run's step",
+            ));
         }
         t.curves.episodes = (0..k)
             .map(|i| EpisodePoint {
@@ -294,6 +342,41 @@ impl Trainer {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 38: a hand-edited checkpoint is refused by what is wrong, never trained on: a step
+    /// past the budget (it ended the run early), a non-finite Adam moment (it reached the
+    /// critics), an episode longer than the step limit (2^32 + 5 was written as 5).
+    #[test]
+    fn a_hand_edited_checkpoint_is_refused_by_what_is_wrong() {
+        use crate::env::Task;
+        use crate::learn::agent::Algorithm;
+        let mut spec = TrainSpec::new(Task::Search, Algorithm::Td3, 1500, 32, 7);
+        spec.agent.hidden = vec![8, 8];
+        spec.warmup = 300;
+        spec.replay_capacity = 10_000;
+        let mut t = Trainer::new(spec.clone());
+        while !(t.steps() > 700 && t.at_episode_start()) {
+            t.step();
+        }
+        assert!(!t.curves.episodes.is_empty(), "an episode ended");
+        let file = std::path::Path::new("checkpoint.safetensors");
+        let refused = |t: &Trainer, says: &str| {
+            let e = Trainer::resume(spec.clone(), file, &t.checkpoint()).err();
+            let e = e.map(|e| e.to_string()).unwrap_or_default();
+            assert!(e.contains(says), "{says}: {e}");
+        };
+        assert!(Trainer::resume(spec.clone(), file, &t.checkpoint()).is_ok());
+        let step = t.step;
+        t.step = 1501;
+        refused(&t, "past the run's budget of 1500 steps");
+        t.step = step;
+        let m = t.agent.critic_opts[0].m[0][0];
+        t.agent.critic_opts[0].m[0][0] = f32::NAN;
+        refused(&t, "Adam moments");
+        t.agent.critic_opts[0].m[0][0] = m;
+        t.curves.episodes[0].length = 501;
+        refused(&t, "episode 0 of the curve is 501 steps long: 1 to 500");
+    }
 
     #[test]
     fn the_name_table_lists_every_network_once() {
