@@ -93,6 +93,48 @@ fn data_is_never_code_nor_a_path_out() {
     }
 }
 
+/// Issue 33: every evaluation writes its per-episode outcomes, locked; a store made before them
+/// (a run without `outcomes.parquet`, its lock without the entry) gains them by evaluating its
+/// actor again, never by training again, with the same metrics bytes and the outcomes a fresh
+/// run writes.
+#[test]
+fn a_store_made_before_outcomes_gains_them_by_evaluation() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let outcomes = run.join("outcomes.parquet");
+    let (made, metrics) = (
+        std::fs::read(&outcomes).unwrap(),
+        std::fs::read(run.join("metrics.yaml")).unwrap(),
+    );
+    let actor = std::fs::metadata(run.join("actor.safetensors"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    // As a store of before: no outcomes file, no lock entry for it.
+    std::fs::remove_file(&outcomes).unwrap();
+    let lock = dir.path().join("r/smoke/repro.lock");
+    let mut parsed: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    let name = run.file_name().unwrap().to_string_lossy().into_owned();
+    parsed["runs"][name.as_str()]["artifacts"]
+        .as_mapping_mut()
+        .unwrap()
+        .remove("outcomes.parquet");
+    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    let out = ok(&run_smoke(dir.path())).clone();
+    assert!(text(&out).contains("1 to make"), "{}", text(&out));
+    assert_eq!(std::fs::read(&outcomes).unwrap(), made);
+    assert_eq!(std::fs::read(run.join("metrics.yaml")).unwrap(), metrics);
+    let after = std::fs::metadata(run.join("actor.safetensors"))
+        .unwrap()
+        .modified()
+        .unwrap();
+    assert_eq!(actor, after, "evaluated again, not trained again");
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
 /// The third hostile pass (issue 38), item 7: outputs that would collide are refused by name.
 /// Two manifests of one paper item in one `repro run` (they would overwrite each other's derived
 /// files), and a copy beside the original in the report's folder of manifests (reported twice);

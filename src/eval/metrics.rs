@@ -119,6 +119,7 @@ mod tests {
             tracking_success: !collided && steps_to_track.is_some(),
             steps_to_find: Some(3),
             steps_to_track,
+            final_distance: 5.0,
         }
     }
 

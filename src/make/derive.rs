@@ -17,7 +17,8 @@ use crate::make::runner::{self, RunError, EVAL_BATCH, EVAL_THREADS};
 use crate::policy::{ActorPolicy, Policy, TwoStage};
 use crate::progress::{Event, Sink};
 use crate::store::layout::{
-    method_inputs_path, method_metrics_path, scripted_metrics_path, trace_path, ACTOR_FILE,
+    method_inputs_path, method_metrics_path, outcomes_beside, scripted_metrics_path, trace_path,
+    ACTOR_FILE,
 };
 use crate::store::lock::{hash_file, Artifact};
 
@@ -92,7 +93,10 @@ fn derive_scripted(
             row.world_tag(cfg).as_deref(),
         );
         let file = profile_dir.join(&rel);
-        let kept = is_locked(&rel)? && metrics_of(&file, row.episodes, eval_seed).is_some();
+        let outcomes_rel = outcomes_beside(&rel);
+        let kept = is_locked(&rel)?
+            && is_locked(&outcomes_rel)?
+            && metrics_of(&file, row.episodes, eval_seed).is_some();
         if !kept {
             progress(&Event::Note(format!(
                 "deriving {rel}: {} on {} episodes",
@@ -112,10 +116,13 @@ fn derive_scripted(
             let policy = row.policy.spec();
             let records =
                 evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
-            crate::io::write_yaml(&file, &Metrics::of(&records, eval_seed))
-                .map_err(|e| file_error(&file, e))?;
+            let outcomes = profile_dir.join(&outcomes_rel);
+            let metrics = crate::make::outcomes::record(&outcomes, &records, eval_seed)
+                .map_err(|e| file_error(&outcomes, e))?;
+            crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             progress(&Event::Note(format!("made {rel}")));
         }
+        written.push(outcomes_rel);
         written.push(rel);
     }
     Ok(written)
@@ -214,10 +221,15 @@ fn derive_whole_period(
                 .iter()
                 .map(|scenario| trace_path(&item, scenario, method.name(), seed))
                 .collect();
-            let outputs: Vec<String> = [metrics_rel.clone(), inputs_rel.clone()]
-                .into_iter()
-                .chain(traces.iter().cloned())
-                .collect();
+            let outcomes_rel = outcomes_beside(&metrics_rel);
+            let outputs: Vec<String> = [
+                outcomes_rel.clone(),
+                metrics_rel.clone(),
+                inputs_rel.clone(),
+            ]
+            .into_iter()
+            .chain(traces.iter().cloned())
+            .collect();
             let same_inputs = std::fs::read_to_string(profile_dir.join(&inputs_rel))
                 .ok()
                 .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
@@ -265,10 +277,10 @@ fn derive_whole_period(
                 threads: EVAL_THREADS,
                 batch: EVAL_BATCH,
             };
-            let metrics = Metrics::of(
-                &evaluate(&spec, policy.as_ref()).map_err(RunError::from)?,
-                eval_seed,
-            );
+            let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
+            let outcomes = profile_dir.join(&outcomes_rel);
+            let metrics = crate::make::outcomes::record(&outcomes, &records, eval_seed)
+                .map_err(|e| file_error(&outcomes, e))?;
             let file = profile_dir.join(&metrics_rel);
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             // Figures 9–10: one trace per fixed start (the format of `repro rollout`).

@@ -90,9 +90,28 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     let metrics_file = dir.join(layout::METRICS_FILE);
     let actor = crate::policy::ActorPolicy::load(&dir.join(layout::ACTOR_FILE))
         .map_err(runner::RunError::from)?;
-    let again = runner::evaluate_actor(&r.train, &actor, episodes, seed, runner::EVAL_THREADS)?;
+    let records = runner::evaluate_actor(&r.train, &actor, episodes, seed, runner::EVAL_THREADS)?;
+    let again = crate::eval::Metrics::of(&records, seed);
     let text = crate::io::read_regular(&metrics_file, crate::io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&metrics_file, e))?;
+    // Its outcomes, where it has them, must be the ones its actor makes too.
+    let outcomes = dir.join(layout::OUTCOMES_FILE);
+    if outcomes.exists() {
+        let made =
+            crate::make::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
+        let there = crate::io::read_regular(&outcomes, crate::io::MAX_INPUT_BYTES)
+            .map_err(|e| file_error(&outcomes, e))?;
+        if made != there {
+            return Err(file_error(
+                &outcomes,
+                format!(
+                    "not adopted: run {} is not in the lock and its outcomes are not what its \
+                     actor makes; remove the folder, or restore them",
+                    r.name
+                ),
+            ));
+        }
+    }
     if text
         != serde_yaml::to_string(&again)
             .expect("metrics serialize")
@@ -158,6 +177,8 @@ pub fn run(
         Status::of(&dir) != Status::Done
             || runner::evaluated(&dir)
                 .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
+            // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
+            || !dir.join(layout::OUTCOMES_FILE).is_file()
     });
     let jobs = jobs.clamp(1, todo.len().max(1));
     progress(&Event::Note(format!(

@@ -57,19 +57,42 @@ pub fn reevaluate(
             i + 1,
             runs.len()
         )));
-        let metrics = runner::evaluate_actor(
+        let records = runner::evaluate_actor(
             &r.train,
             &actor,
             episodes,
             r.eval_seed,
             runner::EVAL_THREADS,
         )?;
+        let metrics = crate::eval::Metrics::of(&records, r.eval_seed);
         let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
         if made != committed {
             problems.push(format!(
                 "{}: the actor re-evaluated gives other metrics than these",
                 file.display()
             ));
+        }
+        // The outcomes too, byte for byte, and the committed metrics are what they give.
+        let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
+        let bytes =
+            crate::make::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
+        match std::fs::read(&outcomes) {
+            Ok(there) if there == bytes => {
+                let read =
+                    crate::make::outcomes::read(&outcomes).map_err(|e| file_error(&outcomes, e))?;
+                let from = crate::eval::Metrics::of(&read, r.eval_seed);
+                if serde_yaml::to_string(&from).map_err(|e| file_error(&dir, e))? != committed {
+                    problems.push(format!(
+                        "{}: not the metrics its outcomes give",
+                        file.display()
+                    ));
+                }
+            }
+            Ok(_) => problems.push(format!(
+                "{}: the actor re-evaluated gives other outcomes than these",
+                outcomes.display()
+            )),
+            Err(e) => problems.push(format!("{}: {e}", outcomes.display())),
         }
     }
     Ok(problems)

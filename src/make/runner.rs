@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::env::SpawnError;
-use crate::eval::{evaluate, EvalSpec, Metrics};
+use crate::eval::{evaluate, EpisodeRecord, EvalSpec, Metrics};
 use crate::learn::nn::Kernel;
 use crate::learn::train::{Curves, TrainSpec, Trainer};
 use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
@@ -15,7 +15,7 @@ use crate::policy::{ActorPolicy, Policy};
 use crate::progress::{Event, Sink};
 use crate::provenance::Provenance;
 use crate::store::layout::{
-    checkpoint_path, Status, ACTOR_FILE, CRITICS_FILE, EPISODES_FILE, METRICS_FILE,
+    checkpoint_path, Status, ACTOR_FILE, CRITICS_FILE, EPISODES_FILE, METRICS_FILE, OUTCOMES_FILE,
     PROVENANCE_FILE, Q_FILE, SPEC_FILE,
 };
 
@@ -265,20 +265,22 @@ pub fn train_and_evaluate(
         let made: Option<Metrics> = std::fs::read_to_string(&metrics)
             .ok()
             .and_then(|text| serde_yaml::from_str(&text).ok());
+        let outcomes = dir.join(OUTCOMES_FILE).is_file();
         if let Some(m) = made.filter(|m| m.episodes == episodes && m.seed == eval_seed) {
-            drop_checkpoint(dir)?;
-            return Ok(Some(m));
+            if outcomes {
+                drop_checkpoint(dir)?;
+                return Ok(Some(m));
+            }
         }
         // Done, its metrics of another evaluation (episode count or seed), unreadable (as
-        // those of an older schema) or never written (killed while evaluating): evaluate
-        // again, never retrain.
+        // those of an older schema), without their outcomes (made before issue 33) or never
+        // written (killed while evaluating): evaluate again, never retrain.
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE))?;
         (opts.progress)(&Event::Evaluating {
             run: opts.label.clone(),
             episodes,
         });
-        let m = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
-        write_yaml(dir, METRICS_FILE, &m)?;
+        let m = evaluate_into(dir, spec, &actor, episodes, eval_seed, opts.threads)?;
         drop_checkpoint(dir)?;
         return Ok(Some(m));
     }
@@ -305,13 +307,12 @@ pub fn train_and_evaluate(
         run: opts.label.clone(),
         episodes,
     });
-    let metrics = evaluate_actor(spec, &actor, episodes, eval_seed, opts.threads)?;
-    write_yaml(dir, METRICS_FILE, &metrics)?;
+    let metrics = evaluate_into(dir, spec, &actor, episodes, eval_seed, opts.threads)?;
     drop_checkpoint(dir)?;
     Ok(Some(metrics))
 }
 
-/// The metrics of `actor` on `episodes` episodes of `eval_seed` in the world of `spec` (the
+/// The episodes of `actor` on `episodes` episodes of `eval_seed` in the world of `spec` (the
 /// same for any `threads`).
 pub fn evaluate_actor(
     spec: &TrainSpec,
@@ -319,7 +320,7 @@ pub fn evaluate_actor(
     episodes: u64,
     eval_seed: u64,
     threads: usize,
-) -> Result<Metrics, RunError> {
+) -> Result<Vec<EpisodeRecord>, RunError> {
     let eval = EvalSpec {
         task: spec.task,
         cfg: spec.env,
@@ -331,8 +332,27 @@ pub fn evaluate_actor(
     };
     check_kernel(spec.kernel)?;
     let actor = actor.clone().on(spec.kernel);
-    let records = evaluate(&eval, &|| Box::new(actor.clone()) as Box<dyn Policy>)?;
-    Ok(Metrics::of(&records, eval_seed))
+    Ok(evaluate(&eval, &|| {
+        Box::new(actor.clone()) as Box<dyn Policy>
+    })?)
+}
+
+/// Evaluates `actor` and writes the run's outcomes, then its metrics computed from them
+/// (`make::outcomes`: one source).
+fn evaluate_into(
+    dir: &Path,
+    spec: &TrainSpec,
+    actor: &ActorPolicy,
+    episodes: u64,
+    eval_seed: u64,
+    threads: usize,
+) -> Result<Metrics, RunError> {
+    let records = evaluate_actor(spec, actor, episodes, eval_seed, threads)?;
+    let file = dir.join(OUTCOMES_FILE);
+    let metrics =
+        crate::make::outcomes::record(&file, &records, eval_seed).map_err(io_error(&file))?;
+    write_yaml(dir, METRICS_FILE, &metrics)?;
+    Ok(metrics)
 }
 
 fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {

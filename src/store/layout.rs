@@ -17,15 +17,19 @@ pub const Q_FILE: &str = "q.csv";
 pub const METRICS_FILE: &str = "metrics.yaml";
 /// The resolved training spec; its sha256 is the run's id.
 pub const SPEC_FILE: &str = "spec.yaml";
+/// The final actor's evaluation, episode by episode (`make::outcomes`): what `metrics.yaml` is
+/// computed from.
+pub const OUTCOMES_FILE: &str = "outcomes.parquet";
 /// Commit, rustc, CPU, kernel and wall time: not hashed (the wall time varies).
 pub const PROVENANCE_FILE: &str = "provenance.yaml";
 
 /// The artifacts a finished run is made of, all hashed.
-pub const ARTIFACTS: [&str; 6] = [
+pub const ARTIFACTS: [&str; 7] = [
     ACTOR_FILE,
     CRITICS_FILE,
     EPISODES_FILE,
     Q_FILE,
+    OUTCOMES_FILE,
     METRICS_FILE,
     SPEC_FILE,
 ];
@@ -143,6 +147,15 @@ pub fn scripted_metrics_path(item: &str, policy: &str, world_tag: Option<&str>) 
         "{}/scripted-{policy}{suffix}.metrics.yaml",
         derived_dir(item)
     )
+}
+
+/// The outcomes file beside a derived metrics file (`two_stage-s0.metrics.yaml` →
+/// `two_stage-s0.outcomes.parquet`), relative to the profile's folder.
+pub fn outcomes_beside(metrics_rel: &str) -> String {
+    let stem = metrics_rel
+        .strip_suffix(".metrics.yaml")
+        .unwrap_or(metrics_rel);
+    format!("{stem}.outcomes.parquet")
 }
 
 /// The metrics file of a whole-period method for one seed, relative to the profile's folder.
