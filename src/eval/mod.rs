@@ -36,8 +36,9 @@ pub struct EpisodeRecord {
     pub steps_to_find: Option<u32>,
     /// First step from which the target stays within 20 m for 10 consecutive steps.
     pub steps_to_track: Option<u32>,
-    /// The distance to the target at the episode's end, m.
-    pub final_distance: f64,
+    /// The distance to the target at the episode's end, m (single precision: it is shown, never
+    /// averaged into a metric, and it halves its share of the outcomes file).
+    pub final_distance: f32,
 }
 
 impl EpisodeRecord {
@@ -57,7 +58,7 @@ impl EpisodeRecord {
             tracking_success: false,
             steps_to_find: None,
             steps_to_track: None,
-            final_distance: f64::NAN,
+            final_distance: f32::NAN,
         }
     }
 }
@@ -84,7 +85,7 @@ impl Tally {
         r.episode_return += out.reward;
         r.collided |= out.collided;
         r.coverage = out.coverage;
-        r.final_distance = out.target_distance;
+        r.final_distance = out.target_distance as f32;
         if out.target_sensed && r.steps_to_find.is_none() {
             r.steps_to_find = Some(r.steps);
         }

@@ -32,7 +32,7 @@ pub fn to_bytes(records: &[EpisodeRecord]) -> PolarsResult<Vec<u8>> {
         "tracking_success" => records.iter().map(|r| r.tracking_success).collect::<Vec<bool>>(),
         "steps_to_find" => column(&|r| r.steps_to_find),
         "steps_to_track" => column(&|r| r.steps_to_track),
-        "final_distance" => records.iter().map(|r| r.final_distance).collect::<Vec<f64>>(),
+        "final_distance" => records.iter().map(|r| r.final_distance).collect::<Vec<f32>>(),
     )?;
     let mut buf = Cursor::new(Vec::new());
     ParquetWriter::new(&mut buf)
@@ -80,6 +80,15 @@ pub fn read(file: &Path) -> std::io::Result<Vec<EpisodeRecord>> {
             })
             .collect()
     };
+    let f32s = |name: &str| -> std::io::Result<Vec<f32>> {
+        let c = col(name)?.f32().map_err(|e| error(file, e))?.clone();
+        (0..c.len())
+            .map(|i| match c.get(i) {
+                Some(x) if x.is_finite() => Ok(x),
+                _ => Err(error(file, format!("column `{name}`: not a finite number"))),
+            })
+            .collect()
+    };
     let bools = |name: &str| -> std::io::Result<Vec<bool>> {
         let c = col(name)?.bool().map_err(|e| error(file, e))?.clone();
         (0..c.len())
@@ -96,7 +105,7 @@ pub fn read(file: &Path) -> std::io::Result<Vec<EpisodeRecord>> {
         u32s("steps_to_find")?,
         u32s("steps_to_track")?,
     );
-    let distance = f64s("final_distance")?;
+    let distance = f32s("final_distance")?;
     (0..df.height())
         .map(|i| {
             Ok(EpisodeRecord {
@@ -135,7 +144,7 @@ mod tests {
                 tracking_success: i % 3 == 0,
                 steps_to_find: (i % 4 != 0).then_some(i as u32 % 97),
                 steps_to_track: (i % 6 == 1).then_some(i as u32 % 61),
-                final_distance: 0.1 * i as f64,
+                final_distance: 0.1 * i as f32,
             })
             .collect()
     }
