@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{ok, repro, text};
+use common::{ok, refused, repro, text};
 
 fn scenario(name: &str) -> String {
     let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
@@ -1935,12 +1935,7 @@ fn progress_and_policy_errors_say_what_they_mean() {
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
     assert!(text(&out).contains("is a run's folder: give its actor, t/actor.safetensors"));
     let out = policy("t/critics.safetensors");
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(
-        text(&out).contains("this is a critics file, not an actor"),
-        "{}",
-        text(&out)
-    );
+    refused(&out, 2, "this is a critics file, not an actor");
 }
 
 /// Issue 35: `--seeds` replaces a profile's seeds for one command: `repro run --seeds 0-4` makes
@@ -2076,10 +2071,9 @@ fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag()
     );
     let elsewhere = repro::io::TempDir::new();
     let out = repro(&["check", "--profile", "smoke"], elsewhere.path());
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(
-        text(&out).contains("--experiments: no folder experiments/ here or in a repository above"),
-        "{}",
-        text(&out)
+    refused(
+        &out,
+        2,
+        "--experiments: no folder experiments/ here or in a repository above",
     );
 }

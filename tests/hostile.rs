@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use common::{ok, repro, text};
+use common::{ok, refused, repro, text};
 
 /// Table 6's manifest without its scripted row (seconds under the smoke profile), at `dir/t6.yaml`.
 fn table6(dir: &Path) -> PathBuf {
@@ -159,12 +159,7 @@ fn outputs_that_collide_are_refused_by_name() {
         ],
         dir.path(),
     );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(
-        text(&out).contains("both reproduce Table 6"),
-        "{}",
-        text(&out)
-    );
+    refused(&out, 2, "both reproduce Table 6");
     assert!(!dir.path().join("r").exists(), "nothing written");
     ok(&repro(
         &["run", "exp/a.yaml", "--profile", "smoke", "--results", "r"],
@@ -205,12 +200,7 @@ fn the_study_scripts_refuse_a_missing_file_and_read_their_csv() {
         .current_dir(dir.path())
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(
-        text(&out).contains("no such variants file"),
-        "{}",
-        text(&out)
-    );
+    refused(&out, 2, "no such variants file");
     let out = Command::new("python3")
         .arg(root.join("scripts/study_table.py"))
         .arg(root.join("results/study/study.csv"))
@@ -519,8 +509,7 @@ fn locked_artifacts_change_only_through_run() {
         ],
         dir.path(),
     );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(text(&out).contains("locked by"), "{}", text(&out));
+    refused(&out, 2, "locked by");
     let file = metrics.to_string_lossy().into_owned();
     let out = repro(
         &[
@@ -536,8 +525,7 @@ fn locked_artifacts_change_only_through_run() {
         ],
         dir.path(),
     );
-    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-    assert!(text(&out).contains("locked by"), "{}", text(&out));
+    refused(&out, 2, "locked by");
     assert_eq!(std::fs::read(&metrics).unwrap(), before);
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
@@ -552,7 +540,7 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
     table6(dir.path());
     ok(&run_smoke(dir.path()));
     let profile = dir.path().join("r/smoke");
-    let refused = |out: Output, says: &str| {
+    let fails = |out: Output, says: &str| {
         assert!(!out.status.success(), "passed: {}", text(&out));
         assert!(text(&out).contains(says), "{says}: {}", text(&out));
     };
@@ -561,14 +549,14 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
     std::fs::write(&target, "keep").unwrap();
     std::fs::remove_file(profile.join(".store-lock")).unwrap();
     std::os::unix::fs::symlink(&target, profile.join(".store-lock")).unwrap();
-    refused(run_smoke(dir.path()), "a link");
+    fails(run_smoke(dir.path()), "a link");
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "keep");
     std::fs::remove_file(profile.join(".store-lock")).unwrap();
     // The profile folder a link to a store elsewhere: refused, nothing written there.
     let elsewhere = dir.path().join("elsewhere");
     std::fs::rename(&profile, &elsewhere).unwrap();
     std::os::unix::fs::symlink(&elsewhere, &profile).unwrap();
-    refused(run_smoke(dir.path()), "a link");
+    fails(run_smoke(dir.path()), "a link");
     assert!(!elsewhere.join(".store-lock").exists());
     std::fs::remove_file(&profile).unwrap();
     std::fs::rename(&elsewhere, &profile).unwrap();
@@ -590,20 +578,20 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
         let text = good.replacen("derived: {}\n", &bad, 1);
         assert_ne!(text, good);
         std::fs::write(&lock, text).unwrap();
-        refused(repro(&["verify", "--results", "r"], dir.path()), says);
+        fails(repro(&["verify", "--results", "r"], dir.path()), says);
     }
     let run = first_run(dir.path());
     let name = run.file_name().unwrap().to_string_lossy().into_owned();
     let outside = good.replace(&format!("  {name}:\n"), &format!("  ../{name}:\n"));
     std::fs::write(&lock, outside).unwrap();
-    refused(
+    fails(
         repro(&["verify", "--results", "r"], dir.path()),
         "is not a run's name",
     );
     // A ghost: the lock lists a run whose folder is gone.
     std::fs::write(&lock, &good).unwrap();
     std::fs::rename(&run, dir.path().join("gone")).unwrap();
-    refused(
+    fails(
         repro(&["verify", "--results", "r"], dir.path()),
         "missing: ",
     );
@@ -636,23 +624,17 @@ fn every_writer_is_behind_the_lock() {
         args.extend(["--out", &out]);
         repro(&args, dir.path())
     };
-    let refused = |out: Output, says: &str| {
-        assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-        assert!(text(&out).contains(says), "{says}: {}", text(&out));
-    };
-    refused(evaluate(&lock), "locked by");
-    refused(
-        evaluate(&dir.path().join("r/smoke/.store-lock")),
-        "locked by",
-    );
+    refused(&evaluate(&lock), 2, "locked by");
+    let store_lock = dir.path().join("r/smoke/.store-lock");
+    refused(&evaluate(&store_lock), 2, "locked by");
     let folder = dir.path().join("a-folder");
     std::fs::create_dir(&folder).unwrap();
-    refused(evaluate(&folder), "a folder; name a file");
+    refused(&evaluate(&folder), 2, "a folder; name a file");
     let trace = run.join("episodes.csv").to_string_lossy().into_owned();
     let rollout = [
         "rollout", "--task", "tracking", "--seed", "0", "--policy", "zero", "--trace", &trace,
     ];
-    refused(repro(&rollout, dir.path()), "--trace");
+    refused(&repro(&rollout, dir.path()), 2, "--trace");
     let train = [
         "train",
         "--task",
@@ -666,14 +648,14 @@ fn every_writer_is_behind_the_lock() {
     train.extend([
         "--warmup", "500", "--batch", "8", "--hidden", "4,4", "--out", "/",
     ]);
-    refused(repro(&train, dir.path()), "top-level system folder");
+    refused(&repro(&train, dir.path()), 2, "top-level system folder");
     assert_eq!(std::fs::read(&lock).unwrap(), before);
     ok(&repro(&["verify", "--results", "r"], dir.path()));
     // A lock that does not parse vouches for everything beside it.
     std::fs::write(&lock, "not: [a lock").unwrap();
     let metrics = run.join("metrics.yaml");
     let kept = std::fs::read(&metrics).unwrap();
-    refused(evaluate(&metrics), "locked by");
+    refused(&evaluate(&metrics), 2, "locked by");
     assert_eq!(std::fs::read(&metrics).unwrap(), kept);
 }
 

@@ -28,3 +28,14 @@ pub fn ok(out: &Output) -> &Output {
     assert!(out.status.success(), "repro failed: {}", text(out));
     out
 }
+
+/// Requires that `out`'s command exited with `code` and said `says` (else a panic with what it
+/// said).
+pub fn refused(out: &Output, code: i32, says: &str) {
+    assert_eq!(out.status.code(), Some(code), "{}", text(out));
+    assert!(
+        text(out).contains(says),
+        "expected {says:?} in: {}",
+        text(out)
+    );
+}
