@@ -78,7 +78,21 @@ pub fn error_chain(e: &dyn std::error::Error) -> String {
         text.push_str(&s.to_string());
         source = s.source();
     }
-    text
+    clip_message(text)
+}
+
+/// The most characters an error message shows: a message that quotes what it refuses (a
+/// cell of a 5 MB CSV, a whole file read as a scenario) names it, never echoes it (issue 38).
+pub const MAX_MESSAGE_CHARS: usize = 1_000;
+
+/// `text` cut to `MAX_MESSAGE_CHARS` characters, saying how many it left out.
+pub fn clip_message(text: String) -> String {
+    let n = text.chars().count();
+    if n <= MAX_MESSAGE_CHARS {
+        return text;
+    }
+    let kept: String = text.chars().take(MAX_MESSAGE_CHARS).collect();
+    format!("{kept}… ({} more characters)", n - MAX_MESSAGE_CHARS)
 }
 
 /// A fresh folder under the system's temporary directory, removed with everything in it when
@@ -267,6 +281,14 @@ pub(crate) fn names_a_place(message: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_message_is_clipped_and_says_so() {
+        assert_eq!(clip_message("short".into()), "short");
+        let long = clip_message("x".repeat(5_000_000));
+        assert!(long.ends_with("… (4999000 more characters)"), "{}", &long[990..]);
+        assert_eq!(long.chars().filter(|&c| c == 'x').count(), MAX_MESSAGE_CHARS);
+    }
 
     #[test]
     fn a_count_of_one_is_singular() {

@@ -1712,6 +1712,19 @@ fn actor_files_are_checked_before_they_act() {
     file.extend_from_slice(&bytes[8 + n..]);
     std::fs::write(dir.path().join("huge.safetensors"), file).unwrap();
     expect(evaluate("search", "huge.safetensors"), 2, "hidden");
+    // An actor whose file says it was trained on the whole period (issue 38: "evaluate it on
+    // whole_period or whole_period"): no actor is, refused on load.
+    let whole = header.replace("task: search", "task: whole_period");
+    assert_ne!(whole, header);
+    let mut file = (whole.len() as u64).to_le_bytes().to_vec();
+    file.extend_from_slice(whole.as_bytes());
+    file.extend_from_slice(&bytes[8 + n..]);
+    std::fs::write(dir.path().join("whole.safetensors"), file).unwrap();
+    expect(
+        evaluate("whole_period", "whole.safetensors"),
+        2,
+        "task whole_period is evaluation only",
+    );
 }
 
 /// `repro evaluate` adopts the world an actor's file records (its input ranges, its Δt) where

@@ -325,6 +325,12 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
         .map_err(|e| WeightsError::invalid(path, format!("metadata: {e}")))?;
     crate::learn::agent::check_hidden(&info.hidden)
         .map_err(|m| WeightsError::invalid(path, format!("metadata: hidden: {m}")))?;
+    if info.task == crate::env::Task::WholePeriod {
+        return Err(WeightsError::invalid(
+            path,
+            "metadata: task whole_period is evaluation only; no actor is trained on it",
+        ));
+    }
     if info.obs_dim != info.task.obs_dim() {
         return Err(WeightsError::invalid(
             path,

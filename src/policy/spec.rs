@@ -57,7 +57,6 @@ impl PolicySpec {
         })
     }
 
-    /// A fresh instance; `seed` drives the random policy.
     /// Whether the policy can act on `task` in world `cfg`: an actor on the task it was trained
     /// on (or on the whole period, which reads both stages' states), reading its observations
     /// as it was trained to.
@@ -85,6 +84,7 @@ impl PolicySpec {
         }
     }
 
+    /// A fresh instance; `seed` drives the random policy.
     pub fn build(&self, cfg: &EnvConfig, seed: u64) -> Box<dyn Policy> {
         match self {
             Self::Zero => Box::new(Zero),
