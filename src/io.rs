@@ -286,8 +286,15 @@ mod tests {
     fn a_long_message_is_clipped_and_says_so() {
         assert_eq!(clip_message("short".into()), "short");
         let long = clip_message("x".repeat(5_000_000));
-        assert!(long.ends_with("… (4999000 more characters)"), "{}", &long[990..]);
-        assert_eq!(long.chars().filter(|&c| c == 'x').count(), MAX_MESSAGE_CHARS);
+        assert!(
+            long.ends_with("… (4999000 more characters)"),
+            "{}",
+            &long[990..]
+        );
+        assert_eq!(
+            long.chars().filter(|&c| c == 'x').count(),
+            MAX_MESSAGE_CHARS
+        );
     }
 
     #[test]

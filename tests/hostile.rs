@@ -135,6 +135,31 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
 
+/// Issue 38: a dead writer's temporary file left in a finished, locked run (a kill during an
+/// atomic write) is removed when the run is reused, so verify passes again; a live writer's is
+/// kept.
+#[test]
+fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let mut dead = Command::new("true").spawn().unwrap();
+    let pid = dead.id();
+    dead.wait().unwrap();
+    let stale = run.join(format!(".metrics.yaml.{pid}.tmp"));
+    std::fs::write(&stale, "half").unwrap();
+    let out = repro(&["verify", "--results", "r"], dir.path());
+    assert!(
+        !out.status.success() && text(&out).contains("extra: "),
+        "{}",
+        text(&out)
+    );
+    ok(&run_smoke(dir.path()));
+    assert!(!stale.exists(), "removed on reuse");
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
 /// The third hostile pass (issue 38), item 7: outputs that would collide are refused by name.
 /// Two manifests of one paper item in one `repro run` (they would overwrite each other's derived
 /// files), and a copy beside the original in the report's folder of manifests (reported twice);

@@ -33,6 +33,9 @@ fn check_reused(
         if Status::of(&dir) != Status::Done {
             continue;
         }
+        // A dead writer's temporary file in a finished run would keep verify failing: it goes
+        // before the run is reused (issue 38).
+        crate::io::remove_stale_temps(&dir);
         let Some(locked) = lock.runs.get(&r.name) else {
             check_adopted(r, &dir, progress)?;
             continue;
