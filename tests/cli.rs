@@ -1873,7 +1873,9 @@ fn one_store_and_one_report_from_any_folder() {
         assert!(String::from_utf8_lossy(&plan.stderr).contains("results: "));
         if at.starts_with(&repo) {
             ok(&repro(&["report", "--profile", "smoke"], &at));
-            ok(&repro(&["check", "--profile", "smoke"], &at));
+            let check = ok(&repro(&["check", "--profile", "smoke"], &at)).clone();
+            let said = String::from_utf8_lossy(&check.stderr);
+            assert_eq!(said.matches("results: ").count(), 1, "said once: {said}");
             reports.push(std::fs::read(&report).unwrap());
         }
     }

@@ -231,12 +231,19 @@ fn repo_folder(
     name: &str,
 ) -> Result<std::path::PathBuf, Box<dyn Error>> {
     use std::path::PathBuf;
+    // The store a command reads is said once, however it was found (issue 35).
+    let said = |dir: PathBuf, how: &str| {
+        if name == "results" {
+            say!("results: {} ({how})", dir.display());
+        }
+        dir
+    };
     if let Some(dir) = given {
-        return Ok(dir);
+        return Ok(said(dir, "--results"));
     }
     let here = PathBuf::from(name);
     if here.is_dir() {
-        return Ok(here);
+        return Ok(said(here, "here; --results sets another"));
     }
     let cwd = std::env::current_dir()?;
     let repo = cwd
