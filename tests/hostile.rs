@@ -160,6 +160,59 @@ fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
 
+/// The third hostile pass (issue 38), item 4: what decides the golden comparison is locked. The
+/// lock records each run's kernel; an edited `provenance.yaml` (`kernel: fma` → `avx512`) fails
+/// verify, and compare-lock still compares bytes by the locked kernel, so a changed artifact is
+/// a difference, never downgraded to a band comparison.
+#[test]
+fn the_kernel_that_decides_the_comparison_is_locked() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    ok(&repro(
+        &["run", "t6.yaml", "--profile", "smoke", "--results", "made"],
+        dir.path(),
+    ));
+    let lock = std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap();
+    let run = first_run(dir.path());
+    let provenance = run.join("provenance.yaml");
+    let written = std::fs::read_to_string(&provenance).unwrap();
+    let kernel = written
+        .lines()
+        .find_map(|l| l.strip_prefix("kernel: "))
+        .unwrap()
+        .to_string();
+    assert!(lock.contains(&format!("kernel: {kernel}")), "{lock}");
+    std::fs::write(
+        &provenance,
+        written.replace(&format!("kernel: {kernel}"), "kernel: avx512"),
+    )
+    .unwrap();
+    let out = repro(&["verify", "--results", "r"], dir.path());
+    assert!(!out.status.success(), "{}", text(&out));
+    assert!(
+        text(&out).contains("records kernel avx512; the lock says"),
+        "{}",
+        text(&out)
+    );
+    // One value of a made artifact changed: a byte difference on the locked kernel.
+    let made = dir.path().join("made/smoke/repro.lock");
+    let edited = std::fs::read_to_string(&made).unwrap();
+    let hash = edited
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("sha256: "))
+        .unwrap()
+        .to_string();
+    std::fs::write(&made, edited.replacen(&hash, &"0".repeat(64), 1)).unwrap();
+    let out = repro(&["compare-lock", "r/smoke", "made/smoke"], dir.path());
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
+    assert!(
+        text(&out).contains("although the kernel is the recorded one"),
+        "{}",
+        text(&out)
+    );
+}
+
 /// The third hostile pass (issue 38), item 7: outputs that would collide are refused by name.
 /// Two manifests of one paper item in one `repro run` (they would overwrite each other's derived
 /// files), and a copy beside the original in the report's folder of manifests (reported twice);

@@ -136,12 +136,28 @@ fn recorded_provenance(profile_dir: &Path) -> Result<Vec<(String, Provenance)>, 
     Ok(out)
 }
 
-/// The kernels recorded in the provenance of a profile's runs (bit-exactness holds per kernel).
+/// The kernels a profile's lock records for its runs (bit-exactness holds per kernel): locked,
+/// so that no unlocked edit turns a byte comparison into a band comparison (issue 38). A lock
+/// that records none for some run (written before kernels were locked) is an error: relock it
+/// with `repro run`.
 pub fn recorded_kernels(profile_dir: &Path) -> Result<Vec<String>, FileError> {
-    let mut kernels: Vec<String> = recorded_provenance(profile_dir)?
-        .into_iter()
-        .map(|(_, p)| p.kernel)
-        .collect();
+    let lock_file = profile_dir.join(LOCK_FILE);
+    let lock = load_lock(&lock_file)?;
+    let mut kernels = Vec::new();
+    for (name, run) in &lock.runs {
+        match &run.kernel {
+            Some(k) => kernels.push(k.clone()),
+            None => {
+                return Err(FileError::at(
+                    &lock_file,
+                    format!(
+                        "run {name}: the lock records no kernel (a lock of before issue 38); \
+                         `repro run` on the profile relocks it"
+                    ),
+                ))
+            }
+        }
+    }
     kernels.sort();
     kernels.dedup();
     Ok(kernels)

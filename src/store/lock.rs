@@ -67,6 +67,7 @@ impl Lock {
         let run = LockedRun {
             spec_sha256: spec_sha256.to_string(),
             artifacts,
+            kernel: recorded_kernel(dir)?,
         };
         self.runs.insert(name.to_string(), run);
         Ok(())
@@ -99,6 +100,11 @@ pub struct LockedRun {
     /// File name → hash and size. `provenance.yaml` is left out: its wall time differs from one
     /// making of the run to the next (verify does not count it as an extra file).
     pub artifacts: BTreeMap<String, Artifact>,
+    /// The matmul kernel its provenance recorded, locked (issue 38): what decides whether a
+    /// golden comparison is of bytes or of bands is never an unlocked line. Absent in locks
+    /// written before it; `verify` holds the provenance to it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kernel: Option<String>,
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -178,6 +184,19 @@ pub fn read_lock(path: &Path) -> Result<Lock, FileError> {
     lock.schema = LOCK_SCHEMA;
     lock.check_keys().map_err(|m| file_error(path, m))?;
     Ok(lock)
+}
+
+/// The matmul kernel `dir`'s `provenance.yaml` records; `None` without one.
+fn recorded_kernel(dir: &Path) -> Result<Option<String>, FileError> {
+    let file = dir.join(PROVENANCE_FILE);
+    if !file.exists() {
+        return Ok(None);
+    }
+    let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
+        .map_err(|e| file_error(&file, e))?;
+    let p: crate::provenance::Provenance =
+        serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
+    Ok(Some(p.kernel))
 }
 
 /// Whether `key` is a relative path of plain names inside the store: no root, no `..` or `.`,
@@ -487,6 +506,17 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
                 problems.push(format!("extra: {}", dir.join(f).display()));
             }
         }
+        // The kernel its provenance records is the locked one.
+        if let Some(locked) = &run.kernel {
+            let here = recorded_kernel(&dir)?;
+            if here.as_ref() != Some(locked) {
+                problems.push(format!(
+                    "mismatch: {} records kernel {}; the lock says {locked} for run {name}",
+                    dir.join(PROVENANCE_FILE).display(),
+                    here.as_deref().unwrap_or("none")
+                ));
+            }
+        }
         // The run's identity: its spec hashes to the locked id, which its name ends with.
         let spec = dir.join(SPEC_FILE);
         if let Ok(bytes) = std::fs::read(&spec) {
@@ -553,6 +583,7 @@ pub(crate) mod tests {
             LockedRun {
                 spec_sha256: "s".into(),
                 artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
+                kernel: Some("fma".into()),
             },
         );
         l.derived
