@@ -1728,7 +1728,8 @@ fn actor_files_are_checked_before_they_act() {
 }
 
 /// `repro evaluate` adopts the world an actor's file records (its input ranges, its Δt) where
-/// no flag sets it, says so, and refuses a flag that contradicts the file (issue 25).
+/// no flag sets it, says so, refuses a flag that contradicts the file (issue 25), and its
+/// metrics file records the world (issue 38).
 #[test]
 fn evaluate_adopts_the_actors_world() {
     let dir = repro::io::TempDir::new();
@@ -1757,6 +1758,13 @@ fn evaluate_adopts_the_actors_world() {
     let out = evaluate(&["--obstacle-offset-range", "100"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--obstacle-offset-range"));
+    // Issue 38: the metrics file records the task and the world it was made in, the actor's
+    // recorded settings and the flags' alike.
+    ok(&evaluate(&["--target-within", "30", "--out", "m.yaml"]));
+    let m = std::fs::read_to_string(dir.path().join("m.yaml")).unwrap();
+    assert!(m.contains("task: search\nworld:\n"), "{m}");
+    assert!(m.contains("  obstacle_offset_range: 50.0\n"), "{m}");
+    assert!(m.contains("  target_spawn_within: 30.0\n"), "{m}");
 }
 
 /// A complete store: `repro run` again trains nothing and evaluates nothing, derived artifacts

@@ -9,6 +9,8 @@ use repro::learn::nn::Kernel;
 use repro::learn::train::defaults;
 use repro::policy::PolicySpec;
 
+use repro::env::WorldOverlay;
+
 use super::*;
 
 /// The metrics as the lines `repro train` and `repro evaluate` print.
@@ -132,7 +134,22 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         started.elapsed().as_secs_f64()
     );
     if let Some(out) = out {
-        repro::io::write_yaml(&out, &m).map_err(|e| format!("{}: {e}", out.display()))?;
+        // The metrics with the task and the world they were made in (its departures from
+        // SPEC's, an actor's recorded ones included): two files of one episode count and seed
+        // but other worlds never read alike (issue 38).
+        #[derive(serde::Serialize)]
+        struct Made<'a> {
+            #[serde(flatten)]
+            metrics: &'a Metrics,
+            task: &'a str,
+            world: WorldOverlay,
+        }
+        let made = Made {
+            metrics: &m,
+            task: task.name(),
+            world: WorldOverlay::departures(&cfg),
+        };
+        repro::io::write_yaml(&out, &made).map_err(|e| format!("{}: {e}", out.display()))?;
     }
     Ok(())
 }
