@@ -12,7 +12,7 @@ pub struct Args {
     /// The manifest (experiments/*.yaml).
     pub manifest: PathBuf,
     /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400) where a manifest defines it.
+    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
     /// The results folder; runs live in RESULTS/PROFILE/runs/NAME (default: `results/` of the

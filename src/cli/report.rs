@@ -15,7 +15,7 @@ pub struct StoreArgs {
     #[arg(long)]
     results: Option<PathBuf>,
     /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400) where a manifest defines it.
+    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     profile: String,
     /// The folder of the manifests [default: experiments/ here, or of the repository above]

@@ -101,7 +101,7 @@ pub struct Args {
     #[arg(required = true)]
     pub manifests: Vec<PathBuf>,
     /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400) where a manifest defines it.
+    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
     #[arg(long, default_value = "reference")]
     pub profile: String,
     /// The results folder: profile P lives in RESULTS/P/ (default: `results/` of the first

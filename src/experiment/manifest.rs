@@ -354,7 +354,9 @@ pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 /// The profiles a manifest may define, each a reading of the paper the reference's report shows
 /// beside its own tables, in this order: `literal` reads SPEC's world as the paper prints it (d
 /// in r_pro in metres) for the tables where the reading matters; `wide128` and `wide400` are the
-/// reference with wider networks (128-128, and Table 2's 400-300) for the tracking items.
+/// reference with wider networks (128-128, and Table 2's 400-300) for the tracking items;
+/// `long-reference`, `long-literal` and `long-b1024` the reference, the literal reading and the
+/// reference at batch 1024 at the paper's step budget (3.2 M steps, issue 34).
 pub const OPTIONAL_PROFILES: [&str; 6] = [
     "literal",
     "wide128",
