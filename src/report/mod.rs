@@ -7,6 +7,7 @@
 //! (`figures`). The same store gives the same bytes.
 
 mod cells;
+mod claims;
 mod csv;
 pub mod data;
 pub mod figures;
@@ -20,9 +21,8 @@ use std::path::{Path, PathBuf};
 use crate::experiment::manifest::{ItemKind, OPTIONAL_PROFILES};
 use data::ItemData;
 
-pub use cells::{
-    Answer, Cell, ClaimResult, ClaimVerdict, Interval, Pair, Row, Table, Value, Verdict,
-};
+pub use cells::{Cell, Interval, Row, Table, Value, Verdict};
+pub use claims::{Answer, ClaimResult, ClaimVerdict, Pair};
 pub use data::Error;
 
 /// Everything the report shows for one profile.
