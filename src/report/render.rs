@@ -224,9 +224,14 @@ fn held_out(report: &Report, h: &super::HeldOut, out: &mut String) {
     } else {
         writeln!(
             out,
-            "\nWithout seeds {:?}, {} changes: {}.",
+            "\nWithout seeds {:?}, {} {}: {}.",
             h.chosen,
             crate::io::count_of(changed.len(), "verdict"),
+            if changed.len() == 1 {
+                "changes"
+            } else {
+                "change"
+            },
             changed.join("; ")
         )
     };
