@@ -15,8 +15,10 @@ use crate::store::layout::{
 };
 
 /// The schema of the lock files this binary writes. 1: the fields below without `schema`
-/// (read as they are); 2: with it. A lock of a later schema is refused.
-pub const LOCK_SCHEMA: u32 = 2;
+/// (read as they are); 2: with it; 3: each run's `kernel`, and its `outcomes.parquet` among its
+/// artifacts (a repro of schema 2 refuses such a lock by its schema, rather than by an unknown
+/// field). A lock of a later schema is refused.
+pub const LOCK_SCHEMA: u32 = 3;
 
 /// Locks written before the schema was recorded.
 fn schema_1() -> u32 {
@@ -603,10 +605,21 @@ pub(crate) mod tests {
         let old = now.replace(&format!("schema: {LOCK_SCHEMA}\n"), "");
         std::fs::write(&file, &old).unwrap();
         assert_eq!(read_lock(&file).unwrap(), lock("a", "d"));
-        std::fs::write(&file, now.replace("schema: 2", "schema: 3")).unwrap();
+        let newer = LOCK_SCHEMA + 1;
+        std::fs::write(
+            &file,
+            now.replace(
+                &format!("schema: {LOCK_SCHEMA}"),
+                &format!("schema: {newer}"),
+            ),
+        )
+        .unwrap();
         let err = read_lock(&file).unwrap_err().to_string();
         assert!(
-            err.ends_with("repro.lock: lock schema 3, written by a newer repro; this one reads schemas 1 to 2"),
+            err.ends_with(&format!(
+                "repro.lock: lock schema {newer}, written by a newer repro; this one reads \
+                 schemas 1 to {LOCK_SCHEMA}"
+            )),
             "{err}"
         );
     }
