@@ -70,7 +70,7 @@ fn load_with_seeds(
 /// What an output flag names.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Output {
-    /// A file (`evaluate --out`, `rollout --trace`).
+    /// A file (`evaluate --out`, `rollout --trace` and `--png`).
     File,
     /// A run's folder (`train --out`).
     Folder,

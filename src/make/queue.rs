@@ -129,6 +129,11 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
             ),
         ));
     }
+    // A run made before outcomes were written gets them from this evaluation, not another one
+    // (the queue would evaluate it again for want of them).
+    if !outcomes.exists() {
+        crate::make::outcomes::write(&outcomes, &records).map_err(|e| file_error(&outcomes, e))?;
+    }
     Ok(())
 }
 

@@ -88,11 +88,7 @@ fn sample(metric: Metric, m: &Metrics, run: Option<&RunData>) -> Option<Sample> 
 
 /// The mean over seeds of `per_seed` with its t-interval over seeds, clipped to [0, 1] for a
 /// rate (NaN where no seed has a value: what it averages never happened).
-pub(super) fn over_seeds(
-    per_seed: Vec<(Option<u64>, f64)>,
-    counts: Option<(u64, u64)>,
-    rate: bool,
-) -> Value {
+fn over_seeds(per_seed: Vec<(Option<u64>, f64)>, counts: Option<(u64, u64)>, rate: bool) -> Value {
     let xs: Vec<f64> = per_seed.iter().map(|(_, x)| *x).collect();
     let estimate = if xs.is_empty() {
         Estimate {
@@ -385,10 +381,11 @@ pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
-    fn value(mean: f64, low: f64, high: f64) -> Value {
+    /// A value of three seeds with this mean and interval (no per-seed values).
+    pub(in crate::report) fn value(mean: f64, low: f64, high: f64) -> Value {
         Value {
             estimate: Estimate { mean, low, high },
             interval: Interval::Seeds(3),
@@ -396,6 +393,18 @@ mod tests {
             per_seed: vec![],
             not_converged: None,
         }
+    }
+
+    /// A rate's value over one seed per entry of `xs` (seeds 0, 1, …).
+    pub(in crate::report) fn seeded(xs: &[f64]) -> Value {
+        over_seeds(
+            xs.iter()
+                .enumerate()
+                .map(|(s, &x)| (Some(s as u64), x))
+                .collect(),
+            None,
+            true,
+        )
     }
 
     #[test]

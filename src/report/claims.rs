@@ -237,29 +237,7 @@ fn stream_of(item: &str, row: &str, metric: Metric) -> u64 {
 mod tests {
     use super::*;
     use crate::learn::agent::Algorithm;
-    use crate::report::cells::over_seeds;
-    use crate::report::Interval;
-
-    fn value(mean: f64, low: f64, high: f64) -> Value {
-        Value {
-            estimate: Estimate { mean, low, high },
-            interval: Interval::Seeds(3),
-            counts: None,
-            per_seed: vec![],
-            not_converged: None,
-        }
-    }
-
-    fn seeded(xs: &[f64]) -> Value {
-        over_seeds(
-            xs.iter()
-                .enumerate()
-                .map(|(s, &x)| (Some(s as u64), x))
-                .collect(),
-            None,
-            true,
-        )
-    }
+    use crate::report::cells::tests::{seeded, value};
 
     fn decide(rows: Vec<(RowName, Value)>) -> ClaimResult {
         let order = rows.into_iter().map(|(r, v)| (r, Some(v), None)).collect();

@@ -12,6 +12,7 @@ use crate::experiment::runs::RunSpec;
 use crate::provenance::Provenance;
 use crate::stats::{ema, Convergence, EMA_S};
 use crate::store::layout::{self, Status, EPISODES_FILE, METRICS_FILE, PROVENANCE_FILE, Q_FILE};
+use crate::store::lock::Lock;
 
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {message}", file.display())]
@@ -143,13 +144,12 @@ fn runs_of(
     manifest_path: &Path,
     profile_dir: &Path,
     profile: &str,
+    lock: &Lock,
 ) -> Result<Vec<RunSpec>, Error> {
     let own = manifest.resolve(profile);
     if !manifest.defines(profile) {
         return Ok(own);
     }
-    let lock_file = profile_dir.join(layout::LOCK_FILE);
-    let lock = crate::store::lock::read_lock(&lock_file).map_err(|e| data_error(&lock_file, e))?;
     let Some(listed) = lock.manifests.get(&layout::manifest_key(manifest_path)) else {
         return Ok(own);
     };
@@ -197,11 +197,18 @@ impl ItemData {
             .into_owned()
     }
 
-    pub fn load(manifest_path: &Path, profile_dir: &Path, profile: &str) -> Result<Self, Error> {
+    /// The item of `manifest_path` under `profile` in the store at `profile_dir`, whose lock
+    /// (read once by the report) is `lock`.
+    pub fn load(
+        manifest_path: &Path,
+        profile_dir: &Path,
+        profile: &str,
+        lock: &Lock,
+    ) -> Result<Self, Error> {
         let manifest = Manifest::load(manifest_path)?;
         let mut runs = Vec::new();
         let mut missing = Vec::new();
-        let specs = runs_of(&manifest, manifest_path, profile_dir, profile)?;
+        let specs = runs_of(&manifest, manifest_path, profile_dir, profile, lock)?;
         for spec in &specs {
             let dir = profile_dir
                 .join(crate::store::layout::RUNS_DIR)

@@ -146,9 +146,14 @@ impl Report {
     pub fn build(experiments: &Path, results: &Path, profile: &str) -> Result<Self, Error> {
         let profile_dir = results.join(profile);
         check_store(&profile_dir)?;
+        let lock_file = profile_dir.join(crate::store::layout::LOCK_FILE);
+        let lock = crate::store::lock::read_lock(&lock_file).map_err(|e| data::DataError {
+            file: lock_file.clone(),
+            message: e.to_string(),
+        })?;
         let mut items = manifests(experiments)?
             .iter()
-            .map(|p| ItemData::load(p, &profile_dir, profile))
+            .map(|p| ItemData::load(p, &profile_dir, profile, &lock))
             .collect::<Result<Vec<_>, _>>()?;
         items.retain(|i| i.manifest.defines(profile));
         items.sort_by_key(paper_order);
