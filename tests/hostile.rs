@@ -135,6 +135,57 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
 
+/// Issue 38, item 5: a kill while `repro run` evaluates locked runs again, for a manifest that
+/// asks more episodes, resumes by evaluation, not training. The lock recorded the new metrics
+/// only at the manifest's end, so every later `repro run` refused the run as a mismatch and
+/// only --remake (training again) got past it.
+#[test]
+fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
+    let dir = repro::io::TempDir::new();
+    let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
+    ok(&run_smoke(dir.path()));
+    let more = t6.replace("evaluation: {episodes: 50}", "evaluation: {episodes: 4000}");
+    assert_ne!(
+        more, t6,
+        "the smoke profile's evaluation is where the test expects it"
+    );
+    std::fs::write(dir.path().join("more.yaml"), more).unwrap();
+    let run = first_run(dir.path());
+    let metrics = || std::fs::read(run.join("metrics.yaml")).unwrap();
+    let actor = || {
+        std::fs::metadata(run.join("actor.safetensors"))
+            .unwrap()
+            .modified()
+            .unwrap()
+    };
+    let (before, trained) = (metrics(), actor());
+    let args = ["run", "more.yaml", "--profile", "smoke", "--results", "r"];
+    let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
+        .args(args)
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while metrics() == before && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_ne!(
+        metrics(),
+        before,
+        "killed once the first run had been evaluated again"
+    );
+    ok(&repro(&args, dir.path()));
+    assert_eq!(actor(), trained, "evaluated again, not trained again");
+    assert!(String::from_utf8(metrics())
+        .unwrap()
+        .starts_with("episodes: 4000"));
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+}
+
 /// Issue 38: a dead writer's temporary file left in a finished, locked run (a kill during an
 /// atomic write) is removed when the run is reused, so verify passes again; a live writer's is
 /// kept.

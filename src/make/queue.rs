@@ -17,6 +17,9 @@ use crate::progress::{Event, Sink};
 use crate::store::layout::{self, lock_path, Status};
 use crate::store::lock::{check_artifact, lock_profile, names_in, read_lock, Lock};
 
+/// The files an evaluation writes in a run's folder.
+const EVALUATION_FILES: [&str; 2] = [layout::METRICS_FILE, layout::OUTCOMES_FILE];
+
 /// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
 /// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
 /// run the lock does not know (copied in from a cluster) is adopted only once checked
@@ -169,13 +172,9 @@ pub fn run(
     }
     let runs = manifest.resolve(profile);
     let root = layout::runs_dir(results, profile);
-    check_reused(
-        &runs,
-        &root,
-        &read_lock(&lock_path(results, profile))?,
-        remake,
-        progress,
-    )?;
+    let lock_file = lock_path(results, profile);
+    let mut lock = read_lock(&lock_file)?;
+    check_reused(&runs, &root, &lock, remake, progress)?;
     // A done run evaluated on fewer episodes than this manifest asks, or with another
     // evaluation seed, is evaluated again (never retrained); one evaluated on more episodes of
     // the same seed is reused, so that manifests sharing a run with different counts leave it
@@ -183,11 +182,30 @@ pub fn run(
     let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs.iter().partition(|r| {
         let dir = root.join(&r.name);
         Status::of(&dir) != Status::Done
+            // A locked run whose evaluation is not locked (see below): evaluated again.
+            || lock.runs.get(&r.name).is_some_and(|l| {
+                EVALUATION_FILES.iter().any(|f| !l.artifacts.contains_key(*f))
+            })
             || runner::evaluated(&dir)
                 .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
             // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
             || !dir.join(layout::OUTCOMES_FILE).is_file()
     });
+    // A locked run evaluated again (on more episodes, say) first loses its evaluation's entries
+    // in the lock, which it regains once evaluated: a kill in between leaves a run to be evaluated
+    // again by the next `repro run`, neither refused as a mismatch (its training lost to
+    // --remake) nor reused unchecked.
+    let mut unlocked = false;
+    for r in &todo {
+        if let Some(l) = lock.runs.get_mut(&r.name) {
+            for f in EVALUATION_FILES {
+                unlocked |= l.artifacts.remove(f).is_some();
+            }
+        }
+    }
+    if unlocked {
+        lock.save(&lock_file)?;
+    }
     let jobs = jobs.clamp(1, todo.len().max(1));
     progress(&Event::Note(format!(
         "{}: profile {profile}: {}, {} to make, {} reused; estimate {} on {}",
@@ -245,7 +263,16 @@ pub fn run(
                     r.eval_seed,
                 ) {
                     Ok(_) => {
+                        // Locked as soon as it is made, one writer at a time (`finished` is
+                        // held), so that a kill before this manifest's end loses none of it.
                         let mut done = finished.lock().expect("finished");
+                        if let Err(e) = read_lock(&lock_file).and_then(|mut lock| {
+                            lock.record_run(&r.name, &r.id, &dir)?;
+                            lock.save(&lock_file)
+                        }) {
+                            failure.lock().expect("failure").get_or_insert(e.into());
+                            break;
+                        }
                         *done += 1;
                         let mut left = left.lock().expect("left");
                         left.remove(&r.name);
@@ -272,8 +299,8 @@ pub fn run(
     if let Some(e) = failure.into_inner().expect("failure") {
         return Err(e);
     }
-    let lock_file = lock_path(results, profile);
-    let mut lock = read_lock(&lock_file)?;
+    // Read again: the queue locked each run it made.
+    lock = read_lock(&lock_file)?;
     for r in &runs {
         lock.record_run(&r.name, &r.id, &root.join(&r.name))?;
     }
