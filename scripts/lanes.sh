@@ -17,7 +17,7 @@
 # Lanes run one after another, each on THREADS threads (default 1; the bytes are the same on
 # one or two); run the script twice for two lanes side by side. Snapshot rows go to
 # work/lanes/study-rows.csv, in the learning study's format (results/study/study.csv); then
-# `repro run experiments/table5.yaml experiments/table6.yaml experiments/fig8.yaml --profile P`
+# `repro run experiments/table5.yaml experiments/table6.yaml experiments/fig8.yaml --profile P --adopt`
 # evaluates and locks an adopted profile once all of its runs are there.
 set -euo pipefail
 cd "$(dirname "$0")/.."

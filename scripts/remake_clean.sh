@@ -5,7 +5,7 @@
 # the kernel the runs recorded); only then is each run's provenance.yaml, which the lock leaves
 # out (it holds the wall time), copied over the committed one. Nothing else in results/ changes.
 # Only the runs whose provenance names a dirty commit are trained again: the clean ones are put in
-# the remade store as they are, and `repro run` adopts them as it adopts a cluster's runs
+# the remade store as they are, and `repro run --adopt` adopts them as it adopts a cluster's runs
 # (their spec checked, their actor re-evaluated against their metrics).
 #
 #   scripts/remake_clean.sh PROFILE [JOBS]      e.g. scripts/remake_clean.sh literal
@@ -43,7 +43,7 @@ echo "${#dirty[@]} runs of $committed name a dirty commit: they are remade" >&2
 # The manifests the committed lock names (`experiments/<file>.yaml:` keys of its `manifests:`).
 mapfile -t manifests < <(sed -n 's/^  \(experiments\/[A-Za-z0-9_.-]*\.yaml\):$/\1/p' "$committed/repro.lock")
 [ ${#manifests[@]} -gt 0 ] || { echo "$committed/repro.lock names no manifest" >&2; exit 1; }
-"$bin" run "${manifests[@]}" --profile "$profile" --results "$out" --jobs "$jobs" --yes
+"$bin" run "${manifests[@]}" --profile "$profile" --results "$out" --jobs "$jobs" --yes --adopt
 "$bin" compare-lock "$committed" "$out/$profile" 2> "$out/compare.txt" || { cat "$out/compare.txt" >&2; exit 1; }
 cat "$out/compare.txt" >&2
 grep -q "lock the same bytes" "$out/compare.txt" ||

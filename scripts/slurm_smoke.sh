@@ -103,8 +103,9 @@ PATH=$tmp/bin:$PATH sbatch --quiet --wait --array=1-"$jobs" --cpus-per-task=1 \
   --output="$tmp/log/job-%a.out" --chdir="$PWD" \
   --wrap "sh -c \"\$(sed -n \${SLURM_ARRAY_TASK_ID}p $tmp/runs.txt)\""
 echo "slurm: $jobs array tasks done in $(( $(date +%s) - start )) s"
-# Back on the head node: `repro run` adopts the jobs' runs (checking each) and locks them.
-adopted=$("$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" 2>&1 | tail -n 1)
+# Back on the head node: `repro run --adopt` adopts the jobs' runs (checking each) and locks them
+# (marked adopted; compare-lock compares artifacts, not the marks).
+adopted=$("$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" --adopt 2>&1 | tail -n 1)
 echo "$adopted"
 # The jobs made every run: the head node only adopts and locks them, it makes none.
 [[ $adopted == "0 made, "* ]] || { echo "slurm: the head node made runs itself; the jobs did not make them" >&2; exit 1; }

@@ -500,7 +500,23 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
         .unwrap()
         .remove(name.as_str());
     std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
-    let out = run_smoke(dir.path());
+    refused(
+        &run_smoke(dir.path()),
+        1,
+        &format!("not adopted: run {name} is finished but not in the lock"),
+    );
+    let out = repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--adopt",
+        ],
+        dir.path(),
+    );
     assert!(!out.status.success());
     assert!(
         text(&out).contains("not adopted") && text(&out).contains("metrics.yaml"),
@@ -508,6 +524,74 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
         text(&out)
     );
     assert_eq!(std::fs::read_to_string(&metrics).unwrap(), edited);
+}
+
+/// Item 3: a run copied in with laundered curves (every return 999.0 in `episodes.csv`, which
+/// nothing short of training again can check) and dropped from the lock was adopted silently,
+/// and Table 5 printed 999.0. It is now refused by name; `--adopt` takes it only as adopted,
+/// which the lock and the report say.
+#[test]
+fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    let name = run.file_name().unwrap().to_string_lossy().into_owned();
+    let episodes = run.join("episodes.csv");
+    let laundered: String = std::fs::read_to_string(&episodes)
+        .unwrap()
+        .lines()
+        .enumerate()
+        .map(|(i, l)| match (i, l.rsplit_once(',')) {
+            (0, _) | (_, None) => format!("{l}\n"),
+            (_, Some((head, _))) => format!("{head},999.0\n"),
+        })
+        .collect();
+    std::fs::write(&episodes, &laundered).unwrap();
+    let lock = dir.path().join("r/smoke/repro.lock");
+    let mut parsed: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    parsed["runs"]
+        .as_mapping_mut()
+        .unwrap()
+        .remove(name.as_str());
+    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    refused(&run_smoke(dir.path()), 1, "--adopt to take it as it is");
+    assert_eq!(std::fs::read_to_string(&episodes).unwrap(), laundered);
+    let adopt = [
+        "run",
+        "t6.yaml",
+        "--profile",
+        "smoke",
+        "--results",
+        "r",
+        "--adopt",
+    ];
+    ok(&repro(&adopt, dir.path()));
+    let locked: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    assert_eq!(
+        locked["runs"][name.as_str()]["adopted"],
+        serde_yaml::Value::Bool(true)
+    );
+    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--experiments",
+            ".",
+        ],
+        dir.path(),
+    ));
+    let report = std::fs::read_to_string(dir.path().join("r/smoke/REPORT.md")).unwrap();
+    assert!(
+        report.contains("1 run adopted") && report.contains(&name),
+        "{report}"
+    );
 }
 
 /// Items 6, 11, 12 and 13: settings outside their physical or practical range are refused by

@@ -111,10 +111,16 @@ pub struct Args {
     /// Runs made side by side, one thread each (1 to 64; results do not depend on it).
     #[arg(long, default_value_t = 2, value_parser = super::threads())]
     pub jobs: usize,
-    /// Make again a finished run whose artifacts no longer match the lock (without it,
-    /// such a run is an error naming the file).
+    /// Make again a finished run whose artifacts no longer match the lock, or that the lock
+    /// does not list (without it, such a run is an error naming the file).
     #[arg(long)]
     pub remake: bool,
+    /// Adopt finished runs the lock does not list (made elsewhere: a cluster's jobs, a lane's
+    /// `repro train`): each is checked by its spec and by evaluating its actor again, its
+    /// curves and critics are taken as they are, and the lock and the report say it was
+    /// adopted. Without it, such a run is an error naming it.
+    #[arg(long)]
+    pub adopt: bool,
     /// Start without asking even when the estimate exceeds two hours.
     #[arg(long)]
     pub yes: bool,
@@ -133,10 +139,12 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         results,
         jobs,
         remake,
+        adopt,
         yes,
         seeds,
     } = args;
     check_profile(&profile)?;
+    let reuse = repro::make::queue::Reuse { remake, adopt };
     let results = results_for(results, &manifests[0]);
     let loaded = manifests
         .iter()
@@ -161,7 +169,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     confirm_work(&loaded, &profile, &results, jobs, yes)?;
     let progress = super::progress::sink();
     for (path, m) in manifests.iter().zip(&loaded) {
-        let report = repro::make::queue::run(path, m, &profile, &results, jobs, remake, &progress)?;
+        let report = repro::make::queue::run(path, m, &profile, &results, jobs, reuse, &progress)?;
         say!(
             "{} made, {} reused; lock: {}",
             report.made.len(),

@@ -20,15 +20,29 @@ use crate::store::lock::{check_artifact, lock_profile, names_in, read_lock, Lock
 /// The files an evaluation writes in a run's folder.
 const EVALUATION_FILES: [&str; 2] = [layout::METRICS_FILE, layout::OUTCOMES_FILE];
 
+/// What `run` may do with a finished run that is not as the lock says.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Reuse {
+    /// Make again a finished run whose artifacts no longer match the lock, or that it does not
+    /// list.
+    pub remake: bool,
+    /// Adopt a finished run the lock does not list (made elsewhere: a cluster's jobs, a lane):
+    /// its spec and actor are checked (`check_adopted`), its curves and critics taken as they
+    /// are, and the lock marks it adopted.
+    pub adopt: bool,
+}
+
 /// A finished run is reused only if its artifacts are the ones the lock recorded: a mismatch is
 /// an error naming the file, or, with `remake`, the run is removed to be made again. A finished
-/// run the lock does not know (copied in from a cluster) is adopted only once checked
-/// (`check_adopted`).
+/// run the lock does not list is adopted with `adopt` once checked (`check_adopted`), marked so
+/// in `lock`; without it, it is refused (or made again with `remake`): its curves and critics
+/// cannot be checked short of training it again (issue 38). A run the lock lists with no
+/// artifact was being made here when a `repro run` stopped: it is its own, not adopted.
 fn check_reused(
     runs: &[RunSpec],
     root: &Path,
-    lock: &Lock,
-    remake: bool,
+    lock: &mut Lock,
+    reuse: Reuse,
     progress: &Sink,
 ) -> Result<(), MakeError> {
     for r in runs {
@@ -40,14 +54,35 @@ fn check_reused(
         // before the run is reused (issue 38).
         crate::io::remove_stale_temps(&dir);
         let Some(locked) = lock.runs.get(&r.name) else {
-            check_adopted(r, &dir, progress)?;
+            if reuse.adopt {
+                check_adopted(r, &dir, progress)?;
+                lock.record_run(&r.name, &r.id, &dir)?;
+                lock.runs.get_mut(&r.name).expect("just recorded").adopted = true;
+            } else if reuse.remake {
+                progress(&Event::Note(format!(
+                    "remaking {}: a finished run the lock does not list",
+                    r.name
+                )));
+                std::fs::remove_dir_all(&dir).map_err(|e| file_error(&dir, e))?;
+            } else {
+                return Err(file_error(
+                    &dir,
+                    format!(
+                        "not adopted: run {} is finished but not in the lock (made elsewhere?): \
+                         its actor can be checked by evaluating it, its curves and critics only \
+                         by training it again. Pass --adopt to take it as it is (the lock and \
+                         the report say it was adopted), or --remake to train it here",
+                        r.name
+                    ),
+                ));
+            }
             continue;
         };
         for (file, want) in &locked.artifacts {
             let Some(problem) = check_artifact(&dir.join(file), want)? else {
                 continue;
             };
-            if !remake {
+            if !reuse.remake {
                 return Err(file_error(
                     &dir.join(file),
                     format!(
@@ -156,7 +191,7 @@ pub fn run(
     profile: &str,
     results: &Path,
     jobs: usize,
-    remake: bool,
+    reuse: Reuse,
     progress: &Sink,
 ) -> Result<RunReport, MakeError> {
     let profile_dir = results.join(profile);
@@ -174,7 +209,7 @@ pub fn run(
     let root = layout::runs_dir(results, profile);
     let lock_file = lock_path(results, profile);
     let mut lock = read_lock(&lock_file)?;
-    check_reused(&runs, &root, &lock, remake, progress)?;
+    check_reused(&runs, &root, &mut lock, reuse, progress)?;
     // A done run evaluated on fewer episodes than this manifest asks, or with another
     // evaluation seed, is evaluated again (never retrained); one evaluated on more episodes of
     // the same seed is reused, so that manifests sharing a run with different counts leave it
@@ -195,15 +230,19 @@ pub fn run(
     // in the lock, which it regains once evaluated: a kill in between leaves a run to be evaluated
     // again by the next `repro run`, neither refused as a mismatch (its training lost to
     // --remake) nor reused unchecked.
-    let mut unlocked = false;
+    // A run to be made is listed with no artifact before it starts: a `repro run` that stops
+    // after it finished and before it was locked leaves it to be evaluated again, as its own,
+    // where an unlisted finished run would be one made elsewhere.
     for r in &todo {
-        if let Some(l) = lock.runs.get_mut(&r.name) {
-            for f in EVALUATION_FILES {
-                unlocked |= l.artifacts.remove(f).is_some();
-            }
+        let l = lock
+            .runs
+            .entry(r.name.clone())
+            .or_insert_with(|| crate::store::lock::LockedRun::being_made(&r.id));
+        for f in EVALUATION_FILES {
+            l.artifacts.remove(f);
         }
     }
-    if unlocked {
+    if lock != read_lock(&lock_file)? {
         lock.save(&lock_file)?;
     }
     let jobs = jobs.clamp(1, todo.len().max(1));
@@ -362,9 +401,9 @@ mod tests {
         let mut lock = Lock::default();
         lock.record_run(&r.name, &r.id, &dir).unwrap();
         let runs = [r.clone()];
-        assert!(check_reused(&runs, store.path(), &lock, false, &quiet()).is_ok());
+        assert!(check_reused(&runs, store.path(), &mut lock, Reuse::default(), &quiet()).is_ok());
         std::fs::write(dir.join(layout::ACTOR_FILE), "other bytes").unwrap();
-        let e = check_reused(&runs, store.path(), &lock, false, &quiet())
+        let e = check_reused(&runs, store.path(), &mut lock, Reuse::default(), &quiet())
             .unwrap_err()
             .to_string();
         assert!(
@@ -372,22 +411,43 @@ mod tests {
             "{e}"
         );
         assert!(dir.is_dir(), "refused, nothing removed");
-        check_reused(&runs, store.path(), &lock, true, &quiet()).unwrap();
+        let remake = Reuse {
+            remake: true,
+            ..Reuse::default()
+        };
+        check_reused(&runs, store.path(), &mut lock, remake, &quiet()).unwrap();
         assert!(!dir.exists(), "with --remake the run is made again");
     }
 
     #[test]
-    fn a_run_the_lock_does_not_list_is_adopted_only_with_its_own_spec_and_no_link() {
+    fn a_run_the_lock_does_not_list_is_adopted_only_when_asked_with_its_own_spec_and_no_link() {
         let (store, r, dir) = done_run();
-        // Its metrics are not readable as metrics: no protocol to re-evaluate on, so the
-        // spec alone decides.
-        let empty = Lock::default();
         let runs = [r.clone()];
-        check_reused(&runs, store.path(), &empty, false, &quiet()).unwrap();
+        let check = |reuse| {
+            let mut lock = Lock::default();
+            check_reused(&runs, store.path(), &mut lock, reuse, &quiet()).map(|()| lock)
+        };
+        let e = check(Reuse::default()).unwrap_err().to_string();
+        assert!(
+            e.contains(&format!(
+                "not adopted: run {} is finished but not in the lock",
+                r.name
+            )) && e.contains("--adopt"),
+            "{e}"
+        );
+        assert!(dir.is_dir(), "refused, nothing removed");
+        // Its metrics are not readable as metrics: no protocol to re-evaluate on, so the
+        // spec alone decides (the queue evaluates it).
+        let adopt = Reuse {
+            adopt: true,
+            ..Reuse::default()
+        };
+        assert!(
+            check(adopt).unwrap().runs[&r.name].adopted,
+            "marked adopted"
+        );
         std::fs::write(dir.join(layout::SPEC_FILE), "task: search\n").unwrap();
-        let e = check_reused(&runs, store.path(), &empty, false, &quiet())
-            .unwrap_err()
-            .to_string();
+        let e = check(adopt).unwrap_err().to_string();
         assert!(
             e.contains("spec.yaml: not adopted: not the spec of run"),
             "{e}"
@@ -398,9 +458,14 @@ mod tests {
         )
         .unwrap();
         std::os::unix::fs::symlink("/etc/hostname", dir.join("extra")).unwrap();
-        let e = check_reused(&runs, store.path(), &empty, false, &quiet())
-            .unwrap_err()
-            .to_string();
+        let e = check(adopt).unwrap_err().to_string();
         assert!(e.contains("not adopted: a link in a run folder"), "{e}");
+        std::fs::remove_file(dir.join("extra")).unwrap();
+        let remake = Reuse {
+            remake: true,
+            ..Reuse::default()
+        };
+        check(remake).unwrap();
+        assert!(!dir.exists(), "with --remake it is trained here");
     }
 }

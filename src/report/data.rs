@@ -109,6 +109,9 @@ pub struct RunData {
     /// Mean target value y per 1,000 updates against env steps (Figures 7b, 8b).
     pub q: Curve,
     pub provenance: Option<Provenance>,
+    /// Adopted by `repro run --adopt` (the lock says so): its curves and critics were made
+    /// elsewhere and not checked.
+    pub adopted: bool,
 }
 
 impl RunData {
@@ -226,6 +229,7 @@ impl ItemData {
                     .exists()
                     .then(|| read_yaml(&provenance))
                     .transpose()?,
+                adopted: lock.runs.get(&spec.name).is_some_and(|r| r.adopted),
                 spec: spec.clone(),
             });
         }

@@ -458,6 +458,25 @@ fn provenance(report: &Report, out: &mut String) {
             fmt_wall(wall),
         );
     }
+    // Said only where there are any, so that a store made here reads as before.
+    for item in &report.items {
+        let adopted: Vec<&str> = item
+            .runs
+            .iter()
+            .filter(|r| r.adopted)
+            .map(|r| r.spec.name.as_str())
+            .collect();
+        if !adopted.is_empty() {
+            let _ = writeln!(
+                out,
+                "\n{}: {} adopted (`repro run --adopt`, made elsewhere): each actor checked by \
+                 evaluating it again; the curves and critics are as they came: {}.",
+                item.manifest.reproduces.paper,
+                crate::io::count_of(adopted.len(), "run"),
+                adopted.join(", ")
+            );
+        }
+    }
 }
 
 /// `docs/<name>` of the project whose manifests the report read.

@@ -17,8 +17,8 @@ use crate::store::layout::{
 /// The schema of the lock files this binary writes. 1: the fields below without `schema`
 /// (read as they are); 2: with it; 3: each run's `kernel`, and its `outcomes.parquet` among its
 /// artifacts (a repro of schema 2 refuses such a lock by its schema, rather than by an unknown
-/// field). A lock of a later schema is refused.
-pub const LOCK_SCHEMA: u32 = 3;
+/// field); 4: a run's `adopted` mark. A lock of a later schema is refused.
+pub const LOCK_SCHEMA: u32 = 4;
 
 /// Locks written before the schema was recorded.
 fn schema_1() -> u32 {
@@ -55,7 +55,7 @@ impl Default for Lock {
 
 impl Lock {
     /// Records run `name`, of spec id `spec_sha256`, with the hash of each of its artifacts in
-    /// its folder `dir`.
+    /// its folder `dir` (an adopted run stays marked adopted).
     pub fn record_run(
         &mut self,
         name: &str,
@@ -70,6 +70,7 @@ impl Lock {
             spec_sha256: spec_sha256.to_string(),
             artifacts,
             kernel: recorded_kernel(dir)?,
+            adopted: self.runs.get(name).is_some_and(|r| r.adopted),
         };
         self.runs.insert(name.to_string(), run);
         Ok(())
@@ -107,6 +108,23 @@ pub struct LockedRun {
     /// written before it; `verify` holds the provenance to it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kernel: Option<String>,
+    /// Made elsewhere and adopted with `repro run --adopt` (issue 38): its actor was checked by
+    /// evaluating it again; its curves and critics could not be, short of training it again.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub adopted: bool,
+}
+
+impl LockedRun {
+    /// The entry of a run of spec id `spec_sha256` that `repro run` is about to make: no
+    /// artifact yet.
+    pub fn being_made(spec_sha256: &str) -> Self {
+        Self {
+            spec_sha256: spec_sha256.to_string(),
+            artifacts: BTreeMap::new(),
+            kernel: None,
+            adopted: false,
+        }
+    }
 }
 
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -586,6 +604,7 @@ pub(crate) mod tests {
                 spec_sha256: "s".into(),
                 artifacts: [("actor.safetensors".to_string(), artifact(actor))].into(),
                 kernel: Some("fma".into()),
+                adopted: false,
             },
         );
         l.derived
