@@ -356,7 +356,11 @@ pub fn run(
     )? {
         lock.record_derived(&profile_dir, &rel)?;
     }
-    lock.record_manifest(manifest_path, runs.iter().map(|r| r.name.clone()).collect());
+    lock.record_manifest(
+        manifest_path,
+        results,
+        runs.iter().map(|r| r.name.clone()).collect(),
+    );
     lock.save(&lock_file)?;
     Ok(RunReport {
         made: todo.iter().map(|r| r.name.clone()).collect(),

@@ -153,7 +153,11 @@ fn runs_of(
     if !manifest.defines(profile) {
         return Ok(own);
     }
-    let Some(listed) = lock.manifests.get(&layout::manifest_key(manifest_path)) else {
+    let results = profile_dir.parent().unwrap_or(Path::new(""));
+    let Some(listed) = lock
+        .manifests
+        .get(&layout::manifest_key(manifest_path, results))
+    else {
         return Ok(own);
     };
     let mut seeds = crate::experiment::runs::seeds(&own);

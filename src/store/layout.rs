@@ -88,11 +88,21 @@ pub fn lock_path(results: &Path, profile: &str) -> PathBuf {
     results.join(profile).join(LOCK_FILE)
 }
 
-/// A manifest's key in a lock: its folder's name and its file's (`experiments/table6.yaml`),
-/// the same wherever it was given from (`experiments/table6.yaml`, `/abs/repo/experiments/…`,
-/// `../repo/experiments/…`), so that one manifest is one entry.
-pub fn manifest_key(manifest: &Path) -> String {
+/// A manifest's key in the lock of a store under `results`: its path from the repository (the
+/// folder that holds `results/`: `experiments/table6.yaml`, `x/experiments/table6.yaml`), the
+/// same wherever it was given from (`experiments/table6.yaml`, `/abs/repo/experiments/…`,
+/// `../repo/experiments/…`), so that one manifest is one entry and two manifests are two. A
+/// manifest outside the repository is keyed by its folder's name and its file's.
+pub fn manifest_key(manifest: &Path, results: &Path) -> String {
     let whole = std::fs::canonicalize(manifest).unwrap_or_else(|_| manifest.to_path_buf());
+    let repo = std::path::absolute(results)
+        .ok()
+        .and_then(|r| r.parent().map(Path::to_path_buf))
+        .map(|r| std::fs::canonicalize(&r).unwrap_or(r));
+    let inside = repo.and_then(|r| whole.strip_prefix(r).ok().map(Path::to_path_buf));
+    if let Some(rel) = inside.filter(|r| r.components().count() > 0) {
+        return rel.to_string_lossy().into_owned();
+    }
     let file = whole.file_name().unwrap_or_default().to_string_lossy();
     match whole
         .parent()
@@ -186,16 +196,29 @@ mod tests {
         std::fs::create_dir(&experiments).unwrap();
         let file = experiments.join("table6.yaml");
         std::fs::write(&file, "").unwrap();
-        assert_eq!(manifest_key(&file), "experiments/table6.yaml");
+        let results = repo.path().join("results");
+        assert_eq!(manifest_key(&file, &results), "experiments/table6.yaml");
         assert_eq!(
-            manifest_key(&experiments.join("..").join("experiments/table6.yaml")),
+            manifest_key(
+                &experiments.join("..").join("experiments/table6.yaml"),
+                &repo.path().join("results/../results")
+            ),
             "experiments/table6.yaml"
         );
+        // Another manifest of the same names elsewhere in the repository is another key.
+        let copy = repo.path().join("x/experiments");
+        std::fs::create_dir_all(&copy).unwrap();
+        std::fs::write(copy.join("table6.yaml"), "").unwrap();
         assert_eq!(
-            manifest_key(Path::new("experiments/absent.yaml")),
-            "experiments/absent.yaml"
+            manifest_key(&copy.join("table6.yaml"), &results),
+            "x/experiments/table6.yaml"
         );
-        let results = repo.path().join("results");
+        // Outside the repository: its folder's name and its file's.
+        let elsewhere = crate::io::TempDir::new();
+        assert_eq!(
+            manifest_key(&file, &elsewhere.path().join("results")),
+            "experiments/table6.yaml"
+        );
         assert_eq!(manifest_of_key(&results, "experiments/table6.yaml"), file);
         assert_eq!(
             manifest_of_key(Path::new("results"), "experiments/table6.yaml"),

@@ -83,10 +83,10 @@ impl Lock {
         Ok(())
     }
 
-    /// Records the runs the manifest at `manifest` needs, under its key (wherever it was given
-    /// from).
-    pub fn record_manifest(&mut self, manifest: &Path, runs: Vec<String>) {
-        self.manifests.insert(manifest_key(manifest), runs);
+    /// Records the runs the manifest at `manifest` needs, under its key in a store under
+    /// `results` (wherever it was given from).
+    pub fn record_manifest(&mut self, manifest: &Path, results: &Path, runs: Vec<String>) {
+        self.manifests.insert(manifest_key(manifest, results), runs);
     }
 
     /// Writes the lock to `path`, atomically.
@@ -243,6 +243,11 @@ impl Lock {
             if let Some(f) = run.artifacts.keys().find(|f| !is_inner_path(f)) {
                 return Err(format!("runs.{name}: `{f}` is not a file inside the run"));
             }
+        }
+        if let Some(key) = self.manifests.keys().find(|k| !is_inner_path(k)) {
+            return Err(format!(
+                "manifests: `{key}` is not a path inside the repository"
+            ));
         }
         for key in self.derived.keys() {
             let under = key.strip_prefix("derived/").is_some_and(is_inner_path);
