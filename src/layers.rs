@@ -12,8 +12,6 @@ use std::path::{Path, PathBuf};
 /// fails the check: a new part states its place.
 fn allowed(part: &str) -> &'static [&'static str] {
     match part {
-        // The simulator knows nothing above it.
-        "env" => &["rng", "io"],
         // Learning knows the simulator, never a policy, an evaluation or a file layout.
         "learn" => &["env", "rng", "io"],
         "policy" => &["env", "learn", "rng", "io"],
@@ -44,7 +42,7 @@ fn allowed(part: &str) -> &'static [&'static str] {
             "provenance",
         ],
         "stats" => &["rng"],
-        "rng" | "io" | "provenance" | "progress" => &[],
+        "io" | "provenance" | "progress" => &[],
         // The binary parses, calls the library and prints.
         "cli" => &[
             "make",
@@ -345,7 +343,7 @@ fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
     assert_eq!(module_of(src, Path::new("/p/src/main.rs")), "cli");
     let edge = |from: &str, to: &str| ("f.rs".to_string(), 1, from.to_string(), to.to_string());
     let bad = [
-        edge("env", "policy"),
+        edge("stats", "policy"),
         edge("report::data", "make::queue"),
         edge("report::data", "learn::train"),
         edge("store::layout", "experiment::manifest"),
@@ -386,5 +384,46 @@ fn the_architecture_table_is_these_rules() {
             rows += 1;
         }
     }
-    assert_eq!(rows, 14, "every part has its row");
+    assert_eq!(rows, 12, "every part has its row");
+}
+
+/// The simulator crate depends on exactly what ARCHITECTURE.md's table of crates says, and on
+/// nothing that parses a command line, reads tables, draws or trains.
+#[test]
+fn the_simulator_crate_depends_on_what_the_architecture_says() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cargo = std::fs::read_to_string(root.join("crates/sim/Cargo.toml")).unwrap();
+    let mut deps: Vec<String> = cargo
+        .split("\n[dependencies]\n")
+        .nth(1)
+        .expect("a [dependencies] table")
+        .lines()
+        .take_while(|l| !l.starts_with('['))
+        .filter_map(|l| l.split_once('=').map(|(k, _)| k.trim().to_string()))
+        .filter(|k| !k.is_empty() && !k.starts_with('#'))
+        .collect();
+    deps.sort();
+    let doc = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let row = doc
+        .lines()
+        .find(|l| l.starts_with("| repro-sim "))
+        .expect("the simulator crate's row");
+    let mut documented: Vec<String> = row
+        .split('|')
+        .nth(3)
+        .unwrap()
+        .split(',')
+        .filter_map(|w| w.split('`').nth(1).map(str::to_string))
+        .collect();
+    documented.sort();
+    assert_eq!(
+        deps, documented,
+        "crates/sim/Cargo.toml against ARCHITECTURE.md"
+    );
+    for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro"] {
+        assert!(
+            !deps.iter().any(|d| d == banned),
+            "the simulator depends on {banned}"
+        );
+    }
 }

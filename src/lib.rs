@@ -3,7 +3,6 @@
 //! See ARCHITECTURE.md for the code map: each folder is one part, and `layers` checks the
 //! import rules between them.
 
-pub mod env;
 pub mod eval;
 pub mod experiment;
 pub mod io;
@@ -15,6 +14,8 @@ pub mod policy;
 pub mod progress;
 pub mod provenance;
 pub mod report;
-pub mod rng;
 pub mod stats;
 pub mod store;
+
+// The simulator's crate, under the paths the rest of the code names it by.
+pub use repro_sim::{env, rng};

@@ -115,13 +115,48 @@ pub mod train;
 pub mod verify;
 pub mod world;
 
-/// The world flags of `repro train`, `evaluate` and `rollout`: departures from SPEC's world
-/// (`WorldOverlay` declares them and their help).
-#[derive(clap::Args)]
-#[command(next_help_heading = "World (departures from SPEC's)")]
+/// The world flags of `repro train`, `evaluate` and `rollout`: departures from SPEC's world,
+/// built from `WorldOverlay::SETTINGS` (the simulator declares them and their help; it parses
+/// no command line).
 pub struct WorldArgs {
-    #[command(flatten)]
     flags: WorldOverlay,
+}
+
+impl clap::FromArgMatches for WorldArgs {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
+            .iter()
+            .filter_map(|d| matches.get_one::<f64>(d.field).map(|v| (d.field, *v)))
+            .collect();
+        let flags = WorldOverlay::from_values(&values)
+            .map_err(|e| clap::Error::raw(clap::error::ErrorKind::InvalidValue, e))?;
+        Ok(Self { flags })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl clap::Args for WorldArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        let cmd = cmd.next_help_heading("World (departures from SPEC's)");
+        WorldOverlay::SETTINGS.iter().fold(cmd, |cmd, d| {
+            cmd.arg(
+                clap::Arg::new(d.field)
+                    .long(d.long)
+                    .help(d.about)
+                    .value_name(d.field.to_uppercase())
+                    .allow_hyphen_values(true)
+                    .value_parser(clap::value_parser!(f64)),
+            )
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }
 
 impl WorldArgs {
@@ -343,5 +378,36 @@ fn print_piped(text: &str) -> std::io::Result<()> {
     match std::io::stdout().lock().write_all(text.as_bytes()) {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Flags {
+        #[command(flatten)]
+        world: WorldArgs,
+    }
+
+    /// The flags built from the simulator's declarations give back the overlay they were
+    /// written from (`WorldOverlay::to_flags`), every setting a value of its own.
+    #[test]
+    fn every_world_setting_goes_round_trip_through_its_flag() {
+        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (d.field, 0.125 + i as f64 / 1024.0))
+            .collect();
+        let overlay = WorldOverlay::from_values(&values).unwrap();
+        let mut argv = vec!["repro".to_string()];
+        argv.extend(overlay.to_flags());
+        assert_eq!(argv.len(), 1 + 2 * WorldOverlay::SETTINGS.len());
+        assert_eq!(Flags::try_parse_from(&argv).unwrap().world.flags, overlay);
+        let negative = Flags::try_parse_from(["repro", "--collision-reward", "-50"]).unwrap();
+        assert_eq!(negative.world.flags.collision_reward, Some(-50.0));
+        assert!(Flags::try_parse_from(["repro", "--dt", "abc"]).is_err());
     }
 }

@@ -1,53 +1,38 @@
 //! Departures from SPEC's world: the one home of every world setting a study may change.
 //!
 //! [`WorldOverlay`] is at once a manifest's `world:` (serde), the world flags of `repro train`,
-//! `evaluate` and `rollout` (clap's derive: this module declares the flags, the binary parses
-//! them) and what a trained actor's file records of the world it saw. Each field is named as
-//! the [`EnvConfig`] field it sets, and every operation here (applying, layering, reading the
-//! departures back out of a config, writing flags) walks the fields through serde and clap
-//! rather than by name, so adding a setting is one field with its doc comment (and the env code
-//! that reads it); the round-trip test below fails for a field that does not reach the config,
-//! the flags or the spec's bytes.
+//! `evaluate` and `rollout` (declared here in [`WorldOverlay::SETTINGS`]: the binary builds its
+//! flags from them), the keyword arguments of the Python environment, and what a trained
+//! actor's file records of the world it saw. Each field is named as the [`EnvConfig`] field it
+//! sets, and every operation here (applying, layering, reading the departures back out of a
+//! config, writing flags) walks the fields through serde and the declarations rather than by
+//! name, so adding a setting of an existing `EnvConfig` field is one field and one declaration
+//! (a new one is an `EnvConfig` field too, and the env code that reads it); the tests below
+//! fail for a field without its declaration or that does not reach the config or the spec's
+//! bytes.
 
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
 
 use super::EnvConfig;
 
-/// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md §1–§3).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, clap::Args)]
+/// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md §1–§3). Each
+/// field's meaning, unit and flag are declared in [`WorldOverlay::SETTINGS`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorldOverlay {
-    /// The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an open reading:
-    /// 1 reads metres, the default; 200 sensor ranges; 800 arena sides).
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub proximity_unit: Option<f64>,
-    /// The range the target offset d_target is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target_offset_range: Option<f64>,
-    /// The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range).
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_offset_range: Option<f64>,
-    /// The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole period runs the
-    /// search and tracking actors in one world.
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dt: Option<f64>,
-    /// Spawn the target at most this far from the UAV at a random start, m (SPEC §1:
-    /// anywhere).
-    #[arg(long = "target-within", allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target_spawn_within: Option<f64>,
-    /// The reward of a collision, the terminal penalty of every task (paper: −200).
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub collision_reward: Option<f64>,
-    /// A shaping reward for flying too fast towards a wall or disc to stop short of the safety
-    /// distance, per step, scaled by the overshoot (not the paper's; SPEC: 0, off).
-    #[arg(long, allow_hyphen_values = true)]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub braking_reward: Option<f64>,
 }
@@ -65,25 +50,90 @@ pub struct Difference {
 pub struct Setting {
     pub field: String,
     pub flag: String,
-    /// Its help: the first paragraph of its doc comment.
+    /// Its help.
     pub about: String,
 }
 
+/// A setting as declared: its field, its flag's long name, its help (meaning, unit, SPEC's
+/// value).
+pub struct Declared {
+    pub field: &'static str,
+    pub long: &'static str,
+    pub about: &'static str,
+}
+
 impl WorldOverlay {
-    /// Every setting, in declaration order, as clap declares it (a field's id is its name).
+    /// Every setting, in the fields' order (a test holds them to the struct's fields).
+    pub const SETTINGS: [Declared; 7] = [
+        Declared {
+            field: "proximity_unit",
+            long: "proximity-unit",
+            about: "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
+                    open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
+                    sides)",
+        },
+        Declared {
+            field: "target_offset_range",
+            long: "target-offset-range",
+            about: "The range the target offset d_target is normalized by, m (SPEC §2: the \
+                    sensor range)",
+        },
+        Declared {
+            field: "obstacle_offset_range",
+            long: "obstacle-offset-range",
+            about: "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
+                    sensor range)",
+        },
+        Declared {
+            field: "dt",
+            long: "dt",
+            about: "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
+                    period runs the search and tracking actors in one world",
+        },
+        Declared {
+            field: "target_spawn_within",
+            long: "target-within",
+            about: "Spawn the target at most this far from the UAV at a random start, m (SPEC \
+                    §1: anywhere)",
+        },
+        Declared {
+            field: "collision_reward",
+            long: "collision-reward",
+            about: "The reward of a collision, the terminal penalty of every task (paper: \
+                    −200)",
+        },
+        Declared {
+            field: "braking_reward",
+            long: "braking-reward",
+            about: "A shaping reward for flying too fast towards a wall or disc to stop short \
+                    of the safety distance, per step, scaled by the overshoot (not the paper's; \
+                    SPEC: 0, off)",
+        },
+    ];
+
+    /// Every setting, in declaration order.
     pub fn settings() -> Vec<Setting> {
-        let command = <Self as clap::Args>::augment_args(clap::Command::new("world"));
-        command
-            .get_arguments()
-            .map(|a| Setting {
-                field: a.get_id().to_string(),
-                flag: format!(
-                    "--{}",
-                    a.get_long().expect("every world setting is a long flag")
-                ),
-                about: a.get_help().map(|h| h.to_string()).unwrap_or_default(),
+        Self::SETTINGS
+            .iter()
+            .map(|d| Setting {
+                field: d.field.to_string(),
+                flag: format!("--{}", d.long),
+                about: d.about.to_string(),
             })
             .collect()
+    }
+
+    /// The overlay that `values` give, each a setting's field and its value; an error names a
+    /// field that is no setting.
+    pub fn from_values(values: &[(&str, f64)]) -> Result<Self, String> {
+        let mut entries = Mapping::new();
+        for (field, v) in values {
+            if !Self::SETTINGS.iter().any(|d| d.field == *field) {
+                return Err(format!("`{field}` is not a world setting"));
+            }
+            entries.insert(Value::String(field.to_string()), Value::from(*v));
+        }
+        Ok(Self::from_entries(entries))
     }
 
     /// The flag of `field`, if `field` is a world setting.
@@ -219,45 +269,35 @@ fn show(v: &Value) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct Flags {
-        #[command(flatten)]
-        world: WorldOverlay,
-    }
 
     /// Every setting given, each a value of its own that no field holds at SPEC's.
     fn every_setting() -> WorldOverlay {
-        let mut entries = Mapping::new();
-        for (i, s) in WorldOverlay::settings().into_iter().enumerate() {
-            entries.insert(
-                Value::String(s.field),
-                Value::from(0.125 + i as f64 / 1024.0),
-            );
-        }
-        WorldOverlay::from_entries(entries)
+        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
+            .iter()
+            .enumerate()
+            .map(|(i, d)| (d.field, 0.125 + i as f64 / 1024.0))
+            .collect();
+        WorldOverlay::from_values(&values).unwrap()
     }
 
     #[test]
-    fn every_setting_goes_round_trip_through_flags_the_config_and_the_spec_bytes() {
+    fn every_setting_goes_round_trip_through_the_config_and_the_spec_bytes() {
         let overlay = every_setting();
         let settings = WorldOverlay::settings();
-        assert_eq!(
-            overlay.entries().len(),
-            settings.len(),
-            "serde and clap list the same fields"
-        );
-
-        // Overlay → flags → parsed overlay.
-        let mut argv = vec!["repro".to_string()];
-        argv.extend(overlay.to_flags());
-        assert_eq!(argv.len(), 1 + 2 * settings.len());
-        let parsed = Flags::try_parse_from(&argv).expect("the flags parse").world;
-        assert_eq!(parsed, overlay);
+        // The declarations are the struct's fields, in its order.
+        let fields: Vec<String> = overlay
+            .entries()
+            .keys()
+            .map(|k| k.as_str().unwrap().to_string())
+            .collect();
+        let declared: Vec<String> = settings.iter().map(|s| s.field.clone()).collect();
+        assert_eq!(fields, declared, "every field declared, in order");
+        assert!(WorldOverlay::from_values(&[("mass", 1.0)])
+            .unwrap_err()
+            .contains("`mass` is not a world setting"));
 
         // → the config: every setting reaches its field, and reads back out as a departure.
-        let cfg = parsed.config();
+        let cfg = overlay.config();
         assert_eq!(WorldOverlay::departures(&cfg), overlay);
         let spec = EnvConfig::default();
         for s in &settings {
