@@ -11,10 +11,18 @@ fn root() -> &'static Path {
 /// reports.
 fn texts() -> Vec<PathBuf> {
     let mut out = vec![root().join("README.md"), root().join("ARCHITECTURE.md")];
-    let mut stack: Vec<PathBuf> = ["src", "docs", "experiments", "scripts", "results", "tests"]
-        .iter()
-        .map(|d| root().join(d))
-        .collect();
+    let mut stack: Vec<PathBuf> = [
+        "src",
+        "crates",
+        "docs",
+        "experiments",
+        "scripts",
+        "results",
+        "tests",
+    ]
+    .iter()
+    .map(|d| root().join(d))
+    .collect();
     while let Some(dir) = stack.pop() {
         for e in std::fs::read_dir(&dir).unwrap() {
             let e = e.unwrap();
@@ -152,5 +160,17 @@ fn the_manifest_schema_is_documented() {
     assert!(
         missing.is_empty(),
         "docs/MANIFESTS.md does not name {missing:?}"
+    );
+}
+
+/// SPEC §2's table of the observation is the one the simulator declares (`obs::COMPONENTS`):
+/// the docs and the encoder cannot drift apart.
+#[test]
+fn spec_2s_table_is_the_declared_observation() {
+    let spec = std::fs::read_to_string(root().join("docs/SPEC.md")).unwrap();
+    let table = repro::env::obs::spec_table();
+    assert!(
+        spec.contains(&table),
+        "docs/SPEC.md §2 should hold\n{table}"
     );
 }

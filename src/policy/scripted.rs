@@ -14,7 +14,7 @@
 //!   at full speed, lets such a reading bound its speed in every direction (braking at the full
 //!   F_max/m). The pursuit does not: it would lose a target that runs along a wall.
 
-use crate::env::obs::layout;
+use crate::env::obs::{layout, Quantity};
 use crate::env::{EnvConfig, Observation, StepContext, Vec2};
 use crate::policy::Policy;
 
@@ -39,44 +39,31 @@ struct Decoder {
 
 impl Decoder {
     fn position(&self, o: &[f32]) -> Vec2 {
-        let l = self.cfg.arena;
-        let p = &o[layout::POSITION];
-        Vec2::new(
-            (f64::from(p[0]) + 1.0) * l / 2.0,
-            (f64::from(p[1]) + 1.0) * l / 2.0,
-        )
+        Quantity::UavPosition
+            .decode(&o[layout::POSITION], &self.cfg)
+            .expect("a position always reads")
     }
 
     fn velocity(&self, o: &[f32]) -> Vec2 {
-        let v = &o[layout::VELOCITY];
-        Vec2::new(f64::from(v[0]), f64::from(v[1])) * self.cfg.v_max
+        Quantity::UavVelocity
+            .decode(&o[layout::VELOCITY], &self.cfg)
+            .expect("a velocity always reads")
     }
 
     /// An obstacle offset reading, or `None` for the (1, 1) sentinel.
     fn offset(&self, pair: &[f32]) -> Option<Vec2> {
-        Self::offset_at(pair, self.cfg.obstacle_offset_range())
+        Quantity::ObstacleOffset.decode(pair, &self.cfg)
     }
 
     /// The target offset reading, or `None` for the (1, 1) sentinel.
     fn target_offset(&self, pair: &[f32]) -> Option<Vec2> {
-        Self::offset_at(pair, self.cfg.target_offset_range())
-    }
-
-    fn offset_at(pair: &[f32], r: f64) -> Option<Vec2> {
-        if pair == [1.0, 1.0] {
-            return None;
-        }
-        Some(Vec2::new(
-            (2.0 * f64::from(pair[0]) - 1.0) * r,
-            (2.0 * f64::from(pair[1]) - 1.0) * r,
-        ))
+        Quantity::TargetOffset.decode(pair, &self.cfg)
     }
 
     fn target_velocity(&self, pair: &[f32]) -> Vec2 {
-        Vec2::new(
-            2.0 * f64::from(pair[0]) - 1.0,
-            2.0 * f64::from(pair[1]) - 1.0,
-        ) * self.cfg.v_max
+        Quantity::TargetVelocity
+            .decode(pair, &self.cfg)
+            .expect("a velocity always reads")
     }
 
     /// Clips `v` per axis to ±v_max.

@@ -5,28 +5,188 @@
 use super::config::EnvConfig;
 use super::geometry::Vec2;
 
-/// Length of the search-stage state [p_UAV, v_UAV, d_obs] (Eq. 13).
-pub const SEARCH_DIM: usize = 6;
-/// Length of the tracking and single-stage state [p_UAV, v_UAV, d_target, v_target, d_obs] (Eq. 2).
-pub const TRACKING_DIM: usize = 10;
+/// A physical quantity an observation reads, and how it is encoded (Table 1, SPEC §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// The UAV's position, m: 2p/L − 1 per axis, in [−1, 1].
+    UavPosition,
+    /// The UAV's velocity, m/s: v/v_max per axis, in [−1, 1].
+    UavVelocity,
+    /// The target's position minus the UAV's, m: (clip(Δ/r, −1, 1) + 1)/2 per axis, r the
+    /// world's `target_offset_range`, in [0, 1]; (1, 1) when not sensed.
+    TargetOffset,
+    /// The target's velocity, m/s: (v/v_max + 1)/2 per axis, in [0, 1]; (0, 0) when not sensed.
+    TargetVelocity,
+    /// The nearest point of the nearest disc or wall minus the UAV's position, m: as
+    /// `TargetOffset` with r the world's `obstacle_offset_range`; (1, 1) when nothing is in range.
+    ObstacleOffset,
+}
+
+/// One two-entry component of a state vector: its name (Table 1's symbol), what it reads, and
+/// how SPEC §2's table says it is scaled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Component {
+    pub name: &'static str,
+    pub what: &'static str,
+    pub scaled: &'static str,
+    pub quantity: Quantity,
+}
+
+pub const P_UAV: Component = Component {
+    name: "p_UAV",
+    what: "position",
+    scaled: "2p/800 − 1, in [−1, 1]",
+    quantity: Quantity::UavPosition,
+};
+pub const V_UAV: Component = Component {
+    name: "v_UAV",
+    what: "velocity",
+    scaled: "v / v_max, in [−1, 1]",
+    quantity: Quantity::UavVelocity,
+};
+pub const D_TARGET: Component = Component {
+    name: "d_target",
+    what: "target position minus UAV position",
+    scaled: "(clip(Δ/r, −1, 1) + 1)/2 per axis, in [0, 1]; (1, 1) when not sensed",
+    quantity: Quantity::TargetOffset,
+};
+pub const V_TARGET: Component = Component {
+    name: "v_target",
+    what: "target velocity",
+    scaled: "(v/v_max + 1)/2, in [0, 1]; (0, 0) when not sensed",
+    quantity: Quantity::TargetVelocity,
+};
+pub const D_OBS: Component = Component {
+    name: "d_obs",
+    what: "nearest point of the nearest disc or wall, minus UAV position",
+    scaled: "(clip(Δ/r, −1, 1) + 1)/2; (1, 1) when nothing is in range",
+    quantity: Quantity::ObstacleOffset,
+};
+
+/// The search-stage state [p_UAV, v_UAV, d_obs] (Eq. 13), declared once: the encoder
+/// (`Env::observe`), the scripted controllers' decoder, the Gymnasium space and SPEC §2's table
+/// are made from it.
+pub const SEARCH_STATE: [Component; 3] = [P_UAV, V_UAV, D_OBS];
+/// The tracking and single-stage state [p_UAV, v_UAV, d_target, v_target, d_obs] (Eq. 2).
+pub const TRACKING_STATE: [Component; 5] = [P_UAV, V_UAV, D_TARGET, V_TARGET, D_OBS];
+/// Every component, in SPEC §2's order.
+pub const COMPONENTS: [Component; 5] = TRACKING_STATE;
+
+/// Length of the search-stage state.
+pub const SEARCH_DIM: usize = 2 * SEARCH_STATE.len();
+/// Length of the tracking and single-stage state.
+pub const TRACKING_DIM: usize = 2 * TRACKING_STATE.len();
+
+/// The entries of `component` in `state` (a panic at compile time if it is not there).
+const fn slot(state: &[Component], component: Component) -> std::ops::Range<usize> {
+    let mut i = 0;
+    while i < state.len() {
+        if state[i].quantity as u8 == component.quantity as u8 {
+            return 2 * i..2 * i + 2;
+        }
+        i += 1;
+    }
+    panic!("the component is not in the state")
+}
 
 /// Where each entry lies in a state vector (Table 1), as Gymnasium declares its spaces: every
-/// reader of an observation indexes through these ranges, never through bare numbers.
+/// reader of an observation indexes through these ranges, never through bare numbers. Each is
+/// found in the states above, so they cannot disagree.
 pub mod layout {
+    use super::{slot, D_OBS, D_TARGET, P_UAV, SEARCH_STATE, TRACKING_STATE, V_TARGET, V_UAV};
     use std::ops::Range;
 
     /// p_UAV, both states.
-    pub const POSITION: Range<usize> = 0..2;
+    pub const POSITION: Range<usize> = slot(&SEARCH_STATE, P_UAV);
     /// v_UAV, both states.
-    pub const VELOCITY: Range<usize> = 2..4;
+    pub const VELOCITY: Range<usize> = slot(&SEARCH_STATE, V_UAV);
     /// d_obs of the search state.
-    pub const SEARCH_OBSTACLE: Range<usize> = 4..6;
+    pub const SEARCH_OBSTACLE: Range<usize> = slot(&SEARCH_STATE, D_OBS);
     /// d_target of the tracking state.
-    pub const TARGET_OFFSET: Range<usize> = 4..6;
+    pub const TARGET_OFFSET: Range<usize> = slot(&TRACKING_STATE, D_TARGET);
     /// v_target of the tracking state.
-    pub const TARGET_VELOCITY: Range<usize> = 6..8;
+    pub const TARGET_VELOCITY: Range<usize> = slot(&TRACKING_STATE, V_TARGET);
     /// d_obs of the tracking state.
-    pub const TRACKING_OBSTACLE: Range<usize> = 8..10;
+    pub const TRACKING_OBSTACLE: Range<usize> = slot(&TRACKING_STATE, D_OBS);
+}
+
+/// What the UAV reads at one instant, before encoding: each `Quantity`'s value (`None`: not
+/// sensed).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Reading {
+    pub uav_position: Vec2,
+    pub uav_velocity: Vec2,
+    pub target_offset: Option<Vec2>,
+    pub target_velocity: Option<Vec2>,
+    pub obstacle_offset: Option<Vec2>,
+}
+
+impl Quantity {
+    /// The encoded entries' bounds (both axes alike).
+    pub const fn bounds(self) -> (f32, f32) {
+        match self {
+            Quantity::UavPosition | Quantity::UavVelocity => (-1.0, 1.0),
+            _ => (0.0, 1.0),
+        }
+    }
+
+    /// This quantity's two entries for `reading` in world `cfg`.
+    pub fn encode(self, reading: &Reading, cfg: &EnvConfig) -> [f32; 2] {
+        match self {
+            Quantity::UavPosition => position(reading.uav_position, cfg),
+            Quantity::UavVelocity => velocity(reading.uav_velocity, cfg),
+            Quantity::TargetOffset => offset(reading.target_offset, cfg.target_offset_range()),
+            Quantity::TargetVelocity => target_velocity(reading.target_velocity, cfg),
+            Quantity::ObstacleOffset => {
+                offset(reading.obstacle_offset, cfg.obstacle_offset_range())
+            }
+        }
+    }
+
+    /// The value two entries encode in world `cfg` (an offset beyond its range reads at the
+    /// range: the encoding clips it); `None` for a "not sensed" offset's (1, 1). The target's
+    /// velocity has no sentinel of its own: (0, 0) reads as (−v_max, −v_max).
+    pub fn decode(self, pair: &[f32], cfg: &EnvConfig) -> Option<Vec2> {
+        let (a, b) = (f64::from(pair[0]), f64::from(pair[1]));
+        match self {
+            Quantity::UavPosition => Some(Vec2::new(
+                (a + 1.0) * cfg.arena / 2.0,
+                (b + 1.0) * cfg.arena / 2.0,
+            )),
+            Quantity::UavVelocity => Some(Vec2::new(a, b) * cfg.v_max),
+            Quantity::TargetVelocity => Some(Vec2::new(2.0 * a - 1.0, 2.0 * b - 1.0) * cfg.v_max),
+            Quantity::TargetOffset | Quantity::ObstacleOffset => {
+                let r = match self {
+                    Quantity::TargetOffset => cfg.target_offset_range(),
+                    _ => cfg.obstacle_offset_range(),
+                };
+                (pair != [1.0, 1.0]).then(|| Vec2::new((2.0 * a - 1.0) * r, (2.0 * b - 1.0) * r))
+            }
+        }
+    }
+}
+
+/// `state`'s entries for `reading` in world `cfg`, component by component.
+pub fn encode<const N: usize>(state: &[Component], reading: &Reading, cfg: &EnvConfig) -> [f32; N] {
+    let mut out = [0.0f32; N];
+    for (i, c) in state.iter().enumerate() {
+        out[2 * i..2 * i + 2].copy_from_slice(&c.quantity.encode(reading, cfg));
+    }
+    out
+}
+
+/// The lower and upper bounds of every entry of `state` (Gymnasium's `Box(low, high)`).
+pub fn bounds(state: &[Component]) -> (Vec<f32>, Vec<f32>) {
+    state.iter().flat_map(|c| [c.quantity.bounds(); 2]).unzip()
+}
+
+/// SPEC §2's table of the components, as docs/SPEC.md prints it.
+pub fn spec_table() -> String {
+    let mut out = String::from("| entry | what | scaled to |\n|---|---|---|\n");
+    for c in COMPONENTS {
+        out.push_str(&format!("| {} | {} | {} |\n", c.name, c.what, c.scaled));
+    }
+    out
 }
 
 /// Both stage states of one world at one instant, so that a controller can switch per step.
@@ -128,6 +288,60 @@ mod tests {
             }
             assert_eq!(next, dim);
         }
+    }
+
+    /// Each component's decoding inverts its encoding (to f32's precision, within the
+    /// offsets' ranges), its sentinels decode as "not sensed", and its entries lie within the
+    /// declared bounds; in SPEC's world and the reference's.
+    #[test]
+    fn every_component_decodes_what_it_encodes_within_its_bounds() {
+        let reference = EnvConfig {
+            target_offset_range: Some(25.0),
+            obstacle_offset_range: Some(50.0),
+            ..EnvConfig::default()
+        };
+        for cfg in [EnvConfig::default(), reference] {
+            let reading = Reading {
+                uav_position: Vec2::new(123.5, 700.25),
+                uav_velocity: Vec2::new(-31.0, 12.5),
+                target_offset: Some(Vec2::new(-20.0, 7.5)),
+                target_velocity: Some(Vec2::new(4.0, -15.0)),
+                obstacle_offset: Some(Vec2::new(30.0, -45.0)),
+            };
+            let truth = |q: Quantity| match q {
+                Quantity::UavPosition => Some(reading.uav_position),
+                Quantity::UavVelocity => Some(reading.uav_velocity),
+                Quantity::TargetOffset => reading.target_offset,
+                Quantity::TargetVelocity => reading.target_velocity,
+                Quantity::ObstacleOffset => reading.obstacle_offset,
+            };
+            for c in COMPONENTS {
+                let pair = c.quantity.encode(&reading, &cfg);
+                let (low, high) = c.quantity.bounds();
+                assert!(pair.iter().all(|x| (low..=high).contains(x)), "{}", c.name);
+                let back = c.quantity.decode(&pair, &cfg).unwrap();
+                let want = truth(c.quantity).unwrap();
+                assert!(
+                    (back - want).norm() < 1e-3,
+                    "{}: {back:?} vs {want:?}",
+                    c.name
+                );
+            }
+            let unsensed = Reading {
+                target_offset: None,
+                target_velocity: None,
+                obstacle_offset: None,
+                ..reading
+            };
+            for q in [Quantity::TargetOffset, Quantity::ObstacleOffset] {
+                assert_eq!(q.decode(&q.encode(&unsensed, &cfg), &cfg), None, "{q:?}");
+            }
+        }
+        let (low, high) = bounds(&TRACKING_STATE);
+        assert_eq!(low.len(), TRACKING_DIM);
+        assert_eq!(&low[..4], &[-1.0; 4]);
+        assert_eq!(&high[..], &[1.0; TRACKING_DIM]);
+        assert_eq!(bounds(&SEARCH_STATE).0, [-1.0, -1.0, -1.0, -1.0, 0.0, 0.0]);
     }
 
     #[test]

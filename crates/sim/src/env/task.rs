@@ -329,41 +329,27 @@ impl Env {
         let full = self.task.full_perception();
         let nearest = w.nearest_surface(p, cfg);
         let obstacle_in_range = nearest.distance <= cfg.sensor_range;
-        let r = cfg.obstacle_offset_range();
-        let d_obs_sensed = obs::offset(obstacle_in_range.then_some(nearest.offset), r);
-        let d_obs = if full {
-            obs::offset(Some(nearest.offset), r)
-        } else {
-            d_obs_sensed
-        };
         let delta = w.target.position - p;
         let sensed = delta.norm() <= cfg.sensor_range;
         let seen = full || sensed;
-        let d_target = obs::offset(seen.then_some(delta), cfg.target_offset_range());
-        let v_target = obs::target_velocity(seen.then_some(w.target.velocity), cfg);
-        let pos = obs::position(p, cfg);
-        let vel = obs::velocity(v, cfg);
+        let sensor_limited = obs::Reading {
+            uav_position: p,
+            uav_velocity: v,
+            target_offset: sensed.then_some(delta),
+            target_velocity: sensed.then_some(w.target.velocity),
+            obstacle_offset: obstacle_in_range.then_some(nearest.offset),
+        };
+        // Under full perception (tracking training) the target and the nearest obstacle are
+        // read at any range; search always reads through the sensor.
+        let tracking = obs::Reading {
+            target_offset: seen.then_some(delta),
+            target_velocity: seen.then_some(w.target.velocity),
+            obstacle_offset: (full || obstacle_in_range).then_some(nearest.offset),
+            ..sensor_limited
+        };
         Observation {
-            search: [
-                pos[0],
-                pos[1],
-                vel[0],
-                vel[1],
-                d_obs_sensed[0],
-                d_obs_sensed[1],
-            ],
-            tracking: [
-                pos[0],
-                pos[1],
-                vel[0],
-                vel[1],
-                d_target[0],
-                d_target[1],
-                v_target[0],
-                v_target[1],
-                d_obs[0],
-                d_obs[1],
-            ],
+            search: obs::encode(&obs::SEARCH_STATE, &sensor_limited, cfg),
+            tracking: obs::encode(&obs::TRACKING_STATE, &tracking, cfg),
             target_sensed: sensed,
         }
     }
