@@ -194,23 +194,9 @@ impl WorldArgs {
 /// The `repro train` flag that sets a spec field, for errors; a field without a flag is named
 /// as a field.
 fn flag_of(field: &str) -> String {
-    const TRAINING: [&str; 8] = [
-        "steps",
-        "batch",
-        "hidden",
-        "warmup",
-        "replay_capacity",
-        "gamma",
-        "exploration_sigma",
-        "reward_scale",
-    ];
-    if let Some(flag) = WorldOverlay::flag_of(field) {
-        flag
-    } else if TRAINING.contains(&field) {
-        format!("--{}", field.replace('_', "-"))
-    } else {
-        format!("spec field `{field}`")
-    }
+    WorldOverlay::flag_of(field)
+        .or_else(|| repro::learn::train::settings::flag_of(field))
+        .unwrap_or_else(|| format!("spec field `{field}`"))
 }
 
 /// The results folder of a command on `manifest`: `--results` as given; without it, `results/`

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use repro::env::Task;
 use repro::learn::agent::Algorithm;
 use repro::learn::nn::Kernel;
-use repro::learn::train::{defaults, TrainSpec};
+use repro::learn::train::{defaults, Settings, TrainSpec};
 use repro::make::runner::{self, RunOptions};
 
 use super::*;
@@ -76,16 +76,35 @@ pub struct Args {
     pub world: WorldArgs,
 }
 
+/// The run's spec the flags give (every training setting through `Settings`, the one type a
+/// manifest's `training:` gives too), validated; a bad value is a usage error naming its flag.
+fn spec_of(args: &Args) -> Result<TrainSpec, Box<dyn Error>> {
+    let settings = Settings {
+        steps: Some(args.steps),
+        batch: Some(args.batch),
+        hidden: args.hidden.clone(),
+        warmup: Some(args.warmup),
+        replay_capacity: Some(args.replay_capacity),
+        gamma: args.gamma,
+        exploration_sigma: args.exploration_sigma,
+        reward_scale: args.reward_scale,
+        kernel: Some(args.kernel),
+    };
+    let mut spec = TrainSpec::new(args.task, args.algorithm, args.steps, args.batch, args.seed);
+    settings.apply(&mut spec);
+    spec.env = args.world.config()?.for_task(args.task);
+    spec.validate()
+        .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
+    Ok(spec)
+}
+
 /// `repro train`.
 pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let spec = spec_of(&args)?;
+    check_kernel_flag(args.kernel)?;
     let Args {
         task,
         algorithm,
-        steps,
-        batch,
-        hidden,
-        warmup,
-        replay_capacity,
         seed,
         threads,
         out,
@@ -94,24 +113,8 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         checkpoint_every,
         stop_after,
         snapshots,
-        gamma,
-        exploration_sigma,
-        reward_scale,
-        kernel,
-        world,
+        ..
     } = args;
-    let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
-    spec.agent.hidden = hidden.unwrap_or(spec.agent.hidden);
-    spec.warmup = warmup;
-    spec.replay_capacity = replay_capacity;
-    spec.agent.gamma = gamma.unwrap_or(spec.agent.gamma);
-    spec.exploration_sigma = exploration_sigma.unwrap_or(spec.exploration_sigma);
-    spec.reward_scale = reward_scale.unwrap_or(spec.reward_scale);
-    spec.kernel = kernel;
-    check_kernel_flag(kernel)?;
-    spec.env = world.config()?.for_task(task);
-    spec.validate()
-        .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;
     repro::eval::check_episodes(eval_episodes)
         .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
     super::guard_output("--out", &out, super::Output::Folder)?;
@@ -128,4 +131,71 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         None => say!("stopped with a checkpoint in {}", out.display()),
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Train {
+        #[command(flatten)]
+        args: Args,
+    }
+
+    /// Every training setting a manifest's `training:` takes, `repro train` takes as a flag, and
+    /// the other way round: a manifest giving each one reaches the run's spec, its name and the
+    /// command `repro plan --commands` writes, and that command's flags give the same spec.
+    #[test]
+    fn every_training_setting_goes_round_trip_through_manifest_spec_and_flags() {
+        let manifest = "reproduces: {paper: Table 6, section: '5.2', what: tracking}
+needs: [{task: tracking, algorithms: [td3]}]
+training: {steps: 20000, batch: 32}
+evaluation: {episodes: 10}
+seeds: [4]
+profiles:
+  paper: {}
+  reference: {}
+  smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, reward_scale: 0.25, kernel: portable}}
+";
+        let m =
+            repro::experiment::manifest::Manifest::parse(manifest, std::path::Path::new("m.yaml"))
+                .unwrap();
+        let given = serde_yaml::to_value(&m.profiles["smoke"].training).unwrap();
+        let named: Vec<&str> = given
+            .as_mapping()
+            .unwrap()
+            .iter()
+            .filter(|(_, v)| !v.is_null())
+            .map(|(k, _)| k.as_str().unwrap())
+            .collect();
+        let mut fields = repro::learn::train::settings::FIELDS.to_vec();
+        let mut named_sorted = named.clone();
+        fields.sort_unstable();
+        named_sorted.sort_unstable();
+        assert_eq!(named_sorted, fields, "the manifest names every setting");
+        let run = m.resolve("smoke").remove(0);
+        let t = &run.train;
+        assert_eq!(
+            (
+                t.steps,
+                t.batch,
+                t.agent.hidden.clone(),
+                t.warmup,
+                t.replay_capacity
+            ),
+            (3000, 48, vec![24, 12], 600, 9000)
+        );
+        assert_eq!(
+            (t.agent.gamma, t.exploration_sigma, t.reward_scale),
+            (0.9, 0.3, 0.25)
+        );
+        let plain = m.resolve("reference").remove(0);
+        assert_ne!(run.name, plain.name, "the settings are in the run's name");
+        let command = run.command(std::path::Path::new("d"));
+        let words: Vec<&str> = command.split_whitespace().skip(1).collect();
+        let parsed = Train::try_parse_from(&words).unwrap().args;
+        assert_eq!(&spec_of(&parsed).unwrap(), t, "{command}");
+    }
 }

@@ -16,6 +16,7 @@ use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
 use crate::learn::nn::Kernel;
+use crate::learn::train::Settings;
 
 /// A manifest as written.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -181,6 +182,8 @@ pub struct Training {
     pub warmup: Option<u64>,
     /// Replay capacity.
     pub replay_capacity: Option<usize>,
+    /// σ of the Gaussian exploration noise on the tanh scale (SPEC §4: 0.1).
+    pub exploration_sigma: Option<f32>,
     /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
     pub reward_scale: Option<f32>,
     /// The discount γ (SPEC §4: 0.99, the TD3 authors' default, not the paper's): one for every
@@ -189,6 +192,25 @@ pub struct Training {
     /// The networks' matmul: `portable` (dfdx's bytes, the default) or `native` (AVX-512 CPUs
     /// only; its runs are named apart).
     pub kernel: Option<Kernel>,
+}
+
+impl Training {
+    /// The settings of `task`'s runs (`learn::train::Settings`: one type for a manifest's
+    /// training, `repro train`'s flags and what a command writes back); a per-task budget or γ
+    /// that leaves `task` out gives none (`validate` refuses such a manifest).
+    pub fn for_task(&self, task: Task) -> Settings {
+        Settings {
+            steps: self.steps.as_ref().and_then(|b| b.of(task)),
+            batch: self.batch,
+            hidden: self.hidden.clone(),
+            warmup: self.warmup,
+            replay_capacity: self.replay_capacity,
+            gamma: self.gamma.as_ref().and_then(|g| g.of(task)),
+            exploration_sigma: self.exploration_sigma,
+            reward_scale: self.reward_scale,
+            kernel: self.kernel,
+        }
+    }
 }
 
 /// A setting for every task (`400000`), or one per task (`{search: 200000, tracking: 400000}`),

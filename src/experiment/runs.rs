@@ -8,7 +8,7 @@ use sha2::{Digest, Sha256};
 
 use super::manifest::{Manifest, Seeds, Training};
 use crate::env::{EnvConfig, WorldOverlay};
-use crate::learn::train::{defaults, TrainSpec};
+use crate::learn::train::{defaults, Settings, TrainSpec};
 
 /// A run a manifest needs, fully resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -56,6 +56,7 @@ impl Manifest {
             hidden: o.hidden.or_else(|| base.hidden.clone()),
             warmup: o.warmup.or(base.warmup),
             replay_capacity: o.replay_capacity.or(base.replay_capacity),
+            exploration_sigma: o.exploration_sigma.or(base.exploration_sigma),
             reward_scale: o.reward_scale.or(base.reward_scale),
             gamma: o.gamma.or_else(|| base.gamma.clone()),
             kernel: o.kernel.or(base.kernel),
@@ -109,25 +110,16 @@ impl Manifest {
             .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
         for (task, algorithm) in pairs {
             for &seed in seeds.of(algorithm) {
-                let steps = training
-                    .steps
-                    .as_ref()
-                    .map_or(Some(defaults::STEPS), |b| b.of(task));
-                let batch = training.batch.unwrap_or(defaults::BATCH);
-                // A per-task budget that leaves `task` out is refused by `validate`.
-                let mut train = TrainSpec::new(task, algorithm, steps.unwrap_or(0), batch, seed);
+                let settings = training.for_task(task);
+                let mut train = TrainSpec::new(
+                    task,
+                    algorithm,
+                    settings.steps.unwrap_or(defaults::STEPS),
+                    settings.batch.unwrap_or(defaults::BATCH),
+                    seed,
+                );
                 train.env = env.for_task(task);
-                if let Some(h) = &training.hidden {
-                    train.agent.hidden = h.clone();
-                }
-                train.warmup = training.warmup.unwrap_or(train.warmup);
-                train.replay_capacity = training.replay_capacity.unwrap_or(train.replay_capacity);
-                train.reward_scale = training.reward_scale.unwrap_or(train.reward_scale);
-                train.kernel = training.kernel.unwrap_or_default();
-                // A per-task γ that leaves `task` out is refused by `validate`.
-                if let Some(g) = training.gamma.as_ref().and_then(|g| g.of(task)) {
-                    train.agent.gamma = g;
-                }
+                settings.apply(&mut train);
                 runs.push(RunSpec::new(train, episodes, eval_seed));
             }
         }
@@ -157,32 +149,17 @@ impl RunSpec {
     /// The self-contained command that makes this run in `dir`.
     pub fn command(&self, dir: &Path) -> String {
         let t = &self.train;
-        let hidden: Vec<String> = t.agent.hidden.iter().map(|h| h.to_string()).collect();
-        let mut world: String = WorldOverlay::departures(&t.env)
+        let words: Vec<String> = Settings::of(t)
             .to_flags()
-            .iter()
-            .map(|w| format!(" {w}"))
+            .into_iter()
+            .chain(["--seed".to_string(), t.seed.to_string()])
+            .chain(WorldOverlay::departures(&t.env).to_flags())
             .collect();
-        if t.reward_scale != 1.0 {
-            world += &format!(" --reward-scale {}", t.reward_scale);
-        }
-        let spec_gamma = t.algorithm.config().gamma;
-        if t.agent.gamma != spec_gamma {
-            world += &format!(" --gamma {}", t.agent.gamma);
-        }
-        if !t.kernel.is_portable() {
-            world += &format!(" --kernel {}", t.kernel.name());
-        }
         format!(
-            "repro train --task {} --algorithm {} --steps {} --batch {} --hidden {} --warmup {} --replay-capacity {} --seed {}{world} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
+            "repro train --task {} --algorithm {} {} --threads 1 --eval-episodes {} --eval-seed {} --out {}",
             t.task.name(),
             t.algorithm.name(),
-            t.steps,
-            t.batch,
-            hidden.join(","),
-            t.warmup,
-            t.replay_capacity,
-            t.seed,
+            words.join(" "),
             self.eval_episodes,
             self.eval_seed,
             sh_quote(&dir.to_string_lossy())

@@ -16,7 +16,9 @@ use crate::learn::replay::{Replay, Transition};
 use crate::rng::{purpose, Rng, Streams};
 
 mod checkpoint;
+pub mod settings;
 pub use checkpoint::checkpoint_steps;
+pub use settings::Settings;
 
 /// Updates averaged into one point of the target-Q curve.
 pub const Q_BLOCK: u64 = 1000;
