@@ -309,7 +309,13 @@ fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
     Algorithm::ALL
         .into_iter()
         .find(|a| a.name() == s)
-        .ok_or_else(|| format!("unknown algorithm `{s}`: expected ddpg, td3 or ddpg3c"))
+        .ok_or_else(|| {
+            let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+            format!(
+                "unknown algorithm `{s}`: expected one of {}",
+                names.join(", ")
+            )
+        })
 }
 
 /// A bad flag, field or input file: exit status 2, as clap's own usage errors.

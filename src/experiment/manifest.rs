@@ -38,8 +38,8 @@ pub struct Manifest {
     pub world: WorldOverlay,
     /// Training seeds of the paper profile.
     pub seeds: Vec<u64>,
-    /// Overlays by profile name: `paper`, `reference`, `smoke` (every manifest), `literal`
-    /// (optional).
+    /// Overlays by profile name: `paper`, `reference`, `smoke` (every manifest), and any of
+    /// `OPTIONAL_PROFILES` where it matters.
     pub profiles: BTreeMap<String, Profile>,
     /// The cells this manifest checks against the paper.
     #[serde(default)]
@@ -429,9 +429,7 @@ impl Row {
     /// How a reader calls it: `DDPG-3C`, `two-stage`, `pursuit`.
     pub fn label(self) -> &'static str {
         match self {
-            Row::Algorithm(Algorithm::Ddpg) => "DDPG",
-            Row::Algorithm(Algorithm::Td3) => "TD3",
-            Row::Algorithm(Algorithm::Ddpg3c) => "DDPG-3C",
+            Row::Algorithm(a) => a.label(),
             Row::Method(Method::TwoStage) => "two-stage",
             Row::Method(Method::SingleStage) => "single-stage",
             Row::Scripted(s) => s.name(),

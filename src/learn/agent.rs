@@ -93,6 +93,15 @@ impl Algorithm {
         }
     }
 
+    /// How a reader calls it: the paper's name.
+    pub fn label(self) -> &'static str {
+        match self {
+            Algorithm::Ddpg => "DDPG",
+            Algorithm::Td3 => "TD3",
+            Algorithm::Ddpg3c => "DDPG-3C",
+        }
+    }
+
     /// SPEC §4's settings.
     pub fn config(self) -> AgentConfig {
         let shared = AgentConfig {

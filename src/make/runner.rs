@@ -134,7 +134,7 @@ fn train_in_pool(
     while !trainer.done() {
         trainer.step();
         if opts.snapshots.contains(&trainer.steps()) {
-            let file = dir.join(format!("actor-{}.safetensors", trainer.steps()));
+            let file = dir.join(crate::store::layout::snapshot_file(trainer.steps()));
             save_actor(&file, &trainer.agent.actor, &actor_info(&trainer))?;
             report(Event::Snapshot {
                 run: opts.label.clone(),

@@ -149,6 +149,12 @@ pub fn derived_dir(item: &str) -> String {
     format!("{DERIVED_DIR}/{item}")
 }
 
+/// A snapshot of a run's actor after `step` env steps (`repro train --snapshots`), beside the
+/// final actor.
+pub fn snapshot_file(step: u64) -> String {
+    format!("actor-{step}.safetensors")
+}
+
 /// The metrics file of a scripted row (`policy`, in the world `world_tag` names, none for
 /// SPEC's), relative to the profile's folder.
 pub fn scripted_metrics_path(item: &str, policy: &str, world_tag: Option<&str>) -> String {
