@@ -29,7 +29,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         allow_kernel_skip,
     } = args;
     let results = repo_folder(results, "results")?;
-    let mut problems = repro::store::lock::verify(&results)?;
+    let mut problems = repro::store::verify::verify(&results)?;
     if let Some(profile) = reevaluate {
         check_profile(&profile)?;
         use repro::store::golden::Kernel;

@@ -213,108 +213,6 @@ impl Training {
     }
 }
 
-/// A setting for every task (`400000`), or one per task (`{search: 200000, tracking: 400000}`),
-/// which must then name every task the manifest needs and no other.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(untagged)]
-pub enum PerTask<T> {
-    All(T),
-    ByTask(BTreeMap<Task, T>),
-}
-
-/// Read by hand rather than as an untagged enum, whose one error ("data did not match any
-/// variant") names neither the task nor the value at fault.
-impl<'de, T: serde::de::DeserializeOwned> Deserialize<'de> for PerTask<T> {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        use serde::de::Error;
-        let value = serde_yaml::Value::deserialize(d)?;
-        let serde_yaml::Value::Mapping(map) = value else {
-            return serde_yaml::from_value(value)
-                .map(PerTask::All)
-                .map_err(|e| D::Error::custom(format!("{e}: one value, or one per task")));
-        };
-        if map.is_empty() {
-            return Err(D::Error::custom(
-                "names no task: give one value, or one per task",
-            ));
-        }
-        let mut by_task = BTreeMap::new();
-        for (key, v) in map {
-            let name = key.as_str().unwrap_or_default().to_string();
-            let task = Task::ALL
-                .into_iter()
-                .find(|t| t.name() == name)
-                .ok_or_else(|| {
-                    D::Error::custom(format!(
-                        "unknown task `{}`; expected search, tracking or single_stage",
-                        serde_yaml::to_string(&key).unwrap_or_default().trim()
-                    ))
-                })?;
-            let v =
-                serde_yaml::from_value(v).map_err(|e| D::Error::custom(format!("{name}: {e}")))?;
-            if by_task.insert(task, v).is_some() {
-                return Err(D::Error::custom(format!("{name}: named twice")));
-            }
-        }
-        Ok(PerTask::ByTask(by_task))
-    }
-}
-
-impl<T: Copy> PerTask<T> {
-    /// The setting of a `task` run; `None` where a per-task setting does not name it.
-    pub fn of(&self, task: Task) -> Option<T> {
-        match self {
-            PerTask::All(x) => Some(*x),
-            PerTask::ByTask(by_task) => by_task.get(&task).copied(),
-        }
-    }
-
-    /// The tasks a per-task setting names (none for one setting of every task).
-    fn tasks(&self) -> Vec<Task> {
-        match self {
-            PerTask::All(_) => Vec::new(),
-            PerTask::ByTask(by_task) => by_task.keys().copied().collect(),
-        }
-    }
-}
-
-/// A training budget in env steps.
-pub type Budget = PerTask<u64>;
-
-/// A profile's training seeds: one list for every algorithm, or one per algorithm.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum Seeds {
-    All(Vec<u64>),
-    ByAlgorithm(BTreeMap<Algorithm, Vec<u64>>),
-}
-
-impl Seeds {
-    /// The seeds of `algorithm`'s runs (none where a per-algorithm list leaves it out).
-    pub fn of(&self, algorithm: Algorithm) -> &[u64] {
-        match self {
-            Seeds::All(seeds) => seeds,
-            Seeds::ByAlgorithm(by) => by.get(&algorithm).map_or(&[], Vec::as_slice),
-        }
-    }
-
-    /// The algorithms a per-algorithm list names (none for one list of every algorithm).
-    fn algorithms(&self) -> Vec<Algorithm> {
-        match self {
-            Seeds::All(_) => Vec::new(),
-            Seeds::ByAlgorithm(by) => by.keys().copied().collect(),
-        }
-    }
-
-    /// Every seed named, with repeats.
-    fn all(&self) -> Vec<u64> {
-        match self {
-            Seeds::All(seeds) => seeds.clone(),
-            Seeds::ByAlgorithm(by) => by.values().flatten().copied().collect(),
-        }
-    }
-}
-
 /// Evaluation settings.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -396,140 +294,6 @@ pub fn is_known_profile(profile: &str) -> bool {
 /// Every profile name a manifest may define, for messages.
 fn known_profiles() -> String {
     format!("{PROFILES:?} or the optional {OPTIONAL_PROFILES:?}")
-}
-
-/// A row of a table: a learned algorithm, a whole-period method, or a scripted controller (a
-/// yardstick, never checked). A manifest writes it by name (`ddpg3c`, `two_stage`, `pursuit`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(try_from = "String", into = "String")]
-pub enum Row {
-    Algorithm(Algorithm),
-    Method(Method),
-    Scripted(Scripted),
-}
-
-impl Row {
-    /// The rows a check or a claim may name, in the order a table shows them.
-    pub const CHECKED: [Row; 5] = [
-        Row::Algorithm(Algorithm::Ddpg),
-        Row::Algorithm(Algorithm::Td3),
-        Row::Algorithm(Algorithm::Ddpg3c),
-        Row::Method(Method::TwoStage),
-        Row::Method(Method::SingleStage),
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Row::Algorithm(a) => a.name(),
-            Row::Method(m) => m.name(),
-            Row::Scripted(s) => s.name(),
-        }
-    }
-
-    /// How a reader calls it: `DDPG-3C`, `two-stage`, `pursuit`.
-    pub fn label(self) -> &'static str {
-        match self {
-            Row::Algorithm(a) => a.label(),
-            Row::Method(Method::TwoStage) => "two-stage",
-            Row::Method(Method::SingleStage) => "single-stage",
-            Row::Scripted(s) => s.name(),
-        }
-    }
-
-    pub fn is_scripted(self) -> bool {
-        matches!(self, Row::Scripted(_))
-    }
-}
-
-impl TryFrom<String> for Row {
-    type Error = String;
-
-    fn try_from(name: String) -> Result<Self, String> {
-        let scripted = [
-            Scripted::Lawnmower,
-            Scripted::Pursuit,
-            Scripted::TwoStageScripted,
-        ];
-        Row::CHECKED
-            .into_iter()
-            .chain(scripted.map(Row::Scripted))
-            .find(|r| r.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Row::CHECKED.iter().map(|r| r.name()).collect();
-                format!("unknown row `{name}`; expected one of {names:?}")
-            })
-    }
-}
-
-impl From<Row> for String {
-    fn from(row: Row) -> String {
-        row.name().to_string()
-    }
-}
-
-impl std::fmt::Display for Row {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-/// A metric a check or a claim names: what manifests parse into and what the report computes,
-/// formats and heads its columns with (`report::cells`, `report::render`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Metric {
-    /// Episodes ending in a collision (Tables 4, 6, 7).
-    CollisionRate,
-    /// The mean covered fraction at the end (Table 4).
-    Coverage,
-    /// No collision and within 20 m at each of the last 50 steps (Table 6).
-    TrackingSuccess,
-    /// Within 20 m for 10 consecutive steps at some point, and no collision (Table 6's second
-    /// reading).
-    ReachedSafely,
-    /// SPEC §5's convergence reward (Tables 3, 5).
-    ConvergenceReward,
-    /// SPEC §5's convergence step (Tables 3, 5).
-    ConvergenceStep,
-    /// The mean first step the target is sensed (Table 7).
-    StepsToFind,
-    /// The mean first step of 10 within 20 m, over the episodes without a collision (Table 7).
-    StepsToTrack,
-    /// The mean target value y over the last 10 % of training steps (Figures 7b, 8b; claims).
-    FinalQ,
-}
-
-impl Metric {
-    /// The name manifests and CSVs write.
-    pub fn name(self) -> &'static str {
-        match self {
-            Metric::CollisionRate => "collision_rate",
-            Metric::Coverage => "coverage",
-            Metric::TrackingSuccess => "tracking_success",
-            Metric::ReachedSafely => "reached_safely",
-            Metric::ConvergenceReward => "convergence_reward",
-            Metric::ConvergenceStep => "convergence_step",
-            Metric::StepsToFind => "steps_to_find",
-            Metric::StepsToTrack => "steps_to_track",
-            Metric::FinalQ => "final_q",
-        }
-    }
-
-    /// A share of episodes or of the arena, written as a percentage.
-    pub fn is_rate(self) -> bool {
-        matches!(
-            self,
-            Metric::CollisionRate
-                | Metric::Coverage
-                | Metric::TrackingSuccess
-                | Metric::ReachedSafely
-        )
-    }
-
-    /// A mean step over the episodes where an event happened.
-    pub fn is_steps_to(self) -> bool {
-        matches!(self, Metric::StepsToFind | Metric::StepsToTrack)
-    }
 }
 
 /// What kind of paper item a manifest reproduces.
@@ -638,8 +402,12 @@ impl Manifest {
     }
 }
 
+mod per_task;
 mod validate;
+mod vocabulary;
+pub use per_task::{Budget, PerTask, Seeds};
 pub use validate::MAX_SEEDS;
+pub use vocabulary::{Metric, Row};
 
 #[cfg(test)]
 mod tests;

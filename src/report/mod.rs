@@ -12,6 +12,7 @@ mod csv;
 pub mod data;
 pub mod figures;
 mod format;
+mod provenance;
 pub mod readings;
 pub mod render;
 pub mod study;
@@ -121,7 +122,7 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
         return Ok(());
     }
     let problems =
-        crate::store::lock::verify_profile(profile_dir).map_err(|e| data::DataError {
+        crate::store::verify::verify_profile(profile_dir).map_err(|e| data::DataError {
             file: lock.clone(),
             message: e.to_string(),
         })?;

@@ -1,6 +1,7 @@
 //! The lock of a profile (`results/<profile>/repro.lock`, DVC's `dvc.lock` is the model): each
 //! manifest's runs and the sha256 and size of every artifact, read, recorded and written here;
-//! the advisory lock that keeps two writers apart; and `verify`, which re-hashes a store against
+//! the advisory lock that keeps two writers apart; and what `verify` (`store::verify`) checks a
+//! store with, which re-hashes a store against
 //! its lock. Nothing here trains or evaluates.
 
 use std::collections::BTreeMap;
@@ -10,9 +11,7 @@ use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
 use crate::progress::{Event, Sink};
-use crate::store::layout::{
-    manifest_key, ARTIFACTS, PROFILE_ENTRIES, PROVENANCE_FILE, SPEC_FILE, STORE_LOCK,
-};
+use crate::store::layout::{manifest_key, ARTIFACTS, PROVENANCE_FILE, STORE_LOCK};
 
 /// The schema of the lock files this binary writes. 1: the fields below without `schema`
 /// (read as they are); 2: with it; 3: each run's `kernel`, and its `outcomes.parquet` among its
@@ -151,7 +150,7 @@ impl FileError {
     }
 }
 
-fn file_error(file: &Path, message: impl std::fmt::Display) -> FileError {
+pub(super) fn file_error(file: &Path, message: impl std::fmt::Display) -> FileError {
     FileError::at(file, message)
 }
 
@@ -207,7 +206,7 @@ pub fn read_lock(path: &Path) -> Result<Lock, FileError> {
 }
 
 /// The matmul kernel `dir`'s `provenance.yaml` records; `None` without one.
-fn recorded_kernel(dir: &Path) -> Result<Option<String>, FileError> {
+pub(super) fn recorded_kernel(dir: &Path) -> Result<Option<String>, FileError> {
     let file = dir.join(PROVENANCE_FILE);
     if !file.exists() {
         return Ok(None);
@@ -324,7 +323,7 @@ pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, 
 /// Every entry under `dir` that is not a folder (files, links, anything else), relative to it,
 /// sorted; none if it does not exist. The walk never follows a link: a link is listed, never
 /// entered, so that a loop of links or a link out of the store is never walked.
-fn files_under(dir: &Path) -> Vec<String> {
+pub(super) fn files_under(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {
@@ -347,7 +346,7 @@ fn files_under(dir: &Path) -> Vec<String> {
 
 /// Every link at or under `dir` (never followed), sorted: the store holds plain files and
 /// folders only, and a link may lead out of it.
-fn links_under(dir: &Path) -> Vec<PathBuf> {
+pub(super) fn links_under(dir: &Path) -> Vec<PathBuf> {
     let mut out = Vec::new();
     if is_link(dir) {
         return vec![dir.to_path_buf()];
@@ -457,134 +456,6 @@ pub(crate) fn check_artifact(path: &Path, want: &Artifact) -> Result<Option<Stri
             want.size
         )
     }))
-}
-
-/// Re-hashes one profile's artifacts against its lock: one line per missing or mismatching
-/// file, per file or folder the lock does not know (in `runs/`, `derived/`, a run's folder or
-/// the profile's top level), and per run whose spec does not hash to its locked id and name.
-pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
-    let lock_file = profile_dir.join(crate::store::layout::LOCK_FILE);
-    if !lock_file.is_file() {
-        return Err(file_error(
-            &lock_file,
-            "no lock: nothing here has been made by `repro run`",
-        ));
-    }
-    let lock = read_lock(&lock_file)?;
-    if lock.manifests.is_empty() || lock.runs.is_empty() {
-        return Err(file_error(
-            &lock_file,
-            "the lock lists no manifest or no run: nothing to verify is not a pass",
-        ));
-    }
-    let mut problems: Vec<String> = links_under(profile_dir)
-        .iter()
-        .map(|l| {
-            format!(
-                "link: {} (the store holds plain files and folders only; a link may lead out of it)",
-                l.display()
-            )
-        })
-        .collect();
-    for name in names_in(profile_dir) {
-        if !PROFILE_ENTRIES.contains(&name.as_str()) {
-            problems.push(format!("extra: {}", profile_dir.join(name).display()));
-        }
-    }
-    let derived = profile_dir.join(crate::store::layout::DERIVED_DIR);
-    for rel in files_under(&derived) {
-        if !lock.derived.contains_key(&format!("derived/{rel}")) {
-            problems.push(format!("extra: {}", derived.join(rel).display()));
-        }
-    }
-    for (rel, want) in &lock.derived {
-        problems.extend(check_artifact(&profile_dir.join(rel), want)?);
-    }
-    let runs = profile_dir.join(crate::store::layout::RUNS_DIR);
-    for name in names_in(&runs) {
-        if !lock.runs.contains_key(&name) {
-            problems.push(format!(
-                "extra: {} (a run the lock does not list)",
-                runs.join(name).display()
-            ));
-        }
-    }
-    for (name, run) in &lock.runs {
-        let dir = runs.join(name);
-        if !dir.is_dir() || run.artifacts.is_empty() {
-            problems.push(format!(
-                "missing: {} (a run the lock lists{})",
-                dir.display(),
-                if run.artifacts.is_empty() {
-                    " with no artifact"
-                } else {
-                    ""
-                }
-            ));
-            continue;
-        }
-        for (file, want) in &run.artifacts {
-            problems.extend(check_artifact(&dir.join(file), want)?);
-        }
-        for f in files_under(&dir) {
-            if !run.artifacts.contains_key(&f) && f != PROVENANCE_FILE {
-                problems.push(format!("extra: {}", dir.join(f).display()));
-            }
-        }
-        // The kernel its provenance records is the locked one.
-        if let Some(locked) = &run.kernel {
-            let here = recorded_kernel(&dir)?;
-            if here.as_ref() != Some(locked) {
-                problems.push(format!(
-                    "mismatch: {} records kernel {}; the lock says {locked} for run {name}",
-                    dir.join(PROVENANCE_FILE).display(),
-                    here.as_deref().unwrap_or("none")
-                ));
-            }
-        }
-        // The run's identity: its spec hashes to the locked id, which its name ends with.
-        let spec = dir.join(SPEC_FILE);
-        if let Ok(bytes) = std::fs::read(&spec) {
-            let id = format!("{:x}", Sha256::digest(&bytes));
-            if id != run.spec_sha256
-                || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
-            {
-                problems.push(format!(
-                    "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
-                    spec.display(),
-                    run.spec_sha256
-                ));
-            }
-        }
-    }
-    Ok(problems)
-}
-
-/// `verify_profile` for every profile under `results` that has a lock; a profile folder with
-/// runs but no lock is a problem too, and a results folder with no lock at all is an error
-/// (nothing verified is not a pass).
-pub fn verify(results: &Path) -> Result<Vec<String>, FileError> {
-    let mut problems = Vec::new();
-    let mut verified = 0;
-    for name in names_in(results) {
-        let profile = results.join(&name);
-        if profile.join(crate::store::layout::LOCK_FILE).is_file() {
-            problems.extend(verify_profile(&profile)?);
-            verified += 1;
-        } else if profile.join(crate::store::layout::RUNS_DIR).is_dir() {
-            problems.push(format!(
-                "unlocked: {} holds runs but no repro.lock",
-                profile.display()
-            ));
-        }
-    }
-    if verified == 0 {
-        return Err(file_error(
-            results,
-            "no profile here has a repro.lock: nothing to verify",
-        ));
-    }
-    Ok(problems)
 }
 
 #[cfg(test)]

@@ -1,0 +1,141 @@
+//! The vocabulary of a manifest's tables: the rows a check or a claim names and the metrics it
+//! names them by.
+
+use serde::{Deserialize, Serialize};
+
+use super::{Method, Scripted};
+use crate::learn::agent::Algorithm;
+
+/// A row of a table: a learned algorithm, a whole-period method, or a scripted controller (a
+/// yardstick, never checked). A manifest writes it by name (`ddpg3c`, `two_stage`, `pursuit`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub enum Row {
+    Algorithm(Algorithm),
+    Method(Method),
+    Scripted(Scripted),
+}
+
+impl Row {
+    /// The rows a check or a claim may name, in the order a table shows them.
+    pub const CHECKED: [Row; 5] = [
+        Row::Algorithm(Algorithm::Ddpg),
+        Row::Algorithm(Algorithm::Td3),
+        Row::Algorithm(Algorithm::Ddpg3c),
+        Row::Method(Method::TwoStage),
+        Row::Method(Method::SingleStage),
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Row::Algorithm(a) => a.name(),
+            Row::Method(m) => m.name(),
+            Row::Scripted(s) => s.name(),
+        }
+    }
+
+    /// How a reader calls it: `DDPG-3C`, `two-stage`, `pursuit`.
+    pub fn label(self) -> &'static str {
+        match self {
+            Row::Algorithm(a) => a.label(),
+            Row::Method(Method::TwoStage) => "two-stage",
+            Row::Method(Method::SingleStage) => "single-stage",
+            Row::Scripted(s) => s.name(),
+        }
+    }
+
+    pub fn is_scripted(self) -> bool {
+        matches!(self, Row::Scripted(_))
+    }
+}
+
+impl TryFrom<String> for Row {
+    type Error = String;
+
+    fn try_from(name: String) -> Result<Self, String> {
+        let scripted = [
+            Scripted::Lawnmower,
+            Scripted::Pursuit,
+            Scripted::TwoStageScripted,
+        ];
+        Row::CHECKED
+            .into_iter()
+            .chain(scripted.map(Row::Scripted))
+            .find(|r| r.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Row::CHECKED.iter().map(|r| r.name()).collect();
+                format!("unknown row `{name}`; expected one of {names:?}")
+            })
+    }
+}
+
+impl From<Row> for String {
+    fn from(row: Row) -> String {
+        row.name().to_string()
+    }
+}
+
+impl std::fmt::Display for Row {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A metric a check or a claim names: what manifests parse into and what the report computes,
+/// formats and heads its columns with (`report::cells`, `report::render`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Metric {
+    /// Episodes ending in a collision (Tables 4, 6, 7).
+    CollisionRate,
+    /// The mean covered fraction at the end (Table 4).
+    Coverage,
+    /// No collision and within 20 m at each of the last 50 steps (Table 6).
+    TrackingSuccess,
+    /// Within 20 m for 10 consecutive steps at some point, and no collision (Table 6's second
+    /// reading).
+    ReachedSafely,
+    /// SPEC §5's convergence reward (Tables 3, 5).
+    ConvergenceReward,
+    /// SPEC §5's convergence step (Tables 3, 5).
+    ConvergenceStep,
+    /// The mean first step the target is sensed (Table 7).
+    StepsToFind,
+    /// The mean first step of 10 within 20 m, over the episodes without a collision (Table 7).
+    StepsToTrack,
+    /// The mean target value y over the last 10 % of training steps (Figures 7b, 8b; claims).
+    FinalQ,
+}
+
+impl Metric {
+    /// The name manifests and CSVs write.
+    pub fn name(self) -> &'static str {
+        match self {
+            Metric::CollisionRate => "collision_rate",
+            Metric::Coverage => "coverage",
+            Metric::TrackingSuccess => "tracking_success",
+            Metric::ReachedSafely => "reached_safely",
+            Metric::ConvergenceReward => "convergence_reward",
+            Metric::ConvergenceStep => "convergence_step",
+            Metric::StepsToFind => "steps_to_find",
+            Metric::StepsToTrack => "steps_to_track",
+            Metric::FinalQ => "final_q",
+        }
+    }
+
+    /// A share of episodes or of the arena, written as a percentage.
+    pub fn is_rate(self) -> bool {
+        matches!(
+            self,
+            Metric::CollisionRate
+                | Metric::Coverage
+                | Metric::TrackingSuccess
+                | Metric::ReachedSafely
+        )
+    }
+
+    /// A mean step over the episodes where an event happened.
+    pub fn is_steps_to(self) -> bool {
+        matches!(self, Metric::StepsToFind | Metric::StepsToTrack)
+    }
+}
