@@ -407,7 +407,7 @@ mod validate;
 mod vocabulary;
 pub use per_task::{Budget, PerTask, Seeds};
 pub use validate::MAX_SEEDS;
-pub use vocabulary::{Metric, Row};
+pub use vocabulary::{Facets, Kind, Metric, Row};
 
 #[cfg(test)]
 mod tests;

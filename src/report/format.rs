@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::{Answer, ClaimResult, ClaimVerdict, Pair, Value};
-use crate::experiment::manifest::{Metric, Row};
+use crate::experiment::manifest::{Kind, Metric, Row};
 use crate::stats::seeds::{TestKind, MAX_SEEDS};
 
 /// A path as a markdown link's target: every byte but letters, digits and `/._~-`
@@ -24,11 +24,11 @@ pub(super) fn link_target(path: &str) -> String {
 
 /// How a metric's number is written.
 pub(super) fn fmt_metric(metric: Metric, x: f64) -> String {
-    match metric {
-        m if m.is_rate() => format!("{:.2} %", 100.0 * x),
-        Metric::ConvergenceStep => fmt_steps(x),
-        Metric::ConvergenceReward => format!("{x:.1}"),
-        _ => format!("{x:.2}"),
+    match metric.facets().kind {
+        Kind::Rate => format!("{:.2} %", 100.0 * x),
+        Kind::TrainingStep => fmt_steps(x),
+        Kind::Value if metric == Metric::ConvergenceReward => format!("{x:.1}"),
+        Kind::Value | Kind::StepsTo => format!("{x:.2}"),
     }
 }
 
@@ -40,21 +40,6 @@ pub(super) fn fmt_steps(x: f64) -> String {
         format!("{:.1} k", x / 1e3)
     } else {
         format!("{x:.0}")
-    }
-}
-
-/// A metric's column heading.
-pub(super) fn heading(metric: Metric) -> &'static str {
-    match metric {
-        Metric::CollisionRate => "collision rate",
-        Metric::TrackingSuccess => "tracking success rate",
-        Metric::ReachedSafely => "reached, no collision (Table 7's criterion)",
-        Metric::Coverage => "coverage rate",
-        Metric::ConvergenceReward => "convergence reward",
-        Metric::ConvergenceStep => "convergence step",
-        Metric::StepsToFind => "steps to find",
-        Metric::StepsToTrack => "steps to track (no collision)",
-        Metric::FinalQ => "target Q, last 10 % of training",
     }
 }
 

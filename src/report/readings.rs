@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 
 use polars::prelude::*;
 
-use super::format::{claim_order, fmt_p, heading};
+use super::format::{claim_order, fmt_p};
 use super::{ClaimResult, ClaimVerdict, Report};
 use crate::experiment::manifest::Metric;
 
@@ -167,7 +167,7 @@ pub fn markdown(report: &Report, out: &mut String) {
             out,
             "| {} ({}) | {} | {} |",
             c.says,
-            heading(c.metric),
+            c.metric.heading(),
             c.item,
             cells.join(" | ")
         );

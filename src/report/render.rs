@@ -5,8 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::format::{
-    claim_order, claim_word, fmt_band, fmt_metric, fmt_value, heading, link_target, pair_text,
-    row_label,
+    claim_order, claim_word, fmt_band, fmt_metric, fmt_value, link_target, pair_text, row_label,
 };
 use super::{Answer, ClaimVerdict, Figure, Report, Table, Verdict};
 
@@ -69,7 +68,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     );
     let _ = write!(out, "| |");
     for c in &t.columns {
-        let _ = write!(out, " {} |", heading(*c));
+        let _ = write!(out, " {} |", c.heading());
     }
     let _ = write!(out, "\n|---|");
     for _ in &t.columns {
@@ -363,7 +362,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             c.says,
             item.manifest.reproduces.paper,
             claim_order(c),
-            heading(c.metric),
+            c.metric.heading(),
             claim_word(c.verdict()),
             pairs.join("<br>")
         );

@@ -107,35 +107,114 @@ pub enum Metric {
     FinalQ,
 }
 
+/// What kind of number a metric is, which decides how it is bounded, pooled and written: a
+/// metric's kind is a type, so a new metric without one does not compile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// A share of episodes or of the arena, in [0, 1], written as a percentage.
+    Rate,
+    /// A mean step over the episodes where an event happened (none: no value).
+    StepsTo,
+    /// An env step count of training (SPEC §5's convergence step).
+    TrainingStep,
+    /// A return or a value, in the env's units.
+    Value,
+}
+
+/// A metric's facets, declared once: the name manifests and CSVs write, the report's heading,
+/// its kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Facets {
+    pub name: &'static str,
+    pub heading: &'static str,
+    pub kind: Kind,
+}
+
 impl Metric {
+    /// Every metric, in the order the report's tables put columns in.
+    pub const ALL: [Metric; 9] = [
+        Metric::CollisionRate,
+        Metric::Coverage,
+        Metric::TrackingSuccess,
+        Metric::ReachedSafely,
+        Metric::ConvergenceReward,
+        Metric::ConvergenceStep,
+        Metric::StepsToFind,
+        Metric::StepsToTrack,
+        Metric::FinalQ,
+    ];
+
+    /// Its facets.
+    pub fn facets(self) -> Facets {
+        let f = |name, heading, kind| Facets {
+            name,
+            heading,
+            kind,
+        };
+        match self {
+            Metric::CollisionRate => f("collision_rate", "collision rate", Kind::Rate),
+            Metric::Coverage => f("coverage", "coverage rate", Kind::Rate),
+            Metric::TrackingSuccess => f("tracking_success", "tracking success rate", Kind::Rate),
+            Metric::ReachedSafely => f(
+                "reached_safely",
+                "reached, no collision (Table 7's criterion)",
+                Kind::Rate,
+            ),
+            Metric::ConvergenceReward => f("convergence_reward", "convergence reward", Kind::Value),
+            Metric::ConvergenceStep => {
+                f("convergence_step", "convergence step", Kind::TrainingStep)
+            }
+            Metric::StepsToFind => f("steps_to_find", "steps to find", Kind::StepsTo),
+            Metric::StepsToTrack => f(
+                "steps_to_track",
+                "steps to track (no collision)",
+                Kind::StepsTo,
+            ),
+            Metric::FinalQ => f("final_q", "target Q, last 10 % of training", Kind::Value),
+        }
+    }
+
     /// The name manifests and CSVs write.
     pub fn name(self) -> &'static str {
-        match self {
-            Metric::CollisionRate => "collision_rate",
-            Metric::Coverage => "coverage",
-            Metric::TrackingSuccess => "tracking_success",
-            Metric::ReachedSafely => "reached_safely",
-            Metric::ConvergenceReward => "convergence_reward",
-            Metric::ConvergenceStep => "convergence_step",
-            Metric::StepsToFind => "steps_to_find",
-            Metric::StepsToTrack => "steps_to_track",
-            Metric::FinalQ => "final_q",
-        }
+        self.facets().name
+    }
+
+    /// The report's column heading.
+    pub fn heading(self) -> &'static str {
+        self.facets().heading
     }
 
     /// A share of episodes or of the arena, written as a percentage.
     pub fn is_rate(self) -> bool {
-        matches!(
-            self,
-            Metric::CollisionRate
-                | Metric::Coverage
-                | Metric::TrackingSuccess
-                | Metric::ReachedSafely
-        )
+        self.facets().kind == Kind::Rate
     }
 
     /// A mean step over the episodes where an event happened.
     pub fn is_steps_to(self) -> bool {
-        matches!(self, Metric::StepsToFind | Metric::StepsToTrack)
+        self.facets().kind == Kind::StepsTo
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The name a metric's facets give is the one manifests parse, for every metric, and no two
+    /// metrics share a name or a heading.
+    #[test]
+    fn each_metric_is_named_once_as_manifests_write_it() {
+        let mut names = std::collections::BTreeSet::new();
+        let mut headings = std::collections::BTreeSet::new();
+        for m in Metric::ALL {
+            let parsed: Metric = serde_yaml::from_str(m.name()).unwrap();
+            assert_eq!(parsed, m);
+            assert_eq!(serde_yaml::to_string(&m).unwrap().trim(), m.name());
+            assert!(
+                names.insert(m.name()) && headings.insert(m.heading()),
+                "{m:?}"
+            );
+        }
+        assert!(Metric::CollisionRate.is_rate() && !Metric::FinalQ.is_rate());
+        assert!(Metric::StepsToTrack.is_steps_to() && !Metric::Coverage.is_steps_to());
     }
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 use plotters::prelude::*;
 
 use super::{atomic_draw, tick, DataError, FONT};
-use crate::report::format::{heading, row_label};
+use crate::report::format::row_label;
 use crate::report::Table;
 
 /// The paper's value.
@@ -65,7 +65,7 @@ pub fn per_seed(table: &Table, title: &str, file: &Path) -> Result<(), DataError
             let pad = ((hi - lo) * 0.08).max(1e-6);
             let labels: Vec<String> = rows.iter().map(|r| row_label(r.row)).collect();
             let mut chart = ChartBuilder::on(area)
-                .caption(heading(metric), (FONT, 18))
+                .caption(metric.heading(), (FONT, 18))
                 .margin(10)
                 .x_label_area_size(36)
                 .y_label_area_size(64)
