@@ -26,6 +26,38 @@ fn run_smoke(dir: &Path) -> Output {
     )
 }
 
+/// `run_smoke` with `--adopt`.
+fn run_smoke_adopting(dir: &Path) -> Output {
+    repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--adopt",
+        ],
+        dir,
+    )
+}
+
+/// The smoke store's lock under `dir`, edited by `edit` as YAML.
+fn edit_lock(dir: &Path, edit: impl FnOnce(&mut serde_yaml::Value)) {
+    let lock = dir.join("r/smoke/repro.lock");
+    let mut parsed: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    edit(&mut parsed);
+    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+}
+
+/// The smoke store's lock under `dir` without run `name`, as a store that never made it.
+fn unlock_run(dir: &Path, name: &str) {
+    edit_lock(dir, |lock| {
+        lock["runs"].as_mapping_mut().unwrap().remove(name);
+    });
+}
+
 fn first_run(dir: &Path) -> PathBuf {
     let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.join("r/smoke/runs"))
         .unwrap()
@@ -114,15 +146,13 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
         .unwrap();
     // As a store of before: no outcomes file, no lock entry for it.
     std::fs::remove_file(&outcomes).unwrap();
-    let lock = dir.path().join("r/smoke/repro.lock");
-    let mut parsed: serde_yaml::Value =
-        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
     let name = run.file_name().unwrap().to_string_lossy().into_owned();
-    parsed["runs"][name.as_str()]["artifacts"]
-        .as_mapping_mut()
-        .unwrap()
-        .remove("outcomes.parquet");
-    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    edit_lock(dir.path(), |lock| {
+        lock["runs"][name.as_str()]["artifacts"]
+            .as_mapping_mut()
+            .unwrap()
+            .remove("outcomes.parquet");
+    });
     let out = ok(&run_smoke(dir.path())).clone();
     assert!(text(&out).contains("1 to make"), "{}", text(&out));
     assert_eq!(std::fs::read(&outcomes).unwrap(), made);
@@ -491,32 +521,14 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
         })
         .collect();
     std::fs::write(&metrics, &edited).unwrap();
-    let lock = dir.path().join("r/smoke/repro.lock");
     let name = run.file_name().unwrap().to_string_lossy().into_owned();
-    let text_lock = std::fs::read_to_string(&lock).unwrap();
-    let mut parsed: serde_yaml::Value = serde_yaml::from_str(&text_lock).unwrap();
-    parsed["runs"]
-        .as_mapping_mut()
-        .unwrap()
-        .remove(name.as_str());
-    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    unlock_run(dir.path(), &name);
     refused(
         &run_smoke(dir.path()),
         1,
         &format!("not adopted: run {name} is finished but not in the lock"),
     );
-    let out = repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--adopt",
-        ],
-        dir.path(),
-    );
+    let out = run_smoke_adopting(dir.path());
     assert!(!out.status.success());
     assert!(
         text(&out).contains("not adopted") && text(&out).contains("metrics.yaml"),
@@ -548,28 +560,14 @@ fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
         })
         .collect();
     std::fs::write(&episodes, &laundered).unwrap();
-    let lock = dir.path().join("r/smoke/repro.lock");
-    let mut parsed: serde_yaml::Value =
-        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
-    parsed["runs"]
-        .as_mapping_mut()
-        .unwrap()
-        .remove(name.as_str());
-    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+    unlock_run(dir.path(), &name);
     refused(&run_smoke(dir.path()), 1, "--adopt to take it as it is");
     assert_eq!(std::fs::read_to_string(&episodes).unwrap(), laundered);
-    let adopt = [
-        "run",
-        "t6.yaml",
-        "--profile",
-        "smoke",
-        "--results",
-        "r",
-        "--adopt",
-    ];
-    ok(&repro(&adopt, dir.path()));
-    let locked: serde_yaml::Value =
-        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    ok(&run_smoke_adopting(dir.path()));
+    let locked: serde_yaml::Value = serde_yaml::from_str(
+        &std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap(),
+    )
+    .unwrap();
     assert_eq!(
         locked["runs"][name.as_str()]["adopted"],
         serde_yaml::Value::Bool(true)
