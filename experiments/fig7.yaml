@@ -9,6 +9,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training: {steps: 240000, batch: 256, hidden: [64, 64]}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-

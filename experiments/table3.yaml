@@ -9,6 +9,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training: {steps: 240000, batch: 256, hidden: [64, 64]}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
@@ -31,12 +33,12 @@ profiles:
 checks:
   # Checked against the text of §5.1 (see faults): DDPG-3C ~600 at ~2.8 M, TD3 ~560 at ~4 M, DDPG ~560 at ~7 M.
   # Paper-profile bands: ±15 % of the reward, ±50 % of the step.
-  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], smoke: [-140.2, -76.8], reference: [248.7, 451.7]}}
-  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-148.7, -82.5], reference: [213.2, 431.5]}}
-  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-145.4, -80.2], reference: [27.9, 337.2]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], smoke: [500.0, 3500.0], reference: [59002.2, 336054.8]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [119353.9, 290427.1]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [368.0, 3280.0], reference: [141032.2, 309308.8]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 600, bands: {paper: [510, 690], smoke: [-140.2, -76.8], reference: [310.5, 381.0]}}
+  - {row: td3, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-148.7, -82.5], reference: [238.2, 402.9]}}
+  - {row: ddpg, metric: convergence_reward, paper: 560, bands: {paper: [476, 644], smoke: [-145.4, -80.2], reference: [98.2, 399.5]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 2800000, bands: {paper: [1400000, 4200000], smoke: [500.0, 3500.0], reference: [125639.1, 241623.8]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], reference: [146750.5, 252999.9]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [368.0, 3280.0], reference: [158093.8, 266156.2]}}
 faults:
   - fault: >-
       Table 3 prints DDPG ~600 at ~2.8 M, TD3 ~560 at ~4 M and DDPG-3C ~560 at ~7 M, but the text

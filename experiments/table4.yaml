@@ -9,6 +9,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training: {steps: 240000, batch: 256, hidden: [64, 64]}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
@@ -30,12 +32,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0543, bands: {paper: [0.0343, 0.0743], smoke: [0.7943, 1.0], reference: [0.0677, 0.1826]}}
-  - {row: td3, metric: collision_rate, paper: 0.0461, bands: {paper: [0.0261, 0.0661], smoke: [0.843, 1.0], reference: [0.0, 0.0888]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0349, bands: {paper: [0.0149, 0.0549], smoke: [0.7943, 1.0], reference: [0.0, 0.1048]}}
-  - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992], smoke: [0.2704, 0.3704], reference: [0.217, 0.9482]}}
-  - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114], smoke: [0.2533, 0.3533], reference: [0.5099, 1.0]}}
-  - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217], smoke: [0.2267, 0.3267], reference: [0.7337, 0.8817]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0543, bands: {paper: [0.0343, 0.0743], smoke: [0.7943, 1.0], reference: [0.0, 0.2294]}}
+  - {row: td3, metric: collision_rate, paper: 0.0461, bands: {paper: [0.0261, 0.0661], smoke: [0.843, 1.0], reference: [0.0, 0.0871]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0349, bands: {paper: [0.0149, 0.0549], smoke: [0.7943, 1.0], reference: [0.0116, 0.0733]}}
+  - {row: ddpg, metric: coverage, paper: 0.8792, bands: {paper: [0.8592, 0.8992], smoke: [0.2704, 0.3704], reference: [0.3781, 0.9308]}}
+  - {row: td3, metric: coverage, paper: 0.8914, bands: {paper: [0.8714, 0.9114], smoke: [0.2533, 0.3533], reference: [0.6224, 0.901]}}
+  - {row: ddpg3c, metric: coverage, paper: 0.9017, bands: {paper: [0.8817, 0.9217], smoke: [0.2267, 0.3267], reference: [0.7269, 0.8423]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.1, Table 4)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Coverage: DDPG-3C > TD3 > DDPG (§5.1, Table 4)', metric: coverage, descending: [ddpg3c, td3, ddpg]}

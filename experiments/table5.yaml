@@ -9,6 +9,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training: {steps: 400000, batch: 256, hidden: [64, 64], gamma: 0.95}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
@@ -82,12 +84,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-80.4, 14.0], reference: [2702.5, 4698.9], wide128: [2461.7, 3894.5], wide400: [1661.2, 2818.1]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-54.9, 20.1], reference: [2614.3, 4627.2], wide128: [2173.4, 3285.1], wide400: [1392.0, 2113.0]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-146.5, -64.7], reference: [2826.3, 4346.9], wide128: [2678.3, 4042.5], wide400: [1877.7, 2841.6]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], literal: [147848.2, 251338.8], reference: [238152.0, 517847.0]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], literal: [122280.7, 258843.3], reference: [263960.2, 511305.8]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], literal: [148425.9, 251150.1], reference: [282293.3, 505645.7]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-295.3, 220.1], reference: [3514.5, 3998.3], wide128: [-4471.2, 10827.4], wide400: [-10780.1, 15259.4]}}
+  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-233.9, 207.2], reference: [3430.5, 3869.3], wide128: [2173.4, 3285.1], wide400: [1392.0, 2113.0]}}
+  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-185.0, -24.4], reference: [3363.0, 3795.0], wide128: [2678.3, 4042.5], wide400: [1877.7, 2841.6]}}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], literal: [147848.2, 251338.8], reference: [0.0, 5909312.4]}}
+  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], literal: [122280.7, 258843.3], reference: [257765.8, 432276.2]}}
+  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], literal: [148425.9, 251150.1], reference: [259694.8, 435491.2]}}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

@@ -9,6 +9,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training: {steps: 400000, batch: 256, hidden: [64, 64], gamma: 0.95}
     world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
     why: >-
@@ -82,17 +84,17 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±2 percentage points.
-  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.2221, 0.3424], reference: [0.0459, 0.1596], wide128: [0.1159, 0.2461], wide400: [0.3029, 0.4408]}}
-  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0574, 0.1719], reference: [0.0001, 0.1104], wide128: [0.1777, 0.3113], wide400: [0.2068, 0.3418]}}
-  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0632, 0.1736], reference: [0.0403, 0.1497], wide128: [0.1447, 0.2671], wide400: [0.3009, 0.4276]}}
-  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.6635, 0.7838], wide128: [0.6207, 0.757], wide400: [0.2611, 0.398]}}
-  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0502], reference: [0.5697, 0.6915], wide128: [0.367, 0.5059], wide400: [0.0037, 0.1228]}}
-  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0501], reference: [0.6698, 0.784], wide128: [0.5403, 0.6674], wide400: [0.2107, 0.3354]}}
+  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {paper: [0.0116, 0.0516], smoke: [0.843, 1.0], literal: [0.0, 1.0], reference: [0.0508, 0.164], wide128: [0.1309, 0.2309], wide400: [0.3218, 0.4218]}}
+  - {row: td3, metric: collision_rate, paper: 0.0274, bands: {paper: [0.0074, 0.0474], smoke: [0.843, 1.0], literal: [0.0, 1.0], reference: [0.0178, 0.1285], wide128: [0.1944, 0.2944], wide400: [0.2242, 0.3242]}}
+  - {row: ddpg3c, metric: collision_rate, paper: 0.0189, bands: {paper: [0.0, 0.0389], smoke: [0.843, 1.0], literal: [0.0, 0.641], reference: [0.0414, 0.1236], wide128: [0.0, 1.0], wide400: [0.0, 1.0]}}
+  - {row: ddpg, metric: tracking_success, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.005], reference: [0.6462, 0.8212], wide128: [0.6389, 0.7389], wide400: [0.2795, 0.3795]}}
+  - {row: td3, metric: tracking_success, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.005], reference: [0.5691, 0.7738], wide128: [0.3864, 0.4864], wide400: [0.0131, 0.1131]}}
+  - {row: ddpg3c, metric: tracking_success, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.005], reference: [0.5694, 0.912], wide128: [0.0, 1.0], wide400: [0.0, 0.7051]}}
   # Table 6 read with Table 7's criterion (within 20 m for 10 consecutive steps at some point):
   # the paper never defines Table 6's success (SPEC §5); the strict reading above is the goal.
-  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0747], reference: [0.8398, 0.9535], wide128: [0.7538, 0.884], wide400: [0.544, 0.6821]}}
-  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.0962], reference: [0.8784, 0.9896], wide128: [0.6526, 0.7878], wide400: [0.4319, 0.5711]}}
-  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0863], reference: [0.8496, 0.959], wide128: [0.7286, 0.8511], wide400: [0.5196, 0.6469]}}
+  - {row: ddpg, metric: reached_safely, paper: 0.9357, bands: {paper: [0.9157, 0.9557], smoke: [0.0, 0.157], literal: [0.0, 0.0919], reference: [0.8344, 0.9494], wide128: [0.769, 0.869], wide400: [0.5631, 0.6631]}}
+  - {row: td3, metric: reached_safely, paper: 0.9397, bands: {paper: [0.9197, 0.9597], smoke: [0.0, 0.157], literal: [0.0, 0.1052], reference: [0.8649, 0.98], wide128: [0.6703, 0.7703], wide400: [0.4515, 0.5515]}}
+  - {row: ddpg3c, metric: reached_safely, paper: 0.9512, bands: {paper: [0.9312, 0.9712], smoke: [0.0, 0.157], literal: [0.0, 0.0841], reference: [0.876, 0.9572], wide128: [0.1849, 1.0], wide400: [0.0, 1.0]}}
 claims:
   - {says: 'Collisions: DDPG > TD3 > DDPG-3C (§5.2, Table 6)', metric: collision_rate, descending: [ddpg, td3, ddpg3c]}
   - {says: 'Tracking success: DDPG-3C > TD3 > DDPG (§5.2, Table 6)', metric: tracking_success, descending: [ddpg3c, td3, ddpg]}

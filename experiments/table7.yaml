@@ -13,6 +13,8 @@ profiles:
   reference:
     # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
     chosen_on_seeds: [0, 1]
+    # Ten training seeds (issue 33): the run is the unit of every verdict.
+    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
     training:
       steps: {search: 240000, tracking: 400000, single_stage: 400000}
       gamma: {search: 0.99, tracking: 0.95, single_stage: 0.99}
@@ -48,12 +50,12 @@ profiles:
     why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Paper-profile bands: ±20 % of the steps, ±2 percentage points of the rate.
-  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], literal: [102.0, 341.3], reference: [137.7, 285.8]}}
-  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], literal: [398.7, 650.8], reference: [195.3, 359.9]}}
-  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], literal: [0.2035, 0.3176], reference: [0.1012, 0.2129]}}
-  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], literal: [192.9, 385.7], reference: [178.5, 330.1]}}
-  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], literal: [389.8, 715.5], reference: [202.2, 536.1]}}
-  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], literal: [0.1963, 0.3102], reference: [0.1491, 0.262]}}
+  - {row: two_stage, metric: steps_to_find, paper: 171.27, bands: {paper: [137.0, 205.5], smoke: [56.6, 109.9], literal: [0.0, 766.3], reference: [196.4, 236.1]}}
+  - {row: two_stage, metric: steps_to_track, paper: 354.54, bands: {paper: [283.6, 425.4], literal: [438.5, 610.9], reference: [262.1, 300.0]}}
+  - {row: two_stage, metric: collision_rate, paper: 0.0407, bands: {paper: [0.0207, 0.0607], smoke: [0.843, 1.0], literal: [0.0, 1.0], reference: [0.064, 0.1911]}}
+  - {row: single_stage, metric: steps_to_find, paper: 313.78, bands: {paper: [251.0, 376.5], smoke: [30.0, 70.0], literal: [60.0, 515.2], reference: [226.4, 293.7]}}
+  - {row: single_stage, metric: steps_to_track, paper: 481.68, bands: {paper: [385.3, 578.0], literal: [192.9, 903.4], reference: [284.8, 411.6]}}
+  - {row: single_stage, metric: collision_rate, paper: 0.0451, bands: {paper: [0.0251, 0.0651], smoke: [0.843, 1.0], literal: [0.0, 1.0], reference: [0.0921, 0.2818]}}
 claims:
   - {says: 'Two-stage finds the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_find, descending: [single_stage, two_stage]}
   - {says: 'Two-stage tracks the target sooner than single-stage (§5.3, Table 7)', metric: steps_to_track, descending: [single_stage, two_stage]}

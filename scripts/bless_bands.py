@@ -14,8 +14,8 @@ profile's n seeds,
 
 s the seeds' standard deviation, with a = 0.05 / K per cell, K the profile's checked cells
 (Bonferroni): a rerun of an unchanged profile leaves some band of the profile with probability
-at most 5 %. Rates are clipped to [0, 1]; a half-width is at least half a point for a rate, 1 %
-of the mean for other metrics (cells whose seeds agree exactly, 0.0 % tracking say). A profile
+at most 5 %. Rates are clipped to [0, 1], step counts to [0, inf); a half-width is at least
+half a point for a rate, 1 % of the mean for other metrics (cells whose seeds agree exactly, 0.0 % tracking say). A profile
 of one seed has no spread to predict from: its band is the cell's interval widened by half its
 width plus a floor per metric (rates 0.05; convergence_reward 20 % of |mean| + 10;
 convergence_step 25 % of the mean + 1000; steps 20 % of the mean + 10).
@@ -35,6 +35,8 @@ import sys
 from scipy import stats
 
 RATES = {"collision_rate", "tracking_success", "reached_safely", "coverage"}
+# Counts of steps: never negative.
+STEPS = {"convergence_step", "steps_to_find", "steps_to_track"}
 FAMILY_ALPHA = 0.05
 CHECK = re.compile(r"(\s*- \{row: (\w+), metric: (\w+), paper: [^,]+, bands: \{)(.*)(\}\}\s*)$")
 
@@ -66,6 +68,8 @@ def widened(metric, mean, low, high):
 def clip(metric, lo, hi):
     if metric in RATES:
         lo, hi = max(0.0, lo), min(1.0, hi)
+    if metric in STEPS:
+        lo = max(0.0, lo)
     digits = 4 if metric in RATES else 1
     return round(lo, digits), round(hi, digits)
 

@@ -1,0 +1,31 @@
+actors:
+  search: 03d180b173be373d4a73fc6f0ca51f216eba34c5431490c1af7ca50a312e80d6
+  tracking: 374152b239cdd9e93d72f7e6b903c60b140efbd144d4afa12ff03a812fd9fa59
+episodes: 20000
+eval_seed: 0
+world:
+  arena: 800.0
+  obstacle_radius: 50.0
+  obstacles: 2
+  mass: 10.0
+  dt: 0.1
+  thrust_max: 400.0
+  v_max: 40.0
+  sensor_range: 200.0
+  safety_distance: 10.0
+  target_speed: 30.0
+  spawn_clearance: 50.0
+  spawn_speed_max: 5.0
+  target_spawn_within: null
+  target_offset_range: 25.0
+  obstacle_offset_range: 50.0
+  cell: 10.0
+  step_cost: 0.1
+  coverage_ratio: 0.001
+  complete_fraction: 0.95
+  complete_reward: 300.0
+  collision_reward: -200.0
+  proximity_gain: 5.0
+  proximity_unit: 200.0
+  find_reward: 100.0
+scenarios: {}

@@ -1,0 +1,31 @@
+actors:
+  search: c3cd8450c8503d3cac0fefc3aebbdf8344c7602545fad8bc54be9bb84767272e
+  tracking: 2cd9649011a180fe4f74536043e08c11b30fb09e0db9a333ffe1f3f8bb9a3c7b
+episodes: 20000
+eval_seed: 0
+world:
+  arena: 800.0
+  obstacle_radius: 50.0
+  obstacles: 2
+  mass: 10.0
+  dt: 0.1
+  thrust_max: 400.0
+  v_max: 40.0
+  sensor_range: 200.0
+  safety_distance: 10.0
+  target_speed: 30.0
+  spawn_clearance: 50.0
+  spawn_speed_max: 5.0
+  target_spawn_within: null
+  target_offset_range: 25.0
+  obstacle_offset_range: 50.0
+  cell: 10.0
+  step_cost: 0.1
+  coverage_ratio: 0.001
+  complete_fraction: 0.95
+  complete_reward: 300.0
+  collision_reward: -200.0
+  proximity_gain: 5.0
+  proximity_unit: 200.0
+  find_reward: 100.0
+scenarios: {}
