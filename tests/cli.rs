@@ -1837,7 +1837,11 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(said.contains("beside the manifests' folder"), "{said}");
     let listed = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(listed.matches("  done     ").count(), 9, "{listed}");
+    let runs = repro::experiment::manifest::Manifest::load(&manifest)
+        .unwrap()
+        .resolve("reference")
+        .len();
+    assert_eq!(listed.matches("  done     ").count(), runs, "{listed}");
 }
 
 /// Issue 35: the store is found from the manifest's canonical path, whatever the working
