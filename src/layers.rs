@@ -12,6 +12,8 @@ use std::path::{Path, PathBuf};
 /// fails the check: a new part states its place.
 fn allowed(part: &str) -> &'static [&'static str] {
     match part {
+        // The simulator knows nothing above it (crates/sim: Cargo holds it to this too).
+        "env" => &["rng"],
         // Learning knows the simulator, never a policy, an evaluation or a file layout.
         "learn" => &["env", "rng", "io"],
         "policy" => &["env", "learn", "rng", "io"],
@@ -42,7 +44,7 @@ fn allowed(part: &str) -> &'static [&'static str] {
             "provenance",
         ],
         "stats" => &["rng"],
-        "io" | "provenance" | "progress" => &[],
+        "rng" | "io" | "provenance" | "progress" => &[],
         // The binary parses, calls the library and prints.
         "cli" => &[
             "make",
@@ -220,7 +222,21 @@ fn named(code: &str, root: &str) -> Vec<String> {
 
 /// Every import edge outside tests, as (file, line, importing module, imported module).
 fn edges() -> Vec<(String, usize, String, String)> {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let root_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    // Every crate's sources: a crate's `lib.rs` only declares and re-exports (`io`'s is the
+    // module itself, which imports nothing of the project).
+    for tree in SOURCE_TREES {
+        out.extend(edges_in(&root_dir.join(tree), tree));
+    }
+    out
+}
+
+/// The folders whose `.rs` files hold the parts: this crate's and the workspace's other crates'.
+const SOURCE_TREES: [&str; 3] = ["src", "crates/learn/src", "crates/sim/src"];
+
+fn edges_in(src: &Path, tree: &str) -> Vec<(String, usize, String, String)> {
+    let src = src.to_path_buf();
     let mut out = Vec::new();
     for file in sources(&src) {
         let module = module_of(&src, &file);
@@ -249,7 +265,7 @@ fn edges() -> Vec<(String, usize, String, String)> {
                 k += 1;
             }
             for to in named(&code, root) {
-                out.push((format!("src/{rel}"), n, module.clone(), to));
+                out.push((format!("{tree}/{rel}"), n, module.clone(), to));
             }
         }
     }
@@ -343,7 +359,7 @@ fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
     assert_eq!(module_of(src, Path::new("/p/src/main.rs")), "cli");
     let edge = |from: &str, to: &str| ("f.rs".to_string(), 1, from.to_string(), to.to_string());
     let bad = [
-        edge("stats", "policy"),
+        edge("env", "policy"),
         edge("report::data", "make::queue"),
         edge("report::data", "learn::train"),
         edge("store::layout", "experiment::manifest"),
@@ -384,46 +400,58 @@ fn the_architecture_table_is_these_rules() {
             rows += 1;
         }
     }
-    assert_eq!(rows, 12, "every part has its row");
+    assert_eq!(rows, 14, "every part has its row");
 }
 
-/// The simulator crate depends on exactly what ARCHITECTURE.md's table of crates says, and on
-/// nothing that parses a command line, reads tables, draws or trains.
+/// Each crate of the workspace depends on exactly what ARCHITECTURE.md's table of crates says,
+/// and the simulator on nothing that parses a command line, reads tables, draws or trains.
 #[test]
-fn the_simulator_crate_depends_on_what_the_architecture_says() {
+fn the_crates_depend_on_what_the_architecture_says() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let cargo = std::fs::read_to_string(root.join("crates/sim/Cargo.toml")).unwrap();
-    let mut deps: Vec<String> = cargo
-        .split("\n[dependencies]\n")
-        .nth(1)
-        .expect("a [dependencies] table")
-        .lines()
-        .take_while(|l| !l.starts_with('['))
-        .filter_map(|l| l.split_once('=').map(|(k, _)| k.trim().to_string()))
-        .filter(|k| !k.is_empty() && !k.starts_with('#'))
-        .collect();
-    deps.sort();
     let doc = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
-    let row = doc
-        .lines()
-        .find(|l| l.starts_with("| repro-sim "))
-        .expect("the simulator crate's row");
-    let mut documented: Vec<String> = row
-        .split('|')
-        .nth(3)
-        .unwrap()
-        .split(',')
-        .filter_map(|w| w.split('`').nth(1).map(str::to_string))
-        .collect();
-    documented.sort();
-    assert_eq!(
-        deps, documented,
-        "crates/sim/Cargo.toml against ARCHITECTURE.md"
-    );
-    for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro"] {
-        assert!(
-            !deps.iter().any(|d| d == banned),
-            "the simulator depends on {banned}"
+    let mut checked = 0;
+    for (name, folder) in [
+        ("repro-sim", "crates/sim"),
+        ("repro-io", "crates/io"),
+        ("repro-learn", "crates/learn"),
+    ] {
+        let cargo = std::fs::read_to_string(root.join(folder).join("Cargo.toml")).unwrap();
+        let mut deps: Vec<String> = cargo
+            .split("\n[dependencies]\n")
+            .nth(1)
+            .expect("a [dependencies] table")
+            .lines()
+            .take_while(|l| !l.starts_with('['))
+            .filter(|l| !l.trim_start().starts_with('#'))
+            .filter_map(|l| l.split_once('=').map(|(k, _)| k.trim().to_string()))
+            .filter(|k| !k.is_empty())
+            .collect();
+        deps.sort();
+        let row = doc
+            .lines()
+            .find(|l| l.starts_with(&format!("| {name} ")))
+            .unwrap_or_else(|| panic!("ARCHITECTURE.md has no row for {name}"));
+        let mut documented: Vec<String> = row
+            .split('|')
+            .nth(3)
+            .unwrap()
+            .split(',')
+            .filter_map(|w| w.split('`').nth(1).map(str::to_string))
+            .collect();
+        documented.sort();
+        assert_eq!(
+            deps, documented,
+            "{folder}/Cargo.toml against ARCHITECTURE.md"
         );
+        if name == "repro-sim" {
+            for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro-io"] {
+                assert!(
+                    !deps.iter().any(|d| d == banned),
+                    "the simulator depends on {banned}"
+                );
+            }
+        }
+        checked += 1;
     }
+    assert_eq!(checked, 3);
 }

@@ -3,19 +3,17 @@
 //! See ARCHITECTURE.md for the code map: each folder is one part, and `layers` checks the
 //! import rules between them.
 
-pub mod eval;
 pub mod experiment;
-pub mod io;
 #[cfg(test)]
 mod layers;
-pub mod learn;
 pub mod make;
-pub mod policy;
 pub mod progress;
 pub mod provenance;
 pub mod report;
 pub mod stats;
 pub mod store;
 
-// The simulator's crate, under the paths the rest of the code names it by.
+// The crates below this one, under the paths the rest of the code names them by.
+pub use repro_io as io;
+pub use repro_learn::{eval, learn, policy};
 pub use repro_sim::{env, rng};

@@ -30,3 +30,19 @@ pub enum InputError {
         message: String,
     },
 }
+
+/// Whether a parse error says where in its file it lies (a field, a line), for the tests of
+/// manifests and scenarios.
+#[cfg(test)]
+pub(crate) fn names_a_place(message: &str) -> bool {
+    [
+        "field `",
+        "line ",
+        "nested deeper",
+        "missing field",
+        "invalid type",
+        "EOF",
+    ]
+    .iter()
+    .any(|w| message.contains(w))
+}

@@ -360,7 +360,7 @@ obstacles: [[200, 200], [400, 400]]
         for text in &cases {
             if let Err(e) = Scenario::parse(text, Path::new("s.yaml"), &EnvConfig::default()) {
                 let e = e.to_string();
-                let says_where = crate::io::names_a_place(&e);
+                let says_where = crate::experiment::names_a_place(&e);
                 assert!(e.starts_with("s.yaml: ") && says_where, "{e}");
                 refused += 1;
             }

@@ -265,20 +265,6 @@ pub fn count_of(n: usize, noun: &str) -> String {
 }
 
 #[cfg(test)]
-pub(crate) fn names_a_place(message: &str) -> bool {
-    [
-        "field `",
-        "line ",
-        "nested deeper",
-        "missing field",
-        "invalid type",
-        "EOF",
-    ]
-    .iter()
-    .any(|w| message.contains(w))
-}
-
-#[cfg(test)]
 mod tests {
     use super::*;
 
@@ -322,7 +308,7 @@ mod tests {
 
     #[test]
     fn relative_paths_between_folders() {
-        let root = crate::io::TempDir::new();
+        let root = crate::TempDir::new();
         let r = root.path();
         std::fs::create_dir_all(r.join("experiments")).unwrap();
         for (from, to, want) in [
