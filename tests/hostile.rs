@@ -58,6 +58,15 @@ fn unlock_run(dir: &Path, name: &str) {
     });
 }
 
+/// A smoke store of Table 6 made in a fresh folder, and its first run's folder.
+fn smoke_store() -> (repro::io::TempDir, PathBuf) {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    let run = first_run(dir.path());
+    (dir, run)
+}
+
 fn first_run(dir: &Path) -> PathBuf {
     let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.join("r/smoke/runs"))
         .unwrap()
@@ -131,10 +140,7 @@ fn data_is_never_code_nor_a_path_out() {
 /// run writes.
 #[test]
 fn a_store_made_before_outcomes_gains_them_by_evaluation() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    let run = first_run(dir.path());
+    let (dir, run) = smoke_store();
     let outcomes = run.join("outcomes.parquet");
     let (made, metrics) = (
         std::fs::read(&outcomes).unwrap(),
@@ -221,10 +227,7 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
 /// kept.
 #[test]
 fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    let run = first_run(dir.path());
+    let (dir, run) = smoke_store();
     let mut dead = Command::new("true").spawn().unwrap();
     let pid = dead.id();
     dead.wait().unwrap();
@@ -544,10 +547,7 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
 /// which the lock and the report say.
 #[test]
 fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    let run = first_run(dir.path());
+    let (dir, run) = smoke_store();
     let name = run.file_name().unwrap().to_string_lossy().into_owned();
     let episodes = run.join("episodes.csv");
     let laundered: String = std::fs::read_to_string(&episodes)
@@ -684,10 +684,7 @@ fn impossible_settings_and_empty_locks_are_refused() {
 /// are refused, and the locked bytes stay.
 #[test]
 fn locked_artifacts_change_only_through_run() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    let run = first_run(dir.path());
+    let (dir, run) = smoke_store();
     let spec = std::fs::read_to_string(run.join("spec.yaml")).unwrap();
     let metrics = run.join("metrics.yaml");
     let before = std::fs::read(&metrics).unwrap();
@@ -814,10 +811,7 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
 /// the root are refused before any work, by flag, and nothing changes.
 #[test]
 fn every_writer_is_behind_the_lock() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    let run = first_run(dir.path());
+    let (dir, run) = smoke_store();
     let lock = dir.path().join("r/smoke/repro.lock");
     let before = std::fs::read(&lock).unwrap();
     let evaluate = |out: &Path| {
