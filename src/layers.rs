@@ -414,6 +414,7 @@ fn the_crates_depend_on_what_the_architecture_says() {
         ("repro-sim", "crates/sim"),
         ("repro-io", "crates/io"),
         ("repro-learn", "crates/learn"),
+        ("repro-py", "python"),
     ] {
         let cargo = std::fs::read_to_string(root.join(folder).join("Cargo.toml")).unwrap();
         let mut deps: Vec<String> = cargo
@@ -453,5 +454,5 @@ fn the_crates_depend_on_what_the_architecture_says() {
         }
         checked += 1;
     }
-    assert_eq!(checked, 3);
+    assert_eq!(checked, 4);
 }

@@ -14,6 +14,7 @@ fn texts() -> Vec<PathBuf> {
     let mut stack: Vec<PathBuf> = [
         "src",
         "crates",
+        "python",
         "docs",
         "experiments",
         "scripts",

@@ -1,0 +1,96 @@
+"""The paper's world in Python: Gymnasium environments that are the repro simulator, bit for bit.
+
+    import gymnasium, repro_gym
+    env = gymnasium.make("repro/Tracking-v0", proximity_unit=200.0)
+    obs, info = env.reset(seed=0, options={"episode": 3})   # repro rollout --seed 0 --episode 3
+
+Three tasks of Liu, Wei & Liu, Drones 2024, 8, 544 (docs/SPEC.md of the repository):
+``repro/Search-v0`` (coverage, 6 observations), ``repro/Tracking-v0`` (holding a moving target,
+10 observations, full perception as in the paper's tracking training) and
+``repro/SingleStage-v0`` (the single-stage baseline: find and hold the target, 10 observations,
+sensor-limited). The whole period runs two actors and is evaluated by ``repro evaluate``.
+
+Observation: SPEC section 2, each component two entries (``observation_components``):
+p_UAV = 2p/800 - 1 and v_UAV = v/v_max in [-1, 1]; d_target, v_target and d_obs in [0, 1]
+((1, 1) when nothing is sensed). Action: the actor's tanh output a in [-1, 1]^2; the thrust is
+a * 400 N. Rewards and ends: SPEC section 3 (terminated on a collision, and in search on 95 %
+coverage; truncated at the step limit: 500 steps for search and tracking, 1000 for
+single-stage).
+
+Every world setting is a keyword argument named as ``repro world`` lists it
+(``Simulator.world_settings()``): ``proximity_unit``, ``target_offset_range``,
+``obstacle_offset_range``, ``dt``, ``target_spawn_within``, ``collision_reward``,
+``braking_reward``. An unknown name or an out-of-range value is a ``ValueError``.
+
+``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
+``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
+a seed restarts at its episode 0 and each further reset takes the next one.
+"""
+
+import gymnasium
+import numpy as np
+from gymnasium import spaces
+
+from ._repro import Simulator, StepInfo
+
+__all__ = ["ReproEnv", "Simulator", "StepInfo", "TASKS"]
+
+# Gymnasium's ids, and the simulator's task names.
+TASKS = {
+    "repro/Search-v0": "search",
+    "repro/Tracking-v0": "tracking",
+    "repro/SingleStage-v0": "single_stage",
+}
+
+
+class ReproEnv(gymnasium.Env):
+    """One world of one task (``"search"``, ``"tracking"`` or ``"single_stage"``), with the
+    world settings as keyword arguments."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, task="tracking", **world):
+        self.task = task
+        self.sim = Simulator(task, **{k: float(v) for k, v in world.items()})
+        low, high = Simulator.observation_bounds(task)
+        self.observation_space = spaces.Box(
+            low=np.array(low, dtype=np.float32), high=np.array(high, dtype=np.float32), dtype=np.float32
+        )
+        self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
+        self._seed = 0
+        self._episode = 0
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        options = options or {}
+        if seed is not None:
+            self._seed, self._episode = int(seed), 0
+        if "episode" in options:
+            episode = int(options["episode"])
+            if episode < 0:
+                raise ValueError(f"options['episode'] must be >= 0, got {episode}")
+            self._episode = episode
+        obs = self.sim.reset(self._seed, self._episode)
+        info = {"seed": self._seed, "episode": self._episode}
+        self._episode += 1
+        return obs, info
+
+    def step(self, action):
+        a = np.asarray(action, dtype=np.float32).reshape(2)
+        obs, reward, terminated, truncated, info = self.sim.step(float(a[0]), float(a[1]))
+        return obs, reward, terminated, truncated, _info(info)
+
+
+def _info(info):
+    return {
+        "collided": info.collided,
+        "target_sensed": info.target_sensed,
+        "target_distance": info.target_distance,
+        "coverage": info.coverage,
+        "steps": info.steps,
+        "force": (info.force_x, info.force_y),
+    }
+
+
+for _id, _task in TASKS.items():
+    gymnasium.register(id=_id, entry_point=ReproEnv, kwargs={"task": _task}, max_episode_steps=None)

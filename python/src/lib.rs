@@ -1,0 +1,212 @@
+//! `repro_gym._repro`: the simulator of the `repro-sim` crate as a Python class, for the
+//! Gymnasium environments of `repro_gym` (`python/repro_gym/__init__.py`). Every number comes
+//! from the crate's code: the same starts as `repro rollout --seed S --episode E`, the same
+//! physics, rewards and ends, the same observation encoding. Bad input is a `ValueError` (or a
+//! `RuntimeError` for a step after the end), never a crash of the interpreter.
+
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use repro_sim::env::{obs, Env, EnvConfig, EpisodeStarts, StepOutcome, Task, WorldOverlay};
+
+/// One world of one task: `Simulator(task, **world)`, a world setting by the field name `repro
+/// world` lists (`proximity_unit=200.0`, `dt=0.125`, …).
+#[pyclass(module = "repro_gym._repro")]
+struct Simulator {
+    env: Env,
+    task: Task,
+    /// Whether the episode has ended (or none has begun): a step then is an error.
+    done: bool,
+}
+
+/// What a step returns: (observation, reward, terminated, truncated, info), Gymnasium's order.
+type Step<'py> = (Bound<'py, PyArray1<f32>>, f64, bool, bool, StepInfo);
+
+fn task_of(name: &str) -> PyResult<Task> {
+    Task::ALL
+        .into_iter()
+        .find(|t| t.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Task::ALL.iter().map(|t| t.name()).collect();
+            PyValueError::new_err(format!(
+                "unknown task `{name}`: expected one of {}",
+                names.join(", ")
+            ))
+        })
+}
+
+impl Simulator {
+    fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
+        let o = self.env.observe();
+        match self.task {
+            Task::Search => PyArray1::from_slice(py, &o.search),
+            _ => PyArray1::from_slice(py, &o.tracking),
+        }
+    }
+
+    fn advance<'py>(&mut self, py: Python<'py>, force: [f64; 2]) -> PyResult<Step<'py>> {
+        if self.done {
+            return Err(PyRuntimeError::new_err(
+                "step after the episode's end: reset first",
+            ));
+        }
+        if !force.iter().all(|f| f.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "the action must be finite, got {force:?}"
+            )));
+        }
+        let out: StepOutcome = self.env.step(force);
+        self.done = out.done();
+        let info = StepInfo {
+            collided: out.collided,
+            target_sensed: out.target_sensed,
+            target_distance: out.target_distance,
+            coverage: out.coverage,
+            steps: self.env.steps(),
+            force_x: out.force[0],
+            force_y: out.force[1],
+        };
+        Ok((
+            self.observation(py),
+            out.reward,
+            out.terminated,
+            out.truncated,
+            info,
+        ))
+    }
+}
+
+/// What one step did beyond its observation, reward and ends.
+#[pyclass(module = "repro_gym._repro", get_all)]
+#[derive(Clone)]
+struct StepInfo {
+    /// The UAV came within the safety distance of a wall or disc (the episode terminates).
+    collided: bool,
+    /// The target is within the sensor range after the move.
+    target_sensed: bool,
+    /// UAV–target distance after the move, m.
+    target_distance: f64,
+    /// Covered fraction of the arena's grid after the move.
+    coverage: f64,
+    /// Steps taken in the episode.
+    steps: u32,
+    /// The thrust applied, after clipping to ±F_max, N.
+    force_x: f64,
+    force_y: f64,
+}
+
+#[pymethods]
+impl Simulator {
+    #[new]
+    #[pyo3(signature = (task, **world))]
+    fn new(task: &str, world: Option<std::collections::HashMap<String, f64>>) -> PyResult<Self> {
+        let task = task_of(task)?;
+        let mut values: Vec<(String, f64)> = world.unwrap_or_default().into_iter().collect();
+        values.sort_by(|a, b| a.0.cmp(&b.0));
+        let named: Vec<(&str, f64)> = values.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let overlay = WorldOverlay::from_values(&named).map_err(PyValueError::new_err)?;
+        let cfg: EnvConfig = overlay.config();
+        cfg.validate()
+            .map_err(|(field, message)| PyValueError::new_err(format!("{field}: {message}")))?;
+        let cfg = cfg.for_task(task);
+        Ok(Self {
+            env: Env::new(task, cfg, task.default_max_steps()),
+            task,
+            done: true,
+        })
+    }
+
+    /// Start `episode` of seed `seed`: the start `repro rollout --seed S --episode E` and every
+    /// evaluation of seed S use. Returns the first observation.
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        episode: u64,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        EpisodeStarts::new(seed)
+            .reset(&mut self.env, episode)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        self.done = false;
+        Ok(self.observation(py))
+    }
+
+    /// One step with the action a in [−1, 1]² (an actor's tanh output; the thrust is a·F_max,
+    /// SPEC §2). Returns (observation, reward, terminated, truncated, info).
+    fn step<'py>(&mut self, py: Python<'py>, ax: f32, ay: f32) -> PyResult<Step<'py>> {
+        let force = obs::thrust([ax, ay], self.env.config().thrust_max);
+        self.advance(py, force)
+    }
+
+    /// One step with a thrust in newtons (clipped to ±F_max per axis), as `repro rollout`'s
+    /// thrust files give it.
+    fn step_force<'py>(&mut self, py: Python<'py>, fx: f64, fy: f64) -> PyResult<Step<'py>> {
+        self.advance(py, [fx, fy])
+    }
+
+    /// The observation's bounds, entry by entry (SPEC §2): (low, high).
+    #[staticmethod]
+    fn observation_bounds(task: &str) -> PyResult<(Vec<f32>, Vec<f32>)> {
+        Ok(match task_of(task)? {
+            Task::Search => obs::bounds(&obs::SEARCH_STATE),
+            _ => obs::bounds(&obs::TRACKING_STATE),
+        })
+    }
+
+    /// The observation's components in order: (name, what it reads, how it is scaled).
+    #[staticmethod]
+    fn observation_components(task: &str) -> PyResult<Vec<(String, String, String)>> {
+        let state: &[obs::Component] = match task_of(task)? {
+            Task::Search => &obs::SEARCH_STATE,
+            _ => &obs::TRACKING_STATE,
+        };
+        Ok(state
+            .iter()
+            .map(|c| (c.name.into(), c.what.into(), c.scaled.into()))
+            .collect())
+    }
+
+    /// Every world setting: (field, flag of `repro`, help).
+    #[staticmethod]
+    fn world_settings() -> Vec<(String, String, String)> {
+        WorldOverlay::settings()
+            .into_iter()
+            .map(|s| (s.field, s.flag, s.about))
+            .collect()
+    }
+
+    /// The task's step limit (SPEC §3).
+    #[getter]
+    fn max_steps(&self) -> u32 {
+        self.env.max_steps()
+    }
+
+    /// F_max, N.
+    #[getter]
+    fn thrust_max(&self) -> f64 {
+        self.env.config().thrust_max
+    }
+
+    /// The UAV's and the target's positions and velocities, m and m/s: (uav_x, uav_y, uav_vx,
+    /// uav_vy, target_x, target_y, target_vx, target_vy), as `repro rollout`'s trace prints them.
+    fn state(&self) -> [f64; 8] {
+        let w = self.env.world();
+        [
+            w.uav.position.x,
+            w.uav.position.y,
+            w.uav.velocity.x,
+            w.uav.velocity.y,
+            w.target.position.x,
+            w.target.position.y,
+            w.target.velocity.x,
+            w.target.velocity.y,
+        ]
+    }
+}
+
+#[pymodule]
+fn _repro(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Simulator>()?;
+    m.add_class::<StepInfo>()?;
+    Ok(())
+}

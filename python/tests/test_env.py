@@ -1,0 +1,113 @@
+"""The Gymnasium environments against the repro CLI: the same starts, physics, rewards and ends,
+value for value. REPRO names the repro binary (default: the repository's target/debug/repro)."""
+
+import csv
+import os
+import pathlib
+import subprocess
+
+import gymnasium
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import repro_gym
+from repro_gym import Simulator
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+REPRO = os.environ.get("REPRO", str(ROOT / "target" / "debug" / "repro"))
+# The trace's columns that the simulator's state() gives, in its order.
+STATE = ["uav_x", "uav_y", "uav_vx", "uav_vy", "target_x", "target_y", "target_vx", "target_vy"]
+
+
+@pytest.mark.parametrize("env_id", sorted(repro_gym.TASKS))
+def test_gymnasiums_checker_passes(env_id):
+    env = gymnasium.make(env_id)
+    check_env(env.unwrapped, skip_render_check=True)
+
+
+def test_spaces_are_spec_2s():
+    tracking = gymnasium.make("repro/Tracking-v0")
+    assert tracking.observation_space.shape == (10,)
+    assert list(tracking.observation_space.low[:4]) == [-1.0] * 4
+    assert list(tracking.observation_space.low[4:]) == [0.0] * 6
+    assert gymnasium.make("repro/Search-v0").observation_space.shape == (6,)
+    names = [c[0] for c in Simulator.observation_components("tracking")]
+    assert names == ["p_UAV", "v_UAV", "d_target", "v_target", "d_obs"]
+    assert tracking.action_space.low.tolist() == [-1.0, -1.0]
+
+
+def test_a_seed_gives_the_same_starts_and_episodes_follow_on():
+    env = gymnasium.make("repro/Tracking-v0")
+    first, info = env.reset(seed=7)
+    assert info == {"seed": 7, "episode": 0}
+    second, info = env.reset()
+    assert info["episode"] == 1 and not np.array_equal(first, second)
+    again, _ = env.reset(seed=7)
+    assert np.array_equal(first, again)
+    chosen, info = env.reset(seed=7, options={"episode": 1})
+    assert np.array_equal(chosen, second) and info["episode"] == 1
+
+
+def test_bad_input_is_a_python_error_not_a_crash():
+    with pytest.raises(ValueError, match="`mass` is not a world setting"):
+        gymnasium.make("repro/Tracking-v0", mass=3.0)
+    with pytest.raises(ValueError, match="dt"):
+        gymnasium.make("repro/Tracking-v0", dt=-1.0)
+    with pytest.raises(ValueError, match="unknown task"):
+        Simulator("hover")
+    sim = Simulator("tracking")
+    with pytest.raises(RuntimeError, match="reset first"):
+        sim.step(0.0, 0.0)
+    sim.reset(0, 0)
+    with pytest.raises(ValueError, match="finite"):
+        sim.step(float("nan"), 0.0)
+    settings = [s[0] for s in Simulator.world_settings()]
+    assert "proximity_unit" in settings and "target_spawn_within" in settings
+
+
+def rollout(tmp_path, task, seed, episode, world, thrusts):
+    """`repro rollout` of `thrusts` (N, rows repeated), its trace's rows as floats."""
+    policy = tmp_path / "thrusts.csv"
+    with policy.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["force_x", "force_y"])
+        w.writerows(thrusts.tolist())
+    trace = tmp_path / "trace.csv"
+    flags = []
+    for s_field, s_flag, _ in Simulator.world_settings():
+        if s_field in world:
+            flags += [s_flag, repr(float(world[s_field]))]
+    subprocess.run(
+        [REPRO, "rollout", "--task", task, "--seed", str(seed), "--episode", str(episode),
+         "--policy", str(policy), "--trace", str(trace), *flags],
+        check=True, capture_output=True,
+    )
+    with trace.open() as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+@pytest.mark.parametrize(
+    "task,seed,episode,world",
+    [
+        ("tracking", 0, 3, {"proximity_unit": 200.0, "target_offset_range": 25.0, "obstacle_offset_range": 50.0}),
+        ("tracking", 11, 0, {}),
+        ("search", 5, 17, {"obstacle_offset_range": 50.0}),
+        ("single_stage", 2, 8, {"dt": 0.125, "collision_reward": -1000.0}),
+    ],
+)
+def test_a_trajectory_is_repro_rollouts_value_for_value(tmp_path, task, seed, episode, world):
+    thrusts = np.random.default_rng(seed * 1000 + episode).uniform(-500, 500, size=(64, 2))
+    rows = rollout(tmp_path, task, seed, episode, world, thrusts)
+    sim = Simulator(task, **world)
+    sim.reset(seed, episode)
+    assert list(sim.state()) == [rows[0][c] for c in STATE], "the same start"
+    for i, row in enumerate(rows[1:]):
+        fx, fy = thrusts[i % len(thrusts)]
+        _, reward, terminated, truncated, info = sim.step_force(float(fx), float(fy))
+        assert list(sim.state()) == [row[c] for c in STATE], f"step {i + 1}"
+        assert reward == row["reward"], f"step {i + 1}"
+        assert (info.force_x, info.force_y) == (row["force_x"], row["force_y"])
+        assert info.coverage == row["coverage"] and info.collided == bool(row["collided"])
+        assert (terminated or truncated) == bool(row["done"]), f"step {i + 1}"
+    assert terminated or truncated, "the trace ends where the episode ends"
