@@ -25,15 +25,21 @@ Every world setting is a keyword argument named as ``repro world`` lists it
 ``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
 ``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
 a seed restarts at its episode 0 and each further reset takes the next one.
+
+A trained actor acts from Python: ``actor = Actor("results/reference/runs/…/actor.safetensors")``,
+``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, and
+``actor.world`` is the world its file records, the keyword arguments of an environment that runs
+it (``repro evaluate`` adopts the same; the unit of r_pro is not recorded: give
+``proximity_unit`` for its returns).
 """
 
 import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from ._repro import Simulator, StepInfo
+from ._repro import Actor, Simulator, StepInfo
 
-__all__ = ["ReproEnv", "Simulator", "StepInfo", "TASKS"]
+__all__ = ["Actor", "ReproEnv", "Simulator", "StepInfo", "TASKS"]
 
 # Gymnasium's ids, and the simulator's task names.
 TASKS = {

@@ -4,9 +4,10 @@
 //! physics, rewards and ends, the same observation encoding. Bad input is a `ValueError` (or a
 //! `RuntimeError` for a step after the end), never a crash of the interpreter.
 
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use repro_learn::policy::ActorPolicy;
 use repro_sim::env::{obs, Env, EnvConfig, EpisodeStarts, StepOutcome, Task, WorldOverlay};
 
 /// One world of one task: `Simulator(task, **world)`, a world setting by the field name `repro
@@ -204,9 +205,66 @@ impl Simulator {
     }
 }
 
+/// A trained actor (`actor.safetensors`, as `repro train` and `repro run` write it), acting
+/// deterministically: `Actor(path).act(states)` gives the actions in [−1, 1]² (tanh outputs;
+/// the thrust is a·F_max) of a batch of observations, the forward `repro evaluate` makes.
+#[pyclass(module = "repro_gym._repro")]
+struct Actor {
+    policy: ActorPolicy,
+}
+
+#[pymethods]
+impl Actor {
+    #[new]
+    fn new(path: std::path::PathBuf) -> PyResult<Self> {
+        let policy = ActorPolicy::load(&path)
+            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        Ok(Self { policy })
+    }
+
+    /// The task it was trained on (its observation decides the input).
+    #[getter]
+    fn task(&self) -> &'static str {
+        self.policy.info().task.name()
+    }
+
+    /// The world settings its file records (those that change its inputs or how its actions
+    /// move the UAV), by field: the keyword arguments of an environment that runs it, as
+    /// `repro evaluate` adopts them.
+    #[getter]
+    fn world(&self) -> std::collections::BTreeMap<&'static str, f64> {
+        self.policy.info().world.values().into_iter().collect()
+    }
+
+    /// The actions for `states`, one row each ([n, obs] float32 → [n, 2] float32).
+    fn act<'py>(
+        &self,
+        py: Python<'py>,
+        states: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let view = states.as_array();
+        let (rows, width) = view.dim();
+        let want = self.policy.info().obs_dim;
+        if width != want {
+            return Err(PyValueError::new_err(format!(
+                "the actor reads {want} entries a state ({} task), got {width}",
+                self.task()
+            )));
+        }
+        if !view.iter().all(|x| x.is_finite()) {
+            return Err(PyValueError::new_err("states must be finite"));
+        }
+        let flat: Vec<f32> = view.iter().copied().collect();
+        let actions = self.policy.actions(&flat, rows);
+        let rows_of: Vec<Vec<f32>> = actions.chunks_exact(2).map(<[f32]>::to_vec).collect();
+        PyArray2::from_vec2(py, &rows_of).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+}
+
 #[pymodule]
 fn _repro(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Simulator>()?;
+    m.add_class::<Actor>()?;
     m.add_class::<StepInfo>()?;
     Ok(())
 }

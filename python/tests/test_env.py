@@ -4,6 +4,7 @@ value for value. REPRO names the repro binary (default: the repository's target/
 import csv
 import os
 import pathlib
+import re
 import subprocess
 
 import gymnasium
@@ -111,3 +112,57 @@ def test_a_trajectory_is_repro_rollouts_value_for_value(tmp_path, task, seed, ep
         assert info.coverage == row["coverage"] and info.collided == bool(row["collided"])
         assert (terminated or truncated) == bool(row["done"]), f"step {i + 1}"
     assert terminated or truncated, "the trace ends where the episode ends"
+
+
+def committed_actor(profile, run_prefix):
+    runs = sorted((ROOT / "results" / profile / "runs").glob(run_prefix + "-*"))
+    return runs[0] / "actor.safetensors"
+
+
+@pytest.mark.parametrize(
+    "profile,prefix,extra",
+    [("reference", "tracking-ddpg3c-s0", {"proximity_unit": 200.0}), ("smoke", "search-td3-s0", {})],
+)
+def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, profile, prefix, extra):
+    path = committed_actor(profile, prefix)
+    actor = repro_gym.Actor(str(path))
+    world = {**actor.world, **extra}
+    episodes = 25
+    out = tmp_path / "metrics.yaml"
+    flags = []
+    for s_field, s_flag, _ in Simulator.world_settings():
+        if s_field in extra:
+            flags += [s_flag, repr(float(extra[s_field]))]
+    subprocess.run(
+        [REPRO, "evaluate", "--task", actor.task, "--policy", str(path), "--episodes", str(episodes),
+         "--seed", "0", "--out", str(out), *flags],
+        check=True, capture_output=True,
+    )
+    text = out.read_text()
+    # metrics.yaml's top-level numbers, and the count of its collisions block.
+    made = dict(re.findall(r"^(\w+): ([-0-9.e]+)$", text, re.M))
+    made_collisions = int(re.search(r"^collisions:\n  count: (\d+)$", text, re.M).group(1))
+    env = repro_gym.ReproEnv(actor.task, **world)
+    collisions, returns, steps = 0, [], []
+    for e in range(episodes):
+        obs, _ = env.reset(seed=0, options={"episode": e})
+        total, done = 0.0, False
+        while not done:
+            action = actor.act(obs[None, :])[0]
+            obs, reward, terminated, truncated, info = env.step(action)
+            total += reward
+            done = terminated or truncated
+        collisions += info["collided"]
+        returns.append(total)
+        steps.append(info["steps"])
+    assert collisions == made_collisions, text
+    assert float(made["mean_return"]) == pytest.approx(sum(returns) / episodes, rel=1e-12), text
+    assert float(made["mean_steps"]) == pytest.approx(sum(steps) / episodes, rel=1e-12), text
+
+
+def test_an_actor_refuses_a_state_of_another_width():
+    actor = repro_gym.Actor(str(committed_actor("smoke", "tracking-td3-s0")))
+    with pytest.raises(ValueError, match="reads 10 entries"):
+        actor.act(np.zeros((3, 6), dtype=np.float32))
+    with pytest.raises(ValueError, match="actor.safetensors|No such file"):
+        repro_gym.Actor(str(ROOT / "nowhere" / "actor.safetensors"))

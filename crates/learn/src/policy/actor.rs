@@ -71,6 +71,14 @@ impl ActorPolicy {
     }
 }
 
+impl ActorPolicy {
+    /// The actions a in [−1, 1]² (tanh outputs) for `rows` states laid end to end in `states`
+    /// (`rows` × its task's observation length), row-major: the forward every act makes.
+    pub fn actions(&self, states: &[f32], rows: usize) -> Vec<f32> {
+        self.net.forward(&[states], rows) // [n, obs] → [n, 2]
+    }
+}
+
 impl Policy for ActorPolicy {
     fn act(&mut self, _: &[StepContext], obs: &[Observation], thrust: &mut [[f64; 2]]) {
         let d = self.info.obs_dim;
@@ -78,7 +86,7 @@ impl Policy for ActorPolicy {
         for o in obs {
             x.extend_from_slice(o.for_task(self.info.task));
         }
-        let a = self.net.forward(&[&x], obs.len()); // [n, obs] → [n, 2]
+        let a = self.actions(&x, obs.len());
         for (t, a) in thrust.iter_mut().zip(a.chunks_exact(2)) {
             *t = crate::env::obs::thrust([a[0], a[1]], self.thrust_max);
         }

@@ -136,6 +136,22 @@ impl WorldOverlay {
         Ok(Self::from_entries(entries))
     }
 
+    /// The settings given, each by its field and value, in declaration order: the inverse of
+    /// `from_values`.
+    pub fn values(&self) -> Vec<(&'static str, f64)> {
+        let entries = self.entries();
+        Self::SETTINGS
+            .iter()
+            .filter_map(|d| {
+                let v = entries.get(Value::String(d.field.to_string()))?;
+                Some((
+                    d.field,
+                    v.as_f64().expect("every world setting is a number"),
+                ))
+            })
+            .collect()
+    }
+
     /// The flag of `field`, if `field` is a world setting.
     pub fn flag_of(field: &str) -> Option<String> {
         Self::settings()
@@ -292,6 +308,10 @@ mod tests {
             .collect();
         let declared: Vec<String> = settings.iter().map(|s| s.field.clone()).collect();
         assert_eq!(fields, declared, "every field declared, in order");
+        assert_eq!(
+            WorldOverlay::from_values(&overlay.values()).unwrap(),
+            overlay
+        );
         assert!(WorldOverlay::from_values(&[("mass", 1.0)])
             .unwrap_err()
             .contains("`mass` is not a world setting"));
