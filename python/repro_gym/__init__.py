@@ -37,9 +37,9 @@ import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from ._repro import Actor, Simulator, StepInfo
+from ._repro import Actor, BatchSimulator, Simulator, StepInfo
 
-__all__ = ["Actor", "ReproEnv", "Simulator", "StepInfo", "TASKS"]
+__all__ = ["Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS"]
 
 # Gymnasium's ids, and the simulator's task names.
 TASKS = {
@@ -87,6 +87,37 @@ class ReproEnv(gymnasium.Env):
         return obs, reward, terminated, truncated, _info(info)
 
 
+class ReproVectorEnv(gymnasium.vector.VectorEnv):
+    """``num_envs`` worlds of one task stepped in one call to the simulator (Gymnasium's
+    ``VectorEnv``, next-step autoreset): world i runs episodes i, i + n, i + 2n, ... of the seed
+    it was reset with, each the start ``ReproEnv`` gives that (seed, episode)."""
+
+    metadata = {"autoreset_mode": gymnasium.vector.AutoresetMode.NEXT_STEP}
+
+    def __init__(self, task="tracking", num_envs=8, **world):
+        self.task = task
+        self.num_envs = int(num_envs)
+        self.batch = BatchSimulator(task, self.num_envs, **{k: float(v) for k, v in world.items()})
+        one = ReproEnv(task, **world)
+        self.single_observation_space = one.observation_space
+        self.single_action_space = one.action_space
+        self.observation_space = gymnasium.vector.utils.batch_space(one.observation_space, self.num_envs)
+        self.action_space = gymnasium.vector.utils.batch_space(one.action_space, self.num_envs)
+        self._seed = 0
+
+    def reset(self, *, seed=None, options=None):
+        if seed is not None:
+            self._seed = int(seed)
+        obs = self.batch.reset(self._seed)
+        return obs, {"episode": np.array(self.batch.episodes)}
+
+    def step(self, actions):
+        a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
+        obs, rewards, terminated, truncated, restarted = self.batch.step(a)
+        info = {"episode": np.array(self.batch.episodes), "restarted": np.array(restarted)}
+        return obs, np.array(rewards), np.array(terminated), np.array(truncated), info
+
+
 def _info(info):
     return {
         "collided": info.collided,
@@ -99,4 +130,10 @@ def _info(info):
 
 
 for _id, _task in TASKS.items():
-    gymnasium.register(id=_id, entry_point=ReproEnv, kwargs={"task": _task}, max_episode_steps=None)
+    gymnasium.register(
+        id=_id,
+        entry_point=ReproEnv,
+        vector_entry_point=ReproVectorEnv,
+        kwargs={"task": _task},
+        max_episode_steps=None,
+    )

@@ -205,6 +205,142 @@ impl Simulator {
     }
 }
 
+/// `n` worlds of one task stepped together (`BatchSimulator(task, n, **world)`): world `i`
+/// runs episodes i, i + n, i + 2n, … of the seed it was reset with, each episode the start
+/// `Simulator.reset(seed, episode)` gives, and one that ends restarts at its next episode on
+/// the following step (Gymnasium's next-step autoreset). The batch is one call per step.
+#[pyclass(module = "repro_gym._repro")]
+struct BatchSimulator {
+    envs: Vec<Env>,
+    task: Task,
+    seed: u64,
+    /// The episode each world runs.
+    episodes: Vec<u64>,
+    /// Whether each world's episode ended at the last step (it restarts at the next).
+    ended: Vec<bool>,
+}
+
+impl BatchSimulator {
+    fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let rows: Vec<Vec<f32>> = self
+            .envs
+            .iter()
+            .map(|env| {
+                let o = env.observe();
+                match self.task {
+                    Task::Search => o.search.to_vec(),
+                    _ => o.tracking.to_vec(),
+                }
+            })
+            .collect();
+        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    fn start(&mut self, i: usize) -> PyResult<()> {
+        EpisodeStarts::new(self.seed)
+            .reset(&mut self.envs[i], self.episodes[i])
+            .map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+}
+
+/// What a batch step returns: observations [n, obs], rewards, terminated, truncated, and the
+/// worlds that restarted (their observation is the new episode's first).
+type BatchStep<'py> = (
+    Bound<'py, PyArray2<f32>>,
+    Vec<f64>,
+    Vec<bool>,
+    Vec<bool>,
+    Vec<bool>,
+);
+
+#[pymethods]
+impl BatchSimulator {
+    #[new]
+    #[pyo3(signature = (task, n, **world))]
+    fn new(
+        task: &str,
+        n: usize,
+        world: Option<std::collections::HashMap<String, f64>>,
+    ) -> PyResult<Self> {
+        if n == 0 || n > 4096 {
+            return Err(PyValueError::new_err(format!(
+                "n: 1 to 4096 worlds, got {n}"
+            )));
+        }
+        let one = Simulator::new(task, world)?;
+        let (cfg, max_steps) = (*one.env.config(), one.env.max_steps());
+        Ok(Self {
+            envs: (0..n).map(|_| Env::new(one.task, cfg, max_steps)).collect(),
+            task: one.task,
+            seed: 0,
+            episodes: (0..n as u64).collect(),
+            ended: vec![false; n],
+        })
+    }
+
+    /// Every world to its first episode of `seed` (world i: episode i).
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.seed = seed;
+        let n = self.envs.len();
+        for i in 0..n {
+            self.episodes[i] = i as u64;
+            self.ended[i] = false;
+            self.start(i)?;
+        }
+        self.observations(py)
+    }
+
+    /// One step of every world with its action ([n, 2] in [−1, 1]); a world whose episode
+    /// ended at the last step restarts instead (its reward 0, not terminated nor truncated).
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<BatchStep<'py>> {
+        let a = actions.as_array();
+        let n = self.envs.len();
+        if a.dim() != (n, 2) {
+            return Err(PyValueError::new_err(format!(
+                "actions: shape ({n}, 2), got {:?}",
+                a.dim()
+            )));
+        }
+        if !a.iter().all(|x| x.is_finite()) {
+            return Err(PyValueError::new_err("the actions must be finite"));
+        }
+        let (mut rewards, mut terminated, mut truncated, mut restarted) =
+            (vec![0.0; n], vec![false; n], vec![false; n], vec![false; n]);
+        for i in 0..n {
+            if self.ended[i] {
+                self.episodes[i] += n as u64;
+                self.ended[i] = false;
+                self.start(i)?;
+                restarted[i] = true;
+                continue;
+            }
+            let thrust_max = self.envs[i].config().thrust_max;
+            let out = self.envs[i].step(obs::thrust([a[(i, 0)], a[(i, 1)]], thrust_max));
+            rewards[i] = out.reward;
+            terminated[i] = out.terminated;
+            truncated[i] = out.truncated;
+            self.ended[i] = out.done();
+        }
+        Ok((
+            self.observations(py)?,
+            rewards,
+            terminated,
+            truncated,
+            restarted,
+        ))
+    }
+
+    /// The episode each world runs.
+    #[getter]
+    fn episodes(&self) -> Vec<u64> {
+        self.episodes.clone()
+    }
+}
+
 /// A trained actor (`actor.safetensors`, as `repro train` and `repro run` write it), acting
 /// deterministically: `Actor(path).act(states)` gives the actions in [−1, 1]² (tanh outputs;
 /// the thrust is a·F_max) of a batch of observations, the forward `repro evaluate` makes.
@@ -265,6 +401,7 @@ impl Actor {
 fn _repro(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Simulator>()?;
     m.add_class::<Actor>()?;
+    m.add_class::<BatchSimulator>()?;
     m.add_class::<StepInfo>()?;
     Ok(())
 }

@@ -166,3 +166,30 @@ def test_an_actor_refuses_a_state_of_another_width():
         actor.act(np.zeros((3, 6), dtype=np.float32))
     with pytest.raises(ValueError, match="actor.safetensors|No such file"):
         repro_gym.Actor(str(ROOT / "nowhere" / "actor.safetensors"))
+
+
+def test_the_vector_form_runs_each_worlds_episodes_as_the_single_env_does():
+    n, seed = 4, 9
+    vec = gymnasium.make_vec("repro/Tracking-v0", num_envs=n, vectorization_mode="vector_entry_point")
+    assert vec.observation_space.shape == (n, 10) and vec.action_space.shape == (n, 2)
+    obs, info = vec.reset(seed=seed)
+    assert info["episode"].tolist() == list(range(n))
+    rng = np.random.default_rng(1)
+    singles = [repro_gym.ReproEnv("tracking") for _ in range(n)]
+    expect = [s.reset(seed=seed, options={"episode": i})[0] for i, s in enumerate(singles)]
+    assert np.array_equal(obs, np.stack(expect))
+    restarts = 0
+    for _ in range(700):
+        actions = rng.uniform(-1, 1, size=(n, 2)).astype(np.float32)
+        obs, rewards, terminated, truncated, info = vec.step(actions)
+        for i, single in enumerate(singles):
+            if info["restarted"][i]:
+                restarts += 1
+                o, _ = single.reset(seed=seed, options={"episode": int(info["episode"][i])})
+                assert info["episode"][i] % n == i
+                assert rewards[i] == 0.0 and not terminated[i] and not truncated[i]
+            else:
+                o, r, te, tr, _ = single.step(actions[i])
+                assert (r, te, tr) == (rewards[i], terminated[i], truncated[i])
+            assert np.array_equal(o, obs[i])
+    assert restarts > 0, "some world ended and restarted"
