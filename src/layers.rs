@@ -14,6 +14,8 @@ fn allowed(part: &str) -> &'static [&'static str] {
     match part {
         // The simulator knows nothing above it (crates/sim: Cargo holds it to this too).
         "env" => &["rng"],
+        // Fixed starts read from files: the world they start and the file primitives.
+        "scenario" => &["env", "io"],
         // Learning knows the simulator, never a policy, an evaluation or a file layout.
         "learn" => &["env", "rng", "io"],
         "policy" => &["env", "learn", "rng", "io"],
@@ -400,7 +402,7 @@ fn the_architecture_table_is_these_rules() {
             rows += 1;
         }
     }
-    assert_eq!(rows, 14, "every part has its row");
+    assert_eq!(rows, 15, "every part has its row");
 }
 
 /// Each crate of the workspace depends on exactly what ARCHITECTURE.md's table of crates says,
@@ -445,7 +447,7 @@ fn the_crates_depend_on_what_the_architecture_says() {
             "{folder}/Cargo.toml against ARCHITECTURE.md"
         );
         if name == "repro-sim" {
-            for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro-io"] {
+            for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro-learn"] {
                 assert!(
                     !deps.iter().any(|d| d == banned),
                     "the simulator depends on {banned}"

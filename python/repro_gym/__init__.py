@@ -25,6 +25,8 @@ Every world setting is a keyword argument named as ``repro world`` lists it
 ``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
 ``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
 a seed restarts at its episode 0 and each further reset takes the next one.
+``reset(options={"scenario": PATH})`` starts the fixed scenario of a YAML file (``repro rollout
+--scenario``'s format), validated against the world; its task must be the environment's.
 
 A trained actor acts from Python: ``actor = Actor("results/reference/runs/…/actor.safetensors")``,
 ``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, and
@@ -71,6 +73,9 @@ class ReproEnv(gymnasium.Env):
         options = options or {}
         if seed is not None:
             self._seed, self._episode = int(seed), 0
+        if "scenario" in options:
+            obs = self.sim.reset_to_scenario(str(options["scenario"]))
+            return obs, {"scenario": str(options["scenario"])}
         if "episode" in options:
             episode = int(options["episode"])
             if episode < 0:

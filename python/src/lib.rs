@@ -132,6 +132,31 @@ impl Simulator {
         Ok(self.observation(py))
     }
 
+    /// Start the fixed scenario of the YAML file at `path` (`repro rollout --scenario`'s format:
+    /// task, step limit, UAV, target, obstacles), validated against this world; its task must be
+    /// this simulator's. Returns the first observation.
+    fn reset_to_scenario<'py>(
+        &mut self,
+        py: Python<'py>,
+        path: std::path::PathBuf,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let cfg = *self.env.config();
+        let s = repro_sim::scenario::Scenario::load(&path, &cfg)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        if s.task != self.task {
+            return Err(PyValueError::new_err(format!(
+                "{}: a {} scenario, and this is a {} environment",
+                path.display(),
+                s.task.name(),
+                self.task.name()
+            )));
+        }
+        self.env = Env::new(self.task, cfg, s.max_steps);
+        self.env.reset_to(&s.start);
+        self.done = false;
+        Ok(self.observation(py))
+    }
+
     /// One step with the action a in [−1, 1]² (an actor's tanh output; the thrust is a·F_max,
     /// SPEC §2). Returns (observation, reward, terminated, truncated, info).
     fn step<'py>(&mut self, py: Python<'py>, ax: f32, ay: f32) -> PyResult<Step<'py>> {

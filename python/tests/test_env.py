@@ -193,3 +193,45 @@ def test_the_vector_form_runs_each_worlds_episodes_as_the_single_env_does():
                 assert (r, te, tr) == (rewards[i], terminated[i], truncated[i])
             assert np.array_equal(o, obs[i])
     assert restarts > 0, "some world ended and restarted"
+
+
+SCENARIO = """task: tracking
+max_steps: 120
+uav: {position: [300, 420], velocity: [4, -2]}
+target: {position: [360, 400], heading: 2.1, speed: 30}
+obstacles: [[150, 150], [600, 650]]
+"""
+
+
+def test_a_scenario_start_is_repro_rollouts(tmp_path):
+    scenario = tmp_path / "s.yaml"
+    scenario.write_text(SCENARIO)
+    thrusts = np.random.default_rng(3).uniform(-300, 300, size=(16, 2))
+    policy = tmp_path / "thrusts.csv"
+    with policy.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["force_x", "force_y"])
+        w.writerows(thrusts.tolist())
+    trace = tmp_path / "trace.csv"
+    subprocess.run(
+        [REPRO, "rollout", "--scenario", str(scenario), "--policy", str(policy), "--trace", str(trace)],
+        check=True, capture_output=True,
+    )
+    with trace.open() as f:
+        rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    env = repro_gym.ReproEnv("tracking")
+    obs, info = env.reset(options={"scenario": scenario})
+    assert info["scenario"] == str(scenario)
+    sim = env.sim
+    assert list(sim.state()) == [rows[0][c] for c in STATE]
+    for i, row in enumerate(rows[1:]):
+        fx, fy = thrusts[i % len(thrusts)]
+        _, reward, terminated, truncated, _ = sim.step_force(float(fx), float(fy))
+        assert list(sim.state()) == [row[c] for c in STATE] and reward == row["reward"], f"step {i + 1}"
+    assert sim.max_steps == 120
+    with pytest.raises(ValueError, match="a tracking scenario, and this is a search environment"):
+        repro_gym.ReproEnv("search").reset(options={"scenario": scenario})
+    inside = tmp_path / "inside.yaml"
+    inside.write_text(SCENARIO.replace("[300, 420]", "[150, 150]"))
+    with pytest.raises(ValueError, match="uav.position"):
+        env.reset(options={"scenario": inside})

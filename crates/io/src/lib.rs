@@ -264,6 +264,46 @@ pub fn count_of(n: usize, noun: &str) -> String {
     }
 }
 
+/// Whether a parse error says where in its file it lies (a field, a line): what the tests of
+/// every parser (manifests, scenarios) hold their errors to.
+pub fn names_a_place(message: &str) -> bool {
+    [
+        "field `",
+        "line ",
+        "nested deeper",
+        "missing field",
+        "invalid type",
+        "EOF",
+    ]
+    .iter()
+    .any(|w| message.contains(w))
+}
+
+/// What can be wrong with a YAML input file (a manifest, a scenario): unreadable, unparsable,
+/// or a field that fails validation. Each names the file; `Invalid` the field too.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    #[error("{}: cannot read the {what}", file.display())]
+    Read {
+        file: std::path::PathBuf,
+        /// "manifest", "scenario".
+        what: &'static str,
+        source: std::io::Error,
+    },
+    /// serde_yaml's message names the field, line and column.
+    #[error("{}: {message}", file.display())]
+    Parse {
+        file: std::path::PathBuf,
+        message: String,
+    },
+    #[error("{}: field `{field}`: {message}", file.display())]
+    Invalid {
+        file: std::path::PathBuf,
+        field: String,
+        message: String,
+    },
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

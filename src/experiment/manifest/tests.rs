@@ -306,7 +306,7 @@ fn mangled_manifests_are_errors_not_panics() {
         if let Err(e) = Manifest::parse(text, Path::new("m.yaml")) {
             // Beyond the file: a field, a position, or what is wrong with the whole text.
             let e = e.to_string();
-            let says_where = crate::experiment::names_a_place(&e);
+            let says_where = repro_io::names_a_place(&e);
             assert!(says_where, "{e}");
             refused += 1;
         } else {

@@ -68,12 +68,12 @@ pub struct Scenario {
 }
 
 /// A scenario that cannot be read, parsed or validated.
-pub type ScenarioError = super::InputError;
+pub type ScenarioError = repro_io::InputError;
 
 impl Scenario {
     /// Reads, parses and validates the scenario file at `path`.
     pub fn load(path: &Path, cfg: &EnvConfig) -> Result<Self, ScenarioError> {
-        let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
+        let text = repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(
             |source| ScenarioError::Read {
                 file: path.to_path_buf(),
                 what: "scenario",
@@ -85,7 +85,7 @@ impl Scenario {
 
     /// Parses and validates `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &Path, cfg: &EnvConfig) -> Result<Self, ScenarioError> {
-        crate::io::check_yaml_size(text).map_err(|message| ScenarioError::Parse {
+        repro_io::check_yaml_size(text).map_err(|message| ScenarioError::Parse {
             file: file.to_path_buf(),
             message,
         })?;
@@ -360,7 +360,7 @@ obstacles: [[200, 200], [400, 400]]
         for text in &cases {
             if let Err(e) = Scenario::parse(text, Path::new("s.yaml"), &EnvConfig::default()) {
                 let e = e.to_string();
-                let says_where = crate::experiment::names_a_place(&e);
+                let says_where = repro_io::names_a_place(&e);
                 assert!(e.starts_with("s.yaml: ") && says_where, "{e}");
                 refused += 1;
             }
