@@ -58,11 +58,17 @@ fn unlock_run(dir: &Path, name: &str) {
     });
 }
 
-/// A smoke store of Table 6 made in a fresh folder, and its first run's folder.
-fn smoke_store() -> (repro::io::TempDir, PathBuf) {
+/// A fresh folder holding Table 6's manifest (`t6.yaml`) and its smoke store made (`r/`).
+fn fresh_smoke() -> repro::io::TempDir {
     let dir = repro::io::TempDir::new();
     table6(dir.path());
     ok(&run_smoke(dir.path()));
+    dir
+}
+
+/// `fresh_smoke`, and its first run's folder.
+fn smoke_store() -> (repro::io::TempDir, PathBuf) {
+    let dir = fresh_smoke();
     let run = first_run(dir.path());
     (dir, run)
 }
@@ -250,9 +256,7 @@ fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
 /// a difference, never downgraded to a band comparison.
 #[test]
 fn the_kernel_that_decides_the_comparison_is_locked() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
+    let dir = fresh_smoke();
     ok(&repro(
         &["run", "t6.yaml", "--profile", "smoke", "--results", "made"],
         dir.path(),
@@ -376,9 +380,7 @@ fn the_study_scripts_refuse_a_missing_file_and_read_their_csv() {
 /// `verify`, refused by `run`, `report` and `check`, and never walked.
 #[test]
 fn links_in_the_store_are_refused_and_never_walked() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
+    let dir = fresh_smoke();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("experiments")
         .to_string_lossy()
@@ -744,9 +746,7 @@ fn locked_artifacts_change_only_through_run() {
 /// a run that is not there fails verify.
 #[test]
 fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
+    let dir = fresh_smoke();
     let profile = dir.path().join("r/smoke");
     let fails = |out: Output, says: &str| {
         assert!(!out.status.success(), "passed: {}", text(&out));

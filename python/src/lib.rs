@@ -4,7 +4,7 @@
 //! physics, rewards and ends, the same observation encoding. Bad input is a `ValueError` (or a
 //! `RuntimeError` for a step after the end), never a crash of the interpreter.
 
-use numpy::{PyArray1, PyArray2, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use repro_learn::policy::ActorPolicy;
@@ -38,11 +38,7 @@ fn task_of(name: &str) -> PyResult<Task> {
 
 impl Simulator {
     fn observation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f32>> {
-        let o = self.env.observe();
-        match self.task {
-            Task::Search => PyArray1::from_slice(py, &o.search),
-            _ => PyArray1::from_slice(py, &o.tracking),
-        }
+        PyArray1::from_slice(py, self.env.observe().for_task(self.task))
     }
 
     fn advance<'py>(&mut self, py: Python<'py>, force: [f64; 2]) -> PyResult<Step<'py>> {
@@ -247,18 +243,12 @@ struct BatchSimulator {
 
 impl BatchSimulator {
     fn observations<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let rows: Vec<Vec<f32>> = self
+        let flat: Vec<f32> = self
             .envs
             .iter()
-            .map(|env| {
-                let o = env.observe();
-                match self.task {
-                    Task::Search => o.search.to_vec(),
-                    _ => o.tracking.to_vec(),
-                }
-            })
+            .flat_map(|env| env.observe().for_task(self.task).to_vec())
             .collect();
-        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+        matrix(py, flat, self.task.obs_dim())
     }
 
     fn start(&mut self, i: usize) -> PyResult<()> {
@@ -416,10 +406,16 @@ impl Actor {
             return Err(PyValueError::new_err("states must be finite"));
         }
         let flat: Vec<f32> = view.iter().copied().collect();
-        let actions = self.policy.actions(&flat, rows);
-        let rows_of: Vec<Vec<f32>> = actions.chunks_exact(2).map(<[f32]>::to_vec).collect();
-        PyArray2::from_vec2(py, &rows_of).map_err(|e| PyValueError::new_err(e.to_string()))
+        matrix(py, self.policy.actions(&flat, rows), 2)
     }
+}
+
+/// `flat`, row-major, as a numpy array of `cols` columns.
+fn matrix(py: Python<'_>, flat: Vec<f32>, cols: usize) -> PyResult<Bound<'_, PyArray2<f32>>> {
+    let rows = flat.len() / cols;
+    PyArray1::from_vec(py, flat)
+        .reshape([rows, cols])
+        .map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
 #[pymodule]

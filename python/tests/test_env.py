@@ -67,25 +67,44 @@ def test_bad_input_is_a_python_error_not_a_crash():
     assert "proximity_unit" in settings and "target_spawn_within" in settings
 
 
-def rollout(tmp_path, task, seed, episode, world, thrusts):
-    """`repro rollout` of `thrusts` (N, rows repeated), its trace's rows as floats."""
+def world_flags(world):
+    """`repro`'s flags for the world settings `world` gives."""
+    flags = []
+    for s_field, s_flag, _ in Simulator.world_settings():
+        if s_field in world:
+            flags += [s_flag, repr(float(world[s_field]))]
+    return flags
+
+
+def trace_of(tmp_path, thrusts, start):
+    """`repro rollout` of `thrusts` (N, rows repeated) from `start` (its start flags: a seed and
+    an episode, or a scenario, with world flags), its trace's rows as floats."""
     policy = tmp_path / "thrusts.csv"
     with policy.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["force_x", "force_y"])
         w.writerows(thrusts.tolist())
     trace = tmp_path / "trace.csv"
-    flags = []
-    for s_field, s_flag, _ in Simulator.world_settings():
-        if s_field in world:
-            flags += [s_flag, repr(float(world[s_field]))]
     subprocess.run(
-        [REPRO, "rollout", "--task", task, "--seed", str(seed), "--episode", str(episode),
-         "--policy", str(policy), "--trace", str(trace), *flags],
+        [REPRO, "rollout", *start, "--policy", str(policy), "--trace", str(trace)],
         check=True, capture_output=True,
     )
     with trace.open() as f:
         return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def assert_follows_the_trace(sim, thrusts, rows):
+    """`sim`, just reset, stepped with `thrusts` goes through `rows` value for value."""
+    assert list(sim.state()) == [rows[0][c] for c in STATE], "the same start"
+    for i, row in enumerate(rows[1:]):
+        fx, fy = thrusts[i % len(thrusts)]
+        _, reward, terminated, truncated, info = sim.step_force(float(fx), float(fy))
+        assert list(sim.state()) == [row[c] for c in STATE], f"step {i + 1}"
+        assert reward == row["reward"], f"step {i + 1}"
+        assert (info.force_x, info.force_y) == (row["force_x"], row["force_y"])
+        assert info.coverage == row["coverage"] and info.collided == bool(row["collided"])
+        assert (terminated or truncated) == bool(row["done"]), f"step {i + 1}"
+    assert terminated or truncated, "the trace ends where the episode ends"
 
 
 @pytest.mark.parametrize(
@@ -99,19 +118,11 @@ def rollout(tmp_path, task, seed, episode, world, thrusts):
 )
 def test_a_trajectory_is_repro_rollouts_value_for_value(tmp_path, task, seed, episode, world):
     thrusts = np.random.default_rng(seed * 1000 + episode).uniform(-500, 500, size=(64, 2))
-    rows = rollout(tmp_path, task, seed, episode, world, thrusts)
+    start = ["--task", task, "--seed", str(seed), "--episode", str(episode), *world_flags(world)]
+    rows = trace_of(tmp_path, thrusts, start)
     sim = Simulator(task, **world)
     sim.reset(seed, episode)
-    assert list(sim.state()) == [rows[0][c] for c in STATE], "the same start"
-    for i, row in enumerate(rows[1:]):
-        fx, fy = thrusts[i % len(thrusts)]
-        _, reward, terminated, truncated, info = sim.step_force(float(fx), float(fy))
-        assert list(sim.state()) == [row[c] for c in STATE], f"step {i + 1}"
-        assert reward == row["reward"], f"step {i + 1}"
-        assert (info.force_x, info.force_y) == (row["force_x"], row["force_y"])
-        assert info.coverage == row["coverage"] and info.collided == bool(row["collided"])
-        assert (terminated or truncated) == bool(row["done"]), f"step {i + 1}"
-    assert terminated or truncated, "the trace ends where the episode ends"
+    assert_follows_the_trace(sim, thrusts, rows)
 
 
 def committed_actor(profile, run_prefix):
@@ -129,13 +140,9 @@ def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, 
     world = {**actor.world, **extra}
     episodes = 25
     out = tmp_path / "metrics.yaml"
-    flags = []
-    for s_field, s_flag, _ in Simulator.world_settings():
-        if s_field in extra:
-            flags += [s_flag, repr(float(extra[s_field]))]
     subprocess.run(
         [REPRO, "evaluate", "--task", actor.task, "--policy", str(path), "--episodes", str(episodes),
-         "--seed", "0", "--out", str(out), *flags],
+         "--seed", "0", "--out", str(out), *world_flags(extra)],
         check=True, capture_output=True,
     )
     text = out.read_text()
@@ -207,28 +214,12 @@ def test_a_scenario_start_is_repro_rollouts(tmp_path):
     scenario = tmp_path / "s.yaml"
     scenario.write_text(SCENARIO)
     thrusts = np.random.default_rng(3).uniform(-300, 300, size=(16, 2))
-    policy = tmp_path / "thrusts.csv"
-    with policy.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["force_x", "force_y"])
-        w.writerows(thrusts.tolist())
-    trace = tmp_path / "trace.csv"
-    subprocess.run(
-        [REPRO, "rollout", "--scenario", str(scenario), "--policy", str(policy), "--trace", str(trace)],
-        check=True, capture_output=True,
-    )
-    with trace.open() as f:
-        rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    rows = trace_of(tmp_path, thrusts, ["--scenario", str(scenario)])
     env = repro_gym.ReproEnv("tracking")
     obs, info = env.reset(options={"scenario": scenario})
     assert info["scenario"] == str(scenario)
-    sim = env.sim
-    assert list(sim.state()) == [rows[0][c] for c in STATE]
-    for i, row in enumerate(rows[1:]):
-        fx, fy = thrusts[i % len(thrusts)]
-        _, reward, terminated, truncated, _ = sim.step_force(float(fx), float(fy))
-        assert list(sim.state()) == [row[c] for c in STATE] and reward == row["reward"], f"step {i + 1}"
-    assert sim.max_steps == 120
+    assert_follows_the_trace(env.sim, thrusts, rows)
+    assert env.sim.max_steps == 120
     with pytest.raises(ValueError, match="a tracking scenario, and this is a search environment"):
         repro_gym.ReproEnv("search").reset(options={"scenario": scenario})
     inside = tmp_path / "inside.yaml"

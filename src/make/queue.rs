@@ -209,6 +209,7 @@ pub fn run(
     let root = layout::runs_dir(results, profile);
     let lock_file = lock_path(results, profile);
     let mut lock = read_lock(&lock_file)?;
+    let as_read = lock.clone();
     check_reused(&runs, &root, &mut lock, reuse, progress)?;
     // A done run evaluated on fewer episodes than this manifest asks, or with another
     // evaluation seed, is evaluated again (never retrained); one evaluated on more episodes of
@@ -226,13 +227,11 @@ pub fn run(
             // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
             || !dir.join(layout::OUTCOMES_FILE).is_file()
     });
-    // A locked run evaluated again (on more episodes, say) first loses its evaluation's entries
-    // in the lock, which it regains once evaluated: a kill in between leaves a run to be evaluated
-    // again by the next `repro run`, neither refused as a mismatch (its training lost to
-    // --remake) nor reused unchecked.
-    // A run to be made is listed with no artifact before it starts: a `repro run` that stops
-    // after it finished and before it was locked leaves it to be evaluated again, as its own,
-    // where an unlisted finished run would be one made elsewhere.
+    // Every run to make is listed before it starts, without its evaluation's entries (a new run
+    // with no artifact at all), and regains them once made: a kill in between leaves it to be
+    // evaluated again by the next `repro run`, as this store's own run, neither refused as a
+    // mismatch (its training lost to --remake), nor reused unchecked, nor taken for one made
+    // elsewhere.
     for r in &todo {
         let l = lock
             .runs
@@ -242,7 +241,7 @@ pub fn run(
             l.artifacts.remove(f);
         }
     }
-    if lock != read_lock(&lock_file)? {
+    if lock != as_read {
         lock.save(&lock_file)?;
     }
     let jobs = jobs.clamp(1, todo.len().max(1));
