@@ -1,95 +1,14 @@
 # Table 5 (paper §5.2): convergence reward and convergence step of the tracking stage.
 reproduces: {paper: Table 5, section: '5.2', what: 'Tracking stage: convergence reward and convergence step (SPEC §5)'}
 needs: [{task: tracking, algorithms: [ddpg, td3, ddpg3c]}]
-training: {steps: 7000000, batch: 1024, hidden: [400, 300], warmup: 10000}
-evaluation: {episodes: 10000, seed: 0}
-seeds: [0, 1, 2]
-profiles:
-  paper: {}
-  reference:
-    # The learning study chose this world and gamma on training seeds 0 and 1 (docs/LEARNING.md).
-    chosen_on_seeds: [0, 1]
-    # Ten training seeds (issue 33): the run is the unit of every verdict.
-    seeds: [0, 1, 2, 3, 4, 5, 6, 7, 8, 9]
-    training: {steps: 400000, batch: 256, hidden: [64, 64], gamma: 0.95}
-    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
-    why: >-
-      The paper's budget (millions of steps, batch 1024, 400-300 networks) takes weeks on two
-      cores (45 ms per DDPG-3C update); 64-64 networks learn search as well per step as 128-128
-      at a third of the cost, and 240k steps of search, 400k of tracking and single-stage are
-      what a sitting here affords. Departures from SPEC, each chosen by rows of the learning
-      study (docs/LEARNING.md; docs/CHOICES.md says why each): d_obs normalized by 50 m, not the
-      sensor's 200 m (the 10 m safety margin is then 0.1 of the input's range, not 0.025); for
-      tracking and single-stage, which read them, d in r_pro (Eq. 17, 20) in sensor ranges of
-      200 m and d_target normalized by 25 m; γ 0.95 for tracking, SPEC's 0.99 for search and
-      single-stage. In metres and at 200 m tracking never learns (the literal profile). Δt
-      stays SPEC's 0.1 s: at 0.125 s search covers more, but tracking DDPG-3C collided in
-      13-23 % of episodes against 6-9 % at 0.1 s.
-  literal:
-    training: {steps: 200000, batch: 256, hidden: [64, 64]}
-    why: >-
-      The paper's reading of Eq. 17 and 20 as printed: d in r_pro in metres, d_target
-      normalized by the sensor's 200 m (SPEC's world), so that the report can say with numbers
-      what the reference's two departures change. Same networks, batch and seeds as the
-      reference; 200k steps, half the reference's tracking budget: in metres TD3 (64-64,
-      seed 0) held the target in 0.0 % of episodes at each of 200k, 400k, 600k, 800k and 1M
-      steps (issue 12's measurements, docs/LEARNING.md), so more steps would not change the
-      table.
-  wide128:
-    training: {steps: 400000, batch: 256, hidden: [128, 128], gamma: 0.95}
-    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
-    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
-    why: >-
-      The reference with 128-128 networks (issue 22's width ladder, docs/LEARNING.md): the same
-      world, γ, budget and batch, so that a difference from the reference is the networks'
-      width alone; DDPG-3C on seeds 0 and 1, TD3 and DDPG on seed 0.
-  wide400:
-    training: {steps: 400000, batch: 256, hidden: [400, 300], gamma: 0.95}
-    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
-    seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
-    why: >-
-      The reference with Table 2's 400-300 networks (issue 22's width ladder,
-      docs/LEARNING.md): the paper's shape at the reference's world, γ, budget and batch
-      (batch 256, not the paper's 1024; a DDPG-3C run costs 1.7 h on both cores of a
-      quiet machine here, 3.2 h on one core beside another run); DDPG-3C
-      on seeds 0 and 1, TD3 and DDPG on seed 0.
-  long-reference:
-    training: {steps: 3200000, batch: 256, hidden: [64, 64], gamma: 0.95}
-    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
-    seeds: {ddpg: [], td3: [], ddpg3c: [0, 1]}
-    why: >-
-      The reference at the paper's step budget (issue 34, docs/LEARNING.md): 3.2 M env steps,
-      about Table 5's convergence step of DDPG-3C (~3 M), with the reference's world, gamma,
-      64-64 networks and batch 256, so that a difference from the reference is the budget
-      alone; DDPG-3C on seeds 0 and 1.
-  long-literal:
-    training: {steps: 3200000, batch: 256, hidden: [64, 64]}
-    seeds: {ddpg: [], td3: [0], ddpg3c: [0, 1]}
-    why: >-
-      The literal reading (d in r_pro in metres, SPEC's world and gamma) at the paper's step
-      budget (issue 34, docs/LEARNING.md): 3.2 M env steps, 16 times the literal profile's,
-      to ask whether the paper's reward as printed learns to track given the paper's budget;
-      DDPG-3C on seeds 0 and 1, TD3 on seed 0.
-  long-b1024:
-    training: {steps: 3200000, batch: 1024, hidden: [64, 64], gamma: 0.95}
-    world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
-    seeds: {ddpg: [], td3: [], ddpg3c: [0]}
-    why: >-
-      long-reference at the paper's batch 1024 (Table 2; about 4 times the work of an update
-      at batch 256), DDPG-3C on seed 0 (issue 34).
-  smoke:
-    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}
-    evaluation: {episodes: 50}
-    seeds: [0]
-    why: Seconds, for CI and a first run; it checks that everything runs, not what it learns.
 checks:
   # Checked against the text of §5.2 (see faults): DDPG-3C ~200 at ~3 M, TD3 ~180 at ~4 M, DDPG ~160 at ~7 M.
-  - {row: ddpg3c, metric: convergence_reward, paper: 200, bands: {paper: [170, 230], smoke: [-248.1, -148.8], literal: [-295.3, 220.1], reference: [3514.5, 3998.3], wide128: [-4471.2, 10827.4], wide400: [-10780.1, 15259.4]}}
-  - {row: td3, metric: convergence_reward, paper: 180, bands: {paper: [153, 207], smoke: [-248.3, -148.9], literal: [-233.9, 207.2], reference: [3430.5, 3869.3], wide128: [2173.4, 3285.1], wide400: [1392.0, 2113.0]}}
-  - {row: ddpg, metric: convergence_reward, paper: 160, bands: {paper: [136, 184], smoke: [-248.3, -148.9], literal: [-185.0, -24.4], reference: [3363.0, 3795.0], wide128: [2678.3, 4042.5], wide400: [1877.7, 2841.6]}}
-  - {row: ddpg3c, metric: convergence_step, paper: 3000000, bands: {paper: [1500000, 4500000], smoke: [366.5, 3277.5], literal: [147848.2, 251338.8], reference: [0.0, 5909312.4]}}
-  - {row: td3, metric: convergence_step, paper: 4000000, bands: {paper: [2000000, 6000000], smoke: [500.0, 3500.0], literal: [122280.7, 258843.3], reference: [257765.8, 432276.2]}}
-  - {row: ddpg, metric: convergence_step, paper: 7000000, bands: {paper: [3500000, 7000000], smoke: [500.0, 3500.0], literal: [148425.9, 251150.1], reference: [259694.8, 435491.2]}}
+  - {row: ddpg3c, metric: convergence_reward, paper: 200}
+  - {row: td3, metric: convergence_reward, paper: 180}
+  - {row: ddpg, metric: convergence_reward, paper: 160}
+  - {row: ddpg3c, metric: convergence_step, paper: 3000000}
+  - {row: td3, metric: convergence_step, paper: 4000000}
+  - {row: ddpg, metric: convergence_step, paper: 7000000}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

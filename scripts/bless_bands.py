@@ -2,7 +2,8 @@
 """Re-bless the regression bands of one profile from its report's tables, or measure how often
 such bands raise a false alarm.
 
-    python3 scripts/bless_bands.py reference   # after `repro report --profile reference`
+    python3 scripts/bless_bands.py reference   # after `repro report --profile reference`:
+                                               # rewrites experiments/profiles/bands/reference.yaml
     python3 scripts/bless_bands.py reference reached_safely steps_to_track   # those metrics only
     python3 scripts/bless_bands.py --measure results/reference   # bless on seeds 0-4, check 5-9
 
@@ -28,17 +29,16 @@ Needs scipy (t quantiles). Say why in the commit that re-blesses (see docs/CHOIC
 import csv
 import math
 import pathlib
-import re
 import statistics
 import sys
 
+import yaml
 from scipy import stats
 
 RATES = {"collision_rate", "tracking_success", "reached_safely", "coverage"}
 # Counts of steps: never negative.
 STEPS = {"convergence_step", "steps_to_find", "steps_to_track"}
 FAMILY_ALPHA = 0.05
-CHECK = re.compile(r"(\s*- \{row: (\w+), metric: (\w+), paper: [^,]+, bands: \{)(.*)(\}\}\s*)$")
 
 
 def floor(metric, mean):
@@ -93,60 +93,79 @@ def seed_values(tables, stem):
     return out
 
 
+def item_stem(manifest):
+    """The paper item of a manifest as its bands file keys it ("Table 6" -> table6)."""
+    return manifest["reproduces"]["paper"].lower().replace(" ", "")
+
+
 def checked_cells(manifests):
-    """(manifest, [(line match or None, line)]) for every manifest."""
-    for manifest in manifests:
-        lines = manifest.read_text().splitlines(keepends=True)
-        yield manifest, [(CHECK.match(line), line) for line in lines]
+    """(manifest path, item stem, [(row, metric)]) for every manifest, in its checks' order."""
+    for path in manifests:
+        m = yaml.safe_load(path.read_text())
+        yield path, item_stem(m), [(c["row"], c["metric"]) for c in m.get("checks", [])]
 
 
 def found_cells(manifests, tables):
-    """(manifest, row, metric, table cell, {seed: value}) of every checked cell with a value (no
+    """(item stem, row, metric, table cell, {seed: value}) of every checked cell with a value (no
     value: runs missing, or an event that never happened; the cell stays unchecked)."""
     found = []
-    for manifest, lines in checked_cells(manifests):
-        table = tables / f"{manifest.stem}.csv"
+    for path, stem, cells_checked in checked_cells(manifests):
+        table = tables / f"{path.stem}.csv"
         cells = {(r["row"], r["metric"]): r for r in read_csv(table)} if table.exists() else {}
-        seeds = seed_values(tables, manifest.stem)
-        for m, _ in lines:
-            key = m and (m.group(2), m.group(3))
-            cell = key and cells.get(key)
+        seeds = seed_values(tables, path.stem)
+        for key in cells_checked:
+            cell = cells.get(key)
             if cell and finite([cell[k] for k in ("mean", "low", "high")]):
-                found.append((manifest, *key, cell, seeds.get(key, {})))
+                found.append((stem, *key, cell, seeds.get(key, {})))
     return found
 
 
+def manifests_of(root):
+    return sorted((root / "experiments").glob("*.yaml"))
+
+
+def write_bands(path, bands, order, header):
+    """`bands` ({stem: {row: {metric: [lo, hi]}}}) as the bands file `path`, items, rows and
+    metrics in the manifests' order (`order`: [(stem, [(row, metric)])]), after `header`."""
+    out = list(header)
+    for stem, cells in order:
+        rows = bands.get(stem, {})
+        if not rows:
+            continue
+        out.append(f"{stem}:\n")
+        for row in dict.fromkeys(r for r, _ in cells):
+            metrics = rows.get(row, {})
+            parts = [f"{m}: [{metrics[m][0]}, {metrics[m][1]}]" for r, m in cells if r == row and m in metrics]
+            if parts:
+                out.append(f"  {row}: {{{', '.join(parts)}}}\n")
+    path.write_text("".join(out))
+
+
 def bless(root, profile, metrics):
-    manifests = sorted((root / "experiments").glob("*.yaml"))
+    manifests = manifests_of(root)
     found = found_cells(manifests, root / "results" / profile / "tables")
     alpha = FAMILY_ALPHA / max(1, len(found))
-    bands = {}
-    for manifest, row, metric, cell, seeds in found:
+    path = root / "experiments" / "profiles" / "bands" / f"{profile}.yaml"
+    text = path.read_text() if path.exists() else ""
+    header = [line for line in text.splitlines(keepends=True) if line.startswith("#")][:2] or [
+        f"# The bands of the {profile} profile's checked cells ([low, high] by paper item, row and metric;\n",
+        f"# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py {profile}`.\n",
+    ]
+    bands = yaml.safe_load(text) or {}
+    blessed = 0
+    for stem, row, metric, cell, seeds in found:
+        if metrics and metric not in metrics:
+            continue
         if len(seeds) >= 2:
-            bands[(manifest, row, metric)] = prediction(metric, list(seeds.values()), alpha)
+            band = prediction(metric, list(seeds.values()), alpha)
         else:
-            bands[(manifest, row, metric)] = widened(
-                metric, float(cell["mean"]), float(cell["low"]), float(cell["high"])
-            )
-    for manifest, lines in checked_cells(manifests):
-        out = []
-        for m, line in lines:
-            band = m and bands.get((manifest, m.group(2), m.group(3)))
-            if not band or (metrics and m.group(3) not in metrics):
-                out.append(line)
-                continue
-            parts = [b.strip() for b in re.split(r",\s*(?=\w+:)", m.group(4)) if b.strip()]
-            new = f"{profile}: [{band[0]}, {band[1]}]"
-            # In place where the profile has a band, so that a re-bless changes only numbers.
-            at = [i for i, b in enumerate(parts) if b.startswith(f"{profile}:")]
-            if at:
-                parts[at[0]] = new
-            else:
-                parts.append(new)
-            out.append(f"{m.group(1)}{', '.join(parts)}{m.group(5)}")
-        manifest.write_text("".join(out))
-        if any(key[0] == manifest for key in bands):
-            print(f"{manifest.name}: {profile} bands blessed")
+            band = widened(metric, float(cell["mean"]), float(cell["low"]), float(cell["high"]))
+        bands.setdefault(stem, {}).setdefault(row, {})[metric] = list(band)
+        blessed += 1
+    order = [(stem, cells) for _, stem, cells in checked_cells(manifests)]
+    order.sort(key=lambda o: (not o[0].startswith("table"), int("".join(c for c in o[0] if c.isdigit()))))
+    write_bands(path, bands, order, header)
+    print(f"{path.relative_to(root)}: {blessed} bands blessed")
     print(f"{len(found)} cells, {sum(len(c[4]) >= 2 for c in found)} by prediction interval at a = {alpha:.5f} each")
 
 
@@ -154,10 +173,10 @@ def measure(profile_dir):
     """Bless on seeds 0-4, check the mean of 5-9, and the other way round."""
     root = pathlib.Path(__file__).resolve().parent.parent
     halves = (range(0, 5), range(5, 10))
-    found = found_cells(sorted((root / "experiments").glob("*.yaml")), profile_dir / "tables")
+    found = found_cells(manifests_of(root), profile_dir / "tables")
     cells = [
-        (manifest.stem, row, metric, by_seed)
-        for manifest, row, metric, _, by_seed in found
+        (stem, row, metric, by_seed)
+        for stem, row, metric, _, by_seed in found
         if all(s in by_seed for h in halves for s in h)
     ]
     if not cells:

@@ -9,7 +9,7 @@
 #   scripts/lanes.sh LANE...      LANE = profile:algorithm:seed, e.g. long-literal:ddpg3c:0
 #   scripts/lanes.sh --adopt      copy the finished runs into results/<profile>/runs/
 #
-# Profiles (the settings below are the manifests' own; adoption checks the spec):
+# Profiles (the settings below are experiments/profiles/profiles.yaml's own; adoption checks the spec):
 #   wide128, wide400   the reference with 128-128 and 400-300 networks, 400k steps
 #   long-reference     the reference, 3.2 M steps (the paper's budget, Table 5)
 #   long-literal       the literal reading (SPEC's world, d in r_pro in metres, γ 0.99), 3.2 M

@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{ok, refused, repro, text};
+use common::{edited, ok, profiles_in, refused, repro, text};
 
 fn scenario(name: &str) -> String {
     let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
@@ -615,20 +615,17 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
     for entry in std::fs::read_dir(&*exp).unwrap() {
         let p = entry.unwrap().path();
         if p.is_file() {
-            let text: String = std::fs::read_to_string(&p)
-                .unwrap()
-                .lines()
-                .map(|line| {
-                    if line.contains("{row: ddpg, metric: collision_rate, paper: 0.0316,") {
-                        "  - {row: ddpg, metric: collision_rate, paper: 0.0316, bands: {smoke: [2.0, 3.0]}}\n".to_string()
-                    } else {
-                        format!("{line}\n")
-                    }
-                })
-                .collect();
-            std::fs::write(strict.join(p.file_name().unwrap()), text).unwrap();
+            std::fs::copy(&p, strict.join(p.file_name().unwrap())).unwrap();
         }
     }
+    profiles_in(&strict, str::to_string);
+    let bands = std::fs::read_to_string(strict.join("profiles/bands/smoke.yaml")).unwrap();
+    let bands = edited(
+        &bands,
+        "table6:\n  ddpg: {collision_rate: [0.843, 1.0],",
+        "table6:\n  ddpg: {collision_rate: [2.0, 3.0],",
+    );
+    std::fs::write(strict.join("profiles/bands/smoke.yaml"), bands).unwrap();
     for entry in std::fs::read_dir(Path::new(&*exp).join("scenarios")).unwrap() {
         let p = entry.unwrap().path();
         std::fs::copy(&p, strict.join("scenarios").join(p.file_name().unwrap())).unwrap();
@@ -662,13 +659,11 @@ fn run_killed_and_restarted_gives_the_same_lock() {
     // Table 6 with a smoke budget long enough to pass a checkpoint (every 10k steps), and no
     // scripted row (not what this test is about).
     let text = std::fs::read_to_string(exp).unwrap();
-    let text = text
-        .replace("training: {steps: 2000,", "training: {steps: 24000,")
-        .split("\nscripted:")
-        .next()
-        .unwrap()
-        .to_string();
+    let text = text.split("\nscripted:").next().unwrap().to_string();
     std::fs::write(dir.path().join("t6.yaml"), text).unwrap();
+    profiles_in(dir.path(), |p| {
+        edited(p, "training: {steps: 2000,", "training: {steps: 24000,")
+    });
     let args = |results: &'static str| {
         [
             "run",
@@ -796,16 +791,28 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
             "--hidden",
         ),
         (
-            ["check", "--profile", "nonexistent"]
-                .map(String::from)
-                .to_vec(),
-            "--profile",
+            [
+                "check",
+                "--profile",
+                "nonexistent",
+                "--experiments",
+                &common::experiments().to_string_lossy(),
+            ]
+            .map(String::from)
+            .to_vec(),
+            "--profile nonexistent: ",
         ),
         (
-            ["report", "--profile", "nonexistent"]
-                .map(String::from)
-                .to_vec(),
-            "--profile",
+            [
+                "report",
+                "--profile",
+                "nonexistent",
+                "--experiments",
+                &common::experiments().to_string_lossy(),
+            ]
+            .map(String::from)
+            .to_vec(),
+            "--profile nonexistent: ",
         ),
     ];
     // The native kernel where the CPU cannot run it.
@@ -830,55 +837,70 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
 #[test]
 fn bad_manifests_are_refused_by_field() {
     let dir = repro::io::TempDir::new();
-    let table6 = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
-    )
-    .unwrap();
+    let table6 = std::fs::read_to_string(common::experiments().join("table6.yaml")).unwrap();
+    let profiles =
+        std::fs::read_to_string(common::experiments().join("profiles/profiles.yaml")).unwrap();
+    let table6_profiles = profiles.clone();
     let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    let smoke_training = "training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}";
     let cases = [
         (
-            table6.replace("seeds: [0, 1, 2]", "seeds: [0, 0]"),
+            table6.clone(),
+            edited(&profiles, "  seeds: [0]\n", "  seeds: [0, 0]\n"),
             "listed twice",
         ),
         (
-            table6.replace(
+            edited(
+                &table6,
                 "algorithms: [ddpg, td3, ddpg3c]",
                 "algorithms: [ddpg, ddpg]",
             ),
+            profiles.clone(),
             "listed twice",
         ),
         (
-            table6.replace(
-                "evaluation: {episodes: 10000, seed: 0}",
-                "evaluation: {episodes: 18446744073709551615, seed: 0}",
-            ),
+            format!("{table6}evaluation: {{episodes: 18446744073709551615}}\n"),
+            profiles.clone(),
             "evaluation.episodes",
         ),
         (
-            table6.replace("hidden: [400, 300]", "hidden: [100000, 100000]"),
+            table6.clone(),
+            edited(&profiles, "hidden: [16, 16]", "hidden: [100000, 100000]"),
             "training.hidden",
         ),
         (
-            table6.replace("seeds: [0, 1, 2]", &format!("seeds: {deep}")),
+            format!("{table6}seeds: {deep}\n"),
+            profiles.clone(),
             "nested deeper",
         ),
         (
-            table6.replace("hidden: [400, 300]", "hidden: [400, 300], kernel: fast"),
+            table6.clone(),
+            edited(
+                &profiles,
+                smoke_training,
+                &smoke_training.replace("500}", "500, kernel: fast}"),
+            ),
             "training.kernel",
         ),
     ];
-    for (i, (text, names)) in cases.iter().enumerate() {
-        assert_ne!(text, &table6, "case {i} changed the manifest");
+    for (i, (manifest, profiles, names)) in cases.iter().enumerate() {
+        let case = dir.path().join(format!("c{i}"));
+        std::fs::create_dir(&case).unwrap();
         let file = format!("m{i}.yaml");
-        std::fs::write(dir.path().join(&file), text).unwrap();
+        std::fs::write(case.join(&file), manifest).unwrap();
+        std::fs::create_dir(case.join("profiles")).unwrap();
+        std::fs::write(case.join("profiles/profiles.yaml"), profiles).unwrap();
         let started = std::time::Instant::now();
-        let out = repro(&["plan", &file, "--profile", "smoke"], dir.path());
+        let out = repro(&["plan", &file, "--profile", "smoke"], &case);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "case {i}: {err}");
-        assert!(
-            err.contains(&file) && err.contains(names),
-            "case {i}: {err}"
-        );
+        // A profile's field is the profiles file's to fix.
+        let at = if profiles == &table6_profiles {
+            file.as_str()
+        } else {
+            "profiles.yaml"
+        };
+        assert!(err.contains(at) && err.contains(names), "case {i}: {err}");
         assert!(
             started.elapsed().as_secs() < 5,
             "case {i} took {:?}",
@@ -899,13 +921,14 @@ fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
     )
     .unwrap();
-    let smoke = "    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}";
-    assert!(table6.contains(smoke));
-    let native = table6.replace(
-        smoke,
-        "    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500, kernel: native}",
-    );
-    std::fs::write(dir.path().join("m.yaml"), native).unwrap();
+    std::fs::write(dir.path().join("m.yaml"), table6).unwrap();
+    profiles_in(dir.path(), |p| {
+        edited(
+            p,
+            "training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}",
+            "training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500, kernel: native}",
+        )
+    });
     let out = repro(
         &[
             "run",
@@ -1194,12 +1217,15 @@ fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     let text = std::fs::read_to_string(exp).unwrap();
     let text = text.split("\nscripted:").next().unwrap().to_string();
+    std::fs::write(dir.path().join("t6.yaml"), text).unwrap();
     let with = |episodes: u32| {
-        let t = text.replace(
-            "evaluation: {episodes: 50}",
-            &format!("evaluation: {{episodes: {episodes}}}"),
-        );
-        std::fs::write(dir.path().join("t6.yaml"), t).unwrap();
+        profiles_in(dir.path(), |p| {
+            edited(
+                p,
+                "evaluation: {episodes: 50}",
+                &format!("evaluation: {{episodes: {episodes}}}"),
+            )
+        });
         ok(&repro(
             &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
             dir.path(),
@@ -1239,13 +1265,11 @@ fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     // Table 6's smoke profile, long enough that every run reports a few times.
     let text = std::fs::read_to_string(exp).unwrap();
-    let text = text
-        .replace("training: {steps: 2000,", "training: {steps: 6000,")
-        .split("\nscripted:")
-        .next()
-        .unwrap()
-        .to_string();
+    let text = text.split("\nscripted:").next().unwrap().to_string();
     std::fs::write(dir.path().join("t6.yaml"), text).unwrap();
+    profiles_in(dir.path(), |p| {
+        edited(p, "training: {steps: 2000,", "training: {steps: 6000,")
+    });
     let command = |results: &str| {
         format!(
             "{} run t6.yaml --profile smoke --results {results} --jobs 2",
@@ -1400,16 +1424,16 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
     let read = |name: &str| std::fs::read_to_string(exp.join(name)).unwrap();
     std::fs::create_dir(dir.path().join("exp")).unwrap();
     let t6 = read("table6.yaml");
-    let t6 = t6.split("\nscripted:").next().unwrap().replace(
-        "  literal:\n    training: {steps: 200000, batch: 256, hidden: [64, 64]}\n",
-        "  literal:\n    training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}\n    \
-         evaluation: {episodes: 30}\n    seeds: [0]\n",
-    );
-    assert!(
-        t6.contains("episodes: 30"),
-        "table6.yaml's literal profile moved"
-    );
+    let t6 = t6.split("\nscripted:").next().unwrap().to_string();
     std::fs::write(dir.path().join("exp/table6.yaml"), t6).unwrap();
+    profiles_in(&dir.path().join("exp"), |p| {
+        edited(
+            p,
+            "  training: {steps: 200000, batch: 256, hidden: [64, 64]}\n",
+            "  training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500}\n  \
+             evaluation: {episodes: 30}\n  seeds: [0]\n",
+        )
+    });
     std::fs::write(dir.path().join("exp/table3.yaml"), read("table3.yaml")).unwrap();
     // The report links the project's docs/SPEC.md and docs/CHOICES.md beside its experiments
     // folder.
@@ -1426,7 +1450,9 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
     assert_eq!(refused.status.code(), Some(2));
     let err = String::from_utf8_lossy(&refused.stderr);
     assert!(
-        err.contains("exp/table3.yaml: field `profiles`: defines no `literal` profile"),
+        err.contains(
+            "exp/table3.yaml: field `reproduces.paper`: profile `literal` does not run on Table 3"
+        ),
         "{err}"
     );
     assert!(!dir.path().join("r/literal").exists(), "nothing made");
@@ -1783,6 +1809,7 @@ fn a_complete_store_is_run_again_without_work() {
         .unwrap();
     }
     std::fs::copy(exp.join("fig9.yaml"), dir.path().join("exp/fig9.yaml")).unwrap();
+    profiles_in(&dir.path().join("exp"), str::to_string);
     let run = || {
         let out = repro(
             &[
@@ -1860,6 +1887,7 @@ fn one_store_and_one_report_from_any_folder() {
     .unwrap();
     let t6 = t6.split("\nscripted:").next().unwrap().to_string();
     std::fs::write(exp.join("table6.yaml"), t6).unwrap();
+    profiles_in(&exp, str::to_string);
     let made = ok(&repro(&["run", "table6.yaml", "--profile", "smoke"], &exp)).clone();
     let said = String::from_utf8_lossy(&made.stderr);
     assert!(said.contains("results: "), "{said}");

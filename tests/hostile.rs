@@ -7,16 +7,29 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use common::{ok, refused, repro, text};
+use common::{edited, ok, profiles_in, refused, repro, text};
 
-/// Table 6's manifest without its scripted row (seconds under the smoke profile), at `dir/t6.yaml`.
+/// Table 6's manifest without its scripted row (seconds under the smoke profile), at
+/// `dir/t6.yaml`, with the committed profiles beside it.
 fn table6(dir: &Path) -> PathBuf {
-    let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
-    let text = std::fs::read_to_string(exp).unwrap();
+    let text = std::fs::read_to_string(common::experiments().join("table6.yaml")).unwrap();
     let text = text.split("\nscripted:").next().unwrap().to_string();
     let file = dir.join("t6.yaml");
     std::fs::write(&file, text).unwrap();
+    profiles_in(dir, str::to_string);
     file
+}
+
+/// The smoke profile beside `dir/t6.yaml` with its evaluation `evaluation` (`{episodes: 50}`
+/// committed).
+fn smoke_evaluation(dir: &Path, evaluation: &str) {
+    profiles_in(dir, |p| {
+        edited(
+            p,
+            "evaluation: {episodes: 50}",
+            &format!("evaluation: {evaluation}"),
+        )
+    });
 }
 
 fn run_smoke(dir: &Path) -> Output {
@@ -186,12 +199,8 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
     let dir = repro::io::TempDir::new();
     let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
     ok(&run_smoke(dir.path()));
-    let more = t6.replace("evaluation: {episodes: 50}", "evaluation: {episodes: 4000}");
-    assert_ne!(
-        more, t6,
-        "the smoke profile's evaluation is where the test expects it"
-    );
-    std::fs::write(dir.path().join("more.yaml"), more).unwrap();
+    smoke_evaluation(dir.path(), "{episodes: 4000}");
+    std::fs::write(dir.path().join("more.yaml"), t6).unwrap();
     let run = first_run(dir.path());
     let metrics = || std::fs::read(run.join("metrics.yaml")).unwrap();
     let actor = || {
@@ -313,6 +322,7 @@ fn outputs_that_collide_are_refused_by_name() {
     std::fs::create_dir(&exp).unwrap();
     std::fs::write(exp.join("a.yaml"), &t6).unwrap();
     std::fs::write(exp.join("b.yaml"), &t6).unwrap();
+    profiles_in(&exp, str::to_string);
     let out = repro(
         &[
             "run",
@@ -495,7 +505,7 @@ fn a_fifo_or_a_device_is_never_read() {
 #[test]
 fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
     let dir = repro::io::TempDir::new();
-    let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
+    table6(dir.path());
     ok(&run_smoke(dir.path()));
     let run = first_run(dir.path());
     let metrics = run.join("metrics.yaml");
@@ -504,12 +514,7 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
         .starts_with("episodes: 50\nseed: 0\n"));
     // Another evaluation seed re-evaluates (never retrains).
     let actor = std::fs::read(run.join("actor.safetensors")).unwrap();
-    let seeded = t6.replacen(
-        "evaluation: {episodes: 50}",
-        "evaluation: {episodes: 50, seed: 5}",
-        1,
-    );
-    std::fs::write(dir.path().join("t6.yaml"), seeded).unwrap();
+    smoke_evaluation(dir.path(), "{episodes: 50, seed: 5}");
     let out = ok(&run_smoke(dir.path())).clone();
     assert!(text(&out).contains("3 to make"), "{}", text(&out));
     assert!(std::fs::read_to_string(&metrics)

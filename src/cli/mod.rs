@@ -353,15 +353,20 @@ pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
     }
 }
 
-fn check_profile(profile: &str) -> Result<(), Box<dyn Error>> {
-    use repro::experiment::manifest::{is_known_profile, OPTIONAL_PROFILES, PROFILES};
-    if is_known_profile(profile) {
-        Ok(())
-    } else {
-        Err(usage(format!(
-            "--profile {profile}: expected one of {PROFILES:?} or the optional {OPTIONAL_PROFILES:?}"
-        )))
+/// `--profile`: a profile that the profiles file of `experiments` declares.
+fn check_profile(profile: &str, experiments: &Path) -> Result<(), Box<dyn Error>> {
+    use repro::experiment::profiles::{check_name, Profiles};
+    check_name(profile).map_err(|m| usage(format!("--profile {m}")))?;
+    let profiles = Profiles::load(experiments)?;
+    if profiles.get(profile).is_some() {
+        return Ok(());
     }
+    let names: Vec<&str> = profiles.names().collect();
+    Err(usage(format!(
+        "--profile {profile}: {} declares no such profile (it declares {})",
+        profiles.file.display(),
+        names.join(", ")
+    )))
 }
 
 /// Prints `text` to stdout; a reader that stops early (`| head`) is not an error.

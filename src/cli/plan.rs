@@ -11,8 +11,8 @@ use super::*;
 pub struct Args {
     /// The manifest (experiments/*.yaml).
     pub manifest: PathBuf,
-    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
+    /// The profile: paper, reference or smoke (every item), or an optional one on the items it
+    /// names (experiments/profiles/profiles.yaml declares them all).
     #[arg(long, default_value = "reference")]
     pub profile: String,
     /// The results folder; runs live in RESULTS/PROFILE/runs/NAME (default: `results/` of the
@@ -38,7 +38,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         commands,
         seeds,
     } = args;
-    check_profile(&profile)?;
+    // The name first (it names a folder); whether it is declared, with the manifests.
+    repro::experiment::profiles::check_name(&profile)
+        .map_err(|m| usage(format!("--profile {m}")))?;
     let results = results_for(results, &manifest);
     if commands {
         check_command_path(&results)?;

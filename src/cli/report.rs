@@ -14,8 +14,8 @@ pub struct StoreArgs {
     /// repository above]
     #[arg(long)]
     results: Option<PathBuf>,
-    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
+    /// The profile: paper, reference or smoke (every item), or an optional one on the items it
+    /// names (experiments/profiles/profiles.yaml declares them all).
     #[arg(long, default_value = "reference")]
     profile: String,
     /// The folder of the manifests [default: experiments/ here, or of the repository above]
@@ -26,8 +26,8 @@ pub struct StoreArgs {
 impl StoreArgs {
     /// The report of the profile, and the results folder it read.
     fn report(&self) -> Result<(repro::report::Report, PathBuf), Box<dyn Error>> {
-        check_profile(&self.profile)?;
         let experiments = repo_folder(self.experiments.clone(), "experiments")?;
+        check_profile(&self.profile, &experiments)?;
         let results = repo_folder(self.results.clone(), "results")?;
         let p = &self.profile;
         if !repro::store::layout::lock_path(&results, p).is_file() {

@@ -100,8 +100,8 @@ pub struct Args {
     /// One or more manifests, made in the order given (all are parsed before any runs).
     #[arg(required = true)]
     pub manifests: Vec<PathBuf>,
-    /// The profile: paper, reference or smoke (every manifest), or an optional one (literal,
-    /// wide128, wide400, long-reference, long-literal, long-b1024) where a manifest defines it.
+    /// The profile: paper, reference or smoke (every item), or an optional one on the items it
+    /// names (experiments/profiles/profiles.yaml declares them all).
     #[arg(long, default_value = "reference")]
     pub profile: String,
     /// The results folder: profile P lives in RESULTS/P/ (default: `results/` of the first
@@ -143,7 +143,9 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         yes,
         seeds,
     } = args;
-    check_profile(&profile)?;
+    // The name first (it names a folder); whether it is declared, with the manifests.
+    repro::experiment::profiles::check_name(&profile)
+        .map_err(|m| usage(format!("--profile {m}")))?;
     let reuse = repro::make::queue::Reuse { remake, adopt };
     let results = results_for(results, &manifests[0]);
     let loaded = manifests

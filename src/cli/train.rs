@@ -151,17 +151,22 @@ mod tests {
     fn every_training_setting_goes_round_trip_through_manifest_spec_and_flags() {
         let manifest = "reproduces: {paper: Table 6, section: '5.2', what: tracking}
 needs: [{task: tracking, algorithms: [td3]}]
-training: {steps: 20000, batch: 32}
-evaluation: {episodes: 10}
-seeds: [4]
-profiles:
-  paper: {}
-  reference: {}
-  smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, reward_scale: 0.25, kernel: portable}}
 ";
-        let m =
-            repro::experiment::manifest::Manifest::parse(manifest, std::path::Path::new("m.yaml"))
-                .unwrap();
+        let profiles = "paper: {training: {steps: 20000, batch: 32}, evaluation: {episodes: 10}, seeds: [4]}
+reference: {}
+smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, reward_scale: 0.25, kernel: portable}}
+";
+        let profiles = repro::experiment::profiles::Profiles::parse(
+            profiles,
+            std::path::Path::new("profiles.yaml"),
+        )
+        .unwrap();
+        let m = repro::experiment::manifest::Manifest::parse(
+            manifest,
+            std::path::Path::new("m.yaml"),
+            &profiles,
+        )
+        .unwrap();
         let given = serde_yaml::to_value(&m.profiles["smoke"].training).unwrap();
         let named: Vec<&str> = given
             .as_mapping()

@@ -31,7 +31,8 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     let results = repo_folder(results, "results")?;
     let mut problems = repro::store::verify::verify(&results)?;
     if let Some(profile) = reevaluate {
-        check_profile(&profile)?;
+        repro::experiment::profiles::check_name(&profile)
+            .map_err(|m| super::usage(format!("--reevaluate {m}")))?;
         use repro::store::golden::Kernel;
         match repro::store::golden::same_kernel(&results.join(&profile))? {
             Kernel::Same => problems.extend(repro::make::reevaluate::reevaluate(

@@ -12,13 +12,18 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::profiles::Profiles;
 use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
 use crate::learn::nn::Kernel;
 use crate::learn::train::Settings;
 
-/// A manifest as written.
+/// A manifest: as written (`experiments/*.yaml`: what the item reproduces, needs, checks and
+/// claims, and where it differs from every profile), composed with the profiles that run on its
+/// item (`experiments/profiles/profiles.yaml`) and their bands (`experiments/profiles/bands/`) when it is loaded
+/// (`Manifest::compose`). The fields marked *composed* are never written in a manifest (an
+/// unknown field there); everything downstream reads the composed manifest.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Manifest {
@@ -26,20 +31,29 @@ pub struct Manifest {
     pub reproduces: Reproduces,
     /// The training runs it needs: per task, the algorithms (times the seeds).
     pub needs: Vec<Need>,
-    /// Training settings of the paper profile; other profiles overlay them.
+    /// *Composed*: the paper profile's training settings; other profiles overlay them.
+    #[serde(skip_deserializing)]
     pub training: Training,
-    /// Evaluation settings of the paper profile; other profiles overlay them.
+    /// The item's own evaluation where it differs from the paper profile's (Table 7's 20,000
+    /// episodes); composed over the paper profile's, and a profile's own overlays it.
+    #[serde(default)]
     pub evaluation: Evaluation,
-    /// Departures from SPEC's world of the paper profile (none by default); other profiles
+    /// *Composed*: the paper profile's departures from SPEC's world (none); other profiles
     /// overlay them, field by field. They are part of every run's spec (and so its name), and
     /// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world;
     /// docs/CHOICES.md says which profile takes which, and why.
-    #[serde(default)]
+    #[serde(skip_deserializing)]
     pub world: WorldOverlay,
-    /// Training seeds of the paper profile.
+    /// The item's own training seeds as written, for every profile (Figures 9–10 draw one
+    /// run); absent, each profile's own.
+    #[serde(rename = "seeds", default, skip_serializing)]
+    pub own_seeds: Option<Vec<u64>>,
+    /// *Composed*: the paper profile's training seeds (the item's own where it has them).
+    #[serde(skip_deserializing)]
     pub seeds: Vec<u64>,
-    /// Overlays by profile name: `paper`, `reference`, `smoke` (every manifest), and any of
-    /// `OPTIONAL_PROFILES` where it matters.
+    /// *Composed*: the profiles that run on this item, by name (`paper`, `reference`, `smoke`
+    /// and the optional ones whose `items` name it), each as it overlays the paper profile.
+    #[serde(skip_deserializing)]
     pub profiles: BTreeMap<String, Profile>,
     /// The cells this manifest checks against the paper.
     #[serde(default)]
@@ -86,7 +100,7 @@ pub struct ScriptedRow {
 }
 
 /// The scripted controllers of `scripted.rs`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Scripted {
     Lawnmower,
@@ -123,7 +137,7 @@ pub struct WholePeriod {
 }
 
 /// A whole-period controller.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Method {
     /// Figure 4: the search actor until the target is sensed, the tracking actor while it is.
@@ -223,10 +237,13 @@ pub struct Evaluation {
     pub seed: Option<u64>,
 }
 
-/// What a profile changes.
+/// What a profile changes: one entry of `experiments/profiles/profiles.yaml`.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Profile {
+    /// The paper items an optional profile runs on (`[Table 5, Table 6, Figure 8]`); `paper`,
+    /// `reference` and `smoke` run on every item and name none.
+    pub items: Option<Vec<String>>,
     #[serde(default)]
     pub training: Training,
     #[serde(default)]
@@ -255,7 +272,9 @@ pub struct Check {
     pub metric: Metric,
     /// The paper's value.
     pub paper: f64,
-    /// `[low, high]` by profile; a profile without a band does not check the cell.
+    /// *Composed*: `[low, high]` by profile, from `experiments/profiles/bands/<profile>.yaml`; a profile
+    /// without a band does not check the cell.
+    #[serde(skip_deserializing)]
     pub bands: BTreeMap<String, [f64; 2]>,
 }
 
@@ -268,32 +287,26 @@ pub struct Fault {
     pub choice: String,
 }
 
-/// The profiles every manifest defines.
+/// The profiles that run on every item; `experiments/profiles/profiles.yaml` declares them and any
+/// optional ones.
 pub const PROFILES: [&str; 3] = ["paper", "reference", "smoke"];
 
-/// The profiles a manifest may define, each a reading of the paper the reference's report shows
-/// beside its own tables, in this order: `literal` reads SPEC's world as the paper prints it (d
-/// in r_pro in metres) for the tables where the reading matters; `wide128` and `wide400` are the
-/// reference with wider networks (128-128, and Table 2's 400-300) for the tracking items;
-/// `long-reference`, `long-literal` and `long-b1024` the reference, the literal reading and the
-/// reference at batch 1024 at the paper's step budget (3.2 M steps, issue 34).
-pub const OPTIONAL_PROFILES: [&str; 6] = [
-    "literal",
-    "wide128",
-    "wide400",
-    "long-reference",
-    "long-literal",
-    "long-b1024",
-];
-
-/// Whether some manifest may define `profile`.
-pub fn is_known_profile(profile: &str) -> bool {
-    PROFILES.contains(&profile) || OPTIONAL_PROFILES.contains(&profile)
-}
-
-/// Every profile name a manifest may define, for messages.
-fn known_profiles() -> String {
-    format!("{PROFILES:?} or the optional {OPTIONAL_PROFILES:?}")
+/// Whether `item` is a paper item such as "Table 6" or "Figure 10": a kind and a number, which
+/// becomes a folder name of the store (`derived/table7/`) and nothing that could leave it.
+pub(crate) fn check_item(item: &str) -> Result<(), String> {
+    let ok = item.split_once(' ').is_some_and(|(kind, number)| {
+        matches!(kind, "Table" | "Figure")
+            && !number.is_empty()
+            && number.len() <= 4
+            && number.bytes().all(|b| b.is_ascii_digit())
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(format!(
+            "{item:?} is not a paper item such as \"Table 6\" or \"Figure 10\""
+        ))
+    }
 }
 
 /// What kind of paper item a manifest reproduces.
@@ -340,28 +353,41 @@ impl ScriptedRow {
 pub type ManifestError = super::InputError;
 
 impl Manifest {
-    /// Whether the manifest defines `profile` (every manifest defines the required ones).
+    /// Whether `profile` runs on this item (the required ones always do).
     pub fn defines(&self, profile: &str) -> bool {
         self.profiles.contains_key(profile)
     }
 
-    /// Loads the manifest at `path` to run under `profile`, an error when it does not define
-    /// it: without its overlay the runs would be the paper profile's (millions of steps).
+    /// Loads the manifest at `path` to run under `profile`, an error when that profile does not
+    /// run on its item: without its overlay the runs would be the paper profile's (millions of
+    /// steps).
     pub fn load_for(path: &Path, profile: &str) -> Result<Self, ManifestError> {
         let m = Self::load(path)?;
         if m.defines(profile) {
             return Ok(m);
         }
+        let profiles = Profiles::load(path.parent().unwrap_or(Path::new("")))?;
+        if profiles.get(profile).is_none() {
+            let names: Vec<&str> = profiles.names().collect();
+            return Err(ManifestError::Invalid {
+                file: profiles.file.clone(),
+                field: profile.into(),
+                message: format!("no such profile (it declares {})", names.join(", ")),
+            });
+        }
         Err(ManifestError::Invalid {
             file: path.to_path_buf(),
-            field: "profiles".into(),
+            field: "reproduces.paper".into(),
             message: format!(
-                "defines no `{profile}` profile (an optional one: run it on the manifests that \
-                 define it)"
+                "profile `{profile}` does not run on {} ({} declares the profiles and the items \
+                 each optional one runs on)",
+                m.reproduces.paper,
+                profiles.file.display()
             ),
         })
     }
 
+    /// Loads the manifest at `path` with the profiles beside it (`profiles.yaml`, `bands/`).
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
         let text = crate::io::read_regular_text(path, crate::io::MAX_YAML_BYTES as u64).map_err(
             |source| ManifestError::Read {
@@ -370,26 +396,37 @@ impl Manifest {
                 source,
             },
         )?;
-        Self::parse(&text, path)
+        let profiles = Profiles::load(path.parent().unwrap_or(Path::new("")))?;
+        Self::parse(&text, path, &profiles)
     }
 
-    /// Parses and validates `text`; `file` names it in errors, and scenario paths are relative
-    /// to its directory.
-    pub fn parse(text: &str, file: &Path) -> Result<Self, ManifestError> {
+    /// Parses `text`, composes it with `profiles` and validates it; `file` names it in errors,
+    /// and scenario paths are relative to its directory.
+    pub fn parse(text: &str, file: &Path, profiles: &Profiles) -> Result<Self, ManifestError> {
         crate::io::check_yaml_size(text).map_err(|message| ManifestError::Parse {
             file: file.to_path_buf(),
             message,
         })?;
-        let m: Manifest = serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
+        let written: Manifest = serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
             file: file.to_path_buf(),
-            message: e.to_string(),
+            message: compose::with_hint(e.to_string()),
         })?;
-        m.validate()
-            .map_err(|(field, message)| ManifestError::Invalid {
-                file: file.to_path_buf(),
-                field,
-                message,
-            })?;
+        let m = written.compose(file, profiles)?;
+        m.validate().map_err(|(field, message)| {
+            // A field of a profile is the profiles file's to fix.
+            match field.strip_prefix("profiles.") {
+                Some(field) => ManifestError::Invalid {
+                    file: profiles.file.clone(),
+                    field: field.to_string(),
+                    message: format!("{message} (composed with {})", file.display()),
+                },
+                None => ManifestError::Invalid {
+                    file: file.to_path_buf(),
+                    field,
+                    message,
+                },
+            }
+        })?;
         for (i, s) in m.scenarios.iter().enumerate() {
             let path = file.parent().unwrap_or(Path::new("")).join(s);
             Scenario::load(&path, &EnvConfig::default()).map_err(|e| ManifestError::Invalid {
@@ -402,6 +439,7 @@ impl Manifest {
     }
 }
 
+mod compose;
 mod per_task;
 mod validate;
 mod vocabulary;

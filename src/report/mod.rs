@@ -19,7 +19,7 @@ pub mod study;
 
 use std::path::{Path, PathBuf};
 
-use crate::experiment::manifest::{ItemKind, OPTIONAL_PROFILES};
+use crate::experiment::manifest::ItemKind;
 use data::ItemData;
 
 pub use cells::{Cell, Interval, Row, Table, Value, Verdict};
@@ -175,8 +175,10 @@ impl Report {
             }));
         }
         let mut beside = Vec::new();
-        if !OPTIONAL_PROFILES.contains(&profile) {
-            for other in OPTIONAL_PROFILES {
+        let profiles = crate::experiment::profiles::Profiles::load(experiments)?;
+        let optional: Vec<&str> = profiles.optional().collect();
+        if !optional.contains(&profile) {
+            for other in optional {
                 if crate::store::layout::lock_path(results, other).is_file() {
                     beside.push(Self::build(experiments, results, other)?);
                 }

@@ -39,3 +39,31 @@ pub fn refused(out: &Output, code: i32, says: &str) {
         text(out)
     );
 }
+
+/// The committed manifests' folder.
+pub fn experiments() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
+}
+
+/// Writes the committed profiles (`profiles/profiles.yaml`, through `edit`) and bands
+/// (`profiles/bands/`) into `dir`, so that a manifest written there composes as a committed one
+/// does, with the edit.
+pub fn profiles_in(dir: &Path, edit: impl FnOnce(&str) -> String) {
+    let (from, to) = (experiments().join("profiles"), dir.join("profiles"));
+    let committed = std::fs::read_to_string(from.join("profiles.yaml")).unwrap();
+    std::fs::create_dir_all(to.join("bands")).unwrap();
+    std::fs::write(to.join("profiles.yaml"), edit(&committed)).unwrap();
+    for entry in std::fs::read_dir(from.join("bands")).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::copy(&p, to.join("bands").join(p.file_name().unwrap())).unwrap();
+    }
+}
+
+/// `text` with `from` replaced by `to`, which must be there (a moved line would test nothing).
+pub fn edited(text: &str, from: &str, to: &str) -> String {
+    assert!(
+        text.contains(from),
+        "{from:?} is not where the test expects it"
+    );
+    text.replace(from, to)
+}

@@ -1,6 +1,7 @@
-//! A parsed manifest checked as a whole before anything runs: every field that serde cannot
-//! check alone (profiles defined, per-task budgets that match `needs`, runs listed once, checks
-//! and claims that name known rows and metrics). Errors are (field path, message).
+//! A composed manifest checked as a whole before anything runs: every field that serde cannot
+//! check alone (per-task budgets and seeds that cover `needs`, runs listed once, checks and
+//! claims that name known rows and metrics, each cell checked once). Errors are (field path,
+//! message); a path under `profiles.` is a field of the profiles file.
 
 use super::*;
 
@@ -11,21 +12,7 @@ impl Manifest {
     /// Checks what parsing cannot; the error names the field.
     pub(crate) fn validate(&self) -> Result<(), (String, String)> {
         let err = |f: &str, m: String| Err((f.to_string(), m));
-        // The item becomes a folder name of the store (`derived/table7/`): a kind and a number,
-        // nothing that could leave the store.
-        let paper = &self.reproduces.paper;
-        let item = paper.split_once(' ').filter(|(kind, number)| {
-            matches!(*kind, "Table" | "Figure")
-                && !number.is_empty()
-                && number.len() <= 4
-                && number.bytes().all(|b| b.is_ascii_digit())
-        });
-        if item.is_none() {
-            return err(
-                "reproduces.paper",
-                format!("{paper:?} is not a paper item such as \"Table 6\" or \"Figure 10\""),
-            );
-        }
+        check_item(&self.reproduces.paper).map_err(|m| ("reproduces.paper".to_string(), m))?;
         if self.needs.is_empty() {
             return err("needs", "names no training run".into());
         }
@@ -43,16 +30,10 @@ impl Manifest {
                 );
             }
         }
-        for name in self.profiles.keys() {
-            if !is_known_profile(name) {
-                return err(
-                    &format!("profiles.{name}"),
-                    format!("unknown profile; expected one of {}", known_profiles()),
-                );
-            }
-        }
-        if let Some(p) = PROFILES.iter().find(|p| !self.profiles.contains_key(**p)) {
-            return err("profiles", format!("defines no `{p}` profile"));
+        // The item's own evaluation (each profile's was checked with its file).
+        if let Some(episodes) = self.evaluation.episodes {
+            crate::eval::check_episodes(episodes)
+                .map_err(|e| ("evaluation.episodes".to_string(), e.to_string()))?;
         }
         for p in self.profiles.keys().map(String::as_str) {
             let training = self.training_of(p);
@@ -69,17 +50,12 @@ impl Manifest {
                     continue;
                 };
                 let field = format!("profiles.{p}.training.{name}");
+                // A profile serves every item: it may name tasks this one does not need.
                 if let Some(n) = self.needs.iter().find(|n| !tasks.contains(&n.task)) {
                     return err(
                         &field,
                         format!("names no {what} for task {}", n.task.name()),
                     );
-                }
-                if let Some(t) = tasks
-                    .iter()
-                    .find(|t| self.needs.iter().all(|n| n.task != **t))
-                {
-                    return err(&field, format!("task {} is not in `needs`", t.name()));
                 }
             }
             if let Some(seeds) = &self.profiles[p].seeds {
@@ -95,12 +71,6 @@ impl Manifest {
                     .find(|a| !named.is_empty() && !named.contains(a))
                 {
                     return err(&field, format!("names no seeds for algorithm {}", a.name()));
-                }
-                if let Some(a) = named.iter().find(|a| !needed.contains(a)) {
-                    return err(
-                        &format!("{field}.{}", a.name()),
-                        "an algorithm the manifest does not need".into(),
-                    );
                 }
                 if seeds.all().len() > MAX_SEEDS {
                     return err(
@@ -177,19 +147,15 @@ impl Manifest {
                     format!("must be finite, got {}", c.paper),
                 );
             }
-            for (p, [lo, hi]) in &c.bands {
-                if !self.profiles.contains_key(p) {
-                    return err(
-                        &format!("checks[{i}].bands.{p}"),
-                        "a band of a profile the manifest does not define".into(),
-                    );
-                }
-                if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                    return err(
-                        &format!("checks[{i}].bands.{p}"),
-                        format!("[{lo}, {hi}] is not a band"),
-                    );
-                }
+            // A cell's bands are found by its row and metric: a second check of it would have none.
+            if let Some(j) = self.checks[..i]
+                .iter()
+                .position(|d| (d.row, d.metric) == (c.row, c.metric))
+            {
+                return err(
+                    &format!("checks[{i}]"),
+                    format!("{} {} again (first in checks[{j}])", c.row, c.metric.name()),
+                );
             }
         }
         for (i, c) in self.claims.iter().enumerate() {

@@ -8,7 +8,7 @@ use crate::learn::agent::Algorithm;
 
 /// A row of a table: a learned algorithm, a whole-period method, or a scripted controller (a
 /// yardstick, never checked). A manifest writes it by name (`ddpg3c`, `two_stage`, `pursuit`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(try_from = "String", into = "String")]
 pub enum Row {
     Algorithm(Algorithm),

@@ -1,0 +1,287 @@
+//! Profiles, declared once (`experiments/profiles/profiles.yaml`), and the bands of their
+//! checked cells, kept as data beside them (`experiments/profiles/bands/<profile>.yaml`).
+//!
+//! A profile is the paper profile's settings with its departures, field by field. `paper`,
+//! `reference` and `smoke` run on every paper item; an optional profile names the `items` it
+//! runs on. A manifest is composed with them when it is loaded (`Manifest::compose`): the
+//! resolved manifest carries each profile that runs on its item, so everything downstream reads
+//! one value whatever file it was written in.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::manifest::{Metric, Profile, Row, PROFILES};
+use super::InputError;
+
+/// The bands of one profile: by paper item (`table6`), row and metric, `[low, high]`.
+pub type ProfileBands = BTreeMap<String, BTreeMap<Row, BTreeMap<Metric, [f64; 2]>>>;
+
+/// Every declared profile, in the file's order, and their bands.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profiles {
+    /// The file they were read from, named in errors.
+    pub file: PathBuf,
+    declared: Vec<(String, Profile)>,
+    /// Bands by profile; a profile without a bands file checks no cell.
+    pub bands: BTreeMap<String, ProfileBands>,
+    /// The folder of the bands files, named in errors.
+    pub bands_dir: PathBuf,
+}
+
+/// The profiles file, from the manifests' folder (a folder of its own, so that
+/// `experiments/*.yaml` names the manifests only).
+pub const FILE: &str = "profiles/profiles.yaml";
+/// The folder of the bands files, from the manifests' folder.
+pub const BANDS_DIR: &str = "profiles/bands";
+
+impl Profiles {
+    /// The profiles of the manifests in `experiments`: its `profiles/profiles.yaml` and
+    /// `profiles/bands/`.
+    pub fn load(experiments: &Path) -> Result<Self, InputError> {
+        let file = experiments.join(FILE);
+        let text = read_yaml(&file, "profiles file")?;
+        let mut profiles = Self::parse(&text, &file)?;
+        profiles.bands_dir = experiments.join(BANDS_DIR);
+        let names: Vec<String> = profiles.names().map(String::from).collect();
+        for name in names {
+            let path = profiles.bands_dir.join(format!("{name}.yaml"));
+            if path.is_file() {
+                let text = read_yaml(&path, "bands file")?;
+                profiles.add_bands(name, &text, &path)?;
+            }
+        }
+        profiles.check_bands_dir()?;
+        Ok(profiles)
+    }
+
+    /// Parses and validates a profiles file's `text` (no bands); `file` names it in errors.
+    pub fn parse(text: &str, file: &Path) -> Result<Self, InputError> {
+        let parse = |message: String| InputError::Parse {
+            file: file.to_path_buf(),
+            message,
+        };
+        repro_io::check_yaml_size(text).map_err(parse)?;
+        let Ordered(declared) = serde_yaml::from_str(text).map_err(|e| parse(e.to_string()))?;
+        let profiles = Self {
+            file: file.to_path_buf(),
+            declared,
+            bands: BTreeMap::new(),
+            bands_dir: file.parent().unwrap_or(Path::new("")).join("bands"),
+        };
+        profiles
+            .validate()
+            .map_err(|(field, message)| InputError::Invalid {
+                file: file.to_path_buf(),
+                field,
+                message,
+            })?;
+        Ok(profiles)
+    }
+
+    fn validate(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
+        for (i, (name, p)) in self.declared.iter().enumerate() {
+            check_name(name).map_err(|m| (name.clone(), m))?;
+            if self.declared[..i].iter().any(|(n, _)| n == name) {
+                return err(name, "declared twice".into());
+            }
+            let required = PROFILES.contains(&name.as_str());
+            match (&p.items, required) {
+                (Some(_), true) => {
+                    return err(
+                        &format!("{name}.items"),
+                        "runs on every item (paper, reference and smoke always do)".into(),
+                    )
+                }
+                (None, false) => {
+                    return err(
+                        &format!("{name}.items"),
+                        "an optional profile names the paper items it runs on".into(),
+                    )
+                }
+                (Some(items), false) => {
+                    if items.is_empty() {
+                        return err(&format!("{name}.items"), "names no item".into());
+                    }
+                    for (j, item) in items.iter().enumerate() {
+                        super::manifest::check_item(item)
+                            .map_err(|m| (format!("{name}.items[{j}]"), m))?;
+                    }
+                }
+                (None, true) => {}
+            }
+            if name == "paper" && p.why.is_some() {
+                return err("paper.why", "the paper profile departs from nothing".into());
+            }
+            p.world
+                .config()
+                .validate()
+                .map_err(|(f, m)| (format!("{name}.world.{f}"), m))?;
+            if let Some(episodes) = p.evaluation.episodes {
+                crate::eval::check_episodes(episodes)
+                    .map_err(|e| (format!("{name}.evaluation.episodes"), e.to_string()))?;
+            }
+        }
+        if let Some(p) = PROFILES.iter().find(|p| self.get(p).is_none()) {
+            return err(p, format!("declares no `{p}` profile (every item runs it)"));
+        }
+        Ok(())
+    }
+
+    /// The declared profile names, in the file's order.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.declared.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// The optional profiles (those that name their items), in the file's order.
+    pub fn optional(&self) -> impl Iterator<Item = &str> {
+        self.declared
+            .iter()
+            .filter(|(_, p)| p.items.is_some())
+            .map(|(n, _)| n.as_str())
+    }
+
+    pub fn get(&self, name: &str) -> Option<&Profile> {
+        self.declared
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, p)| p)
+    }
+
+    /// The profiles that run on `item` ("Table 6"), the paper's first.
+    pub fn of_item<'a>(&'a self, item: &'a str) -> impl Iterator<Item = (&'a str, &'a Profile)> {
+        self.declared
+            .iter()
+            .filter(move |(_, p)| p.items.as_ref().is_none_or(|i| i.iter().any(|x| x == item)))
+            .map(|(n, p)| (n.as_str(), p))
+    }
+
+    /// Adds `profile`'s bands from `text` (read from `file`): each band finite and ordered.
+    /// Whether each names a check of its item is the manifest's to say (`Manifest::compose`).
+    pub fn add_bands(
+        &mut self,
+        profile: String,
+        text: &str,
+        file: &Path,
+    ) -> Result<(), InputError> {
+        repro_io::check_yaml_size(text).map_err(|message| InputError::Parse {
+            file: file.to_path_buf(),
+            message,
+        })?;
+        let bands: ProfileBands = serde_yaml::from_str::<Option<ProfileBands>>(text)
+            .map_err(|e| InputError::Parse {
+                file: file.to_path_buf(),
+                message: e.to_string(),
+            })?
+            .unwrap_or_default();
+        for (item, rows) in &bands {
+            for (row, metrics) in rows {
+                for (metric, [lo, hi]) in metrics {
+                    if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+                        return Err(InputError::Invalid {
+                            file: file.to_path_buf(),
+                            field: format!("{item}.{row}.{}", metric.name()),
+                            message: format!("[{lo}, {hi}] is not a band"),
+                        });
+                    }
+                }
+            }
+        }
+        self.bands.insert(profile, bands);
+        Ok(())
+    }
+
+    /// Every file of the bands folder is a declared profile's: a misspelt one would check
+    /// nothing, silently.
+    fn check_bands_dir(&self) -> Result<(), InputError> {
+        let Ok(entries) = std::fs::read_dir(&self.bands_dir) else {
+            return Ok(());
+        };
+        let mut names: Vec<PathBuf> = entries.filter_map(|e| Some(e.ok()?.path())).collect();
+        names.sort();
+        for path in names {
+            let stem = path
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or_default();
+            let yaml = path.extension().is_some_and(|e| e == "yaml");
+            if !yaml || self.get(stem).is_none() {
+                return Err(InputError::Invalid {
+                    file: path.clone(),
+                    field: "(file name)".into(),
+                    message: format!(
+                        "not the bands of a profile {} declares (<profile>.yaml)",
+                        self.file.display()
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The bands of `profile` for `item` (`table6`).
+    pub fn bands_of(
+        &self,
+        profile: &str,
+        item: &str,
+    ) -> Option<&BTreeMap<Row, BTreeMap<Metric, [f64; 2]>>> {
+        self.bands.get(profile)?.get(item)
+    }
+
+    /// The bands file of `profile`, named in errors.
+    pub fn bands_file(&self, profile: &str) -> PathBuf {
+        self.bands_dir.join(format!("{profile}.yaml"))
+    }
+}
+
+/// The profiles in the file's order (the report shows the optional ones in it), read in one
+/// pass so that serde's errors keep their path, line and column.
+struct Ordered(Vec<(String, Profile)>);
+
+impl<'de> serde::Deserialize<'de> for Ordered {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Ordered;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mapping from a profile's name to its settings")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Ordered, A::Error> {
+                let mut declared = Vec::new();
+                while let Some(entry) = map.next_entry::<String, Profile>()? {
+                    declared.push(entry);
+                }
+                Ok(Ordered(declared))
+            }
+        }
+        d.deserialize_map(Visitor)
+    }
+}
+
+/// A profile's name names a folder of the store (`results/<profile>/`): lower-case letters,
+/// digits and `-`, nothing a path could make more of.
+pub fn check_name(name: &str) -> Result<(), String> {
+    let word = name
+        .bytes()
+        .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit() || b == b'-');
+    if name.is_empty() || !word || name.starts_with('-') || name.len() > 40 {
+        return Err(format!(
+            "{name:?}: a profile's name is lower-case letters, digits and `-`, at most 40 \
+             (a folder of the store)"
+        ));
+    }
+    Ok(())
+}
+
+fn read_yaml(path: &Path, what: &'static str) -> Result<String, InputError> {
+    repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(|source| {
+        InputError::Read {
+            file: path.to_path_buf(),
+            what,
+            source,
+        }
+    })
+}
