@@ -4,11 +4,13 @@
     env = gymnasium.make("repro/Tracking-v0", proximity_unit=200.0)
     obs, info = env.reset(seed=0, options={"episode": 3})   # repro rollout --seed 0 --episode 3
 
-Three tasks of Liu, Wei & Liu, Drones 2024, 8, 544 (docs/SPEC.md of the repository):
+The four tasks of Liu, Wei & Liu, Drones 2024, 8, 544 (docs/SPEC.md of the repository):
 ``repro/Search-v0`` (coverage, 6 observations), ``repro/Tracking-v0`` (holding a moving target,
-10 observations, full perception as in the paper's tracking training) and
+10 observations, full perception as in the paper's tracking training),
 ``repro/SingleStage-v0`` (the single-stage baseline: find and hold the target, 10 observations,
-sensor-limited). The whole period runs two actors and is evaluated by ``repro evaluate``.
+sensor-limited) and ``repro/WholePeriod-v0`` (Table 7 and Figures 9-10: find, then hold the
+target, 1000 steps, reward 0; the observation is a ``Dict`` of both stage states and
+``target_sensed``, which ``TwoStage`` switches on, as the paper's Figure 4 does).
 
 Observation: SPEC section 2, each component two entries (``observation_components``):
 p_UAV = 2p/800 - 1 and v_UAV = v/v_max in [-1, 1]; d_target, v_target and d_obs in [0, 1]
@@ -20,7 +22,9 @@ single-stage).
 Every world setting is a keyword argument named as ``repro world`` lists it
 (``Simulator.world_settings()``): ``proximity_unit``, ``target_offset_range``,
 ``obstacle_offset_range``, ``dt``, ``target_spawn_within``, ``collision_reward``,
-``braking_reward``. An unknown name or an out-of-range value is a ``ValueError``.
+``braking_reward``. ``world="reference"`` takes a profile's world by name (the repository's
+``experiments/profiles/profiles.yaml``, ``Simulator.profile_worlds()``), the settings given beside it
+over it. An unknown name or an out-of-range value is a ``ValueError``.
 
 ``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
 ``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
@@ -29,7 +33,8 @@ a seed restarts at its episode 0 and each further reset takes the next one.
 --scenario``'s format), validated against the world; its task must be the environment's.
 
 A trained actor acts from Python: ``actor = Actor("results/reference/runs/…/actor.safetensors")``,
-``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, and
+``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, ``evaluate(env,
+lambda o: actor.act(o[None])[0], 1000)`` its metrics as ``repro evaluate`` gives them, and
 ``actor.world`` is the world its file records, the keyword arguments of an environment that runs
 it (``repro evaluate`` adopts the same; the unit of r_pro is not recorded: give
 ``proximity_unit`` for its returns).
@@ -41,29 +46,53 @@ from gymnasium import spaces
 
 from ._repro import Actor, BatchSimulator, Simulator, StepInfo
 
-__all__ = ["Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS"]
+__all__ = [
+    "Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS", "TwoStage", "evaluate", "world_kwargs",
+]
 
 # Gymnasium's ids, and the simulator's task names.
 TASKS = {
     "repro/Search-v0": "search",
     "repro/Tracking-v0": "tracking",
     "repro/SingleStage-v0": "single_stage",
+    "repro/WholePeriod-v0": "whole_period",
 }
 
 
+def world_kwargs(world=None, **settings):
+    """The world settings of an environment: a profile's world by name (``world="reference"``),
+    the ``settings`` given beside it over it, as floats."""
+    merged = {}
+    if world is not None:
+        worlds = Simulator.profile_worlds()
+        if not isinstance(world, str) or world not in worlds:
+            raise ValueError(f"world={world!r}: expected a profile's name, one of {', '.join(worlds)}")
+        merged.update(worlds[world])
+    merged.update(settings)
+    return {k: float(v) for k, v in merged.items()}
+
+
+def _box(task):
+    low, high = Simulator.observation_bounds(task)
+    return spaces.Box(low=np.array(low, dtype=np.float32), high=np.array(high, dtype=np.float32), dtype=np.float32)
+
+
 class ReproEnv(gymnasium.Env):
-    """One world of one task (``"search"``, ``"tracking"`` or ``"single_stage"``), with the
-    world settings as keyword arguments."""
+    """One world of one task (``"search"``, ``"tracking"``, ``"single_stage"`` or
+    ``"whole_period"``), with a profile's world by name and the world settings as keyword
+    arguments."""
 
     metadata = {"render_modes": []}
 
-    def __init__(self, task="tracking", **world):
+    def __init__(self, task="tracking", world=None, **settings):
         self.task = task
-        self.sim = Simulator(task, **{k: float(v) for k, v in world.items()})
-        low, high = Simulator.observation_bounds(task)
-        self.observation_space = spaces.Box(
-            low=np.array(low, dtype=np.float32), high=np.array(high, dtype=np.float32), dtype=np.float32
-        )
+        self.sim = Simulator(task, **world_kwargs(world, **settings))
+        if task == "whole_period":
+            self.observation_space = spaces.Dict(
+                {"search": _box("search"), "tracking": _box("tracking"), "target_sensed": spaces.Discrete(2)}
+            )
+        else:
+            self.observation_space = _box(task)
         self.action_space = spaces.Box(low=-1.0, high=1.0, shape=(2,), dtype=np.float32)
         self._seed = 0
         self._episode = 0
@@ -75,7 +104,7 @@ class ReproEnv(gymnasium.Env):
             self._seed, self._episode = int(seed), 0
         if "scenario" in options:
             obs = self.sim.reset_to_scenario(str(options["scenario"]))
-            return obs, {"scenario": str(options["scenario"])}
+            return self._observed(obs), {"scenario": str(options["scenario"])}
         if "episode" in options:
             episode = int(options["episode"])
             if episode < 0:
@@ -84,12 +113,52 @@ class ReproEnv(gymnasium.Env):
         obs = self.sim.reset(self._seed, self._episode)
         info = {"seed": self._seed, "episode": self._episode}
         self._episode += 1
-        return obs, info
+        return self._observed(obs), info
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float32).reshape(2)
         obs, reward, terminated, truncated, info = self.sim.step(float(a[0]), float(a[1]))
-        return obs, reward, terminated, truncated, _info(info)
+        return self._observed(obs), reward, terminated, truncated, _info(info)
+
+    def _observed(self, obs):
+        """The task's observation: in the whole period, both stage states and the switch."""
+        if self.task != "whole_period":
+            return obs
+        search, tracking, sensed = self.sim.observation_parts()
+        return {"search": search, "tracking": tracking, "target_sensed": int(sensed)}
+
+
+def evaluate(env, act, episodes, seed=0):
+    """SPEC section 5's metrics of ``act`` (an observation to an action in [-1, 1]^2: an
+    ``Actor``'s, a ``TwoStage``'s, any learner's) over episodes 0..episodes of evaluation seed
+    ``seed`` of ``env`` (a ``ReproEnv``, or what ``gymnasium.make`` gives): the episodes every
+    ``repro evaluate --seed`` policy is compared on, each episode recorded and the metrics made
+    by repro's own code. A dict as metrics.yaml writes it (rates as {count, of, rate, low, high})."""
+    env = getattr(env, "unwrapped", env)
+    env.sim.clear_records()
+    for e in range(episodes):
+        obs, _ = env.reset(seed=seed, options={"episode": e})
+        done = False
+        while not done:
+            obs, _, terminated, truncated, _ = env.step(act(obs))
+            done = terminated or truncated
+    return env.sim.metrics(seed)
+
+
+class TwoStage:
+    """The two-stage controller of the paper's Figure 4 (repro's ``policy::TwoStage``) over a
+    ``repro/WholePeriod-v0`` observation: the search actor acts while the target is not sensed,
+    the tracking actor once it is. ``act(obs)`` gives the action in [-1, 1]^2."""
+
+    def __init__(self, search, tracking):
+        if (search.task, tracking.task) != ("search", "tracking"):
+            raise ValueError(f"a search actor and a tracking actor, got {search.task} and {tracking.task}")
+        self.search, self.tracking = search, tracking
+
+    def act(self, obs):
+        if obs["target_sensed"]:
+            return self.tracking.act(obs["tracking"][None, :])[0]
+        return self.search.act(obs["search"][None, :])[0]
 
 
 class ReproVectorEnv(gymnasium.vector.VectorEnv):
@@ -99,11 +168,13 @@ class ReproVectorEnv(gymnasium.vector.VectorEnv):
 
     metadata = {"autoreset_mode": gymnasium.vector.AutoresetMode.NEXT_STEP}
 
-    def __init__(self, task="tracking", num_envs=8, **world):
+    def __init__(self, task="tracking", num_envs=8, world=None, **settings):
+        if task == "whole_period":
+            raise ValueError("the whole period has no vector form: step ReproEnv('whole_period')")
         self.task = task
         self.num_envs = int(num_envs)
-        self.batch = BatchSimulator(task, self.num_envs, **{k: float(v) for k, v in world.items()})
-        one = ReproEnv(task, **world)
+        self.batch = BatchSimulator(task, self.num_envs, **world_kwargs(world, **settings))
+        one = ReproEnv(task, world, **settings)
         self.single_observation_space = one.observation_space
         self.single_action_space = one.action_space
         self.observation_space = gymnasium.vector.utils.batch_space(one.observation_space, self.num_envs)
@@ -134,11 +205,13 @@ def _info(info):
     }
 
 
+# The whole period is evaluation (a ``Dict`` observation for a two-stage controller): no vector
+# form; the three training tasks have one.
 for _id, _task in TASKS.items():
     gymnasium.register(
         id=_id,
         entry_point=ReproEnv,
-        vector_entry_point=ReproVectorEnv,
+        vector_entry_point=None if _task == "whole_period" else ReproVectorEnv,
         kwargs={"task": _task},
         max_episode_steps=None,
     )

@@ -7,6 +7,8 @@
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use repro_learn::eval::{EpisodeRecord, Metrics, Rate, Tally};
 use repro_learn::policy::ActorPolicy;
 use repro_sim::env::{obs, Env, EnvConfig, EpisodeStarts, StepOutcome, Task, WorldOverlay};
 
@@ -18,6 +20,10 @@ struct Simulator {
     task: Task,
     /// Whether the episode has ended (or none has begun): a step then is an error.
     done: bool,
+    /// The episode's record so far, by SPEC §5's rules (`repro evaluate`'s).
+    tally: Tally,
+    /// The records of the episodes finished (`metrics`).
+    records: Vec<EpisodeRecord>,
 }
 
 /// What a step returns: (observation, reward, terminated, truncated, info), Gymnasium's order.
@@ -53,7 +59,11 @@ impl Simulator {
             )));
         }
         let out: StepOutcome = self.env.step(force);
+        self.tally.add(&out);
         self.done = out.done();
+        if self.done {
+            self.records.push(self.tally.record().clone());
+        }
         let info = StepInfo {
             collided: out.collided,
             target_sensed: out.target_sensed,
@@ -110,6 +120,8 @@ impl Simulator {
             env: Env::new(task, cfg, task.default_max_steps()),
             task,
             done: true,
+            tally: Tally::new(0),
+            records: Vec::new(),
         })
     }
 
@@ -125,6 +137,7 @@ impl Simulator {
             .reset(&mut self.env, episode)
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
         self.done = false;
+        self.tally = Tally::new(episode);
         Ok(self.observation(py))
     }
 
@@ -150,6 +163,7 @@ impl Simulator {
         self.env = Env::new(self.task, cfg, s.max_steps);
         self.env.reset_to(&s.start);
         self.done = false;
+        self.tally = Tally::new(0);
         Ok(self.observation(py))
     }
 
@@ -164,6 +178,65 @@ impl Simulator {
     /// thrust files give it.
     fn step_force<'py>(&mut self, py: Python<'py>, fx: f64, fy: f64) -> PyResult<Step<'py>> {
         self.advance(py, [fx, fy])
+    }
+
+    /// Both stage states and whether the target is sensed (SPEC §2), as the two-stage
+    /// controller reads them in the whole period: (search [6], tracking [10], target_sensed).
+    fn observation_parts<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, bool) {
+        let o = self.env.observe();
+        (
+            PyArray1::from_slice(py, &o.search),
+            PyArray1::from_slice(py, &o.tracking),
+            o.target_sensed,
+        )
+    }
+
+    /// The world of every profile `experiments/profiles/profiles.yaml` declares, by name: the settings
+    /// it departs from SPEC's world by (the paper profile's, then its own), as keyword
+    /// arguments of an environment. The file is the one this module was built with.
+    #[staticmethod]
+    fn profile_worlds(
+    ) -> PyResult<std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, f64>>>
+    {
+        profile_worlds().map_err(PyValueError::new_err)
+    }
+
+    /// SPEC §5's metrics of the episodes this simulator finished since it was made or its
+    /// records cleared, by `repro evaluate`'s code (`Metrics::of` over each episode's record):
+    /// a dict as metrics.yaml writes it (rates as {count, of, rate, low, high}).
+    fn metrics<'py>(&self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyDict>> {
+        let m = Metrics::of(&self.records, seed);
+        let d = PyDict::new(py);
+        let rate = |r: &Rate| -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            d.set_item("count", r.count)?;
+            d.set_item("of", r.of)?;
+            d.set_item("rate", r.rate)?;
+            d.set_item("low", r.low)?;
+            d.set_item("high", r.high)?;
+            Ok(d)
+        };
+        d.set_item("episodes", m.episodes)?;
+        d.set_item("seed", m.seed)?;
+        d.set_item("collisions", rate(&m.collisions)?)?;
+        d.set_item("coverage", m.coverage)?;
+        d.set_item("tracking_success", rate(&m.tracking_success)?)?;
+        d.set_item("found", rate(&m.found)?)?;
+        d.set_item("mean_steps_to_find", m.mean_steps_to_find)?;
+        d.set_item("reached_safely", rate(&m.reached_safely)?)?;
+        d.set_item("mean_steps_to_track", m.mean_steps_to_track)?;
+        d.set_item("reached_any", rate(&m.reached_any)?)?;
+        d.set_item("mean_return", m.mean_return)?;
+        d.set_item("mean_steps", m.mean_steps)?;
+        Ok(d)
+    }
+
+    /// Forgets the finished episodes' records (`metrics` then counts from here).
+    fn clear_records(&mut self) {
+        self.records.clear();
     }
 
     /// The observation's bounds, entry by entry (SPEC §2): (low, high).
@@ -224,6 +297,35 @@ impl Simulator {
             w.target.velocity.y,
         ]
     }
+}
+
+/// The profiles file of the repository this module was built in.
+const PROFILES: &str = include_str!("../../experiments/profiles/profiles.yaml");
+
+/// Each declared profile's world (the paper profile's world under its own), by field.
+fn profile_worlds(
+) -> Result<std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, f64>>, String>
+{
+    let file: serde_yaml::Mapping =
+        serde_yaml::from_str(PROFILES).map_err(|e| format!("profiles.yaml: {e}"))?;
+    let world_of = |entry: &serde_yaml::Value| -> Result<WorldOverlay, String> {
+        match entry.get("world") {
+            None => Ok(WorldOverlay::default()),
+            Some(w) => serde_yaml::from_value(w.clone()).map_err(|e| e.to_string()),
+        }
+    };
+    let paper = file
+        .get("paper")
+        .map(world_of)
+        .transpose()?
+        .unwrap_or_default();
+    let mut out = std::collections::BTreeMap::new();
+    for (name, entry) in &file {
+        let name = name.as_str().unwrap_or_default().to_string();
+        let world = world_of(entry).map_err(|e| format!("profiles.yaml: {name}.world: {e}"))?;
+        out.insert(name, world.over(&paper).values().into_iter().collect());
+    }
+    Ok(out)
 }
 
 /// `n` worlds of one task stepped together (`BatchSimulator(task, n, **world)`): world `i`

@@ -114,6 +114,7 @@ def assert_follows_the_trace(sim, thrusts, rows):
         ("tracking", 11, 0, {}),
         ("search", 5, 17, {"obstacle_offset_range": 50.0}),
         ("single_stage", 2, 8, {"dt": 0.125, "collision_reward": -1000.0}),
+        ("whole_period", 4, 2, {"proximity_unit": 200.0, "target_offset_range": 25.0, "obstacle_offset_range": 50.0}),
     ],
 )
 def test_a_trajectory_is_repro_rollouts_value_for_value(tmp_path, task, seed, episode, world):
@@ -165,6 +166,13 @@ def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, 
     assert collisions == made_collisions, text
     assert float(made["mean_return"]) == pytest.approx(sum(returns) / episodes, rel=1e-12), text
     assert float(made["mean_steps"]) == pytest.approx(sum(steps) / episodes, rel=1e-12), text
+    # repro_gym.evaluate: the whole metrics file, by repro's own rules and sums.
+    metrics = repro_gym.evaluate(env, lambda o: actor.act(o[None, :])[0], episodes)
+    for block in ("collisions", "tracking_success", "found", "reached_safely", "reached_any"):
+        count = int(re.search(rf"^{block}:\n  count: (\d+)$", text, re.M).group(1))
+        assert metrics[block]["count"] == count and metrics[block]["of"] == episodes, block
+    for key in ("mean_return", "mean_steps", "coverage"):
+        assert metrics[key] == float(made[key]), key
 
 
 def test_an_actor_refuses_a_state_of_another_width():
@@ -226,3 +234,72 @@ def test_a_scenario_start_is_repro_rollouts(tmp_path):
     inside.write_text(SCENARIO.replace("[300, 420]", "[150, 150]"))
     with pytest.raises(ValueError, match="uav.position"):
         env.reset(options={"scenario": inside})
+
+
+REFERENCE = {"proximity_unit": 200.0, "target_offset_range": 25.0, "obstacle_offset_range": 50.0}
+
+
+def test_a_profiles_world_is_taken_by_name():
+    worlds = Simulator.profile_worlds()
+    assert worlds["reference"] == REFERENCE and worlds["paper"] == {} and worlds["smoke"] == {}
+    assert worlds["long-literal"] == {} and worlds["wide400"] == REFERENCE
+    by_name = repro_gym.ReproEnv("tracking", world="reference")
+    by_hand = repro_gym.ReproEnv("tracking", **REFERENCE)
+    actions = np.random.default_rng(5).uniform(-1, 1, size=(40, 2)).astype(np.float32)
+    for env in (by_name, by_hand):
+        env.reset(seed=3, options={"episode": 1})
+    for a in actions:
+        (o1, *rest1), (o2, *rest2) = by_name.step(a), by_hand.step(a)
+        assert np.array_equal(o1, o2) and rest1 == rest2
+        assert by_name.sim.state() == by_hand.sim.state()
+        if rest1[1] or rest1[2]:
+            break
+    # A setting given beside the name is taken over the profile's.
+    other = repro_gym.world_kwargs("reference", proximity_unit=100)
+    assert other == {**REFERENCE, "proximity_unit": 100.0}
+    gymnasium.make("repro/Tracking-v0", world="reference", dt=0.125)
+    with pytest.raises(ValueError, match="world='referense': expected a profile's name, one of .*paper, reference, smoke"):
+        gymnasium.make("repro/Tracking-v0", world="referense")
+    with pytest.raises(ValueError, match="expected a profile's name"):
+        repro_gym.ReproEnv("tracking", world={"dt": 0.1})
+
+
+def test_the_whole_period_observes_both_stages_and_the_switch():
+    env = gymnasium.make("repro/WholePeriod-v0", world="reference")
+    obs, _ = env.reset(seed=0, options={"episode": 0})
+    assert obs["search"].shape == (6,) and obs["tracking"].shape == (10,)
+    assert obs["target_sensed"] == 0, "the whole period's target starts beyond the sensor"
+    _, reward, *_ = env.step(np.zeros(2, dtype=np.float32))
+    assert reward == 0.0 and env.unwrapped.sim.max_steps == 1000
+    with pytest.raises(ValueError, match="no vector form"):
+        repro_gym.ReproVectorEnv("whole_period")
+    search = repro_gym.Actor(str(committed_actor("smoke", "search-td3-s0")))
+    with pytest.raises(ValueError, match="a search actor and a tracking actor"):
+        repro_gym.TwoStage(search, search)
+
+
+def test_two_stage_from_python_is_figure_9s_trajectory():
+    """Figure 9a from Python: the reference's search and tracking DDPG-3C actors (seed 0) as
+    Figure 4's controller, from the figure's fixed start in the reference's world, go through
+    the committed trajectory value for value."""
+    two_stage = repro_gym.TwoStage(
+        repro_gym.Actor(str(committed_actor("reference", "search-ddpg3c-s0"))),
+        repro_gym.Actor(str(committed_actor("reference", "tracking-ddpg3c-s0"))),
+    )
+    env = repro_gym.ReproEnv("whole_period", world="reference")
+    obs, _ = env.reset(options={"scenario": ROOT / "experiments" / "scenarios" / "fig9a.yaml"})
+    trace = ROOT / "results" / "reference" / "derived" / "figure9" / "fig9a-two_stage-s0.csv"
+    with trace.open() as f:
+        rows = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    assert list(env.sim.state()) == [rows[0][c] for c in STATE]
+    switched = 0
+    for i, row in enumerate(rows[1:]):
+        obs, reward, terminated, truncated, info = env.step(two_stage.act(obs))
+        assert list(env.sim.state()) == [row[c] for c in STATE], f"step {i + 1}"
+        assert info["force"] == (row["force_x"], row["force_y"]), f"step {i + 1}"
+        assert info["coverage"] == row["coverage"] and info["collided"] == bool(row["collided"])
+        assert obs["target_sensed"] == row["target_sensed"] == info["target_sensed"]
+        assert (terminated or truncated) == bool(row["done"]), f"step {i + 1}"
+        switched += obs["target_sensed"]
+    assert terminated or truncated, "the trajectory ends where the episode ends"
+    assert switched > 100, "the tracking actor held the target for part of the period"

@@ -63,23 +63,29 @@ impl EpisodeRecord {
     }
 }
 
-/// Accumulates one episode's record step by step.
+/// Accumulates one episode's record step by step: SPEC §5's rules, here only (the Python
+/// environments keep one per episode too).
 #[derive(Clone, Debug)]
-struct Tally {
+pub struct Tally {
     record: EpisodeRecord,
     /// Consecutive steps so far within `TRACK_DISTANCE`.
     close_run: u32,
 }
 
 impl Tally {
-    fn new(episode: u64) -> Self {
+    pub fn new(episode: u64) -> Self {
         Self {
             record: EpisodeRecord::new(episode),
             close_run: 0,
         }
     }
 
-    fn add(&mut self, out: &StepOutcome) {
+    /// The record of the steps added so far (final once a step that ends the episode is).
+    pub fn record(&self) -> &EpisodeRecord {
+        &self.record
+    }
+
+    pub fn add(&mut self, out: &StepOutcome) {
         let r = &mut self.record;
         r.steps += 1;
         r.episode_return += out.reward;
