@@ -762,6 +762,19 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         a.extend(extra.iter().map(|s| s.to_string()));
         a
     };
+    // A profile the committed profiles file does not declare.
+    let experiments = common::experiments().to_string_lossy().into_owned();
+    let unknown_profile = |command: &str| -> Vec<String> {
+        [
+            command,
+            "--profile",
+            "nonexistent",
+            "--experiments",
+            &experiments,
+        ]
+        .map(String::from)
+        .to_vec()
+    };
     let mut cases: Vec<(Vec<String>, &str)> = vec![
         (train(&["--kernel", "fast"]), "--kernel"),
         (
@@ -790,30 +803,8 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
             [train(&[]), vec!["--hidden".into(), "32".into()]].concat(),
             "--hidden",
         ),
-        (
-            [
-                "check",
-                "--profile",
-                "nonexistent",
-                "--experiments",
-                &common::experiments().to_string_lossy(),
-            ]
-            .map(String::from)
-            .to_vec(),
-            "--profile nonexistent: ",
-        ),
-        (
-            [
-                "report",
-                "--profile",
-                "nonexistent",
-                "--experiments",
-                &common::experiments().to_string_lossy(),
-            ]
-            .map(String::from)
-            .to_vec(),
-            "--profile nonexistent: ",
-        ),
+        (unknown_profile("check"), "--profile nonexistent: "),
+        (unknown_profile("report"), "--profile nonexistent: "),
     ];
     // The native kernel where the CPU cannot run it.
     let native_runs_here = repro::learn::nn::Kernel::Native.unavailable().is_none();
