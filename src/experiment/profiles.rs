@@ -31,8 +31,9 @@ pub struct Profiles {
 /// The profiles file, from the manifests' folder (a folder of its own, so that
 /// `experiments/*.yaml` names the manifests only).
 pub const FILE: &str = "profiles/profiles.yaml";
-/// The folder of the bands files, from the manifests' folder.
-pub const BANDS_DIR: &str = "profiles/bands";
+/// The folder of the bands files, beside the profiles file (`profiles/bands` from the
+/// manifests' folder).
+const BANDS_LEAF: &str = "bands";
 
 impl Profiles {
     /// The profiles of the manifests in `experiments`: its `profiles/profiles.yaml` and
@@ -40,8 +41,8 @@ impl Profiles {
     pub fn load(experiments: &Path) -> Result<Self, InputError> {
         let file = experiments.join(FILE);
         let text = read_yaml(&file, "profiles file")?;
+        // `parse` places the bands folder beside the file (`profiles/bands/`).
         let mut profiles = Self::parse(&text, &file)?;
-        profiles.bands_dir = experiments.join(BANDS_DIR);
         let names: Vec<String> = profiles.names().map(String::from).collect();
         for name in names {
             let path = profiles.bands_dir.join(format!("{name}.yaml"));
@@ -66,7 +67,7 @@ impl Profiles {
             file: file.to_path_buf(),
             declared,
             bands: BTreeMap::new(),
-            bands_dir: file.parent().unwrap_or(Path::new("")).join("bands"),
+            bands_dir: file.parent().unwrap_or(Path::new("")).join(BANDS_LEAF),
         };
         profiles
             .validate()
