@@ -1,7 +1,7 @@
 """The paper's world in Python: Gymnasium environments that are the repro simulator, bit for bit.
 
     import gymnasium, repro_gym
-    env = gymnasium.make("repro/Tracking-v0", proximity_unit=200.0)
+    env = gymnasium.make("repro/Tracking-v0", world="reference")   # the reference profile's world
     obs, info = env.reset(seed=0, options={"episode": 3})   # repro rollout --seed 0 --episode 3
 
 The four tasks of Liu, Wei & Liu, Drones 2024, 8, 544 (docs/SPEC.md of the repository):
@@ -23,8 +23,8 @@ Every world setting is a keyword argument named as ``repro world`` lists it
 (``Simulator.world_settings()``): ``proximity_unit``, ``target_offset_range``,
 ``obstacle_offset_range``, ``dt``, ``target_spawn_within``, ``collision_reward``,
 ``braking_reward``. ``world="reference"`` takes a profile's world by name (the repository's
-``experiments/profiles/profiles.yaml``, ``Simulator.profile_worlds()``), the settings given beside it
-over it. An unknown name or an out-of-range value is a ``ValueError``.
+``experiments/profiles/profiles.yaml``, ``Simulator.profile_worlds()``), the settings given
+beside it over it. An unknown name or an out-of-range value is a ``ValueError``.
 
 ``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
 ``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
