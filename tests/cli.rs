@@ -2081,20 +2081,34 @@ fn a_report_of_nothing_names_what_the_store_holds() {
             text(&out)
         );
     }
+    // The repository's store, whatever profiles it holds by now, and the one profile never
+    // made here (the paper's budget).
     let results = Path::new(env!("CARGO_MANIFEST_DIR")).join("results");
+    let mut held: Vec<String> = std::fs::read_dir(&results)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.join("repro.lock").is_file())
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    held.sort();
+    assert!(held.len() > 1 && !held.contains(&"paper".to_string()));
     let results = results.to_string_lossy();
     let args = [
         "check",
         "--profile",
-        "long-b1024",
+        "paper",
         "--results",
         &results,
         "--experiments",
         &exp,
     ];
     let out = repro(&args, dir.path());
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     assert!(
-        text(&out).contains("it holds literal, reference, smoke"),
+        text(&out).contains(&format!(
+            "no runs of profile paper (it holds {} (--profile))",
+            held.join(", ")
+        )),
         "{}",
         text(&out)
     );

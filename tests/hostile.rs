@@ -237,6 +237,52 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
     ok(&repro(&["verify", "--results", "r"], dir.path()));
 }
 
+/// `verify --reevaluate` plays every committed actor again: an unchanged store passes on all of
+/// its episodes and on the first of them (an episode's outcome depends on its index alone), and
+/// an actor swapped for another run's is found both ways, by its outcomes and its metrics.
+#[test]
+fn a_swapped_actor_is_found_by_reevaluating_all_or_the_first_episodes() {
+    let dir = fresh_smoke();
+    let verify = |more: &[&str]| {
+        let args = ["verify", "--results", "r", "--reevaluate", "smoke"];
+        repro(&[&args[..], more].concat(), dir.path())
+    };
+    ok(&verify(&[]));
+    ok(&verify(&["--first", "20"]));
+    let runs = dir.path().join("r/smoke/runs");
+    let named = |prefix: &str| {
+        std::fs::read_dir(&runs)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.file_name().unwrap().to_string_lossy().starts_with(prefix))
+            .unwrap()
+    };
+    let (ddpg, td3) = (named("tracking-ddpg-s0-"), named("tracking-td3-s0-"));
+    std::fs::copy(
+        td3.join("actor.safetensors"),
+        ddpg.join("actor.safetensors"),
+    )
+    .unwrap();
+    let out = verify(&["--first", "20"]);
+    refused(
+        &out,
+        1,
+        "the actor re-evaluated on the first 20 of its 50 episodes gives other outcomes than these",
+    );
+    assert!(!text(&out).contains("other metrics"), "{}", text(&out));
+    let out = verify(&[]);
+    refused(
+        &out,
+        1,
+        "the actor re-evaluated gives other metrics than these",
+    );
+    assert!(
+        text(&out).contains("the actor re-evaluated on 50 episodes gives other outcomes"),
+        "{}",
+        text(&out)
+    );
+}
+
 /// Issue 38: a dead writer's temporary file left in a finished, locked run (a kill during an
 /// atomic write) is removed when the run is reused, so verify passes again; a live writer's is
 /// kept.

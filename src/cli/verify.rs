@@ -15,6 +15,11 @@ pub struct VerifyArgs {
     /// the metrics must come out byte for byte as committed.
     #[arg(long, value_name = "PROFILE")]
     pub reevaluate: Option<String>,
+    /// Re-evaluate each actor on only the first N of its evaluation episodes, held against
+    /// those rows of its committed outcomes.parquet (and its metrics against the whole file):
+    /// every actor checked at N over its episode count of the cost (CI: 1000 of 10,000).
+    #[arg(long, value_name = "N", requires = "reevaluate", value_parser = clap::value_parser!(u64).range(1..))]
+    pub first: Option<u64>,
     /// Pass (with a warning) when this machine's matmul kernel is not the one the runs
     /// recorded, so that they cannot be re-evaluated bit for bit; without it that is an error.
     #[arg(long, requires = "reevaluate")]
@@ -26,6 +31,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     let VerifyArgs {
         results,
         reevaluate,
+        first,
         allow_kernel_skip,
     } = args;
     let results = repo_folder(results, "results")?;
@@ -38,6 +44,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
             Kernel::Same => problems.extend(repro::make::reevaluate::reevaluate(
                 &results,
                 &profile,
+                first,
                 &super::progress::sink(),
             )?),
             Kernel::Other(why) => {

@@ -1,12 +1,12 @@
-//! Re-evaluation of a profile's committed actors: the metrics they give now, byte for byte
-//! against the committed ones (on the kernel the runs recorded: `store::golden::same_kernel`).
+//! Re-evaluation of a profile's committed actors: the metrics and outcomes they give now, byte
+//! for byte against the committed ones (or the outcomes of their first episodes: `first`) (on the kernel the runs recorded: `store::golden::same_kernel`).
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use super::runner::{self, RunError};
 use super::{file_error, MakeError};
-use crate::eval::Metrics;
+use crate::eval::{EpisodeRecord, Metrics};
 use crate::experiment::manifest::Manifest;
 use crate::experiment::runs::RunSpec;
 use crate::policy::ActorPolicy;
@@ -14,13 +14,18 @@ use crate::store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE}
 use crate::store::lock::read_lock;
 
 /// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
-/// evaluation episodes, and returns the runs whose metrics differ from their `metrics.yaml`,
-/// byte for byte. The lock's manifests are read from the repository `results` lies in
+/// evaluation episodes, and returns the runs whose metrics or outcomes differ from their
+/// `metrics.yaml` and `outcomes.parquet`, byte for byte. With `first`, each actor plays only
+/// the first `first` of its episodes (an episode's outcome depends on its index alone, not on
+/// the episodes evaluated beside it), held against those rows of its committed outcomes, and
+/// the committed metrics against what the whole committed file gives: every actor checked at a
+/// fraction of the cost. The lock's manifests are read from the repository `results` lies in
 /// (`layout::manifest_of_key`).
 /// Says on `progress` which run it re-evaluates, and how far it is.
 pub fn reevaluate(
     results: &Path,
     profile: &str,
+    first: Option<u64>,
     progress: &crate::progress::Sink,
 ) -> Result<Vec<String>, MakeError> {
     let profile_dir = results.join(profile);
@@ -52,47 +57,58 @@ pub fn reevaluate(
         let episodes = serde_yaml::from_str::<Metrics>(&committed)
             .map_err(|e| file_error(&file, e))?
             .episodes;
+        let played = first.map_or(episodes, |f| f.min(episodes));
+        let of = match played < episodes {
+            true => format!("the first {played} of its {episodes} episodes"),
+            false => format!("{episodes} episodes"),
+        };
         progress(&crate::progress::Event::Note(format!(
-            "re-evaluating {name} on {episodes} episodes ({} of {})",
+            "re-evaluating {name} on {of} ({} of {})",
             i + 1,
             runs.len()
         )));
-        let records = runner::evaluate_actor(
-            &r.train,
-            &actor,
-            episodes,
-            r.eval_seed,
-            runner::EVAL_THREADS,
-        )?;
-        let metrics = crate::eval::Metrics::of(&records, r.eval_seed);
-        let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
-        if made != committed {
+        let records =
+            runner::evaluate_actor(&r.train, &actor, played, r.eval_seed, runner::EVAL_THREADS)?;
+        let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
+        let bytes_of = |records: &[EpisodeRecord]| {
+            crate::make::outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
+        };
+        if played == episodes {
+            let metrics = crate::eval::Metrics::of(&records, r.eval_seed);
+            let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
+            if made != committed {
+                problems.push(format!(
+                    "{}: the actor re-evaluated gives other metrics than these",
+                    file.display()
+                ));
+            }
+        }
+        // The outcomes too, byte for byte (the rows played), and the committed metrics are
+        // what the committed outcomes give.
+        let there = match crate::make::outcomes::read(&outcomes) {
+            Ok(there) => there,
+            Err(e) => {
+                problems.push(format!("{}: {e}", outcomes.display()));
+                continue;
+            }
+        };
+        // The whole file byte for byte; a prefix as the rows it holds, written the same way.
+        let same = match played == episodes {
+            true => std::fs::read(&outcomes).map_err(|e| file_error(&outcomes, e))?,
+            false => bytes_of(&there[..(played as usize).min(there.len())])?,
+        } == bytes_of(&records)?;
+        if !same {
             problems.push(format!(
-                "{}: the actor re-evaluated gives other metrics than these",
-                file.display()
+                "{}: the actor re-evaluated on {of} gives other outcomes than these",
+                outcomes.display()
             ));
         }
-        // The outcomes too, byte for byte, and the committed metrics are what they give.
-        let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
-        let bytes =
-            crate::make::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
-        match std::fs::read(&outcomes) {
-            Ok(there) if there == bytes => {
-                let read =
-                    crate::make::outcomes::read(&outcomes).map_err(|e| file_error(&outcomes, e))?;
-                let from = crate::eval::Metrics::of(&read, r.eval_seed);
-                if serde_yaml::to_string(&from).map_err(|e| file_error(&dir, e))? != committed {
-                    problems.push(format!(
-                        "{}: not the metrics its outcomes give",
-                        file.display()
-                    ));
-                }
-            }
-            Ok(_) => problems.push(format!(
-                "{}: the actor re-evaluated gives other outcomes than these",
-                outcomes.display()
-            )),
-            Err(e) => problems.push(format!("{}: {e}", outcomes.display())),
+        let from = crate::eval::Metrics::of(&there, r.eval_seed);
+        if serde_yaml::to_string(&from).map_err(|e| file_error(&dir, e))? != committed {
+            problems.push(format!(
+                "{}: not the metrics its outcomes give",
+                file.display()
+            ));
         }
     }
     Ok(problems)
