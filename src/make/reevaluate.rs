@@ -1,5 +1,6 @@
-//! Re-evaluation of a profile's committed actors: the metrics and outcomes they give now, byte
-//! for byte against the committed ones (or the outcomes of their first episodes: `first`) (on the kernel the runs recorded: `store::golden::same_kernel`).
+//! Re-evaluation of a profile's committed actors: the metrics and outcomes they give now (or
+//! the outcomes of their first episodes: `first`), byte for byte against the committed ones, on
+//! the kernel the runs recorded (`store::golden::same_kernel`).
 
 use std::collections::BTreeMap;
 use std::path::Path;
