@@ -49,6 +49,9 @@ enum Command {
     /// Draw the learning study's curves (scripts/learning_study.sh): per variant of a task, its
     /// snapshots' evaluation metrics against env steps, as a PNG.
     PlotStudy(cli::report::PlotStudyArgs),
+    /// Say why each run folder given is or is not converged by SPEC §5's rule (Tables 3 and 5
+    /// say only which): the rule's parts, a tab-separated line per run.
+    Convergence(cli::convergence::Args),
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate(cli::evaluate::Args),
     /// List the world settings (departures from SPEC's world) that `train`, `evaluate` and
@@ -69,6 +72,7 @@ fn main() -> ExitCode {
         Command::Check(a) => cli::report::check(a),
         Command::Plan(a) => cli::plan::run(a),
         Command::PlotStudy(a) => cli::report::plot_study(a),
+        Command::Convergence(a) => cli::convergence::run(a),
         Command::Evaluate(a) => cli::evaluate::run(a),
         Command::World(a) => cli::world::run(a),
     };

@@ -2137,3 +2137,51 @@ fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag()
         "--experiments: no folder experiments/ here or in a repository above",
     );
 }
+
+/// `repro convergence` states the rule's parts from the code the report uses: on the committed
+/// smoke runs, Table 5's convergence reward and verdict; a folder that is not a run is refused
+/// by the file it lacks.
+#[test]
+fn convergence_says_what_table_5_says() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let runs: Vec<String> = std::fs::read_dir(root.join("results/smoke/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("tracking-")
+        })
+        .map(|p| p.to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(runs.len(), 3, "the smoke profile's tracking runs: {runs:?}");
+    let mut args = vec!["convergence".to_string()];
+    args.extend(runs);
+    let out = ok(&repro_args(&args, root)).stdout.clone();
+    let out = String::from_utf8(out).unwrap();
+    let table5 = std::fs::read_to_string(root.join("results/smoke/tables/table5.csv")).unwrap();
+    for algorithm in ["ddpg", "td3", "ddpg3c"] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(&format!("tracking-{algorithm}-s0-")))
+            .unwrap_or_else(|| panic!("no line for {algorithm} in {out}"));
+        let fields: Vec<&str> = line.split('\t').collect();
+        let row = |metric: &str| -> Vec<String> {
+            let prefix = format!("{algorithm},{metric},");
+            let row = table5.lines().find(|l| l.starts_with(&prefix)).unwrap();
+            row.split(',').map(str::to_string).collect()
+        };
+        let reward: f64 = row("convergence_reward")[4].parse().unwrap();
+        assert_eq!(fields[1], format!("{reward:.2}"), "{line}");
+        let converged = row("convergence_step")[12] != "not converged";
+        assert_eq!(fields[9] == "converged", converged, "{line}");
+    }
+    let empty = repro::io::TempDir::new();
+    let not_a_run = empty.path().to_string_lossy().into_owned();
+    refused(
+        &repro(&["convergence", &not_a_run], empty.path()),
+        2,
+        "spec.yaml",
+    );
+}

@@ -105,6 +105,7 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
     repro::io::check_writable(dir).or_else(|e| refuse(format!("cannot write there: {e}")))
 }
 
+pub mod convergence;
 pub mod evaluate;
 pub mod plan;
 pub mod progress;

@@ -73,7 +73,7 @@ fn sample(metric: Metric, m: &Metrics, run: Option<&RunData>) -> Option<Sample> 
         Metric::ConvergenceReward => Sample::Scalar(run?.convergence()?.reward),
         Metric::ConvergenceStep => {
             let (run, c) = (run?, run?.convergence()?);
-            if c.converged {
+            if c.converged() {
                 Sample::Scalar(c.step as f64)
             } else {
                 Sample::NotConverged(run.spec.train.steps)

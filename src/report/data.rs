@@ -99,6 +99,24 @@ impl Curve {
     }
 }
 
+/// SPEC §5's convergence of the run in `dir` (a run's folder: its `spec.yaml` for the budget,
+/// its `episodes.csv` for the reward curve), as the report computes it for Tables 3 and 5:
+/// the budget in env steps, and the convergence (`None` when no episode ended in the last 10 %
+/// of the budget).
+pub fn run_convergence(dir: &Path) -> Result<(u64, Option<Convergence>), DataError> {
+    // Only its budget is read here (the report reads the store, not the training spec).
+    #[derive(serde::Deserialize)]
+    struct Budget {
+        steps: u64,
+    }
+    let Budget { steps: budget } = read_yaml(&dir.join(layout::SPEC_FILE))?;
+    let reward = Curve::read(&dir.join(EPISODES_FILE), "return")?;
+    Ok((
+        budget,
+        Convergence::of(&reward.steps, &reward.smoothed, budget),
+    ))
+}
+
 /// One finished training run, read back.
 #[derive(Clone, Debug)]
 pub struct RunData {

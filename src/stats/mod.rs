@@ -30,14 +30,29 @@ pub struct Convergence {
     /// (max − min) around `reward` until the end: the end step of the first episode of the
     /// final stretch inside the band; `total` when the last point is outside it.
     pub step: u64,
-    /// Whether the run converged within its budget: not when `step` falls in the last 10 % of
-    /// the budget (the curve entered its final band only at the end), nor when the smoothed
-    /// curve is still rising: its mean over the last 10 % of the steps exceeds its mean over
+    /// The curve entered its final band only in the last 10 % of the budget (`step` lies
+    /// there): no convergence within the budget.
+    pub entered_late: bool,
+    /// The curve is still rising: its mean over the last 10 % of the steps exceeds its mean over
     /// the 10 % before by more than the band's half-width (5 % of the range).
-    pub converged: bool,
+    pub rising: bool,
+    /// The rule's parts, for `repro convergence` to say why: the smoothed curve's range
+    /// (lowest, highest); the band's half-width, 5 % of it; the curve's mean over the 10 % of
+    /// the budget before the last (`None` when no episode ended there); and the share of the
+    /// points past half the budget that lie outside the band.
+    pub range: (f64, f64),
+    pub half_width: f64,
+    pub before_mean: Option<f64>,
+    pub late_outside: f64,
 }
 
 impl Convergence {
+    /// Whether the run converged within its budget: it entered its final band before the last
+    /// 10 % of the budget and is not still rising.
+    pub fn converged(&self) -> bool {
+        !self.entered_late && !self.rising
+    }
+
     /// `None` when no episode ended in the last 10 % of the budget.
     pub fn of(steps: &[u64], smoothed: &[f64], total: u64) -> Option<Self> {
         assert_eq!(steps.len(), smoothed.len(), "one step per point");
@@ -70,13 +85,25 @@ impl Convergence {
             .filter(|(&s, _)| s > tail_from.saturating_sub(total / 10) && s <= tail_from)
             .map(|(_, &y)| y)
             .collect();
-        let rising =
-            !before.is_empty() && reward - before.iter().sum::<f64>() / before.len() as f64 > half;
-        let converged = step <= tail_from && !rising;
+        let before_mean =
+            (!before.is_empty()).then(|| before.iter().sum::<f64>() / before.len() as f64);
+        let rising = before_mean.is_some_and(|m| reward - m > half);
+        let late: Vec<bool> = steps
+            .iter()
+            .zip(smoothed)
+            .filter(|(&s, _)| s > total / 2)
+            .map(|(_, &y)| (y - reward).abs() > half)
+            .collect();
+        let late_outside = late.iter().filter(|&&out| out).count() as f64 / late.len() as f64;
         Some(Self {
             reward,
             step,
-            converged,
+            entered_late: step > tail_from,
+            rising,
+            range: (lo, hi),
+            half_width: half,
+            before_mean,
+            late_outside,
         })
     }
 }
@@ -109,7 +136,7 @@ mod tests {
     }
 
     fn converged(steps: &[u64], ys: &[f64], total: u64) -> bool {
-        Convergence::of(steps, ys, total).unwrap().converged
+        Convergence::of(steps, ys, total).unwrap().converged()
     }
 
     /// Issue 22: a step in the last 10 % of the budget, or a curve still rising, is no
@@ -156,5 +183,28 @@ mod tests {
         check_convergence(&[50, 95, 100], &[0.0, 10.0, 100.0], 100, Some((55.0, 100)));
         // No episode ended in the last 10 %.
         check_convergence(&[10, 20], &[1.0, 2.0], 100, None);
+    }
+
+    /// The parts `repro convergence` prints, by hand.
+    #[test]
+    fn convergence_parts_by_hand() {
+        // Range 0..100, band ±5 around the tail mean 100; the tenth before the last (steps
+        // 81-90) holds the point of step 85 (90.0); past half the budget (steps 60, 85, 100)
+        // the point of step 85 lies outside the band: one of three.
+        let c = Convergence::of(
+            &[10, 20, 60, 85, 100],
+            &[0.0, 50.0, 100.0, 90.0, 100.0],
+            100,
+        )
+        .unwrap();
+        assert_eq!(c.range, (0.0, 100.0));
+        assert_eq!(c.half_width, 5.0);
+        assert_eq!(c.before_mean, Some(90.0));
+        assert_eq!(c.late_outside, 1.0 / 3.0);
+        // In the band only from step 100, the last 10 %, and rising by 10 > 5: not converged.
+        assert_eq!((c.step, c.entered_late, c.rising), (100, true, true));
+        assert!(!c.converged());
+        let flat = Convergence::of(&[50, 100], &[1.0, 1.0], 100).unwrap();
+        assert_eq!((flat.before_mean, flat.late_outside), (None, 0.0));
     }
 }
