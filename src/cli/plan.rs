@@ -51,12 +51,12 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let mut text = String::new();
     if !commands {
         text += &format!(
-            "{} ({}, §{}): {} — profile {profile}, {} runs\n",
+            "{} ({}, §{}): {} — profile {profile}, {}\n",
             manifest.display(),
             m.reproduces.paper,
             m.reproduces.section,
             m.reproduces.what,
-            runs.len()
+            repro::io::count_of(runs.len(), "run")
         );
     }
     for r in &runs {
