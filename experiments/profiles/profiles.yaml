@@ -48,8 +48,8 @@ literal:
     what the reference's two departures change. Same networks, batch and seeds as the
     reference; 200k steps, half the reference's tracking budget: in metres TD3 (64-64,
     seed 0) held the target in 0.0 % of episodes at each of 200k, 400k, 600k, 800k and 1M
-    steps (issue 12's measurements, docs/LEARNING.md), so more steps would not change the
-    table.
+    steps (issue 12's measurements, docs/LEARNING.md), and at the paper's 3.2 M (three runs,
+    long-literal), so more steps would not change the table.
 wide128:
   items: [Table 5, Table 6, Figure 8]
   training: {steps: 400000, batch: 256, hidden: [128, 128], gamma: 0.95}
