@@ -2164,7 +2164,7 @@ fn convergence_says_what_table_5_says() {
     for algorithm in ["ddpg", "td3", "ddpg3c"] {
         let line = out
             .lines()
-            .find(|l| l.starts_with(&format!("tracking-{algorithm}-s0-")))
+            .find(|l| l.contains(&format!("/tracking-{algorithm}-s0-")))
             .unwrap_or_else(|| panic!("no line for {algorithm} in {out}"));
         let fields: Vec<&str> = line.split('\t').collect();
         let row = |metric: &str| -> Vec<String> {

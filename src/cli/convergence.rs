@@ -14,20 +14,21 @@ pub struct Args {
     pub runs: Vec<PathBuf>,
 }
 
-/// Prints a header and one tab-separated line per run: the convergence reward (the smoothed
+/// Prints a header and one tab-separated line per run (its folder as given): the convergence reward (the smoothed
 /// reward's mean over the last 10 % of the budget), the band's half-width (5 % of the curve's
 /// range) and the range, the mean over the 10 % before the last, the convergence step and the
 /// budget, the share of the second half's points outside the band, and the verdict with its
 /// reason.
 pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let mut text = String::from(
-        "run\treward\thalf_width\tlowest\thighest\tbefore_mean\tstep\tbudget\tlate_outside\tverdict\n",
+        "run_dir\treward\thalf_width\tlowest\thighest\tbefore_mean\tstep\tbudget\tlate_outside\tverdict\n",
     );
     for dir in &args.runs {
         // A folder that is not a finished run's is bad input, named by its file.
         let (budget, c) =
             repro::report::data::run_convergence(dir).map_err(|e| usage(e.to_string()))?;
-        let name = dir.file_name().unwrap_or(dir.as_os_str()).to_string_lossy();
+        // The folder as given: two profiles' runs may share a name.
+        let name = dir.display();
         let Some(c) = c else {
             text += &format!(
                 "{name}\t\t\t\t\t\t\t{budget}\t\tno episode ended in the last 10 % of the budget\n"
