@@ -3,8 +3,10 @@ fn main() {
     let run = |cmd: &str, args: &[&str]| {
         std::process::Command::new(cmd)
             .args(args)
-            // `git describe --dirty` refreshes the index's stat data and rewrites .git/index,
-            // which this script watches: without this, every build would trigger the next.
+            // A git command that refreshes the index's stat data may rewrite .git/index, which
+            // this script watches, and the next build would run again: `git status` writes
+            // nothing with this set (`git describe --dirty` rewrites it anyway, after a fresh
+            // clone or checkout, so it is not used).
             .env("GIT_OPTIONAL_LOCKS", "0")
             .output()
             .ok()
@@ -20,10 +22,14 @@ fn main() {
     );
     // The commit the binary is built from (`-dirty` when the tree has changes), refreshed when
     // a commit, the index or a source file changes.
-    println!(
-        "cargo:rustc-env=REPRO_GIT_DESCRIBE={}",
-        run("git", &["describe", "--always", "--dirty"])
-    );
+    let commit = run("git", &["describe", "--always"]);
+    let changed = !run("git", &["status", "--porcelain", "--untracked-files=no"]).is_empty();
+    let dirty = if changed && !commit.is_empty() {
+        "-dirty"
+    } else {
+        ""
+    };
+    println!("cargo:rustc-env=REPRO_GIT_DESCRIBE={commit}{dirty}");
     for path in [
         "build.rs",
         "src",
