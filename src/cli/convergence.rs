@@ -35,7 +35,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             );
             continue;
         };
-        let verdict = match (c.entered_late, c.rising) {
+        let verdict = match (c.entered_late, c.rising()) {
             (false, false) => "converged".to_string(),
             (true, false) => "not converged: in its band only in the last 10 %".to_string(),
             (false, true) => "not converged: still rising".to_string(),

@@ -33,9 +33,6 @@ pub struct Convergence {
     /// The curve entered its final band only in the last 10 % of the budget (`step` lies
     /// there): no convergence within the budget.
     pub entered_late: bool,
-    /// The curve is still rising: its mean over the last 10 % of the steps exceeds its mean over
-    /// the 10 % before by more than the band's half-width (5 % of the range).
-    pub rising: bool,
     /// The rule's parts, for `repro convergence` to say why: the smoothed curve's range
     /// (lowest, highest); the band's half-width, 5 % of it; the curve's mean over the 10 % of
     /// the budget before the last (`None` when no episode ended there); and the share of the
@@ -50,7 +47,14 @@ impl Convergence {
     /// Whether the run converged within its budget: it entered its final band before the last
     /// 10 % of the budget and is not still rising.
     pub fn converged(&self) -> bool {
-        !self.entered_late && !self.rising
+        !self.entered_late && !self.rising()
+    }
+
+    /// The curve is still rising: its mean over the last 10 % of the steps exceeds its mean over
+    /// the 10 % before by more than the band's half-width (5 % of the range).
+    pub fn rising(&self) -> bool {
+        self.before_mean
+            .is_some_and(|m| self.reward - m > self.half_width)
     }
 
     /// `None` when no episode ended in the last 10 % of the budget.
@@ -87,7 +91,6 @@ impl Convergence {
             .collect();
         let before_mean =
             (!before.is_empty()).then(|| before.iter().sum::<f64>() / before.len() as f64);
-        let rising = before_mean.is_some_and(|m| reward - m > half);
         let late: Vec<bool> = steps
             .iter()
             .zip(smoothed)
@@ -99,7 +102,6 @@ impl Convergence {
             reward,
             step,
             entered_late: step > tail_from,
-            rising,
             range: (lo, hi),
             half_width: half,
             before_mean,
@@ -202,7 +204,7 @@ mod tests {
         assert_eq!(c.before_mean, Some(90.0));
         assert_eq!(c.late_outside, 1.0 / 3.0);
         // In the band only from step 100, the last 10 %, and rising by 10 > 5: not converged.
-        assert_eq!((c.step, c.entered_late, c.rising), (100, true, true));
+        assert_eq!((c.step, c.entered_late, c.rising()), (100, true, true));
         assert!(!c.converged());
         let flat = Convergence::of(&[50, 100], &[1.0, 1.0], 100).unwrap();
         assert_eq!((flat.before_mean, flat.late_outside), (None, 0.0));
