@@ -14,6 +14,14 @@
 #   long-reference     the reference, 3.2 M steps (the paper's budget, Table 5)
 #   long-literal       the literal reading (SPEC's world, d in r_pro in metres, γ 0.99), 3.2 M
 #   long-b1024         long-reference at the paper's batch 1024
+# and the arms of issue 46's study (docs/LEARNING.md, "What the UAV sees"), which are not
+# profiles: their rows go to the study, never into a store (--adopt skips them). Each is the
+# reference's DDPG-3C tracking but for one reading, 800k steps, a snapshot every 80k:
+#   s46-axis           d_obs per axis (--obstacle-reading per_axis)
+#   s46-discs          d_obs of the discs only (--obstacle-reading discs)
+#   s46-ou             Ornstein-Uhlenbeck exploration, theta 0.15, sigma 0.2 (DDPG's)
+#   s46-r50, s46-r100  d_target normalized by 50 m, 100 m (d_obs by 50 m, as the reference)
+#   s46-b1024          Table 2's batch 1024
 # Lanes run one after another, each on THREADS threads (default 1; the bytes are the same on
 # one or two); run the script twice for two lanes side by side. Snapshot rows go to
 # work/lanes/study-rows.csv, in the learning study's format (results/study/study.csv); then
@@ -37,15 +45,25 @@ reference_world=(--proximity-unit 200 --target-offset-range 25 --obstacle-offset
 profile_settings() {
   local every=40000 count=9
   world=("${reference_world[@]}") gamma=(--gamma 0.95) batch=256 hidden=64,64 steps=400000
+  explore=() adoptable=1
   case $1 in
     wide128) hidden=128,128 stem=u200-r25-o50-g0.95-h128x128 ;;
     wide400) hidden=400,300 stem=u200-r25-o50-g0.95-h400x300 ;;
     long-reference) steps=3200000 stem=u200-r25-o50-g0.95-3200k ;;
     long-b1024) steps=3200000 batch=1024 stem=u200-r25-o50-g0.95-bs1024-3200k ;;
     long-literal) steps=3200000 world=() gamma=() stem=literal-3200k ;;
-    *) echo "unknown profile: $1 (wide128, wide400, long-reference, long-literal, long-b1024)" >&2; exit 2 ;;
+    s46-axis) world+=(--obstacle-reading per_axis) stem=u200-r25-o50-g0.95-axis ;;
+    s46-discs) world+=(--obstacle-reading discs) stem=u200-r25-o50-g0.95-discs ;;
+    s46-ou) explore=(--exploration ou --exploration-sigma 0.2) stem=u200-r25-o50-g0.95-ou ;;
+    s46-r50) world=(--proximity-unit 200 --target-offset-range 50 --obstacle-offset-range 50) stem=u200-r50-o50-g0.95 ;;
+    s46-r100) world=(--proximity-unit 200 --target-offset-range 100 --obstacle-offset-range 50) stem=u200-r100-o50-g0.95 ;;
+    s46-b1024) batch=1024 stem=u200-r25-o50-g0.95-bs1024 ;;
+    *) echo "unknown profile: $1 (wide128, wide400, long-reference, long-literal, long-b1024, s46-*)" >&2; exit 2 ;;
   esac
   [ "$steps" -gt 400000 ] && every=400000 count=7
+  if [[ $1 == s46-* ]]; then
+    steps=800000 every=80000 count=9 adoptable=0 stem=$stem-800k
+  fi
   snaps=$(seq -s, "$every" "$every" $((every * count)))
 }
 
@@ -62,7 +80,8 @@ lane_dir() {
 measure() {
   local dir=$1 algorithm=$2 seed=$3 actor at variant flags
   variant=trk-$algorithm-$stem-s$seed
-  flags="${world[*]} ${gamma[*]}"
+  flags="${world[*]} ${gamma[*]} ${explore[*]}"
+  flags=${flags% }
   flags=${flags# }
   # The snapshots, and the final actor as the last point.
   for actor in "$dir"/actor-*.safetensors "$dir"/actor.safetensors; do
@@ -97,6 +116,7 @@ adopt() {
     seed=$(sed -n 's/^seed: //p' "$dir/spec.yaml")
     # The destination is built from these: each is checked, never taken as a path (issue 38).
     profile_settings "$profile"
+    [ "$adoptable" = 1 ] || continue
     [[ $algorithm =~ ^(ddpg|td3|ddpg3c)$ ]] || { echo "$dir/spec.yaml: bad algorithm: $algorithm" >&2; exit 2; }
     [[ $seed =~ ^[0-9]+$ ]] || { echo "$dir/spec.yaml: bad seed: $seed" >&2; exit 2; }
     id=$(sha256sum < "$dir/spec.yaml" | cut -c1-12)
@@ -125,7 +145,7 @@ for lane in "$@"; do
   if [ ! -f "$dir/metrics.yaml" ]; then
     "$trainer_bin" train --task tracking --algorithm "$algorithm" --steps "$steps" --batch "$batch" \
       --hidden "$hidden" --seed "$seed" --threads "${THREADS:-1}" --eval-episodes 10000 --eval-seed 0 \
-      --snapshots "$snaps" "${gamma[@]}" "${world[@]}" --out "$dir" > "$dir.log" 2>&1 &
+      --snapshots "$snaps" "${gamma[@]}" "${explore[@]}" "${world[@]}" --out "$dir" > "$dir.log" 2>&1 &
     trainer=$!
     # Snapshots measured every minute; a trainer that stops is noticed within 5 s.
     while kill -0 "$trainer" 2> /dev/null; do

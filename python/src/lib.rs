@@ -10,7 +10,42 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use repro_learn::eval::{EpisodeRecord, Metrics, Rate, Tally};
 use repro_learn::policy::ActorPolicy;
-use repro_sim::env::{obs, Env, EnvConfig, EpisodeStarts, StepOutcome, Task, WorldOverlay};
+use repro_sim::env::{
+    obs, Env, EnvConfig, EpisodeStarts, SettingValue, StepOutcome, Task, WorldOverlay,
+};
+
+/// A world setting's value as Python gives and reads it: a number, or the name of a reading
+/// (`obstacle_reading="per_axis"`).
+#[derive(Clone, Debug, FromPyObject, IntoPyObject)]
+enum Setting {
+    Number(f64),
+    Word(String),
+}
+
+impl From<Setting> for SettingValue {
+    fn from(s: Setting) -> Self {
+        match s {
+            Setting::Number(x) => SettingValue::Number(x),
+            Setting::Word(w) => SettingValue::Word(w),
+        }
+    }
+}
+
+impl From<SettingValue> for Setting {
+    fn from(s: SettingValue) -> Self {
+        match s {
+            SettingValue::Number(x) => Setting::Number(x),
+            SettingValue::Word(w) => Setting::Word(w),
+        }
+    }
+}
+
+/// Values by field, as Python reads them.
+fn settings_of(
+    values: Vec<(&'static str, SettingValue)>,
+) -> std::collections::BTreeMap<&'static str, Setting> {
+    values.into_iter().map(|(k, v)| (k, v.into())).collect()
+}
 
 /// One world of one task: `Simulator(task, **world)`, a world setting by the field name `repro
 /// world` lists (`proximity_unit=200.0`, `dt=0.125`, …).
@@ -106,11 +141,17 @@ struct StepInfo {
 impl Simulator {
     #[new]
     #[pyo3(signature = (task, **world))]
-    fn new(task: &str, world: Option<std::collections::HashMap<String, f64>>) -> PyResult<Self> {
+    fn new(
+        task: &str,
+        world: Option<std::collections::HashMap<String, Setting>>,
+    ) -> PyResult<Self> {
         let task = task_of(task)?;
-        let mut values: Vec<(String, f64)> = world.unwrap_or_default().into_iter().collect();
+        let mut values: Vec<(String, Setting)> = world.unwrap_or_default().into_iter().collect();
         values.sort_by(|a, b| a.0.cmp(&b.0));
-        let named: Vec<(&str, f64)> = values.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        let named: Vec<(&str, SettingValue)> = values
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.clone().into()))
+            .collect();
         let overlay = WorldOverlay::from_values(&named).map_err(PyValueError::new_err)?;
         let cfg: EnvConfig = overlay.config();
         cfg.validate()
@@ -198,9 +239,9 @@ impl Simulator {
     /// it departs from SPEC's world by (the paper profile's, then its own), as keyword
     /// arguments of an environment. The file is the one this module was built with.
     #[staticmethod]
-    fn profile_worlds(
-    ) -> PyResult<std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, f64>>>
-    {
+    fn profile_worlds() -> PyResult<
+        std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, Setting>>,
+    > {
         profile_worlds().map_err(PyValueError::new_err)
     }
 
@@ -303,9 +344,10 @@ impl Simulator {
 const PROFILES: &str = include_str!("../../experiments/profiles/profiles.yaml");
 
 /// Each declared profile's world (the paper profile's world under its own), by field.
-fn profile_worlds(
-) -> Result<std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, f64>>, String>
-{
+fn profile_worlds() -> Result<
+    std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, Setting>>,
+    String,
+> {
     let file: serde_yaml::Mapping =
         serde_yaml::from_str(PROFILES).map_err(|e| format!("profiles.yaml: {e}"))?;
     let world_of = |entry: &serde_yaml::Value| -> Result<WorldOverlay, String> {
@@ -323,7 +365,7 @@ fn profile_worlds(
     for (name, entry) in &file {
         let name = name.as_str().unwrap_or_default().to_string();
         let world = world_of(entry).map_err(|e| format!("profiles.yaml: {name}.world: {e}"))?;
-        out.insert(name, world.over(&paper).values().into_iter().collect());
+        out.insert(name, settings_of(world.over(&paper).values()));
     }
     Ok(out)
 }
@@ -377,7 +419,7 @@ impl BatchSimulator {
     fn new(
         task: &str,
         n: usize,
-        world: Option<std::collections::HashMap<String, f64>>,
+        world: Option<std::collections::HashMap<String, Setting>>,
     ) -> PyResult<Self> {
         if n == 0 || n > 4096 {
             return Err(PyValueError::new_err(format!(
@@ -485,8 +527,8 @@ impl Actor {
     /// move the UAV), by field: the keyword arguments of an environment that runs it, as
     /// `repro evaluate` adopts them.
     #[getter]
-    fn world(&self) -> std::collections::BTreeMap<&'static str, f64> {
-        self.policy.info().world.values().into_iter().collect()
+    fn world(&self) -> std::collections::BTreeMap<&'static str, Setting> {
+        settings_of(self.policy.info().world.values())
     }
 
     /// The actions for `states`, one row each ([n, obs] float32 → [n, 2] float32).

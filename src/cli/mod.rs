@@ -4,7 +4,7 @@
 use std::error::Error;
 use std::path::Path;
 
-use repro::env::{EnvConfig, Task, WorldOverlay};
+use repro::env::{EnvConfig, SettingValue, Task, WorldOverlay};
 use repro::learn::agent::Algorithm;
 
 /// A line on stderr that never panics: a reader that closed the pipe ends the command's
@@ -125,9 +125,16 @@ pub struct WorldArgs {
 
 impl clap::FromArgMatches for WorldArgs {
     fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
-        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
+        let values: Vec<(&str, SettingValue)> = WorldOverlay::SETTINGS
             .iter()
-            .filter_map(|d| matches.get_one::<f64>(d.field).map(|v| (d.field, *v)))
+            .filter_map(|d| {
+                let value = if d.choices.is_empty() {
+                    SettingValue::Number(*matches.get_one::<f64>(d.field)?)
+                } else {
+                    SettingValue::Word(matches.get_one::<String>(d.field)?.clone())
+                };
+                Some((d.field, value))
+            })
             .collect();
         let flags = WorldOverlay::from_values(&values)
             .map_err(|e| clap::Error::raw(clap::error::ErrorKind::InvalidValue, e))?;
@@ -144,14 +151,16 @@ impl clap::Args for WorldArgs {
     fn augment_args(cmd: clap::Command) -> clap::Command {
         let cmd = cmd.next_help_heading("World (departures from SPEC's)");
         WorldOverlay::SETTINGS.iter().fold(cmd, |cmd, d| {
-            cmd.arg(
-                clap::Arg::new(d.field)
-                    .long(d.long)
-                    .help(d.about)
-                    .value_name(d.field.to_uppercase())
-                    .allow_hyphen_values(true)
-                    .value_parser(clap::value_parser!(f64)),
-            )
+            let arg = clap::Arg::new(d.field)
+                .long(d.long)
+                .help(d.about)
+                .value_name(d.field.to_uppercase());
+            cmd.arg(if d.choices.is_empty() {
+                arg.allow_hyphen_values(true)
+                    .value_parser(clap::value_parser!(f64))
+            } else {
+                arg.value_parser(clap::builder::PossibleValuesParser::new(d.choices))
+            })
         })
     }
 
@@ -394,12 +403,7 @@ mod tests {
     /// written from (`WorldOverlay::to_flags`), every setting a value of its own.
     #[test]
     fn every_world_setting_goes_round_trip_through_its_flag() {
-        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
-            .iter()
-            .enumerate()
-            .map(|(i, d)| (d.field, 0.125 + i as f64 / 1024.0))
-            .collect();
-        let overlay = WorldOverlay::from_values(&values).unwrap();
+        let overlay = WorldOverlay::from_values(&WorldOverlay::every_value()).unwrap();
         let mut argv = vec!["repro".to_string()];
         argv.extend(overlay.to_flags());
         assert_eq!(argv.len(), 1 + 2 * WorldOverlay::SETTINGS.len());
@@ -407,5 +411,6 @@ mod tests {
         let negative = Flags::try_parse_from(["repro", "--collision-reward", "-50"]).unwrap();
         assert_eq!(negative.world.flags.collision_reward, Some(-50.0));
         assert!(Flags::try_parse_from(["repro", "--dt", "abc"]).is_err());
+        assert!(Flags::try_parse_from(["repro", "--obstacle-reading", "nearst"]).is_err());
     }
 }

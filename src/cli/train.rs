@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use repro::env::Task;
 use repro::learn::agent::Algorithm;
 use repro::learn::nn::Kernel;
-use repro::learn::train::{defaults, Settings, TrainSpec};
+use repro::learn::train::{defaults, Exploration, Settings, TrainSpec};
 use repro::make::runner::{self, RunOptions};
 
 use super::*;
@@ -64,6 +64,13 @@ pub struct Args {
     /// Override σ of the exploration noise (SPEC §4: 0.1).
     #[arg(long)]
     pub exploration_sigma: Option<f32>,
+    /// The exploration noise: gaussian (SPEC §4, afresh each step) or ou (Ornstein–Uhlenbeck,
+    /// DDPG's, restarted at each episode).
+    #[arg(long, value_enum)]
+    pub exploration: Option<Exploration>,
+    /// θ of the OU noise per step (DDPG's 0.15; read only with --exploration ou).
+    #[arg(long)]
+    pub ou_theta: Option<f32>,
     /// Store rewards in the replay times this factor, so the critics learn Q in scaled
     /// units (SPEC: 1).
     #[arg(long)]
@@ -87,6 +94,8 @@ fn spec_of(args: &Args) -> Result<TrainSpec, Box<dyn Error>> {
         replay_capacity: Some(args.replay_capacity),
         gamma: args.gamma,
         exploration_sigma: args.exploration_sigma,
+        exploration: args.exploration,
+        ou_theta: args.ou_theta,
         reward_scale: args.reward_scale,
         kernel: Some(args.kernel),
     };
@@ -154,7 +163,7 @@ needs: [{task: tracking, algorithms: [td3]}]
 ";
         let profiles = "paper: {training: {steps: 20000, batch: 32}, evaluation: {episodes: 10}, seeds: [4]}
 reference: {}
-smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, reward_scale: 0.25, kernel: portable}}
+smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, exploration: ou, ou_theta: 0.2, reward_scale: 0.25, kernel: portable}}
 ";
         let profiles = repro::experiment::profiles::Profiles::parse(
             profiles,
@@ -196,6 +205,7 @@ smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay
             (t.agent.gamma, t.exploration_sigma, t.reward_scale),
             (0.9, 0.3, 0.25)
         );
+        assert_eq!((t.exploration, t.ou_theta), (Exploration::Ou, 0.2));
         let plain = m.resolve("reference").remove(0);
         assert_ne!(run.name, plain.name, "the settings are in the run's name");
         let command = run.command(std::path::Path::new("d"));

@@ -17,7 +17,7 @@ use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::experiment::scenario::Scenario;
 use crate::learn::agent::Algorithm;
 use crate::learn::nn::Kernel;
-use crate::learn::train::Settings;
+use crate::learn::train::{Exploration, Settings};
 
 /// A manifest: as written (`experiments/*.yaml`: what the item reproduces, needs, checks and
 /// claims, and where it differs from every profile), composed with the profiles that run on its
@@ -196,8 +196,12 @@ pub struct Training {
     pub warmup: Option<u64>,
     /// Replay capacity.
     pub replay_capacity: Option<usize>,
-    /// σ of the Gaussian exploration noise on the tanh scale (SPEC §4: 0.1).
+    /// σ of the exploration noise on the tanh scale (SPEC §4: 0.1).
     pub exploration_sigma: Option<f32>,
+    /// The exploration noise: `gaussian` (SPEC §4) or `ou` (Ornstein–Uhlenbeck, DDPG's).
+    pub exploration: Option<Exploration>,
+    /// θ of the OU noise per step (DDPG's 0.15).
+    pub ou_theta: Option<f32>,
     /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
     pub reward_scale: Option<f32>,
     /// The discount γ (SPEC §4: 0.99, the TD3 authors' default, not the paper's): one for every
@@ -221,6 +225,8 @@ impl Training {
             replay_capacity: self.replay_capacity,
             gamma: self.gamma.as_ref().and_then(|g| g.of(task)),
             exploration_sigma: self.exploration_sigma,
+            exploration: self.exploration,
+            ou_theta: self.ou_theta,
             reward_scale: self.reward_scale,
             kernel: self.kernel,
         }

@@ -57,6 +57,8 @@ impl Manifest {
             warmup: o.warmup.or(base.warmup),
             replay_capacity: o.replay_capacity.or(base.replay_capacity),
             exploration_sigma: o.exploration_sigma.or(base.exploration_sigma),
+            exploration: o.exploration.or(base.exploration),
+            ou_theta: o.ou_theta.or(base.ou_theta),
             reward_scale: o.reward_scale.or(base.reward_scale),
             gamma: o.gamma.or_else(|| base.gamma.clone()),
             kernel: o.kernel.or(base.kernel),

@@ -1,5 +1,6 @@
-//! The training loop of SPEC §4: warm-up with uniform random actions, then Gaussian exploration
-//! around μ(s), one update per env step, the budget counted in env steps. It records one point
+//! The training loop of SPEC §4: warm-up with uniform random actions, then exploration around
+//! μ(s) (per-step Gaussian noise, SPEC's, or an Ornstein–Uhlenbeck process restarted at every
+//! episode, DDPG's own), one update per env step, the budget counted in env steps. It records one point
 //! per finished episode and the mean target y per block of updates, and can stop at an episode
 //! boundary and continue from a checkpoint exactly as if it had not stopped.
 //!
@@ -40,8 +41,19 @@ pub struct TrainSpec {
     pub batch: usize,
     /// Env steps of uniform random actions before learning starts.
     pub warmup: u64,
-    /// σ of the Gaussian exploration noise on the tanh scale.
+    /// σ of the exploration noise on the tanh scale (the Gaussian's, or the OU process's).
     pub exploration_sigma: f32,
+    /// The exploration noise after the warm-up. Left out of a spec's YAML when Gaussian, so
+    /// that runs made before the field existed keep their names.
+    #[serde(default, skip_serializing_if = "Exploration::is_gaussian")]
+    pub exploration: Exploration,
+    /// θ of the Ornstein–Uhlenbeck noise, per step (DDPG's 0.15); read only under
+    /// `exploration: ou`. Left out of a spec's YAML at 0.15.
+    #[serde(
+        default = "default_ou_theta",
+        skip_serializing_if = "is_default_ou_theta"
+    )]
+    pub ou_theta: f32,
     /// The factor rewards are stored in the replay with, so the critics learn Q in scaled units
     /// (1: SPEC; a departure, docs/CHOICES.md). Episode returns and the logged target Q stay in
     /// the env's units. Left out of a spec's YAML at 1, so that runs made before the field
@@ -57,6 +69,44 @@ pub struct TrainSpec {
     pub kernel: Kernel,
 }
 
+/// The exploration noise added to μ(s) after the warm-up (SPEC §4; the paper states none).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Exploration {
+    /// a = clip(μ(s) + σ·ε, −1, 1), ε ~ N(0, 1) afresh each step and axis (SPEC §4's).
+    #[default]
+    Gaussian,
+    /// a = clip(μ(s) + x, −1, 1) with x ← x − θ·x + σ·ε each step and axis, x = 0 at every
+    /// episode's start: Ornstein–Uhlenbeck noise as DDPG's paper (Lillicrap et al. 2016) uses it,
+    /// θ 0.15, σ 0.2, Δt 1. Its stationary spread is σ/√(θ(2 − θ)), 0.38 at DDPG's values.
+    Ou,
+}
+
+impl Exploration {
+    /// The name a manifest, a flag and a spec's YAML use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Exploration::Gaussian => "gaussian",
+            Exploration::Ou => "ou",
+        }
+    }
+
+    /// Whether this is SPEC's noise (serde's `skip_serializing_if` takes a reference).
+    pub fn is_gaussian(&self) -> bool {
+        *self == Exploration::Gaussian
+    }
+}
+
+fn default_ou_theta() -> f32 {
+    defaults::OU_THETA
+}
+
+fn is_default_ou_theta(theta: &f32) -> bool {
+    *theta == defaults::OU_THETA
+}
+
 /// SPEC §4's values where a spec, a manifest or `repro train` leaves a setting out: one place
 /// for every default (the networks' sizes and the algorithms' constants are `Algorithm::config`).
 pub mod defaults {
@@ -68,6 +118,8 @@ pub mod defaults {
     pub const WARMUP: u64 = 10_000;
     /// σ of the Gaussian exploration noise on the tanh scale.
     pub const EXPLORATION_SIGMA: f32 = 0.1;
+    /// θ of the Ornstein–Uhlenbeck exploration, per step (DDPG's paper).
+    pub const OU_THETA: f32 = 0.15;
     /// Replay capacity, transitions.
     pub const REPLAY_CAPACITY: usize = 1_000_000;
     /// Episodes an actor is evaluated on after training.
@@ -89,6 +141,8 @@ impl TrainSpec {
             batch,
             warmup: defaults::WARMUP,
             exploration_sigma: defaults::EXPLORATION_SIGMA,
+            exploration: Exploration::Gaussian,
+            ou_theta: defaults::OU_THETA,
             reward_scale: 1.0,
             replay_capacity: defaults::REPLAY_CAPACITY,
             seed,
@@ -175,6 +229,13 @@ impl TrainSpec {
                 format!("must be a finite number >= 0, got {sigma}"),
             );
         }
+        let theta = self.ou_theta;
+        if !(theta.is_finite() && theta > 0.0 && theta <= 1.0) {
+            return err(
+                "ou_theta",
+                format!("must be a number > 0 and at most 1 (per step), got {theta}"),
+            );
+        }
         let scale = self.reward_scale;
         if !(scale.is_finite() && scale > 0.0 && scale <= MAX_REWARD_SCALE) {
             return err(
@@ -229,6 +290,9 @@ pub struct Trainer {
     explore: Rng,
     sample: Rng,
     noise: Rng,
+    /// The Ornstein–Uhlenbeck state per action axis (0 at every episode's start, so a
+    /// checkpoint, taken at an episode's start, need not hold it).
+    ou: [f32; 2],
     step: u64,
     episode: u64,
     episode_return: f64,
@@ -254,6 +318,7 @@ impl Trainer {
             sample: Streams::new(spec.seed, purpose::REPLAY).get(0),
             noise: Streams::new(spec.seed, purpose::TARGET_NOISE).get(0),
             curves: Curves::default(),
+            ou: [0.0; 2],
             env,
             starts,
             step: 0,
@@ -283,7 +348,7 @@ impl Trainer {
     /// One env step and, once the warm-up is over, one update.
     pub fn step(&mut self) {
         let spec = &self.spec;
-        // Warm-up: uniform in [−1, 1]²; then a = clip(μ(s) + N(0, σ²), −1, 1).
+        // Warm-up: uniform in [−1, 1]²; then a = clip(μ(s) + noise, −1, 1).
         let action: [f32; 2] = if self.step < spec.warmup {
             [
                 self.explore.gen_range(-1.0..=1.0),
@@ -291,12 +356,23 @@ impl Trainer {
             ]
         } else {
             let mu = self.agent.act(&self.obs);
-            let sigma = spec.exploration_sigma;
-            let mut noisy = |m: f32| {
+            let (sigma, theta) = (spec.exploration_sigma, spec.ou_theta);
+            let mut out = [0.0f32; 2];
+            for (axis, a) in out.iter_mut().enumerate() {
                 let eps: f32 = StandardNormal.sample(&mut self.explore);
-                (m + sigma * eps).clamp(-1.0, 1.0)
-            };
-            [noisy(mu[0]), noisy(mu[1])]
+                let noise = match spec.exploration {
+                    // N(0, σ²) afresh.
+                    Exploration::Gaussian => sigma * eps,
+                    // x ← x − θ·x + σ·ε.
+                    Exploration::Ou => {
+                        let x = &mut self.ou[axis];
+                        *x += -theta * *x + sigma * eps;
+                        *x
+                    }
+                };
+                *a = (mu[axis] + noise).clamp(-1.0, 1.0);
+            }
+            out
         };
         let out = self
             .env
@@ -333,6 +409,7 @@ impl Trainer {
             });
             self.episode += 1;
             self.episode_return = 0.0;
+            self.ou = [0.0; 2];
             self.starts
                 .reset(&mut self.env, self.episode)
                 .expect("a valid world spawns");
@@ -473,6 +550,65 @@ mod tests {
                 "{task:?} {algorithm:?}"
             );
         }
+    }
+
+    /// Nothing in training depends on the budget: the actor of a longer run after N steps is
+    /// the actor a run of N steps ends with (so a study's snapshot stands for a shorter run),
+    /// under either exploration noise.
+    #[test]
+    fn a_snapshot_is_the_shorter_runs_actor() {
+        for exploration in [Exploration::Gaussian, Exploration::Ou] {
+            let long = TrainSpec {
+                exploration,
+                ..tiny(Task::Tracking, Algorithm::Ddpg3c)
+            };
+            let short = TrainSpec {
+                steps: 900,
+                ..long.clone()
+            };
+            let mut a = Trainer::new(long);
+            while a.steps() < 900 {
+                a.step();
+            }
+            let b = run(&short, 1);
+            let params = |t: &Trainer| -> Vec<f32> {
+                t.agent
+                    .actor
+                    .params()
+                    .into_iter()
+                    .flat_map(|(_, p)| p.values.clone())
+                    .collect()
+            };
+            assert_eq!(params(&a), params(&b), "{exploration:?}");
+        }
+    }
+
+    /// The OU noise is another stream of actions than the Gaussian, restarted at each episode.
+    #[test]
+    fn ou_exploration_changes_the_run_and_stays_deterministic() {
+        let gaussian = tiny(Task::Tracking, Algorithm::Td3);
+        let ou = TrainSpec {
+            exploration: Exploration::Ou,
+            exploration_sigma: 0.2,
+            ..gaussian.clone()
+        };
+        let a = fingerprint(&run(&ou, 1));
+        assert_eq!(a, fingerprint(&run(&ou, 2)));
+        assert_ne!(a, fingerprint(&run(&gaussian, 1)));
+        let bad = TrainSpec {
+            ou_theta: 0.0,
+            ..ou.clone()
+        };
+        assert_eq!(bad.validate().unwrap_err().0, "ou_theta");
+        // SPEC's noise leaves the spec's YAML as it was (so runs keep their names).
+        let yaml = serde_yaml::to_string(&gaussian).unwrap();
+        assert!(
+            !yaml.contains("exploration:") && !yaml.contains("ou_theta"),
+            "{yaml}"
+        );
+        assert!(serde_yaml::to_string(&ou)
+            .unwrap()
+            .contains("exploration: ou"));
     }
 
     #[test]

@@ -15,7 +15,7 @@
 //!   F_max/m). The pursuit does not: it would lose a target that runs along a wall.
 
 use crate::env::obs::{layout, Quantity};
-use crate::env::{EnvConfig, Observation, StepContext, Vec2};
+use crate::env::{EnvConfig, Observation, ObstacleReading, StepContext, Vec2};
 use crate::policy::Policy;
 
 /// Extra clearance kept beyond the safety distance, m.
@@ -50,14 +50,40 @@ impl Decoder {
             .expect("a velocity always reads")
     }
 
-    /// An obstacle offset reading, or `None` for the (1, 1) sentinel.
+    /// The surface an obstacle offset reading shows, or `None` for nothing in range (the
+    /// sentinel 1). Under the per-axis reading each axis is a surface of its own, straight
+    /// along it: the nearer of the two is the one the guard heeds (the walls it reads from the
+    /// UAV's position anyway). A reading at the range's far end in +x and +y looks like the
+    /// sentinel; it is at least √2 ranges away (71 m at the reference's 50 m), farther than any
+    /// speed the guard allows needs to stop, so taking it for nothing changes no command.
     fn offset(&self, pair: &[f32]) -> Option<Vec2> {
-        Quantity::ObstacleOffset.decode(pair, &self.cfg)
+        match self.cfg.obstacle_reading {
+            ObstacleReading::Nearest | ObstacleReading::Discs => {
+                Quantity::ObstacleOffset.decode(pair, &self.cfg)
+            }
+            ObstacleReading::PerAxis => {
+                let r = self.cfg.obstacle_offset_range();
+                let axis = |a: f32| (a != 1.0).then(|| (2.0 * f64::from(a) - 1.0) * r);
+                match (axis(pair[0]), axis(pair[1])) {
+                    (Some(x), Some(y)) if y.abs() < x.abs() => Some(Vec2::new(0.0, y)),
+                    (Some(x), _) => Some(Vec2::new(x, 0.0)),
+                    (None, y) => y.map(|y| Vec2::new(0.0, y)),
+                }
+            }
+        }
     }
 
-    /// The target offset reading, or `None` for the (1, 1) sentinel.
-    fn target_offset(&self, pair: &[f32]) -> Option<Vec2> {
-        Quantity::TargetOffset.decode(pair, &self.cfg)
+    /// The target offset, where the world says the tracking state holds the target (`read`):
+    /// the encoding alone cannot tell a target beyond the d_target range in +x and +y, which
+    /// reads (1, 1), from one not sensed.
+    fn target_offset(&self, pair: &[f32], read: bool) -> Option<Vec2> {
+        let r = self.cfg.target_offset_range();
+        read.then(|| {
+            Vec2::new(
+                (2.0 * f64::from(pair[0]) - 1.0) * r,
+                (2.0 * f64::from(pair[1]) - 1.0) * r,
+            )
+        })
     }
 
     fn target_velocity(&self, pair: &[f32]) -> Vec2 {
@@ -191,10 +217,10 @@ impl Pursuit {
         }
     }
 
-    fn act_one(&self, o: &[f32]) -> [f64; 2] {
-        let dec = &self.dec;
+    fn act_one(&self, observation: &Observation) -> [f64; 2] {
+        let (dec, o) = (&self.dec, &observation.tracking);
         let v = dec.velocity(o);
-        let v_des = match dec.target_offset(&o[layout::TARGET_OFFSET]) {
+        let v_des = match dec.target_offset(&o[layout::TARGET_OFFSET], observation.target_read) {
             // The target is not perceived: hold still.
             None => Vec2::ZERO,
             Some(delta) => {
@@ -218,7 +244,7 @@ impl Pursuit {
 impl Policy for Pursuit {
     fn act(&mut self, _: &[StepContext], obs: &[Observation], thrust: &mut [[f64; 2]]) {
         for (o, t) in obs.iter().zip(thrust) {
-            *t = self.act_one(&o.tracking);
+            *t = self.act_one(o);
         }
     }
 }
@@ -430,7 +456,7 @@ mod tests {
             let close = |a: Vec2, b: Vec2, scale: f64| (a - b).norm() <= 1e-6 * scale;
             proptest::prop_assert!(close(dec.position(&o), Vec2::new(x, y), 800.0));
             proptest::prop_assert!(close(dec.velocity(&o), Vec2::new(vx, vy), 40.0));
-            let back = dec.target_offset(&o[layout::TARGET_OFFSET]).unwrap();
+            let back = dec.target_offset(&o[layout::TARGET_OFFSET], true).unwrap();
             proptest::prop_assert!(close(back, Vec2::new(dx, dy), r), "{back:?}");
             let v_t = dec.target_velocity(&o[layout::TARGET_VELOCITY]);
             proptest::prop_assert!(close(v_t, Vec2::new(tx, ty), 40.0));
@@ -439,6 +465,61 @@ mod tests {
             let back = dec.offset(&obs::offset(Some(d_obs), ro)).unwrap();
             proptest::prop_assert!(close(back, d_obs, ro), "{back:?}");
         }
+    }
+
+    /// Issue 46's blind spot: under the reference's 25 m d_target range a target 30 m away in
+    /// +x and +y reads (1, 1), the "not sensed" value; the pursuit decided "not perceived"
+    /// from it and held still. It now takes the world's word and chases.
+    #[test]
+    fn pursuit_chases_a_target_that_reads_like_the_sentinel() {
+        use crate::env::obs::{self, Reading, TRACKING_STATE};
+        let cfg = EnvConfig {
+            target_offset_range: Some(25.0),
+            obstacle_offset_range: Some(50.0),
+            ..EnvConfig::default()
+        };
+        let reading = Reading {
+            uav_position: Vec2::new(400.0, 400.0),
+            uav_velocity: Vec2::ZERO,
+            target_offset: Some(Vec2::new(30.0, 30.0)),
+            target_velocity: Some(Vec2::new(0.0, 30.0)),
+            obstacle_offset: None,
+        };
+        let tracking = obs::encode(&TRACKING_STATE, &reading, &cfg);
+        assert_eq!(&tracking[layout::TARGET_OFFSET], &[1.0, 1.0]);
+        let seen = Observation {
+            tracking,
+            target_sensed: true,
+            target_read: true,
+            ..Observation::default()
+        };
+        let thrust = Pursuit::new(cfg).act_one(&seen);
+        assert!(thrust[0] > 0.0 && thrust[1] > 0.0, "{thrust:?}");
+        let unseen = Observation {
+            target_read: false,
+            ..seen
+        };
+        assert_eq!(
+            Pursuit::new(cfg).act_one(&unseen),
+            [0.0, 0.0],
+            "holds still"
+        );
+    }
+
+    /// Under the per-axis reading the guard heeds the nearer axis's surface, straight along it.
+    #[test]
+    fn per_axis_readings_decode_to_the_nearer_axis() {
+        let cfg = EnvConfig {
+            obstacle_reading: ObstacleReading::PerAxis,
+            obstacle_offset_range: Some(50.0),
+            ..EnvConfig::default()
+        };
+        let dec = Decoder { cfg };
+        // x: −30 m (0.2), y: +20 m (0.7): the y surface is nearer.
+        let near = |got: Option<Vec2>, want: Vec2| got.is_some_and(|g| (g - want).norm() < 1e-4);
+        assert!(near(dec.offset(&[0.2, 0.7]), Vec2::new(0.0, 20.0)));
+        assert!(near(dec.offset(&[0.2, 1.0]), Vec2::new(-30.0, 0.0)));
+        assert_eq!(dec.offset(&[1.0, 1.0]), None);
     }
 
     #[test]

@@ -45,6 +45,12 @@ pub struct EnvConfig {
     /// YAML when unset, so that runs made before the field existed keep their names.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_offset_range: Option<f64>,
+    /// What d_obs reads (SPEC §2, an open reading): the nearest point of the nearest disc or
+    /// wall (the default), the nearest surface along each axis, or the nearest disc only. Left
+    /// out of a spec's YAML at its default, so that runs made before the field existed keep
+    /// their names.
+    #[serde(default, skip_serializing_if = "ObstacleReading::is_nearest")]
+    pub obstacle_reading: ObstacleReading,
     /// Side of a coverage cell, m (SPEC: 10, an 80 × 80 grid).
     pub cell: f64,
     /// Search: the per-step cost r_step (Eq. 15; the paper prints "0.1", meant as a cost).
@@ -94,6 +100,7 @@ impl Default for EnvConfig {
             target_spawn_within: None,
             target_offset_range: None,
             obstacle_offset_range: None,
+            obstacle_reading: ObstacleReading::Nearest,
             cell: 10.0,
             step_cost: 0.1,
             coverage_ratio: 0.001,
@@ -105,6 +112,43 @@ impl Default for EnvConfig {
             find_reward: 100.0,
             braking_reward: 0.0,
         }
+    }
+}
+
+/// What Table 1's d_obs, "the horizontal and vertical distances of obstacle detected by
+/// sensors", reads (SPEC §2). Each is an offset from the UAV, encoded per axis as d_target is;
+/// what is not read encodes as 1 (the paper's "distance 1 when nothing is sensed").
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleReading {
+    /// The nearest point of the nearest disc or wall (SPEC's reading): one surface, so the
+    /// second wall of a corner, or a wall behind a disc, is hidden.
+    #[default]
+    Nearest,
+    /// Along each axis, the nearest surface (disc or wall) that a ray from the UAV along +axis
+    /// or −axis meets, signed: x reads the horizontal distance, y the vertical one, each on its
+    /// own. An axis whose nearest surface lies beyond the range that applies reads 1.
+    PerAxis,
+    /// The nearest point of the nearest disc only; the walls are left to p_UAV.
+    Discs,
+}
+
+impl ObstacleReading {
+    /// Every reading, in declaration order.
+    pub const ALL: [ObstacleReading; 3] = [Self::Nearest, Self::PerAxis, Self::Discs];
+
+    /// The name a manifest, a flag and a spec's YAML use.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Nearest => "nearest",
+            Self::PerAxis => "per_axis",
+            Self::Discs => "discs",
+        }
+    }
+
+    /// Whether this is SPEC's reading (serde's `skip_serializing_if` takes a reference).
+    pub fn is_nearest(&self) -> bool {
+        *self == Self::Nearest
     }
 }
 

@@ -47,10 +47,10 @@ pub mod task;
 pub mod vec;
 pub mod world;
 
-pub use config::EnvConfig;
+pub use config::{EnvConfig, ObstacleReading};
 pub use geometry::Vec2;
 pub use obs::Observation;
-pub use overlay::WorldOverlay;
+pub use overlay::{SettingValue, WorldOverlay};
 pub use task::{Env, SpawnError, Start, StepOutcome, Task};
 pub use vec::{EpisodeStarts, StepContext, VecEnv};
 pub use world::{Body, World};

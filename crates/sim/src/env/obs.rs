@@ -17,8 +17,9 @@ pub enum Quantity {
     TargetOffset,
     /// The target's velocity, m/s: (v/v_max + 1)/2 per axis, in [0, 1]; (0, 0) when not sensed.
     TargetVelocity,
-    /// The nearest point of the nearest disc or wall minus the UAV's position, m: as
-    /// `TargetOffset` with r the world's `obstacle_offset_range`; (1, 1) when nothing is in range.
+    /// The obstacle offset the world's `obstacle_reading` defines (SPEC §2: by default the
+    /// nearest point of the nearest disc or wall minus the UAV's position, m): as `TargetOffset`
+    /// with r the world's `obstacle_offset_range`; 1 on an axis where nothing is in range.
     ObstacleOffset,
 }
 
@@ -58,8 +59,9 @@ pub const V_TARGET: Component = Component {
 };
 pub const D_OBS: Component = Component {
     name: "d_obs",
-    what: "nearest point of the nearest disc or wall, minus UAV position",
-    scaled: "(clip(Δ/r, −1, 1) + 1)/2; (1, 1) when nothing is in range",
+    what: "nearest point of the nearest disc or wall, minus UAV position (the default reading; \
+           per axis or discs only where a world chooses, SPEC §2)",
+    scaled: "(clip(Δ/r, −1, 1) + 1)/2 per axis; 1 on an axis where nothing is in range",
     quantity: Quantity::ObstacleOffset,
 };
 
@@ -199,6 +201,12 @@ pub struct Observation {
     pub tracking: [f32; TRACKING_DIM],
     /// The target is within the sensor range (the two-stage controller's switch, Figure 4).
     pub target_sensed: bool,
+    /// The tracking state holds the target (full perception, or within the sensor): its
+    /// d_target and v_target are readings, not the sentinels. The world says so, since a
+    /// reading can look like a sentinel: under a d_target range r, a target more than r away
+    /// in +x and +y reads (1, 1), the "not sensed" value (v_target then tells them apart: a
+    /// target slower than v_max never reads (0, 0)).
+    pub target_read: bool,
 }
 
 /// p_UAV: 2p/L − 1 per axis, in [−1, 1].

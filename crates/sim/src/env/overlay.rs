@@ -14,7 +14,7 @@
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
 
-use super::EnvConfig;
+use super::{EnvConfig, ObstacleReading};
 
 /// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md §1–§3). Each
 /// field's meaning, unit and flag are declared in [`WorldOverlay::SETTINGS`].
@@ -27,6 +27,8 @@ pub struct WorldOverlay {
     pub target_offset_range: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub obstacle_offset_range: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub obstacle_reading: Option<ObstacleReading>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dt: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -55,52 +57,91 @@ pub struct Setting {
 }
 
 /// A setting as declared: its field, its flag's long name, its help (meaning, unit, SPEC's
-/// value).
+/// value), and for a setting that names one of several readings, their names (none: a number).
 pub struct Declared {
     pub field: &'static str,
     pub long: &'static str,
     pub about: &'static str,
+    pub choices: &'static [&'static str],
 }
+
+/// A world setting's value: a number, or the name of a reading (`obstacle_reading`).
+#[derive(Clone, Debug, PartialEq)]
+pub enum SettingValue {
+    Number(f64),
+    Word(String),
+}
+
+impl std::fmt::Display for SettingValue {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SettingValue::Number(x) => write!(f, "{x}"),
+            SettingValue::Word(w) => f.write_str(w),
+        }
+    }
+}
+
+/// The names of the d_obs readings, as a world setting's choices.
+const OBSTACLE_READINGS: [&str; 3] = [
+    ObstacleReading::ALL[0].name(),
+    ObstacleReading::ALL[1].name(),
+    ObstacleReading::ALL[2].name(),
+];
 
 impl WorldOverlay {
     /// Every setting, in the fields' order (a test holds them to the struct's fields).
-    pub const SETTINGS: [Declared; 7] = [
+    pub const SETTINGS: [Declared; 8] = [
         Declared {
             field: "proximity_unit",
             long: "proximity-unit",
             about: "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
                     open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
                     sides)",
+            choices: &[],
         },
         Declared {
             field: "target_offset_range",
             long: "target-offset-range",
             about: "The range the target offset d_target is normalized by, m (SPEC §2: the \
                     sensor range)",
+            choices: &[],
         },
         Declared {
             field: "obstacle_offset_range",
             long: "obstacle-offset-range",
             about: "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
                     sensor range)",
+            choices: &[],
+        },
+        Declared {
+            field: "obstacle_reading",
+            long: "obstacle-reading",
+            about: "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, \
+                    the nearest point of the nearest disc or wall (SPEC's); per_axis, the \
+                    nearest surface along each axis; discs, the nearest disc only (the walls \
+                    left to p_UAV)",
+            choices: &OBSTACLE_READINGS,
         },
         Declared {
             field: "dt",
             long: "dt",
             about: "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
                     period runs the search and tracking actors in one world",
+            choices: &[],
         },
         Declared {
             field: "target_spawn_within",
             long: "target-within",
             about: "Spawn the target at most this far from the UAV at a random start, m (SPEC \
                     §1: anywhere)",
+            choices: &[],
         },
         Declared {
             field: "collision_reward",
             long: "collision-reward",
             about: "The reward of a collision, the terminal penalty of every task (paper: \
                     −200)",
+            choices: &[],
         },
         Declared {
             field: "braking_reward",
@@ -108,6 +149,7 @@ impl WorldOverlay {
             about: "A shaping reward for flying too fast towards a wall or disc to stop short \
                     of the safety distance, per step, scaled by the overshoot (not the paper's; \
                     SPEC: 0, off)",
+            choices: &[],
         },
     ];
 
@@ -124,21 +166,35 @@ impl WorldOverlay {
     }
 
     /// The overlay that `values` give, each a setting's field and its value; an error names a
-    /// field that is no setting.
-    pub fn from_values(values: &[(&str, f64)]) -> Result<Self, String> {
+    /// field that is no setting, or a value of the wrong kind (a number for a reading, a name
+    /// that is none of its readings).
+    pub fn from_values(values: &[(&str, SettingValue)]) -> Result<Self, String> {
         let mut entries = Mapping::new();
         for (field, v) in values {
-            if !Self::SETTINGS.iter().any(|d| d.field == *field) {
+            let Some(d) = Self::SETTINGS.iter().find(|d| d.field == *field) else {
                 return Err(format!("`{field}` is not a world setting"));
-            }
-            entries.insert(Value::String(field.to_string()), Value::from(*v));
+            };
+            let value = match (v, d.choices.is_empty()) {
+                (SettingValue::Number(x), true) => Value::from(*x),
+                (SettingValue::Word(w), false) if d.choices.contains(&w.as_str()) => {
+                    Value::String(w.clone())
+                }
+                (_, true) => return Err(format!("`{field}` must be a number, got {v}")),
+                (_, false) => {
+                    return Err(format!(
+                        "`{field}` must be one of {}, got {v}",
+                        d.choices.join(", ")
+                    ))
+                }
+            };
+            entries.insert(Value::String(field.to_string()), value);
         }
         Ok(Self::from_entries(entries))
     }
 
     /// The settings given, each by its field and value, in declaration order: the inverse of
     /// `from_values`.
-    pub fn values(&self) -> Vec<(&'static str, f64)> {
+    pub fn values(&self) -> Vec<(&'static str, SettingValue)> {
         let entries = self.entries();
         Self::SETTINGS
             .iter()
@@ -146,7 +202,12 @@ impl WorldOverlay {
                 let v = entries.get(Value::String(d.field.to_string()))?;
                 Some((
                     d.field,
-                    v.as_f64().expect("every world setting is a number"),
+                    match v.as_f64() {
+                        Some(x) => SettingValue::Number(x),
+                        None => SettingValue::Word(
+                            v.as_str().expect("a setting is a number or a name").into(),
+                        ),
+                    },
                 ))
             })
             .collect()
@@ -158,6 +219,19 @@ impl WorldOverlay {
             .into_iter()
             .find(|s| s.field == field)
             .map(|s| s.flag)
+    }
+
+    /// Every setting's field with a value of its own that SPEC does not give (a number, or the
+    /// last of its readings: SPEC's is the first), for tests that walk every setting.
+    pub fn every_value() -> Vec<(&'static str, SettingValue)> {
+        Self::SETTINGS
+            .iter()
+            .enumerate()
+            .map(|(i, d)| match d.choices.last() {
+                Some(w) => (d.field, SettingValue::Word(w.to_string())),
+                None => (d.field, SettingValue::Number(0.125 + i as f64 / 1024.0)),
+            })
+            .collect()
     }
 
     /// The settings given, in declaration order, as YAML values.
@@ -227,6 +301,7 @@ impl WorldOverlay {
         WorldOverlay {
             target_offset_range: self.target_offset_range,
             obstacle_offset_range: self.obstacle_offset_range,
+            obstacle_reading: self.obstacle_reading,
             dt: self.dt,
             ..WorldOverlay::default()
         }
@@ -288,12 +363,7 @@ mod tests {
 
     /// Every setting given, each a value of its own that no field holds at SPEC's.
     fn every_setting() -> WorldOverlay {
-        let values: Vec<(&str, f64)> = WorldOverlay::SETTINGS
-            .iter()
-            .enumerate()
-            .map(|(i, d)| (d.field, 0.125 + i as f64 / 1024.0))
-            .collect();
-        WorldOverlay::from_values(&values).unwrap()
+        WorldOverlay::from_values(&WorldOverlay::every_value()).unwrap()
     }
 
     #[test]
@@ -312,9 +382,20 @@ mod tests {
             WorldOverlay::from_values(&overlay.values()).unwrap(),
             overlay
         );
-        assert!(WorldOverlay::from_values(&[("mass", 1.0)])
-            .unwrap_err()
-            .contains("`mass` is not a world setting"));
+        assert!(
+            WorldOverlay::from_values(&[("mass", SettingValue::Number(1.0))])
+                .unwrap_err()
+                .contains("`mass` is not a world setting")
+        );
+        let bad = [
+            ("obstacle_reading", SettingValue::Number(1.0)),
+            ("obstacle_reading", SettingValue::Word("nearst".into())),
+            ("dt", SettingValue::Word("fast".into())),
+        ];
+        for (field, v) in bad {
+            let e = WorldOverlay::from_values(&[(field, v)]).unwrap_err();
+            assert!(e.contains(&format!("`{field}` must be")), "{e}");
+        }
 
         // → the config: every setting reaches its field, and reads back out as a departure.
         let cfg = overlay.config();

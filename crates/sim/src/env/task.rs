@@ -327,8 +327,6 @@ impl Env {
         let w = &self.world;
         let (p, v) = (w.uav.position, w.uav.velocity);
         let full = self.task.full_perception();
-        let nearest = w.nearest_surface(p, cfg);
-        let obstacle_in_range = nearest.distance <= cfg.sensor_range;
         let delta = w.target.position - p;
         let sensed = delta.norm() <= cfg.sensor_range;
         let seen = full || sensed;
@@ -337,20 +335,25 @@ impl Env {
             uav_velocity: v,
             target_offset: sensed.then_some(delta),
             target_velocity: sensed.then_some(w.target.velocity),
-            obstacle_offset: obstacle_in_range.then_some(nearest.offset),
+            obstacle_offset: w.obstacle_offset(p, cfg, cfg.sensor_range),
         };
-        // Under full perception (tracking training) the target and the nearest obstacle are
-        // read at any range; search always reads through the sensor.
+        // Under full perception (tracking training) the target and the obstacles are read at
+        // any range; search always reads through the sensor.
         let tracking = obs::Reading {
             target_offset: seen.then_some(delta),
             target_velocity: seen.then_some(w.target.velocity),
-            obstacle_offset: (full || obstacle_in_range).then_some(nearest.offset),
+            obstacle_offset: if full {
+                w.obstacle_offset(p, cfg, f64::INFINITY)
+            } else {
+                sensor_limited.obstacle_offset
+            },
             ..sensor_limited
         };
         Observation {
             search: obs::encode(&obs::SEARCH_STATE, &sensor_limited, cfg),
             tracking: obs::encode(&obs::TRACKING_STATE, &tracking, cfg),
             target_sensed: sensed,
+            target_read: seen,
         }
     }
 }

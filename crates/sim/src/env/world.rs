@@ -1,7 +1,7 @@
 //! The physical world: arena, disc obstacles, the UAV (Eq. 1) and the bouncing target
 //! (SPEC §1, "One step, in order", steps 1 and 2). It knows no task, reward or observation.
 
-use super::config::EnvConfig;
+use super::config::{EnvConfig, ObstacleReading};
 use super::geometry::Vec2;
 
 /// A point mass: position (m) and velocity (m/s).
@@ -121,6 +121,84 @@ impl World {
             }
         }
         best
+    }
+
+    /// d_obs before encoding, as the world's `obstacle_reading` defines it (SPEC §2), from `p`,
+    /// reading only surfaces within `range` m (`f64::INFINITY`: any range). `None` when nothing
+    /// is read; under the per-axis reading an axis with nothing within range reads +∞ (which
+    /// the encoding clips to the "not sensed" 1).
+    pub fn obstacle_offset(&self, p: Vec2, cfg: &EnvConfig, range: f64) -> Option<Vec2> {
+        match cfg.obstacle_reading {
+            ObstacleReading::Nearest => {
+                let n = self.nearest_surface(p, cfg);
+                (n.distance <= range).then_some(n.offset)
+            }
+            ObstacleReading::Discs => self
+                .nearest_disc(p, cfg)
+                .filter(|n| n.distance <= range)
+                .map(|n| n.offset),
+            ObstacleReading::PerAxis => {
+                let [x, y] = [0, 1].map(|axis| {
+                    let hit = self.nearest_along_axis(p, cfg, axis);
+                    if hit.abs() <= range {
+                        hit
+                    } else {
+                        f64::INFINITY
+                    }
+                });
+                (x.is_finite() || y.is_finite()).then_some(Vec2::new(x, y))
+            }
+        }
+    }
+
+    /// The nearest point of the nearest disc surface to `p` (`None` without discs).
+    pub fn nearest_disc(&self, p: Vec2, cfg: &EnvConfig) -> Option<Nearest> {
+        let mut best: Option<Nearest> = None;
+        for &c in &self.obstacles {
+            let d = p - c;
+            let dist = d.norm();
+            let gap = dist - cfg.obstacle_radius;
+            if dist > 0.0 && best.is_none_or(|b| gap.abs() < b.distance) {
+                best = Some(Nearest {
+                    offset: d * (-gap / dist),
+                    distance: gap.abs(),
+                });
+            }
+        }
+        best
+    }
+
+    /// The signed offset along `axis` (0: x, 1: y) from `p` to the nearest surface that a ray
+    /// from `p` along +axis or −axis meets: a wall, or a disc whose chord the ray crosses (the
+    /// near side of the chord; 0 from inside a disc). Of the two directions the nearer wins;
+    /// at a tie, the negative one.
+    pub fn nearest_along_axis(&self, p: Vec2, cfg: &EnvConfig, axis: usize) -> f64 {
+        let (along, across) = if axis == 0 { (p.x, p.y) } else { (p.y, p.x) };
+        // Walls first: every ray meets one.
+        let (mut minus, mut plus) = (along, cfg.arena - along);
+        let r = cfg.obstacle_radius;
+        for &c in &self.obstacles {
+            let (c_along, c_across) = if axis == 0 { (c.x, c.y) } else { (c.y, c.x) };
+            let off = c_across - across;
+            if off.abs() >= r {
+                continue;
+            }
+            let half = (r * r - off * off).sqrt();
+            let (near, far) = (c_along - half - along, c_along + half - along);
+            if near > 0.0 {
+                plus = plus.min(near);
+            } else if far < 0.0 {
+                minus = minus.min(-far);
+            } else {
+                // Inside the disc's chord: the surface is here.
+                return 0.0;
+            }
+        }
+        if minus <= plus {
+            -minus
+        } else {
+            plus
+        }
     }
 
     /// The UAV's clearance: its distance to the nearest wall or obstacle surface, negative when
@@ -268,5 +346,77 @@ mod tests {
         // From (200, 300) the disc's top point (200, 250) is 50 m away, nearer than any wall.
         let n = w.nearest_surface(Vec2::new(200.0, 300.0), &cfg());
         assert!(close(n.offset.x, 0.0) && close(n.offset.y, -50.0) && close(n.distance, 50.0));
+    }
+
+    /// SPEC §2's readings of d_obs held to hand-computed cases: a corner, where the nearest
+    /// reading shows one wall and the per-axis reading both; a wall behind a disc; discs only.
+    #[test]
+    fn obstacle_readings_of_a_corner_and_of_a_wall_behind_a_disc() {
+        let at = |reading| EnvConfig {
+            obstacle_reading: reading,
+            ..cfg()
+        };
+        let inf = f64::INFINITY;
+        // A corner: 30 m from the left wall, 40 m from the bottom one, a disc far away.
+        let w = world_with_target(Vec2::ZERO, Vec2::ZERO, vec![Vec2::new(600.0, 600.0)]);
+        let p = Vec2::new(30.0, 40.0);
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::Nearest), inf),
+            Some(Vec2::new(-30.0, 0.0)),
+            "the nearest reading shows the left wall only"
+        );
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::PerAxis), inf),
+            Some(Vec2::new(-30.0, -40.0)),
+            "per axis: both walls of the corner"
+        );
+        // Within a 35 m range the bottom wall is out of range on its axis: +∞ (encodes as 1).
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::PerAxis), 35.0),
+            Some(Vec2::new(-30.0, inf))
+        );
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::PerAxis), 20.0),
+            None
+        );
+        // Discs only: the disc's nearest point, 770.4 m away, at any range; none within 200 m.
+        let d = w
+            .obstacle_offset(p, &at(ObstacleReading::Discs), inf)
+            .unwrap();
+        let want = (Vec2::new(600.0, 600.0) - p) * (1.0 - 50.0 / (570.0f64.hypot(560.0)));
+        assert!(close(d.x, want.x) && close(d.y, want.y), "{d:?}");
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::Discs), 200.0),
+            None
+        );
+
+        // A wall behind a disc: the UAV at (100, 130), a disc at (100, 60) below it (surface
+        // 20 m down), the left wall 100 m away, the disc's chord on y = 130 not crossed.
+        let w = world_with_target(Vec2::ZERO, Vec2::ZERO, vec![Vec2::new(100.0, 60.0)]);
+        let p = Vec2::new(100.0, 130.0);
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::Nearest), inf),
+            Some(Vec2::new(0.0, -20.0)),
+            "the nearest reading shows the disc, hiding the wall"
+        );
+        assert_eq!(
+            w.obstacle_offset(p, &at(ObstacleReading::PerAxis), inf),
+            Some(Vec2::new(-100.0, -20.0)),
+            "per axis: the disc below and the wall to the left"
+        );
+        // A ray that crosses a disc's chord off its centre: from (30, 100) along +x the disc at
+        // (100, 70) is met where its surface crosses y = 100: x = 100 − √(50² − 30²) = 60, 30 m
+        // on; the left wall is 30 m the other way, and a tie goes to the negative side.
+        let w = world_with_target(Vec2::ZERO, Vec2::ZERO, vec![Vec2::new(100.0, 70.0)]);
+        assert_eq!(
+            w.nearest_along_axis(Vec2::new(30.0, 100.0), &cfg(), 0),
+            -30.0
+        );
+        assert_eq!(
+            w.nearest_along_axis(Vec2::new(31.0, 100.0), &cfg(), 0),
+            29.0
+        );
+        // Inside a chord (inside the disc) the surface is here.
+        assert_eq!(w.nearest_along_axis(Vec2::new(100.0, 70.0), &cfg(), 1), 0.0);
     }
 }

@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::TrainSpec;
+use super::{Exploration, TrainSpec};
 use crate::learn::nn::Kernel;
 
 /// Departures from SPEC §4's training; an absent field keeps the value `TrainSpec::new` gives.
@@ -29,6 +29,10 @@ pub struct Settings {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub exploration_sigma: Option<f32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exploration: Option<Exploration>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ou_theta: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reward_scale: Option<f32>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub kernel: Option<Kernel>,
@@ -36,7 +40,7 @@ pub struct Settings {
 
 /// Every training setting's field, in the struct's order; a test holds them to its fields, and
 /// the flag of each is `--` and its field with hyphens.
-pub const FIELDS: [&str; 9] = [
+pub const FIELDS: [&str; 11] = [
     "steps",
     "batch",
     "hidden",
@@ -44,6 +48,8 @@ pub const FIELDS: [&str; 9] = [
     "replay_capacity",
     "gamma",
     "exploration_sigma",
+    "exploration",
+    "ou_theta",
     "reward_scale",
     "kernel",
 ];
@@ -67,6 +73,8 @@ impl Settings {
         spec.replay_capacity = self.replay_capacity.unwrap_or(spec.replay_capacity);
         spec.agent.gamma = self.gamma.unwrap_or(spec.agent.gamma);
         spec.exploration_sigma = self.exploration_sigma.unwrap_or(spec.exploration_sigma);
+        spec.exploration = self.exploration.unwrap_or(spec.exploration);
+        spec.ou_theta = self.ou_theta.unwrap_or(spec.ou_theta);
         spec.reward_scale = self.reward_scale.unwrap_or(spec.reward_scale);
         spec.kernel = self.kernel.unwrap_or(spec.kernel);
     }
@@ -87,6 +95,8 @@ impl Settings {
             replay_capacity: Some(spec.replay_capacity),
             gamma: given(&spec.agent.gamma, &base.agent.gamma),
             exploration_sigma: given(&spec.exploration_sigma, &base.exploration_sigma),
+            exploration: given(&spec.exploration, &base.exploration),
+            ou_theta: given(&spec.ou_theta, &base.ou_theta),
             reward_scale: given(&spec.reward_scale, &base.reward_scale),
             kernel: given(&spec.kernel, &base.kernel),
         }
@@ -107,6 +117,8 @@ impl Settings {
                 "replay_capacity" => self.replay_capacity.map(|v| v.to_string()),
                 "gamma" => self.gamma.map(|v| v.to_string()),
                 "exploration_sigma" => self.exploration_sigma.map(|v| v.to_string()),
+                "exploration" => self.exploration.map(|e| e.name().to_string()),
+                "ou_theta" => self.ou_theta.map(|v| v.to_string()),
                 "reward_scale" => self.reward_scale.map(|v| v.to_string()),
                 "kernel" => self.kernel.map(|k| k.name().to_string()),
                 other => unreachable!("`{other}` is in FIELDS but has no value here"),
@@ -136,6 +148,8 @@ mod tests {
             replay_capacity: Some(54_321),
             gamma: Some(0.93),
             exploration_sigma: Some(0.27),
+            exploration: Some(Exploration::Ou),
+            ou_theta: Some(0.3),
             reward_scale: Some(0.5),
             kernel: Some(Kernel::Native),
         }
