@@ -1,37 +1,37 @@
 episodes: 10000
 seed: 0
 collisions:
-  count: 135
+  count: 148
   of: 10000
-  rate: 0.0135
-  low: 0.011417697708664352
-  high: 0.015955932706003973
-coverage: 0.5759385937500013
+  rate: 0.0148
+  low: 0.01261275780745284
+  high: 0.01735987421145173
+coverage: 0.6020953906250024
 tracking_success:
-  count: 9491
+  count: 9816
   of: 10000
-  rate: 0.9491
-  low: 0.9446170486207442
-  high: 0.9532380440427141
+  rate: 0.9816
+  low: 0.978775035329155
+  high: 0.9840550974402092
 found:
-  count: 9861
+  count: 9968
   of: 10000
-  rate: 0.9861
-  low: 0.9836115504819097
-  high: 0.9882151263021183
-mean_steps_to_find: 101.16671737146333
+  rate: 0.9968
+  low: 0.9954861730726873
+  high: 0.9977322861462085
+mean_steps_to_find: 82.857544141252
 reached_safely:
-  count: 9591
+  count: 9845
   of: 10000
-  rate: 0.9591
-  low: 0.9550385735963716
-  high: 0.962808839099673
-mean_steps_to_track: 174.9596496715671
+  rate: 0.9845
+  low: 0.9818861281043236
+  high: 0.9867417774744909
+mean_steps_to_track: 157.88156424581007
 reached_any:
-  count: 9652
+  count: 9911
   of: 10000
-  rate: 0.9652
-  low: 0.9614255307098479
-  high: 0.9686171972060743
-mean_return: 3485.9739610589013
-mean_steps: 496.3879
+  rate: 0.9911
+  low: 0.9890613556963914
+  high: 0.99276148110393
+mean_return: 3675.547124201182
+mean_steps: 495.8482

@@ -1,37 +1,37 @@
 episodes: 10000
 seed: 0
 collisions:
-  count: 139
+  count: 143
   of: 10000
-  rate: 0.0139
-  low: 0.011784873697881632
-  high: 0.01638844951809015
-coverage: 0.6402807187499994
+  rate: 0.0143
+  low: 0.012152533263456854
+  high: 0.01682048275381839
+coverage: 0.6473997343749986
 tracking_success:
-  count: 9822
+  count: 9833
   of: 10000
-  rate: 0.9822
-  low: 0.9794171849955371
-  high: 0.9846124869757822
+  rate: 0.9833
+  low: 0.9805964537384424
+  high: 0.9856323734364614
 found:
-  count: 9964
+  count: 9963
   of: 10000
-  rate: 0.9964
-  low: 0.9950203700563706
-  high: 0.9973983963612215
-mean_steps_to_find: 55.39522280208752
+  rate: 0.9963
+  low: 0.9949044912550173
+  high: 0.9973143519622489
+mean_steps_to_find: 48.4984442437017
 reached_safely:
-  count: 9854
+  count: 9857
   of: 10000
-  rate: 0.9854
-  low: 0.9828557977417283
-  high: 0.9875714166400189
-mean_steps_to_track: 99.00071037142277
+  rate: 0.9857
+  low: 0.9831795172461817
+  high: 0.9878474667365431
+mean_steps_to_track: 92.27198944912246
 reached_any:
-  count: 9923
+  count: 9927
   of: 10000
-  rate: 0.9923
-  low: 0.9903876592475034
-  high: 0.9938342559567284
-mean_return: 214.89742040909482
-mean_steps: 495.8756
+  rate: 0.9927
+  low: 0.9908319591742815
+  high: 0.9941896488312537
+mean_return: 218.4263057465576
+mean_steps: 495.6427
