@@ -24,7 +24,10 @@ fn allowed(part: &str) -> &'static [&'static str] {
         // What is on disk knows nothing of what makes it or what it holds.
         "store" => &["io", "progress", "provenance"],
         // The pipeline makes the store: the only part above training and the store at once.
+        // The per-episode outcomes file: its bytes and what it says (the failure anatomy).
+        "outcomes" => &["eval", "io"],
         "make" => &[
+            "outcomes",
             "store",
             "experiment",
             "eval",
@@ -37,6 +40,7 @@ fn allowed(part: &str) -> &'static [&'static str] {
         ],
         // The report reads the store; it never trains, and never makes what it reads.
         "report" => &[
+            "outcomes",
             "store",
             "experiment",
             "eval",
@@ -402,7 +406,7 @@ fn the_architecture_table_is_these_rules() {
             rows += 1;
         }
     }
-    assert_eq!(rows, 15, "every part has its row");
+    assert_eq!(rows, 16, "every part has its row");
 }
 
 /// Each crate of the workspace depends on exactly what ARCHITECTURE.md's table of crates says,

@@ -7,6 +7,7 @@ pub mod experiment;
 #[cfg(test)]
 mod layers;
 pub mod make;
+pub mod outcomes;
 pub mod progress;
 pub mod provenance;
 pub mod report;

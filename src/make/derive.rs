@@ -117,7 +117,7 @@ fn derive_scripted(
             let records =
                 evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
             let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = crate::make::outcomes::record(&outcomes, &records, eval_seed)
+            let metrics = crate::outcomes::record(&outcomes, &records, eval_seed)
                 .map_err(|e| file_error(&outcomes, e))?;
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             progress(&Event::Note(format!("made {rel}")));
@@ -279,7 +279,7 @@ fn derive_whole_period(
             };
             let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
             let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = crate::make::outcomes::record(&outcomes, &records, eval_seed)
+            let metrics = crate::outcomes::record(&outcomes, &records, eval_seed)
                 .map_err(|e| file_error(&outcomes, e))?;
             let file = profile_dir.join(&metrics_rel);
             crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;

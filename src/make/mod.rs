@@ -1,8 +1,8 @@
 //! The pipeline that makes a results store: one run into its folder (`runner`), a manifest's
 //! runs under a profile as a queue over jobs, then recorded in the profile's lock (`queue`),
-//! what is derived from the runs (`derive`), how long what is left takes (`estimate`), the
-//! per-episode outcomes every evaluation writes (`outcomes`) and the re-evaluation of committed
-//! actors (`reevaluate`). What the store is on disk (its paths, its
+//! what is derived from the runs (`derive`), how long what is left takes (`estimate`) and the
+//! re-evaluation of committed actors (`reevaluate`); every evaluation writes its per-episode
+//! outcomes through `outcomes`. What the store is on disk (its paths, its
 //! lock) is `store`'s; this part writes it.
 
 use std::path::Path;
@@ -12,7 +12,6 @@ use runner::RunError;
 
 pub mod derive;
 pub mod estimate;
-pub mod outcomes;
 pub mod queue;
 pub mod reevaluate;
 pub mod runner;

@@ -138,8 +138,7 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     // Its outcomes, where it has them, must be the ones its actor makes too.
     let outcomes = dir.join(layout::OUTCOMES_FILE);
     if outcomes.exists() {
-        let made =
-            crate::make::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
+        let made = crate::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
         let there = crate::io::read_regular(&outcomes, crate::io::MAX_INPUT_BYTES)
             .map_err(|e| file_error(&outcomes, e))?;
         if made != there {
@@ -170,7 +169,7 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     // A run made before outcomes were written gets them from this evaluation, not another one
     // (the queue would evaluate it again for want of them).
     if !outcomes.exists() {
-        crate::make::outcomes::write(&outcomes, &records).map_err(|e| file_error(&outcomes, e))?;
+        crate::outcomes::write(&outcomes, &records).map_err(|e| file_error(&outcomes, e))?;
     }
     Ok(())
 }

@@ -72,7 +72,7 @@ pub fn reevaluate(
             runner::evaluate_actor(&r.train, &actor, played, r.eval_seed, runner::EVAL_THREADS)?;
         let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
         let bytes_of = |records: &[EpisodeRecord]| {
-            crate::make::outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
+            crate::outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
         };
         if played == episodes {
             let metrics = crate::eval::Metrics::of(&records, r.eval_seed);
@@ -86,7 +86,7 @@ pub fn reevaluate(
         }
         // The outcomes too, byte for byte (the rows played), and the committed metrics are
         // what the committed outcomes give.
-        let there = match crate::make::outcomes::read(&outcomes) {
+        let there = match crate::outcomes::read(&outcomes) {
             Ok(there) => there,
             Err(e) => {
                 problems.push(format!("{}: {e}", outcomes.display()));

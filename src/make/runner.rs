@@ -349,8 +349,7 @@ fn evaluate_into(
 ) -> Result<Metrics, RunError> {
     let records = evaluate_actor(spec, actor, episodes, eval_seed, threads)?;
     let file = dir.join(OUTCOMES_FILE);
-    let metrics =
-        crate::make::outcomes::record(&file, &records, eval_seed).map_err(io_error(&file))?;
+    let metrics = crate::outcomes::record(&file, &records, eval_seed).map_err(io_error(&file))?;
     write_yaml(dir, METRICS_FILE, &metrics)?;
     Ok(metrics)
 }

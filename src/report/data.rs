@@ -6,8 +6,9 @@ use std::path::{Path, PathBuf};
 
 use polars::prelude::*;
 
+use crate::eval::Ending;
 use crate::eval::Metrics;
-use crate::experiment::manifest::{Manifest, Method, Scripted};
+use crate::experiment::manifest::{Manifest, Method, Metric, Row, Scripted};
 use crate::experiment::runs::RunSpec;
 use crate::provenance::Provenance;
 use crate::stats::{ema, Convergence, EMA_S};
@@ -28,10 +29,17 @@ fn data_error(file: &Path, message: impl std::fmt::Display) -> DataError {
     }
 }
 
-/// Columns of a CSV file, as f64, in the order asked.
+/// Columns of a CSV file, as f64, in the order asked. The asked columns are read as numbers
+/// from the first row on, never as the type polars would infer from the first rows (a trace
+/// whose first thrusts are whole numbers is not an integer column; issue 46).
 pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataError> {
+    let numbers: Schema = names
+        .iter()
+        .map(|n| Field::new((*n).into(), DataType::Float64))
+        .collect();
     let df = CsvReadOptions::default()
         .with_has_header(true)
+        .with_schema_overwrite(Some(Arc::new(numbers)))
         .try_into_reader_with_file_path(Some(path.to_path_buf()))
         .and_then(|r| r.finish())
         .map_err(|e| data_error(path, e))?;
@@ -155,6 +163,10 @@ pub struct ItemData {
     pub methods: Vec<(Method, u64, Metrics)>,
     /// Scripted rows: (controller, metrics).
     pub scripted: Vec<(Scripted, Metrics)>,
+    /// How the tracking rows' episodes ended (issue 46), for an item that checks tracking
+    /// (Tables 6 and 7): per row, each seed's shares of `Ending::ALL`, read from the outcomes
+    /// files (a scripted row: its one evaluation).
+    pub endings: Vec<(Row, Vec<[f64; 5]>)>,
 }
 
 /// The runs of `manifest` under `profile` in the store at `profile_dir`: the manifest's own,
@@ -210,6 +222,7 @@ impl ItemData {
         let mut item = self.clone();
         item.runs.retain(|r| !seeds.contains(&r.spec.train.seed));
         item.methods.retain(|(_, seed, _)| !seeds.contains(seed));
+        item.endings.clear();
         item
     }
 
@@ -273,6 +286,7 @@ impl ItemData {
             }
         }
         let mut scripted = Vec::new();
+        let mut scripted_outcomes = Vec::new();
         let world = manifest.world_config(profile);
         for row in &manifest.scripted {
             let rel = layout::scripted_metrics_path(
@@ -280,9 +294,51 @@ impl ItemData {
                 row.policy.name(),
                 row.world_tag(&world).as_deref(),
             );
-            let file = profile_dir.join(rel);
+            let file = profile_dir.join(&rel);
             if file.exists() {
                 scripted.push((row.policy, read_yaml(&file)?));
+                scripted_outcomes.push((
+                    Row::Scripted(row.policy),
+                    profile_dir.join(layout::outcomes_beside(&rel)),
+                ));
+            }
+        }
+        let tracks = manifest
+            .checks
+            .iter()
+            .any(|c| matches!(c.metric, Metric::TrackingSuccess | Metric::StepsToTrack));
+        let mut endings: Vec<(Row, Vec<[f64; 5]>)> = Vec::new();
+        if tracks {
+            let mut files: Vec<(Row, PathBuf)> = Vec::new();
+            // A whole-period item's rows are its methods; its tracking runs are their parts.
+            let learned = runs.iter().filter(|r| {
+                r.spec.train.task == crate::env::Task::Tracking && manifest.whole_period.is_none()
+            });
+            for r in learned {
+                let dir = profile_dir
+                    .join(crate::store::layout::RUNS_DIR)
+                    .join(&r.spec.name);
+                files.push((
+                    Row::Algorithm(r.spec.train.algorithm),
+                    dir.join(layout::OUTCOMES_FILE),
+                ));
+            }
+            for (method, seed, _) in &methods {
+                let rel =
+                    layout::method_metrics_path(&manifest.reproduces.stem(), method.name(), *seed);
+                files.push((
+                    Row::Method(*method),
+                    profile_dir.join(layout::outcomes_beside(&rel)),
+                ));
+            }
+            files.extend(scripted_outcomes);
+            for (row, file) in files {
+                let records = crate::outcomes::read(&file).map_err(|e| data_error(&file, e))?;
+                let shares = Ending::shares(&records);
+                match endings.iter_mut().find(|(r, _)| *r == row) {
+                    Some((_, seeds)) => seeds.push(shares),
+                    None => endings.push((row, vec![shares])),
+                }
             }
         }
         Ok(Self {
@@ -292,6 +348,7 @@ impl ItemData {
             missing,
             methods,
             scripted,
+            endings,
         })
     }
 }
@@ -323,5 +380,23 @@ mod tests {
         );
         std::fs::write(&q, "step,mean_y\n1000,1.5\n").unwrap();
         assert_eq!(read_columns(&q, &["mean_y"]).unwrap(), vec![vec![1.5]]);
+    }
+
+    /// Issue 46: a column whose first few hundred rows are whole numbers is still a column of
+    /// numbers (polars inferred an integer column from the first rows and then refused
+    /// −338.37…, so `rollout --png` failed on episode 28 of the reference's DDPG-3C seed 0).
+    #[test]
+    fn a_column_of_whole_numbers_first_reads_its_fractions() {
+        let dir = crate::io::TempDir::new();
+        let trace = dir.path().join("trace.csv");
+        let mut text = String::from("step,force_x\n");
+        for i in 0..300 {
+            text.push_str(&format!("{i},400\n"));
+        }
+        text.push_str("300,-338.375\n");
+        std::fs::write(&trace, text).unwrap();
+        let cols = read_columns(&trace, &["step", "force_x"]).unwrap();
+        assert_eq!(cols[1].len(), 301);
+        assert_eq!(cols[1][300], -338.375);
     }
 }

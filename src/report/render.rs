@@ -140,6 +140,9 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
             s.episodes
         );
     }
+    if beside.is_none() && !item.endings.is_empty() {
+        endings_markdown(item, out);
+    }
     if !item.missing.is_empty() {
         let _ = writeln!(
             out,
@@ -148,6 +151,51 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
             item.missing.join(", ")
         );
     }
+}
+
+/// How the item's tracking rows end (issue 46): a row per learned row and scripted row, the
+/// share of its episodes in each of the five endings, with a 95 % t interval over the seeds.
+fn endings_markdown(item: &super::data::ItemData, out: &mut String) {
+    use crate::eval::Ending;
+    let _ = write!(
+        out,
+        "\n**How the rows end**, from the outcomes files (issue 46):\n\n| |"
+    );
+    for e in Ending::ALL {
+        let _ = write!(out, " {} |", e.label());
+    }
+    let _ = write!(out, "\n|---|");
+    for _ in Ending::ALL {
+        let _ = write!(out, "---|");
+    }
+    out.push('\n');
+    for (row, seeds) in &item.endings {
+        let _ = write!(out, "| {} |", row_label(*row));
+        for k in 0..Ending::ALL.len() {
+            let values: Vec<f64> = seeds.iter().map(|s| s[k]).collect();
+            let e = crate::stats::seeds::t_interval(&values, Some([0.0, 1.0]));
+            let _ = if values.len() > 1 {
+                write!(
+                    out,
+                    " {:.2} % [{:.2}, {:.2}] |",
+                    100.0 * e.mean,
+                    100.0 * e.low,
+                    100.0 * e.high
+                )
+            } else {
+                write!(out, " {:.2} % |", 100.0 * e.mean)
+            };
+        }
+        out.push('\n');
+    }
+    let _ = writeln!(
+        out,
+        "\nEach episode ends one way: *held* is Table 6's strict success; *reached* is within \
+         20 m for 10 consecutive steps at some point (Table 7's criterion), so held and reached, \
+         not held make up reached safely, and the two collided endings the collisions. A learned \
+         row's share is the mean over its seeds with a 95 % t interval over them; a scripted \
+         row is one evaluation."
+    );
 }
 
 /// How many evaluation episodes each run of `item` was evaluated on: the manifest's count, and

@@ -48,6 +48,17 @@ impl EpisodeRecord {
         self.steps_to_track.is_some() && !self.collided
     }
 
+    /// How the episode ended, as a tracking episode (issue 46's failure anatomy).
+    pub fn ending(&self) -> Ending {
+        match (self.collided, self.steps_to_track.is_some()) {
+            (true, false) => Ending::CollidedBeforeReaching,
+            (true, true) => Ending::CollidedAfterReaching,
+            (false, false) => Ending::NeverReached,
+            (false, true) if self.tracking_success => Ending::Held,
+            (false, true) => Ending::ReachedNotHeld,
+        }
+    }
+
     fn new(episode: u64) -> Self {
         Self {
             episode,
@@ -60,6 +71,49 @@ impl EpisodeRecord {
             steps_to_track: None,
             final_distance: f32::NAN,
         }
+    }
+}
+
+/// How a tracking episode ended: five endings that partition the episodes (SPEC §5's
+/// criteria). *Reached* is within 20 m for 10 consecutive steps at some point; *held* is
+/// Table 6's strict success (no collision, within 20 m at each of the last 50 steps).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Ending {
+    Held,
+    ReachedNotHeld,
+    NeverReached,
+    CollidedBeforeReaching,
+    CollidedAfterReaching,
+}
+
+impl Ending {
+    pub const ALL: [Ending; 5] = [
+        Ending::Held,
+        Ending::ReachedNotHeld,
+        Ending::NeverReached,
+        Ending::CollidedBeforeReaching,
+        Ending::CollidedAfterReaching,
+    ];
+
+    /// A reader's words for it.
+    pub fn label(self) -> &'static str {
+        match self {
+            Ending::Held => "held (strict success)",
+            Ending::ReachedNotHeld => "reached, not held",
+            Ending::NeverReached => "never reached",
+            Ending::CollidedBeforeReaching => "collided before reaching",
+            Ending::CollidedAfterReaching => "collided after reaching",
+        }
+    }
+
+    /// The share of each ending among `records`, in `ALL`'s order (zeros for none).
+    pub fn shares(records: &[EpisodeRecord]) -> [f64; 5] {
+        let mut counts = [0u64; 5];
+        for r in records {
+            counts[Self::ALL.iter().position(|e| *e == r.ending()).unwrap_or(0)] += 1;
+        }
+        let n = records.len().max(1) as f64;
+        counts.map(|c| c as f64 / n)
     }
 }
 
@@ -348,5 +402,44 @@ mod tests {
             .unwrap();
             assert_eq!(one, other, "threads {threads}, batch {batch}");
         }
+    }
+
+    /// The five endings partition the episodes and agree with SPEC §5's metrics: held is the
+    /// strict success, held or reached-not-held is reached safely, the two collided endings
+    /// are the collisions. On pursuit's episodes, where all five occur.
+    #[test]
+    fn endings_partition_the_episodes_as_the_metrics_count_them() {
+        let cfg = EnvConfig {
+            target_offset_range: Some(25.0),
+            obstacle_offset_range: Some(50.0),
+            ..EnvConfig::default()
+        };
+        let spec = EvalSpec {
+            task: Task::Tracking,
+            cfg,
+            max_steps: 500,
+            seed: 0,
+            episodes: 400,
+            threads: 2,
+            batch: 64,
+        };
+        let make = || Box::new(Random::new(1, 400.0)) as Box<dyn Policy>;
+        let mut records = evaluate(&spec, &make).unwrap();
+        let pursuit = crate::policy::PolicySpec::parse("pursuit").unwrap();
+        records.extend(evaluate(&spec, &|| pursuit.build(&cfg, 0)).unwrap());
+        let shares = Ending::shares(&records);
+        assert!((shares.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+        let m = Metrics::of(&records, 0);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(
+            close(shares[0], m.tracking_success.rate),
+            "{shares:?} {m:?}"
+        );
+        assert!(close(shares[0] + shares[1], m.reached_safely.rate));
+        assert!(close(shares[3] + shares[4], m.collisions.rate));
+        assert!(
+            shares.iter().all(|&s| s > 0.0),
+            "every ending occurs: {shares:?}"
+        );
     }
 }

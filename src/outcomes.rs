@@ -14,8 +14,10 @@ use crate::eval::{EpisodeRecord, Metrics};
 #[cfg(test)]
 use crate::store::layout::{outcomes_beside, OUTCOMES_FILE};
 
-fn error(file: &Path, e: impl std::fmt::Display) -> std::io::Error {
-    std::io::Error::other(format!("{}: {e}", file.display()))
+/// An error of this file's reading or writing; the caller names the file (so that a message
+/// names it once).
+fn error(e: impl std::fmt::Display) -> std::io::Error {
+    std::io::Error::other(e.to_string())
 }
 
 /// The Parquet bytes of `records`.
@@ -46,7 +48,7 @@ pub fn to_bytes(records: &[EpisodeRecord]) -> PolarsResult<Vec<u8>> {
 
 /// Writes `records` to `file` atomically.
 pub fn write(file: &Path, records: &[EpisodeRecord]) -> std::io::Result<()> {
-    let bytes = to_bytes(records).map_err(|e| error(file, e))?;
+    let bytes = to_bytes(records).map_err(error)?;
     crate::io::write_atomic(file, &bytes)
 }
 
@@ -56,45 +58,45 @@ pub fn read(file: &Path) -> std::io::Result<Vec<EpisodeRecord>> {
     let bytes = crate::io::read_regular(file, crate::io::MAX_INPUT_BYTES)?;
     let df = ParquetReader::new(Cursor::new(bytes))
         .finish()
-        .map_err(|e| error(file, e))?;
-    let col = |name: &str| df.column(name).map_err(|e| error(file, e));
+        .map_err(error)?;
+    let col = |name: &str| df.column(name).map_err(error);
     let u64s = |name: &str| -> std::io::Result<Vec<u64>> {
-        let c = col(name)?.u64().map_err(|e| error(file, e))?.clone();
+        let c = col(name)?.u64().map_err(error)?.clone();
         (0..c.len())
             .map(|i| {
                 c.get(i)
-                    .ok_or_else(|| error(file, format!("column `{name}`: an empty cell")))
+                    .ok_or_else(|| error(format!("column `{name}`: an empty cell")))
             })
             .collect()
     };
     let u32s = |name: &str| -> std::io::Result<Vec<Option<u32>>> {
-        let c = col(name)?.u32().map_err(|e| error(file, e))?.clone();
+        let c = col(name)?.u32().map_err(error)?.clone();
         Ok((0..c.len()).map(|i| c.get(i)).collect())
     };
     let f64s = |name: &str| -> std::io::Result<Vec<f64>> {
-        let c = col(name)?.f64().map_err(|e| error(file, e))?.clone();
+        let c = col(name)?.f64().map_err(error)?.clone();
         (0..c.len())
             .map(|i| match c.get(i) {
                 Some(x) if x.is_finite() => Ok(x),
-                _ => Err(error(file, format!("column `{name}`: not a finite number"))),
+                _ => Err(error(format!("column `{name}`: not a finite number"))),
             })
             .collect()
     };
     let f32s = |name: &str| -> std::io::Result<Vec<f32>> {
-        let c = col(name)?.f32().map_err(|e| error(file, e))?.clone();
+        let c = col(name)?.f32().map_err(error)?.clone();
         (0..c.len())
             .map(|i| match c.get(i) {
                 Some(x) if x.is_finite() => Ok(x),
-                _ => Err(error(file, format!("column `{name}`: not a finite number"))),
+                _ => Err(error(format!("column `{name}`: not a finite number"))),
             })
             .collect()
     };
     let bools = |name: &str| -> std::io::Result<Vec<bool>> {
-        let c = col(name)?.bool().map_err(|e| error(file, e))?.clone();
+        let c = col(name)?.bool().map_err(error)?.clone();
         (0..c.len())
             .map(|i| {
                 c.get(i)
-                    .ok_or_else(|| error(file, format!("column `{name}`: an empty cell")))
+                    .ok_or_else(|| error(format!("column `{name}`: an empty cell")))
             })
             .collect()
     };
@@ -110,7 +112,7 @@ pub fn read(file: &Path) -> std::io::Result<Vec<EpisodeRecord>> {
         .map(|i| {
             Ok(EpisodeRecord {
                 episode: episode[i],
-                steps: steps[i].ok_or_else(|| error(file, "column `steps`: an empty cell"))?,
+                steps: steps[i].ok_or_else(|| error("column `steps`: an empty cell"))?,
                 episode_return: ret[i],
                 collided: collided[i],
                 coverage: coverage[i],
