@@ -37,8 +37,10 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
         .iter()
         .map(|n| Field::new((*n).into(), DataType::Float64))
         .collect();
+    let asked: Arc<[PlSmallStr]> = names.iter().map(|n| PlSmallStr::from(*n)).collect();
     let df = CsvReadOptions::default()
         .with_has_header(true)
+        .with_columns(Some(asked))
         .with_schema_overwrite(Some(Arc::new(numbers)))
         .try_into_reader_with_file_path(Some(path.to_path_buf()))
         .and_then(|r| r.finish())
@@ -389,14 +391,16 @@ mod tests {
     fn a_column_of_whole_numbers_first_reads_its_fractions() {
         let dir = crate::io::TempDir::new();
         let trace = dir.path().join("trace.csv");
-        let mut text = String::from("step,force_x\n");
+        let mut text = String::from("step,force_x,force_y\n");
         for i in 0..300 {
-            text.push_str(&format!("{i},400\n"));
+            text.push_str(&format!("{i},400,0\n"));
         }
-        text.push_str("300,-338.375\n");
+        text.push_str("300,-338.375,-1.5\n");
         std::fs::write(&trace, text).unwrap();
         let cols = read_columns(&trace, &["step", "force_x"]).unwrap();
         assert_eq!(cols[1].len(), 301);
         assert_eq!(cols[1][300], -338.375);
+        // A column not asked for is not read, whatever it holds.
+        assert_eq!(read_columns(&trace, &["step"]).unwrap()[0].len(), 301);
     }
 }
