@@ -28,7 +28,9 @@ Needs scipy (t quantiles). Say why in the commit that re-blesses (see docs/CHOIC
 """
 import csv
 import math
+import os
 import pathlib
+import re
 import statistics
 import sys
 
@@ -138,10 +140,29 @@ def write_bands(path, bands, order, header):
             parts = [f"{m}: [{metrics[m][0]}, {metrics[m][1]}]" for r, m in cells if r == row and m in metrics]
             if parts:
                 out.append(f"  {row}: {{{', '.join(parts)}}}\n")
-    path.write_text("".join(out))
+    # Atomically: a temporary file beside it, then a rename.
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text("".join(out))
+    os.replace(tmp, path)
+
+
+def check_profile(root, profile):
+    """A profile by name: one the profiles file declares, whose report's tables exist (issue 47:
+    the argument was taken as a path, and a misspelt one wrote a bands file of no profile)."""
+    declared = yaml.safe_load((root / "experiments" / "profiles" / "profiles.yaml").read_text())
+    if not re.fullmatch(r"[a-z0-9-]+", profile) or profile not in declared:
+        print(f"bless_bands.py: `{profile}` is not a profile experiments/profiles/profiles.yaml "
+              f"declares (it declares {', '.join(declared)})", file=sys.stderr)
+        sys.exit(2)
+    tables = root / "results" / profile / "tables"
+    if not tables.is_dir():
+        print(f"bless_bands.py: {tables}: no tables; `repro report --profile {profile}` makes "
+              "them", file=sys.stderr)
+        sys.exit(2)
 
 
 def bless(root, profile, metrics):
+    check_profile(root, profile)
     manifests = manifests_of(root)
     found = found_cells(manifests, root / "results" / profile / "tables")
     alpha = FAMILY_ALPHA / max(1, len(found))

@@ -3,22 +3,14 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
-use common::{edited, ok, profiles_in, refused, repro, text};
-
-/// Table 6's manifest without its scripted row (seconds under the smoke profile), at
-/// `dir/t6.yaml`, with the committed profiles beside it.
-fn table6(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(common::experiments().join("table6.yaml")).unwrap();
-    let text = text.split("\nscripted:").next().unwrap().to_string();
-    let file = dir.join("t6.yaml");
-    std::fs::write(&file, text).unwrap();
-    profiles_in(dir, str::to_string);
-    file
-}
+use common::{
+    edit_lock, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, run_smoke,
+    smoke_store, table6, text,
+};
 
 /// The smoke profile beside `dir/t6.yaml` with its evaluation `evaluation` (`{episodes: 50}`
 /// committed).
@@ -30,13 +22,6 @@ fn smoke_evaluation(dir: &Path, evaluation: &str) {
             &format!("evaluation: {evaluation}"),
         )
     });
-}
-
-fn run_smoke(dir: &Path) -> Output {
-    repro(
-        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
-        dir,
-    )
 }
 
 /// `run_smoke` with `--adopt`.
@@ -55,44 +40,11 @@ fn run_smoke_adopting(dir: &Path) -> Output {
     )
 }
 
-/// The smoke store's lock under `dir`, edited by `edit` as YAML.
-fn edit_lock(dir: &Path, edit: impl FnOnce(&mut serde_yaml::Value)) {
-    let lock = dir.join("r/smoke/repro.lock");
-    let mut parsed: serde_yaml::Value =
-        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
-    edit(&mut parsed);
-    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
-}
-
 /// The smoke store's lock under `dir` without run `name`, as a store that never made it.
 fn unlock_run(dir: &Path, name: &str) {
     edit_lock(dir, |lock| {
         lock["runs"].as_mapping_mut().unwrap().remove(name);
     });
-}
-
-/// A fresh folder holding Table 6's manifest (`t6.yaml`) and its smoke store made (`r/`).
-fn fresh_smoke() -> repro::io::TempDir {
-    let dir = repro::io::TempDir::new();
-    table6(dir.path());
-    ok(&run_smoke(dir.path()));
-    dir
-}
-
-/// `fresh_smoke`, and its first run's folder.
-fn smoke_store() -> (repro::io::TempDir, PathBuf) {
-    let dir = fresh_smoke();
-    let run = first_run(dir.path());
-    (dir, run)
-}
-
-fn first_run(dir: &Path) -> PathBuf {
-    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.join("r/smoke/runs"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    runs.sort();
-    runs.remove(0)
 }
 
 /// Items 1 and 2: no field of a variants file is evaluated by the shell or becomes a path out of

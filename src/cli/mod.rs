@@ -20,9 +20,13 @@ macro_rules! say {
 #[derive(Clone, Debug)]
 pub struct SeedList(pub Vec<u64>);
 
-/// `--seeds`: training seeds as a list of seeds and ranges, `0-9` or `0,2,5-7`, each seed once.
+/// `--seeds`: training seeds as a list of seeds and ranges, `0-9` or `0,2,5-7`, each seed once;
+/// at most `MAX_SEEDS` in all, counted before a range is expanded (a long list of ranges was
+/// expanded for minutes before the limit; issue 47).
 fn parse_seeds(text: &str) -> Result<SeedList, String> {
+    let max = repro::experiment::manifest::MAX_SEEDS;
     let mut seeds = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
     for part in text.split(',') {
         let number = |s: &str| {
             s.trim()
@@ -36,14 +40,13 @@ fn parse_seeds(text: &str) -> Result<SeedList, String> {
         if from > to {
             return Err(format!("`{part}`: a range runs upwards (`0-9`)"));
         }
-        if to - from >= repro::experiment::manifest::MAX_SEEDS as u64 {
+        if to - from >= (max - seeds.len()) as u64 {
             return Err(format!(
-                "`{part}`: at most {} seeds",
-                repro::experiment::manifest::MAX_SEEDS
+                "`{part}`: more than {max} in all; at most {max} seeds"
             ));
         }
         for seed in from..=to {
-            if seeds.contains(&seed) {
+            if !seen.insert(seed) {
                 return Err(format!("seed {seed} twice"));
             }
             seeds.push(seed);
@@ -70,8 +73,10 @@ fn load_with_seeds(
 /// What an output flag names.
 #[derive(Clone, Copy, PartialEq, Eq)]
 pub enum Output {
-    /// A file (`evaluate --out`, `rollout --trace` and `--png`).
+    /// A file (`evaluate --out`, `rollout --trace`).
     File,
+    /// A picture (`rollout --png`, `plot-study --out`): a file named `….png`.
+    Png,
     /// A run's folder (`train --out`).
     Folder,
 }
@@ -93,9 +98,26 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
         .components()
         .filter(|c| matches!(c, std::path::Component::Normal(_)))
         .count();
+    let is_png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let dir = match what {
-        Output::File if path.is_dir() => return refuse("a folder; name a file".into()),
-        Output::File => path.parent().unwrap_or(Path::new(".")),
+        Output::File | Output::Png if path.is_dir() => {
+            return refuse("a folder; name a file".into())
+        }
+        Output::Png if !is_png => return refuse("a picture is written as a .png file".into()),
+        Output::File | Output::Png
+            if path
+                .symlink_metadata()
+                .is_ok_and(|m| !m.file_type().is_file()) =>
+        {
+            return refuse(
+                "exists and is not a regular file (a link, a FIFO or a device is never \
+                 written over)"
+                    .into(),
+            )
+        }
+        Output::File | Output::Png => path.parent().unwrap_or(Path::new(".")),
         Output::Folder if path.is_file() => return refuse("a file; name a folder".into()),
         Output::Folder if depth < 2 => {
             return refuse("the root or a top-level system folder; name a run's own folder".into())
@@ -353,9 +375,16 @@ fn check_kernel_flag(kernel: repro::learn::nn::Kernel) -> Result<(), Box<dyn Err
     }
 }
 
-/// 2 for bad input (a flag, a manifest, a scenario), 1 for anything else.
+/// The one exit-code rule of every command: 2 for bad input (a flag, a manifest, a profiles or
+/// bands file, a scenario), whichever command read it; 1 for a check that failed and anything
+/// else.
 pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
-    let bad_input = e.is::<Usage>() || e.is::<repro::experiment::InputError>();
+    let bad_input = e.is::<Usage>()
+        || e.is::<repro::experiment::InputError>()
+        || matches!(
+            e.downcast_ref::<repro::report::Error>(),
+            Some(repro::report::Error::Manifest(_))
+        );
     if bad_input {
         2
     } else {

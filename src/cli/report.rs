@@ -161,7 +161,16 @@ pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
         only,
         highlight,
     } = args;
-    let n = repro::report::study::study_curves(&csv, task.name(), &only, &highlight, &out)?;
+    super::guard_output("--out", &out, super::Output::Png)?;
+    // The study's CSV is the command's input: what is wrong with it is bad input.
+    let n = repro::report::study::study_curves(&csv, task.name(), &only, &highlight, &out)
+        .map_err(|e| -> Box<dyn Error> {
+            if e.file == csv {
+                usage(e.to_string())
+            } else {
+                Box::new(e)
+            }
+        })?;
     say!(
         "drew {n} variants of {} into {}",
         task.name(),

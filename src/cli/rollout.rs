@@ -56,7 +56,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let obstacles_file = trace.with_extension("obstacles.csv");
     super::guard_output("--trace", &obstacles_file, super::Output::File)?;
     if let Some(png) = &png {
-        super::guard_output("--png", png, super::Output::File)?;
+        super::guard_output("--png", png, super::Output::Png)?;
     }
     let cfg = world.config_for(&policy)?;
     let scenario_name = scenario.as_ref().map(|p| p.display().to_string());

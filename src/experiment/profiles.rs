@@ -48,7 +48,18 @@ impl Profiles {
             let path = profiles.bands_dir.join(format!("{name}.yaml"));
             if path.is_file() {
                 let text = read_yaml(&path, "bands file")?;
-                profiles.add_bands(name, &text, &path)?;
+                profiles.add_bands(name.clone(), &text, &path)?;
+                // Every item a bands file names is a manifest's: a misspelt one would check
+                // nothing (issue 47: `tabel6:` dropped Table 6's cells from `repro check`).
+                if let Some(item) = profiles.bands[&name].keys().find(|i| !is_item_stem(i)) {
+                    return Err(InputError::Invalid {
+                        file: path,
+                        field: item.clone(),
+                        message: "not a paper item: a band names its item as `table6` or \
+                                  `figure8` (the item's name in lower case, without the space)"
+                            .into(),
+                    });
+                }
             }
         }
         profiles.check_bands_dir()?;
@@ -169,11 +180,23 @@ impl Profiles {
             file: file.to_path_buf(),
             message,
         })?;
-        let bands: ProfileBands = serde_yaml::from_str::<Option<ProfileBands>>(text)
+        // Read with every key once at every level: a key given twice is an error, not the
+        // later block silently replacing the earlier (issue 47).
+        type Strict = Unique<String, Unique<Row, Unique<Metric, [f64; 2]>>>;
+        let bands: ProfileBands = serde_yaml::from_str::<Option<Strict>>(text)
             .map_err(|e| InputError::Parse {
                 file: file.to_path_buf(),
                 message: e.to_string(),
             })?
+            .map(|Unique(items)| {
+                items
+                    .into_iter()
+                    .map(|(item, Unique(rows))| {
+                        let rows = rows.into_iter().map(|(r, Unique(m))| (r, m)).collect();
+                        (item, rows)
+                    })
+                    .collect()
+            })
             .unwrap_or_default();
         for (item, rows) in &bands {
             for (row, metrics) in rows {
@@ -239,6 +262,47 @@ impl Profiles {
 /// pass so that serde's errors keep their path, line and column.
 struct Ordered(Vec<(String, Profile)>);
 
+/// A mapping read with each key at most once (serde's maps keep the last of a repeated key).
+struct Unique<K, V>(BTreeMap<K, V>);
+
+impl<'de, K, V> serde::Deserialize<'de> for Unique<K, V>
+where
+    K: serde::Deserialize<'de> + serde::Serialize + Ord,
+    V: serde::Deserialize<'de>,
+{
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor<K, V>(std::marker::PhantomData<(K, V)>);
+        impl<'de, K, V> serde::de::Visitor<'de> for Visitor<K, V>
+        where
+            K: serde::Deserialize<'de> + serde::Serialize + Ord,
+            V: serde::Deserialize<'de>,
+        {
+            type Value = Unique<K, V>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mapping with each key once")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Unique<K, V>, A::Error> {
+                let mut out = BTreeMap::new();
+                while let Some((k, v)) = map.next_entry::<K, V>()? {
+                    if out.contains_key(&k) {
+                        let name = serde_yaml::to_string(&k).unwrap_or_default();
+                        return Err(serde::de::Error::custom(format!(
+                            "`{}` is given twice",
+                            name.trim()
+                        )));
+                    }
+                    out.insert(k, v);
+                }
+                Ok(Unique(out))
+            }
+        }
+        d.deserialize_map(Visitor(std::marker::PhantomData))
+    }
+}
+
 impl<'de> serde::Deserialize<'de> for Ordered {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct Visitor;
@@ -260,6 +324,14 @@ impl<'de> serde::Deserialize<'de> for Ordered {
         }
         d.deserialize_map(Visitor)
     }
+}
+
+/// Whether `key` is a paper item's stem (`ItemRef::stem`): `table` or `figure` and a number.
+fn is_item_stem(key: &str) -> bool {
+    ["table", "figure"].iter().any(|kind| {
+        key.strip_prefix(kind)
+            .is_some_and(|n| !n.is_empty() && n.len() <= 4 && n.bytes().all(|b| b.is_ascii_digit()))
+    })
 }
 
 /// A profile's name names a folder of the store (`results/<profile>/`): lower-case letters,

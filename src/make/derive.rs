@@ -66,7 +66,7 @@ type IsLocked<'a> = dyn Fn(&str) -> Result<bool, MakeError> + 'a;
 
 /// The metrics in `file`, if they parse and were evaluated on `episodes` episodes of `seed`.
 fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
-    let text = std::fs::read_to_string(file).ok()?;
+    let text = crate::io::read_regular_text(file, crate::io::MAX_INPUT_BYTES).ok()?;
     serde_yaml::from_str::<Metrics>(&text)
         .ok()
         .filter(|m| m.episodes == episodes && m.seed == seed)
@@ -230,10 +230,13 @@ fn derive_whole_period(
             .into_iter()
             .chain(traces.iter().cloned())
             .collect();
-            let same_inputs = std::fs::read_to_string(profile_dir.join(&inputs_rel))
-                .ok()
-                .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
-                .is_some_and(|made| made == inputs);
+            let same_inputs = crate::io::read_regular_text(
+                &profile_dir.join(&inputs_rel),
+                crate::io::MAX_INPUT_BYTES,
+            )
+            .ok()
+            .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
+            .is_some_and(|made| made == inputs);
             let mut kept = same_inputs
                 && metrics_of(&profile_dir.join(&metrics_rel), episodes, eval_seed).is_some();
             for rel in &outputs {

@@ -52,7 +52,8 @@ pub fn reevaluate(
         let dir = profile_dir.join(crate::store::layout::RUNS_DIR).join(name);
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE)).map_err(RunError::from)?;
         let file = dir.join(METRICS_FILE);
-        let committed = std::fs::read_to_string(&file).map_err(|e| file_error(&file, e))?;
+        let committed = crate::io::read_regular_text(&file, crate::io::MAX_INPUT_BYTES)
+            .map_err(|e| file_error(&file, e))?;
         // A run shared by manifests with different evaluation counts was evaluated by the one
         // that made it: take the count from its metrics.
         let episodes = serde_yaml::from_str::<Metrics>(&committed)
@@ -95,7 +96,8 @@ pub fn reevaluate(
         };
         // The whole file byte for byte; a prefix as the rows it holds, written the same way.
         let same = match played == episodes {
-            true => std::fs::read(&outcomes).map_err(|e| file_error(&outcomes, e))?,
+            true => crate::io::read_regular(&outcomes, crate::io::MAX_INPUT_BYTES)
+                .map_err(|e| file_error(&outcomes, e))?,
             false => bytes_of(&there[..(played as usize).min(there.len())])?,
         } == bytes_of(&records)?;
         if !same {

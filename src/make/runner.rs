@@ -117,7 +117,8 @@ fn train_in_pool(
     for d in [dir, ckpt.parent().unwrap_or(dir)] {
         crate::io::remove_stale_temps(d);
     }
-    let mut trainer = match std::fs::read(&ckpt) {
+    // A checkpoint holds the replay buffer: no bound but that it is a regular file.
+    let mut trainer = match crate::io::read_regular(&ckpt, u64::MAX) {
         Ok(bytes) => Trainer::resume(spec.clone(), &ckpt, &bytes)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
         Err(e) => return Err(io_error(&ckpt)(e)),
@@ -171,7 +172,8 @@ fn train_in_pool(
 /// The episode count and evaluation seed the metrics of the run in `dir` were evaluated on;
 /// `None` without readable metrics (or metrics of an older schema).
 pub fn evaluated(dir: &Path) -> Option<(u64, u64)> {
-    let text = std::fs::read_to_string(dir.join(METRICS_FILE)).ok()?;
+    let text =
+        crate::io::read_regular_text(&dir.join(METRICS_FILE), crate::io::MAX_INPUT_BYTES).ok()?;
     serde_yaml::from_str::<Metrics>(&text)
         .ok()
         .map(|m| (m.episodes, m.seed))
@@ -254,7 +256,7 @@ pub fn train_and_evaluate(
 ) -> Result<Option<Metrics>, RunError> {
     // A finished run is never overwritten: the same spec is done already, another is refused.
     let spec_file = dir.join(SPEC_FILE);
-    if let Ok(made) = std::fs::read_to_string(&spec_file) {
+    if let Ok(made) = crate::io::read_regular_text(&spec_file, crate::io::MAX_INPUT_BYTES) {
         let wanted = serde_yaml::to_string(spec).expect("a training spec serializes");
         if made != wanted {
             return Err(RunError::OtherSpec { file: spec_file });
@@ -262,9 +264,10 @@ pub fn train_and_evaluate(
     }
     if Status::of(dir) == Status::Done || (spec_file.is_file() && trained(dir)) {
         let metrics = dir.join(METRICS_FILE);
-        let made: Option<Metrics> = std::fs::read_to_string(&metrics)
-            .ok()
-            .and_then(|text| serde_yaml::from_str(&text).ok());
+        let made: Option<Metrics> =
+            crate::io::read_regular_text(&metrics, crate::io::MAX_INPUT_BYTES)
+                .ok()
+                .and_then(|text| serde_yaml::from_str(&text).ok());
         let outcomes = dir.join(OUTCOMES_FILE).is_file();
         if let Some(m) = made.filter(|m| m.episodes == episodes && m.seed == eval_seed) {
             if outcomes {

@@ -37,6 +37,7 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
         .iter()
         .map(|n| Field::new((*n).into(), DataType::Float64))
         .collect();
+    crate::io::check_regular(path).map_err(|e| data_error(path, e))?;
     let asked: Arc<[PlSmallStr]> = names.iter().map(|n| PlSmallStr::from(*n)).collect();
     let df = CsvReadOptions::default()
         .with_has_header(true)
@@ -75,7 +76,8 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
 }
 
 fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
-    let text = std::fs::read_to_string(path).map_err(|e| data_error(path, e))?;
+    let text = crate::io::read_regular_text(path, crate::io::MAX_INPUT_BYTES)
+        .map_err(|e| data_error(path, e))?;
     serde_yaml::from_str(&text).map_err(|e| data_error(path, e))
 }
 

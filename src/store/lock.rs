@@ -156,7 +156,8 @@ pub(super) fn file_error(file: &Path, message: impl std::fmt::Display) -> FileEr
 
 /// sha256 and size of a file.
 pub fn hash_file(path: &Path) -> Result<Artifact, FileError> {
-    let bytes = std::fs::read(path).map_err(|e| file_error(path, e))?;
+    // A store's largest artifacts are a few MB; a checkpoint is never hashed.
+    let bytes = crate::io::read_regular(path, u64::MAX).map_err(|e| file_error(path, e))?;
     Ok(Artifact {
         sha256: format!("{:x}", Sha256::digest(&bytes)),
         size: bytes.len() as u64,
@@ -296,7 +297,7 @@ pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, 
     match file.try_lock() {
         Ok(()) => {}
         Err(std::fs::TryLockError::WouldBlock) => {
-            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            let holder = crate::io::read_regular_text(&path, 4096).unwrap_or_default();
             progress(&Event::Note(format!(
                 "{}: another repro holds this profile ({}); waiting for it to finish",
                 profile_dir.display(),

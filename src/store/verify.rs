@@ -61,6 +61,16 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
             ));
         }
     }
+    // Every run a manifest's list names is a run of the lock (a list naming a run that does
+    // not exist passed, and the report then failed on its missing spec; issue 47).
+    for (manifest, names) in &lock.manifests {
+        for name in names.iter().filter(|n| !lock.runs.contains_key(*n)) {
+            problems.push(format!(
+                "missing: {} (a run the lock's list for {manifest} names, not among its runs)",
+                runs.join(name).display()
+            ));
+        }
+    }
     for (name, run) in &lock.runs {
         let dir = runs.join(name);
         if !dir.is_dir() || run.artifacts.is_empty() {
@@ -96,7 +106,7 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
         }
         // The run's identity: its spec hashes to the locked id, which its name ends with.
         let spec = dir.join(SPEC_FILE);
-        if let Ok(bytes) = std::fs::read(&spec) {
+        if let Ok(bytes) = crate::io::read_regular(&spec, crate::io::MAX_INPUT_BYTES) {
             let id = format!("{:x}", Sha256::digest(&bytes));
             if id != run.spec_sha256
                 || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])

@@ -2,7 +2,7 @@
 //! success. (Each test file uses only some of it.)
 #![allow(dead_code)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// `repro ARGS` run in `dir`.
@@ -66,4 +66,55 @@ pub fn edited(text: &str, from: &str, to: &str) -> String {
         "{from:?} is not where the test expects it"
     );
     text.replace(from, to)
+}
+
+/// Table 6's manifest without its scripted row (seconds under the smoke profile), at
+/// `dir/t6.yaml`, with the committed profiles beside it.
+pub fn table6(dir: &Path) -> PathBuf {
+    let text = std::fs::read_to_string(experiments().join("table6.yaml")).unwrap();
+    let text = text.split("\nscripted:").next().unwrap().to_string();
+    let file = dir.join("t6.yaml");
+    std::fs::write(&file, text).unwrap();
+    profiles_in(dir, str::to_string);
+    file
+}
+
+pub fn run_smoke(dir: &Path) -> Output {
+    repro(
+        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+        dir,
+    )
+}
+
+/// The smoke store's lock under `dir`, edited by `edit` as YAML.
+pub fn edit_lock(dir: &Path, edit: impl FnOnce(&mut serde_yaml::Value)) {
+    let lock = dir.join("r/smoke/repro.lock");
+    let mut parsed: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(&lock).unwrap()).unwrap();
+    edit(&mut parsed);
+    std::fs::write(&lock, serde_yaml::to_string(&parsed).unwrap()).unwrap();
+}
+
+/// A fresh folder holding Table 6's manifest (`t6.yaml`) and its smoke store made (`r/`).
+pub fn fresh_smoke() -> repro::io::TempDir {
+    let dir = repro::io::TempDir::new();
+    table6(dir.path());
+    ok(&run_smoke(dir.path()));
+    dir
+}
+
+/// `fresh_smoke`, and its first run's folder.
+pub fn smoke_store() -> (repro::io::TempDir, PathBuf) {
+    let dir = fresh_smoke();
+    let run = first_run(dir.path());
+    (dir, run)
+}
+
+pub fn first_run(dir: &Path) -> PathBuf {
+    let mut runs: Vec<PathBuf> = std::fs::read_dir(dir.join("r/smoke/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    runs.sort();
+    runs.remove(0)
 }

@@ -7,6 +7,7 @@ use std::path::Path;
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename, so a
 /// reader (or a crash) never sees a partial file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    check_replaceable(path)?;
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty());
     if let Some(dir) = dir {
         std::fs::create_dir_all(dir)?;
@@ -31,6 +32,35 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     result
 }
 
+/// Whether `path` may be written over: it does not exist, or it is a regular file. A link, a
+/// FIFO, a device or a folder is refused (the rename of an atomic write would replace the
+/// thing itself: `--out /dev/null` as root made `/dev/null` a regular file; issue 47).
+pub fn check_replaceable(path: &Path) -> std::io::Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Ok(meta) if !meta.file_type().is_file() => Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "exists and is not a regular file (a link, a FIFO, a device or a folder is never \
+             written over)",
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The metadata of `path` if it is a regular file (or a link to one); anything else (a FIFO, a
+/// device, a folder) is an error before any reader opens it, so that nothing blocks on it.
+/// Every reader of the store and of an input goes through this or `read_regular`.
+pub fn check_regular(path: &Path) -> std::io::Result<std::fs::Metadata> {
+    let meta = std::fs::metadata(path)?;
+    if meta.is_file() {
+        Ok(meta)
+    } else {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a FIFO, a device or a folder is never read)",
+        ))
+    }
+}
+
 /// The most bytes a policy or weights file (`--policy`) may hold.
 pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 
@@ -40,18 +70,13 @@ pub const MAX_INPUT_BYTES: u64 = 1 << 30;
 pub fn read_regular(path: &Path, max: u64) -> std::io::Result<Vec<u8>> {
     use std::io::Read as _;
     let invalid = |m: String| std::io::Error::new(std::io::ErrorKind::InvalidInput, m);
-    let meta = std::fs::metadata(path)?;
-    if !meta.is_file() {
-        return Err(invalid(
-            "not a regular file (a FIFO, a device or a folder is never read)".to_string(),
-        ));
-    }
+    let meta = check_regular(path)?;
     if meta.len() > max {
         return Err(invalid(format!("{} bytes; at most {max}", meta.len())));
     }
     let mut bytes = Vec::new();
     std::fs::File::open(path)?
-        .take(max + 1)
+        .take(max.saturating_add(1))
         .read_to_end(&mut bytes)?;
     if bytes.len() as u64 > max {
         return Err(invalid(format!("more than {max} bytes")));

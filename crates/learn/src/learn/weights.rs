@@ -103,6 +103,7 @@ pub struct Loaded<'a> {
 /// (the tensors after it are never read); `None` if there is no such file or entry.
 pub fn header_metadata(path: &Path) -> Option<String> {
     use std::io::Read as _;
+    crate::io::check_regular(path).ok()?;
     let mut file = std::fs::File::open(path).ok()?;
     let mut len = [0u8; 8];
     file.read_exact(&mut len).ok()?;
