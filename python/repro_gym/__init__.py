@@ -14,15 +14,15 @@ target, 1000 steps, reward 0; the observation is a ``Dict`` of both stage states
 
 Observation: SPEC section 2, each component two entries (``observation_components``):
 p_UAV = 2p/800 - 1 and v_UAV = v/v_max in [-1, 1]; d_target, v_target and d_obs in [0, 1]
-((1, 1) when nothing is sensed). Action: the actor's tanh output a in [-1, 1]^2; the thrust is
+(d_target and d_obs read (1, 1) when nothing is sensed, v_target (0, 0)). Action: the actor's tanh output a in [-1, 1]^2; the thrust is
 a * 400 N. Rewards and ends: SPEC section 3 (terminated on a collision, and in search on 95 %
 coverage; truncated at the step limit: 500 steps for search and tracking, 1000 for
 single-stage).
 
 Every world setting is a keyword argument named as ``repro world`` lists it
 (``Simulator.world_settings()``): ``proximity_unit``, ``target_offset_range``,
-``obstacle_offset_range``, ``dt``, ``target_spawn_within``, ``collision_reward``,
-``braking_reward``. ``world="reference"`` takes a profile's world by name (the repository's
+``obstacle_offset_range``, ``obstacle_reading`` (``"nearest"``, ``"per_axis"`` or ``"discs"``),
+``dt``, ``target_spawn_within``, ``collision_reward``, ``braking_reward``. ``world="reference"`` takes a profile's world by name (the repository's
 ``experiments/profiles/profiles.yaml``, ``Simulator.profile_worlds()``), the settings given
 beside it over it. An unknown name or an out-of-range value is a ``ValueError``.
 
@@ -40,11 +40,13 @@ it (``repro evaluate`` adopts the same; the unit of r_pro is not recorded: give
 ``proximity_unit`` for its returns).
 """
 
+import operator
+
 import gymnasium
 import numpy as np
 from gymnasium import spaces
 
-from ._repro import Actor, BatchSimulator, Simulator, StepInfo
+from ._repro import Actor as _Actor, BatchSimulator, Simulator, StepInfo
 
 __all__ = [
     "Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS", "TwoStage", "evaluate", "world_kwargs",
@@ -61,15 +63,69 @@ TASKS = {
 
 def world_kwargs(world=None, **settings):
     """The world settings of an environment: a profile's world by name (``world="reference"``),
-    the ``settings`` given beside it over it, as floats."""
+    the ``settings`` given beside it over it: numbers as floats, a reading's name as given."""
     merged = {}
     if world is not None:
         worlds = Simulator.profile_worlds()
         if not isinstance(world, str) or world not in worlds:
-            raise ValueError(f"world={world!r}: expected a profile's name, one of {', '.join(worlds)}")
+            raise ValueError(f"world={_clip(world)}: expected a profile's name, one of {', '.join(worlds)}")
         merged.update(worlds[world])
     merged.update(settings)
-    return {k: float(v) for k, v in merged.items()}
+    return {k: v if isinstance(v, str) else float(v) for k, v in merged.items()}
+
+
+def _clip(value, limit=200):
+    """A value as an error message shows it: its repr, at most ``limit`` characters."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[:limit]}… ({len(text)} characters)"
+
+
+def _index(name, value):
+    """``value`` as a whole number >= 0 (an int or a numpy integer; 1.5 is refused, not truncated)."""
+    try:
+        i = operator.index(value)
+    except TypeError:
+        raise TypeError(f"{name} must be a whole number, got {_clip(value)}") from None
+    if i < 0:
+        raise ValueError(f"{name} must be >= 0, got {i}")
+    return i
+
+
+class Actor:
+    """A trained actor (an ``actor.safetensors`` of the store): ``act(states)`` gives the
+    deterministic action of each state, ``task`` the task it was trained on, ``world`` the world
+    settings its file records (the keyword arguments of an environment that runs it)."""
+
+    def __init__(self, path):
+        self._actor = _Actor(path)
+
+    @property
+    def task(self):
+        return self._actor.task
+
+    @property
+    def world(self):
+        return self._actor.world
+
+    @property
+    def obs_dim(self):
+        return 6 if self.task == "search" else 10
+
+    def act(self, states):
+        """The actions, in [-1, 1]^2, for ``states``: one state (shape [obs]) gives one action
+        (shape [2]), a batch (shape [n, obs], n >= 0) one row each; any real dtype is read as
+        float32."""
+        try:
+            a = np.asarray(states, dtype=np.float32)
+        except (TypeError, ValueError) as e:
+            raise TypeError(f"states: an array of numbers, got {_clip(states)}") from e
+        if a.ndim == 1:
+            return self.act(a[None, :])[0]
+        if a.ndim != 2 or a.shape[1] != self.obs_dim:
+            raise ValueError(
+                f"states: shape [n, {self.obs_dim}] or [{self.obs_dim}] ({self.task} task), got {list(a.shape)}"
+            )
+        return self._actor.act(np.ascontiguousarray(a))
 
 
 def _box(task):
@@ -97,26 +153,30 @@ class ReproEnv(gymnasium.Env):
         self._seed = 0
         self._episode = 0
 
+    OPTIONS = ("episode", "scenario")
+
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
         options = options or {}
+        unknown = sorted(set(options) - set(self.OPTIONS))
+        if unknown:
+            raise ValueError(f"options: {', '.join(map(_clip, unknown))}: not an option (the options are {', '.join(self.OPTIONS)})")
         if seed is not None:
-            self._seed, self._episode = int(seed), 0
+            self._seed, self._episode = _index("seed", seed), 0
         if "scenario" in options:
             obs = self.sim.reset_to_scenario(str(options["scenario"]))
             return self._observed(obs), {"scenario": str(options["scenario"])}
         if "episode" in options:
-            episode = int(options["episode"])
-            if episode < 0:
-                raise ValueError(f"options['episode'] must be >= 0, got {episode}")
-            self._episode = episode
+            self._episode = _index("options['episode']", options["episode"])
         obs = self.sim.reset(self._seed, self._episode)
         info = {"seed": self._seed, "episode": self._episode}
         self._episode += 1
         return self._observed(obs), info
 
     def step(self, action):
-        a = np.asarray(action, dtype=np.float32).reshape(2)
+        a = np.asarray(action, dtype=np.float32)
+        if a.shape != (2,):
+            raise ValueError(f"action: shape [2], got {list(a.shape)}")
         obs, reward, terminated, truncated, info = self.sim.step(float(a[0]), float(a[1]))
         return self._observed(obs), reward, terminated, truncated, _info(info)
 
@@ -134,7 +194,12 @@ def evaluate(env, act, episodes, seed=0):
     ``seed`` of ``env`` (a ``ReproEnv``, or what ``gymnasium.make`` gives): the episodes every
     ``repro evaluate --seed`` policy is compared on, each episode recorded and the metrics made
     by repro's own code. A dict as metrics.yaml writes it (rates as {count, of, rate, low, high})."""
+    episodes = _index("episodes", episodes)
+    if episodes == 0:
+        raise ValueError("episodes must be >= 1: the metrics of no episode are not defined")
     env = getattr(env, "unwrapped", env)
+    if not hasattr(env, "sim"):
+        raise TypeError(f"env: a ReproEnv (or what gymnasium.make gives for a repro id), got {type(env).__name__}")
     env.sim.clear_records()
     for e in range(episodes):
         obs, _ = env.reset(seed=seed, options={"episode": e})
@@ -182,13 +247,20 @@ class ReproVectorEnv(gymnasium.vector.VectorEnv):
         self._seed = 0
 
     def reset(self, *, seed=None, options=None):
+        if options:
+            raise ValueError(
+                f"options: the vector form takes none (got {', '.join(map(_clip, options))}): world i "
+                "plays episodes i, i + n, ... of the seed; step ReproEnv for a given episode or scenario"
+            )
         if seed is not None:
-            self._seed = int(seed)
+            self._seed = _index("seed", seed)
         obs = self.batch.reset(self._seed)
         return obs, {"episode": np.array(self.batch.episodes)}
 
     def step(self, actions):
-        a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
+        a = np.asarray(actions, dtype=np.float32)
+        if a.shape != (self.num_envs, 2):
+            raise ValueError(f"actions: shape [{self.num_envs}, 2], one row a world, got {list(a.shape)}")
         obs, rewards, terminated, truncated, restarted = self.batch.step(a)
         info = {"episode": np.array(self.batch.episodes), "restarted": np.array(restarted)}
         return obs, np.array(rewards), np.array(terminated), np.array(truncated), info
@@ -207,11 +279,30 @@ def _info(info):
 
 # The whole period is evaluation (a ``Dict`` observation for a two-stage controller): no vector
 # form; the three training tasks have one.
+def _fixed_task(cls, task):
+    """An entry point whose id fixes the task: ``gymnasium.make("repro/Tracking-v0",
+    task="search")`` is an error, not a search environment."""
+
+    def make(*args, **kwargs):
+        given = kwargs.pop("task", task)
+        if given != task:
+            raise ValueError(f"task={_clip(given)}: this id's task is {task!r}")
+        # gymnasium.make_vec hands the spec's step limit on; the simulator applies its own.
+        limit = kwargs.pop("max_episode_steps", None)
+        if limit not in (None, MAX_EPISODE_STEPS[task]):
+            raise ValueError(f"max_episode_steps={_clip(limit)}: a {task} episode is {MAX_EPISODE_STEPS[task]} steps")
+        return cls(task, *args, **kwargs)
+
+    return make
+
+
+# Each task's step limit (SPEC section 3), which the environment applies itself.
+MAX_EPISODE_STEPS = {"search": 500, "tracking": 500, "single_stage": 1000, "whole_period": 1000}
+
 for _id, _task in TASKS.items():
     gymnasium.register(
         id=_id,
-        entry_point=ReproEnv,
-        vector_entry_point=None if _task == "whole_period" else ReproVectorEnv,
-        kwargs={"task": _task},
-        max_episode_steps=None,
+        entry_point=_fixed_task(ReproEnv, _task),
+        vector_entry_point=None if _task == "whole_period" else _fixed_task(ReproVectorEnv, _task),
+        max_episode_steps=MAX_EPISODE_STEPS[_task],
     )

@@ -152,7 +152,8 @@ impl Simulator {
             .iter()
             .map(|(k, v)| (k.as_str(), v.clone().into()))
             .collect();
-        let overlay = WorldOverlay::from_values(&named).map_err(PyValueError::new_err)?;
+        let overlay = WorldOverlay::from_values(&named)
+            .map_err(|m| PyValueError::new_err(repro_learn::io::clip_message(m)))?;
         let cfg: EnvConfig = overlay.config();
         cfg.validate()
             .map_err(|(field, message)| PyValueError::new_err(format!("{field}: {message}")))?;
@@ -174,9 +175,13 @@ impl Simulator {
         seed: u64,
         episode: u64,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        // A scenario's step limit is its own: the task's episodes keep the task's (issue 47).
+        if self.env.max_steps() != self.task.default_max_steps() {
+            self.env = Env::new(self.task, *self.env.config(), self.task.default_max_steps());
+        }
         EpisodeStarts::new(seed)
             .reset(&mut self.env, episode)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))?;
         self.done = false;
         self.tally = Tally::new(episode);
         Ok(self.observation(py))
@@ -192,7 +197,7 @@ impl Simulator {
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let cfg = *self.env.config();
         let s = repro_sim::scenario::Scenario::load(&path, &cfg)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))?;
         if s.task != self.task {
             return Err(PyValueError::new_err(format!(
                 "{}: a {} scenario, and this is a {} environment",
@@ -383,6 +388,8 @@ struct BatchSimulator {
     episodes: Vec<u64>,
     /// Whether each world's episode ended at the last step (it restarts at the next).
     ended: Vec<bool>,
+    /// Whether `reset` has run: a step before it is an error, not a panic (issue 47).
+    started: bool,
 }
 
 impl BatchSimulator {
@@ -398,7 +405,7 @@ impl BatchSimulator {
     fn start(&mut self, i: usize) -> PyResult<()> {
         EpisodeStarts::new(self.seed)
             .reset(&mut self.envs[i], self.episodes[i])
-            .map_err(|e| PyValueError::new_err(e.to_string()))
+            .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))
     }
 }
 
@@ -434,6 +441,7 @@ impl BatchSimulator {
             seed: 0,
             episodes: (0..n as u64).collect(),
             ended: vec![false; n],
+            started: false,
         })
     }
 
@@ -446,6 +454,7 @@ impl BatchSimulator {
             self.ended[i] = false;
             self.start(i)?;
         }
+        self.started = true;
         self.observations(py)
     }
 
@@ -456,6 +465,9 @@ impl BatchSimulator {
         py: Python<'py>,
         actions: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<BatchStep<'py>> {
+        if !self.started {
+            return Err(PyRuntimeError::new_err("step before reset: reset first"));
+        }
         let a = actions.as_array();
         let n = self.envs.len();
         if a.dim() != (n, 2) {
@@ -512,8 +524,19 @@ struct Actor {
 impl Actor {
     #[new]
     fn new(path: std::path::PathBuf) -> PyResult<Self> {
-        let policy = ActorPolicy::load(&path)
-            .map_err(|e| PyValueError::new_err(format!("{}: {e}", path.display())))?;
+        let policy = ActorPolicy::load(&path).map_err(|e| {
+            // The file and its cause once each (it said "PATH: PATH"); a missing file is
+            // Python's FileNotFoundError.
+            let message = repro_learn::io::error_chain(&e);
+            match &e {
+                repro_learn::learn::weights::WeightsError::Io { source, .. }
+                    if source.kind() == std::io::ErrorKind::NotFound =>
+                {
+                    pyo3::exceptions::PyFileNotFoundError::new_err(message)
+                }
+                _ => PyValueError::new_err(message),
+            }
+        })?;
         Ok(Self { policy })
     }
 
@@ -549,6 +572,9 @@ impl Actor {
         if !view.iter().all(|x| x.is_finite()) {
             return Err(PyValueError::new_err("states must be finite"));
         }
+        if rows == 0 {
+            return matrix(py, Vec::new(), 2);
+        }
         let flat: Vec<f32> = view.iter().copied().collect();
         matrix(py, self.policy.actions(&flat, rows), 2)
     }
@@ -559,7 +585,7 @@ fn matrix(py: Python<'_>, flat: Vec<f32>, cols: usize) -> PyResult<Bound<'_, PyA
     let rows = flat.len() / cols;
     PyArray1::from_vec(py, flat)
         .reshape([rows, cols])
-        .map_err(|e| PyValueError::new_err(e.to_string()))
+        .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))
 }
 
 #[pymodule]

@@ -177,9 +177,9 @@ def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, 
 
 def test_an_actor_refuses_a_state_of_another_width():
     actor = repro_gym.Actor(str(committed_actor("smoke", "tracking-td3-s0")))
-    with pytest.raises(ValueError, match="reads 10 entries"):
+    with pytest.raises(ValueError, match=r"states: shape \[n, 10\]"):
         actor.act(np.zeros((3, 6), dtype=np.float32))
-    with pytest.raises(ValueError, match="actor.safetensors|No such file"):
+    with pytest.raises(FileNotFoundError, match="nowhere/actor.safetensors: .*No such file"):
         repro_gym.Actor(str(ROOT / "nowhere" / "actor.safetensors"))
 
 
