@@ -1,12 +1,12 @@
 """Stable-Baselines3's TD3 on the paper's tracking task, evaluated with the project's metrics.
 
-    python3 -m venv work/sb3 && work/sb3/bin/pip install stable-baselines3 maturin
-    (cd python && ../work/sb3/bin/maturin build --release -o ../work/wheels) && work/sb3/bin/pip install work/wheels/repro_gym-*.whl
+    python3 -m venv work/sb3 && work/sb3/bin/pip install ./python stable-baselines3
     work/sb3/bin/python python/examples/sb3_td3_tracking.py --steps 5000 --episodes 100
 
 Trains SB3's TD3 (64-64 networks, batch 256, gamma 0.95: the reference profile's learner
-settings) in the reference profile's world (``world="reference"``) for ``--steps`` env steps,
-then evaluates its deterministic policy on episodes 0..N of evaluation seed 0, the episodes
+settings) in the reference profile's world (``world="reference"``) for ``--steps`` env steps on
+the training stream of ``--seed`` (``reset``'s default: never an evaluation episode), then
+evaluates its deterministic policy on episodes 0..N of evaluation seed 0, the episodes
 every ``repro evaluate --seed 0`` policy is compared on, with ``repro_gym.evaluate`` (the
 project's code for SPEC section 5's metrics). The last line compares the committed reference
 TD3 actor (seed 0, 400k steps) on the same episodes. A few thousand steps learn little: this

@@ -26,9 +26,12 @@ Every world setting is a keyword argument named as ``repro world`` lists it
 ``experiments/profiles/profiles.yaml``, ``Simulator.profile_worlds()``), the settings given
 beside it over it. An unknown name or an out-of-range value is a ``ValueError``.
 
-``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S, the one
-``repro rollout --seed S --episode E`` and every evaluation of seed S use; without an episode,
-a seed restarts at its episode 0 and each further reset takes the next one.
+``reset(seed=S, options={"episode": E})`` gives the start of episode E of seed S's *training*
+stream, the episodes ``repro train --seed S`` trains on; ``options={"stream": "evaluation"}``
+plays the evaluation stream instead, the starts ``repro rollout --seed S --episode E``, ``repro
+evaluate --seed S`` and ``evaluate`` below use. The two never share a start, so a learner trained
+on the default episodes is scored on episodes it never saw. Without an episode, a seed restarts
+at its episode 0 and each further reset takes the next one.
 ``reset(options={"scenario": PATH})`` starts the fixed scenario of a YAML file (``repro rollout
 --scenario``'s format), validated against the world; its task must be the environment's.
 
@@ -153,7 +156,7 @@ class ReproEnv(gymnasium.Env):
         self._seed = 0
         self._episode = 0
 
-    OPTIONS = ("episode", "scenario")
+    OPTIONS = ("episode", "scenario", "stream")
 
     def reset(self, *, seed=None, options=None):
         super().reset(seed=seed)
@@ -168,8 +171,9 @@ class ReproEnv(gymnasium.Env):
             return self._observed(obs), {"scenario": str(options["scenario"])}
         if "episode" in options:
             self._episode = _index("options['episode']", options["episode"])
-        obs = self.sim.reset(self._seed, self._episode)
-        info = {"seed": self._seed, "episode": self._episode}
+        stream = options.get("stream", "training")
+        obs = self.sim.reset(self._seed, self._episode, stream)
+        info = {"seed": self._seed, "episode": self._episode, "stream": stream}
         self._episode += 1
         return self._observed(obs), info
 
@@ -202,7 +206,7 @@ def evaluate(env, act, episodes, seed=0):
         raise TypeError(f"env: a ReproEnv (or what gymnasium.make gives for a repro id), got {type(env).__name__}")
     env.sim.clear_records()
     for e in range(episodes):
-        obs, _ = env.reset(seed=seed, options={"episode": e})
+        obs, _ = env.reset(seed=seed, options={"episode": e, "stream": "evaluation"})
         done = False
         while not done:
             obs, _, terminated, truncated, _ = env.step(act(obs))
@@ -247,14 +251,16 @@ class ReproVectorEnv(gymnasium.vector.VectorEnv):
         self._seed = 0
 
     def reset(self, *, seed=None, options=None):
+        options = dict(options or {})
+        stream = options.pop("stream", "training")
         if options:
             raise ValueError(
-                f"options: the vector form takes none (got {', '.join(map(_clip, options))}): world i "
-                "plays episodes i, i + n, ... of the seed; step ReproEnv for a given episode or scenario"
+                f"options: the vector form takes only 'stream' (got {', '.join(map(_clip, options))}): "
+                "world i plays episodes i, i + n, ... of the seed; step ReproEnv for a given episode or scenario"
             )
         if seed is not None:
             self._seed = _index("seed", seed)
-        obs = self.batch.reset(self._seed)
+        obs = self.batch.reset(self._seed, stream)
         return obs, {"episode": np.array(self.batch.episodes)}
 
     def step(self, actions):

@@ -40,6 +40,16 @@ impl From<SettingValue> for Setting {
     }
 }
 
+/// The episodes of `seed` in the stream Python names.
+fn starts_of(seed: u64, stream: &str) -> PyResult<EpisodeStarts> {
+    EpisodeStarts::of(seed, stream).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "stream: \"training\" or \"evaluation\", got {:?}",
+            repro_learn::io::clip_message(stream.to_string())
+        ))
+    })
+}
+
 /// Values by field, as Python reads them.
 fn settings_of(
     values: Vec<(&'static str, SettingValue)>,
@@ -167,19 +177,23 @@ impl Simulator {
         })
     }
 
-    /// Start `episode` of seed `seed`: the start `repro rollout --seed S --episode E` and every
-    /// evaluation of seed S use. Returns the first observation.
+    /// Start `episode` of seed `seed` in `stream`: "training" (the default), the episodes
+    /// `repro train --seed S` trains on, or "evaluation", the start `repro rollout --seed S
+    /// --episode E` and every evaluation of seed S use. Returns the first observation.
+    #[pyo3(signature = (seed, episode, stream = "training"))]
     fn reset<'py>(
         &mut self,
         py: Python<'py>,
         seed: u64,
         episode: u64,
+        stream: &str,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let starts = starts_of(seed, stream)?;
         // A scenario's step limit is its own: the task's episodes keep the task's (issue 47).
         if self.env.max_steps() != self.task.default_max_steps() {
             self.env = Env::new(self.task, *self.env.config(), self.task.default_max_steps());
         }
-        EpisodeStarts::new(seed)
+        starts
             .reset(&mut self.env, episode)
             .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))?;
         self.done = false;
@@ -390,6 +404,8 @@ struct BatchSimulator {
     ended: Vec<bool>,
     /// Whether `reset` has run: a step before it is an error, not a panic (issue 47).
     started: bool,
+    /// The stream of episodes the worlds play.
+    stream: EpisodeStarts,
 }
 
 impl BatchSimulator {
@@ -403,7 +419,7 @@ impl BatchSimulator {
     }
 
     fn start(&mut self, i: usize) -> PyResult<()> {
-        EpisodeStarts::new(self.seed)
+        self.stream
             .reset(&mut self.envs[i], self.episodes[i])
             .map_err(|e| PyValueError::new_err(repro_learn::io::error_chain(&e)))
     }
@@ -442,11 +458,20 @@ impl BatchSimulator {
             episodes: (0..n as u64).collect(),
             ended: vec![false; n],
             started: false,
+            stream: EpisodeStarts::training(0),
         })
     }
 
-    /// Every world to its first episode of `seed` (world i: episode i).
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    /// Every world to its first episode of `seed` in `stream` ("training", the default, or
+    /// "evaluation"; world i: episode i).
+    #[pyo3(signature = (seed, stream = "training"))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+        stream: &str,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        self.stream = starts_of(seed, stream)?;
         self.seed = seed;
         let n = self.envs.len();
         for i in 0..n {

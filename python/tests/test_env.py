@@ -41,7 +41,7 @@ def test_spaces_are_spec_2s():
 def test_a_seed_gives_the_same_starts_and_episodes_follow_on():
     env = gymnasium.make("repro/Tracking-v0")
     first, info = env.reset(seed=7)
-    assert info == {"seed": 7, "episode": 0}
+    assert info == {"seed": 7, "episode": 0, "stream": "training"}
     second, info = env.reset()
     assert info["episode"] == 1 and not np.array_equal(first, second)
     again, _ = env.reset(seed=7)
@@ -122,7 +122,7 @@ def test_a_trajectory_is_repro_rollouts_value_for_value(tmp_path, task, seed, ep
     start = ["--task", task, "--seed", str(seed), "--episode", str(episode), *world_flags(world)]
     rows = trace_of(tmp_path, thrusts, start)
     sim = Simulator(task, **world)
-    sim.reset(seed, episode)
+    sim.reset(seed, episode, "evaluation")
     assert_follows_the_trace(sim, thrusts, rows)
 
 
@@ -153,7 +153,7 @@ def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, 
     env = repro_gym.ReproEnv(actor.task, **world)
     collisions, returns, steps = 0, [], []
     for e in range(episodes):
-        obs, _ = env.reset(seed=0, options={"episode": e})
+        obs, _ = env.reset(seed=0, options={"episode": e, "stream": "evaluation"})
         total, done = 0.0, False
         while not done:
             action = actor.act(obs[None, :])[0]
@@ -303,3 +303,18 @@ def test_two_stage_from_python_is_figure_9s_trajectory():
         switched += obs["target_sensed"]
     assert terminated or truncated, "the trajectory ends where the episode ends"
     assert switched > 100, "the tracking actor held the target for part of the period"
+
+
+def test_training_episodes_are_not_evaluation_episodes():
+    """Issue 48: a default reset(seed=S) plays the trainer's stream of seed S, none of whose
+    starts is among the first 10,000 evaluation episodes of S; evaluate plays the evaluation
+    stream (its metrics are repro evaluate's, test above)."""
+    env = repro_gym.ReproEnv("tracking")
+    sim = Simulator("tracking")
+    evaluation = {tuple(sim.reset(3, e, "evaluation").tolist()) for e in range(10_000)}
+    for e in range(20):
+        obs, info = env.reset(seed=3, options={"episode": e})
+        assert info["stream"] == "training"
+        assert tuple(obs.tolist()) not in evaluation, e
+    chosen, _ = env.reset(seed=3, options={"episode": 7, "stream": "evaluation"})
+    assert tuple(chosen.tolist()) in evaluation

@@ -57,6 +57,9 @@ def test_shapes_dtypes_and_numbers_are_checked_by_name():
         vec4.step(np.zeros((2, 4), np.float32))
     with pytest.raises(ValueError, match="options"):
         vec4.reset(seed=0, options={"episode": 3})
+    with pytest.raises(ValueError, match="stream"):
+        env_stream = repro_gym.ReproEnv("tracking")
+        env_stream.reset(seed=0, options={"stream": "test"})
     env = repro_gym.ReproEnv("tracking")
     with pytest.raises(TypeError, match="whole number"):
         env.reset(seed=0, options={"episode": 1.5})

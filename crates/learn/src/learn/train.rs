@@ -305,7 +305,7 @@ impl Trainer {
     pub fn new(spec: TrainSpec) -> Self {
         let obs_dim = spec.task.obs_dim();
         let mut env = Env::new(spec.task, spec.env, spec.max_steps);
-        let starts = EpisodeStarts::with_purpose(spec.seed, purpose::TRAIN_RESET);
+        let starts = EpisodeStarts::training(spec.seed);
         starts.reset(&mut env, 0).expect("a valid world spawns");
         let obs = env.observe().for_task(spec.task).to_vec();
         Self {

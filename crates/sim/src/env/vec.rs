@@ -31,6 +31,21 @@ impl EpisodeStarts {
         Self::with_purpose(seed, purpose::ENV_RESET)
     }
 
+    /// The training episodes of `seed`: the trainer's own, never an evaluation episode.
+    pub fn training(seed: u64) -> Self {
+        Self::with_purpose(seed, purpose::TRAIN_RESET)
+    }
+
+    /// The episodes of `seed` in `stream` ("training" or "evaluation"), or `None` for another
+    /// name (the Python environments name their stream).
+    pub fn of(seed: u64, stream: &str) -> Option<Self> {
+        match stream {
+            "training" => Some(Self::training(seed)),
+            "evaluation" => Some(Self::new(seed)),
+            _ => None,
+        }
+    }
+
     /// Episodes under another purpose label (training draws its own).
     pub fn with_purpose(seed: u64, label: &str) -> Self {
         Self {
