@@ -321,8 +321,9 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         out,
         "# Reproduction report: profile `{p}`\n\n\
          **Headline** (training seeds {seeds:?}; seed-level tests, α = 0.05): of the paper's \
-         claims' {} pairs, **{} reproduced, {} contradicted, {} undecided**; the paper's value \
-         lies inside our 95 % interval in **{agree} of {compared}** cells.\n\n\
+         {tested} claims tested, **{} reproduced, {} contradicted, {} undecided** (their {} \
+         pairs: {} reproduced, {} contradicted, {} undecided); the paper's value lies inside \
+         our 95 % interval in **{agree} of {compared}** cells.\n\n\
          Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
          from `{source}/` (it never trains); `repro check --profile {p}` gates on the bands \
@@ -332,6 +333,9 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          **{agree} of {compared}** with an interval.\n\
          - The paper's qualitative claims: **{} reproduced, {} contradicted, {} undecided** of \
          {tested} tested ({} not measured: runs missing or a metric undefined).",
+        claims_with(report, ClaimVerdict::Reproduced),
+        claims_with(report, ClaimVerdict::Contradicted),
+        claims_with(report, ClaimVerdict::Undecided),
         pairs.len(),
         answered(Answer::Reproduced),
         answered(Answer::Contradicted),
