@@ -209,6 +209,9 @@ pub struct Cell {
     pub band: Option<[f64; 2]>,
     /// The band of the paper profile: whether ours agrees with the paper.
     pub paper_band: Option<[f64; 2]>,
+    /// Why the paper's value cannot agree with ours by design (another reward scale): the
+    /// cell is then left out of the agreement count, named.
+    pub incomparable: Option<&'static str>,
 }
 
 /// Where a value lies against a band.
@@ -253,20 +256,34 @@ impl Cell {
         Verdict::of(self.band, self.ours.as_ref())
     }
 
-    /// Does the reproduction agree with the paper here: is the paper's value inside our
-    /// seed-level 95 % interval? Not our mean alone against a band: with few seeds the mean
-    /// is far from sure. One seed has no interval, so no agreement to state (`Unchecked`).
+    /// Does the reproduction agree with the paper here: is the paper's value inside the 95 %
+    /// prediction interval of one new run of ours (issue 49)? The paper states no seed count,
+    /// so its value is most likely one run: held against where one run of ours falls, not
+    /// against where our mean lies (the mean's interval narrows with seeds; one run's does
+    /// not). One seed has no spread, so no agreement to state (`Unchecked`); a cell on another
+    /// reward scale by design cannot agree (`Unchecked`, and `incomparable` says why).
     pub fn agreement(&self) -> Verdict {
         let Some(paper) = self.paper else {
             return Verdict::Unchecked;
         };
-        match &self.ours {
-            None => Verdict::Missing,
-            Some(v) if v.not_converged.is_some() => Verdict::NotConverged,
-            Some(v) if !v.interval.shown() => Verdict::Unchecked,
-            Some(v) if (v.estimate.low..=v.estimate.high).contains(&paper) => Verdict::Within,
-            Some(_) => Verdict::Outside,
+        if self.incomparable.is_some() {
+            return Verdict::Unchecked;
         }
+        match (&self.ours, self.one_run()) {
+            (None, _) => Verdict::Missing,
+            (Some(v), _) if v.not_converged.is_some() => Verdict::NotConverged,
+            (Some(_), None) => Verdict::Unchecked,
+            (Some(_), Some(p)) if (p.low..=p.high).contains(&paper) => Verdict::Within,
+            (Some(_), Some(_)) => Verdict::Outside,
+        }
+    }
+
+    /// The 95 % prediction interval of one new run of ours (`None` without two seeds).
+    pub fn one_run(&self) -> Option<Estimate> {
+        let v = self.ours.as_ref()?;
+        let xs = v.seed_values();
+        (matches!(v.interval, Interval::Seeds(n) if n >= 2) && xs.len() >= 2)
+            .then(|| seeds::prediction_interval(&xs, self.metric.is_rate().then_some([0.0, 1.0])))
     }
 }
 
@@ -345,6 +362,22 @@ fn row_names(m: &Manifest) -> Vec<RowName> {
 
 pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
     let m = &item.manifest;
+    // The paper's returns are in its reward's units: a world whose r_pro reads d in another
+    // unit pays other returns for the same flight, so its convergence rewards of the tasks
+    // that earn r_pro cannot agree by design.
+    let world = m.world_config(profile);
+    let earns_r_pro = m.needs.iter().any(|n| {
+        matches!(
+            n.task,
+            crate::env::Task::Tracking | crate::env::Task::SingleStage
+        )
+    });
+    let incomparable = |metric: Metric| {
+        (metric == Metric::ConvergenceReward && earns_r_pro && world.proximity_unit != 1.0)
+            .then_some(
+                "another reward scale by design (r_pro with d in the profile's unit, not metres)",
+            )
+    };
     let mut columns: Vec<Metric> = Vec::new();
     for c in &m.checks {
         if !columns.contains(&c.metric) {
@@ -367,6 +400,7 @@ pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
                         ours: value(item, row, *metric),
                         band: check.and_then(|c| c.bands.get(profile).copied()),
                         paper_band: check.and_then(|c| c.bands.get("paper").copied()),
+                        incomparable: check.and_then(|_| incomparable(*metric)),
                     }
                 })
                 .collect();
@@ -425,27 +459,39 @@ pub(super) mod tests {
         }
     }
 
-    /// Agreement with the paper is its value inside our seed-level interval, not our mean in
-    /// a band; one seed has no interval and states none.
+    /// Agreement with the paper is its value inside the prediction interval of one run of
+    /// ours (issue 49), not inside our mean's interval nor our mean in a band; one seed has no
+    /// spread and states none; a cell on another scale by design states none.
     #[test]
-    fn agreement_is_the_paper_inside_our_interval() {
+    fn agreement_is_the_paper_inside_one_runs_interval() {
         let cell = |paper: f64, ours: Value| Cell {
             metric: Metric::CollisionRate,
             paper: Some(paper),
             ours: Some(ours),
             band: None,
             paper_band: Some([paper - 0.02, paper + 0.02]),
+            incomparable: None,
         };
-        let wide = value(0.10, 0.01, 0.19);
-        assert_eq!(cell(0.019, wide.clone()).agreement(), Verdict::Within);
-        // The mean is within the paper's ±2-point band, the paper's value not in our interval.
-        let narrow = value(0.035, 0.034, 0.036);
-        assert_eq!(cell(0.019, narrow).agreement(), Verdict::Outside);
-        let one = Value {
-            interval: Interval::Seeds(1),
-            ..value(0.019, 0.019, 0.019)
-        };
+        // Ten seeds at 3-5 %: mean 4.0 %, s 0.816 points; our mean's interval [3.42, 4.58] %,
+        // one run's [2.06, 5.94] % (scipy: 0.04 ± 2.2622·0.008165·√1.1).
+        let xs = [0.03, 0.04, 0.05, 0.04, 0.03, 0.05, 0.04, 0.03, 0.05, 0.04];
+        let ten = over_seeds(xs.iter().map(|&x| (Some(0), x)).collect(), None, true);
+        assert!(
+            (ten.estimate.low - 0.034_159).abs() < 1e-5,
+            "{:?}",
+            ten.estimate
+        );
+        let one_run = cell(0.025, ten.clone()).one_run().unwrap();
+        assert!((one_run.low - 0.020_627).abs() < 1e-5, "{one_run:?}");
+        assert_eq!(cell(0.025, ten.clone()).agreement(), Verdict::Within);
+        assert_eq!(cell(0.019, ten.clone()).agreement(), Verdict::Outside);
+        let one = over_seeds(vec![(Some(0), 0.019)], None, true);
         assert_eq!(cell(0.019, one).agreement(), Verdict::Unchecked);
+        let other_scale = Cell {
+            incomparable: Some("another scale"),
+            ..cell(0.04, ten)
+        };
+        assert_eq!(other_scale.agreement(), Verdict::Unchecked);
     }
 
     /// Rates are intervals over the seeds' rates (issue 33's Table 6 DDPG-3C strict success:

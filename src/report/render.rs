@@ -86,6 +86,9 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
                 Some(v) => format!("ours {}", fmt_value(c.metric, v)),
                 None => "ours: not run".to_string(),
             });
+            if let (Some(_), Some(p)) = (c.paper, c.one_run()) {
+                parts.push(format!("one run: {}", fmt_band(c.metric, [p.low, p.high])));
+            }
             if let Some(b) = c.band {
                 parts.push(format!(
                     "{} band {}: {}",
@@ -99,15 +102,19 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
                 ));
             }
             if let (Some(_), Some(_), false) = (c.paper, &c.ours, report.profile == "paper") {
-                parts.push(
-                    match c.agreement() {
-                        Verdict::Within => "agrees: the paper's value is inside our interval",
-                        Verdict::Outside => "disagrees: the paper's value is outside our interval",
-                        Verdict::NotConverged => "not converged: no agreement to state",
-                        _ => "one seed: no interval to hold the paper's value against",
+                parts.push(match (c.incomparable, c.agreement()) {
+                    (Some(why), _) => format!("cannot agree: {why}"),
+                    (None, Verdict::Within) => {
+                        "agrees: the paper's value is inside one run's interval".to_string()
                     }
-                    .to_string(),
-                );
+                    (None, Verdict::Outside) => {
+                        "disagrees: the paper's value is outside one run's interval".to_string()
+                    }
+                    (None, Verdict::NotConverged) => {
+                        "not converged: no agreement to state".to_string()
+                    }
+                    _ => "one seed: no interval to hold the paper's value against".to_string(),
+                });
             }
             let _ = write!(out, " {} |", parts.join("<br>"));
         }
@@ -119,7 +126,10 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
         "\nOurs: training seeds {seeds:?}, {} per seed; every learned figure is the mean over \
          the training seeds with a 95 % Student's t interval over the seeds' values (a rate's \
          clipped to [0 %, 100 %]; none with one seed): the run is the sample, not the episode \
-         (docs/CHOICES.md). Counts in parentheses are summed over seeds, for scale only.",
+         (docs/CHOICES.md). *One run* is the 95 % prediction interval of a single new run \
+         (mean ± t·s·√(1 + 1/n)): the paper states no seed count, so its value is most likely one \
+         run, and it *agrees* when it lies there. Counts in parentheses are summed over seeds, \
+         for scale only.",
         episodes_per_seed(item)
     );
     if beside.is_none() && crate::report::figures::has_seeds(t) {
@@ -303,6 +313,14 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         ),
     };
     let compared = count(&|c| matches!(c.agreement(), Verdict::Within | Verdict::Outside));
+    let incomparable = count(&|c| c.paper.is_some() && c.incomparable.is_some());
+    let left_out = match incomparable {
+        0 => String::new(),
+        n => format!(
+            " ({} on another reward scale by design left out)",
+            crate::io::count_of(n, "cell")
+        ),
+    };
     let agree = count(&|c| c.agreement() == Verdict::Within);
     let pairs: Vec<&super::Pair> = report.claims.iter().flat_map(|c| &c.pairs).collect();
     let answered = |a: Answer| pairs.iter().filter(|p| p.answer == a).count();
@@ -323,14 +341,15 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          **Headline** (training seeds {seeds:?}; seed-level tests, α = 0.05): of the paper's \
          {tested} claims tested, **{} reproduced, {} contradicted, {} undecided** (their {} \
          pairs: {} reproduced, {} contradicted, {} undecided); the paper's value lies inside \
-         our 95 % interval in **{agree} of {compared}** cells.\n\n\
+         the 95 % interval of one run of ours in **{agree} of {compared}** cells{left_out}.\n\n\
          Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
          from `{source}/` (it never trains); `repro check --profile {p}` gates on the bands \
          below.\n\n\
          - Cells checked against the `{p}` band: **{within} of {checked} within**{unconverged}.\n\
-         - Cells that agree with the paper (its value inside our seed-level interval): \
-         **{agree} of {compared}** with an interval.\n\
+         - Cells that agree with the paper (its value inside the 95 % prediction interval of one \
+         new run of ours, since the paper's value is most likely one run): **{agree} of \
+         {compared}** with an interval{left_out}.\n\
          - The paper's qualitative claims: **{} reproduced, {} contradicted, {} undecided** of \
          {tested} tested ({} not measured: runs missing or a metric undefined).",
         claims_with(report, ClaimVerdict::Reproduced),

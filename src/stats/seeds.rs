@@ -67,6 +67,24 @@ pub fn t_interval(values: &[f64], bounds: Option<[f64; 2]>) -> Estimate {
     }
 }
 
+/// The 95 % prediction interval for the value of one new run, from one value per seed:
+/// mean ± t(1 − α/2, n − 1)·s·√(1 + 1/n), clipped to `bounds` (issue 49: the paper's value is
+/// most likely one run, so it is held against where one run of ours would fall, not against
+/// where our mean lies). Degenerate, as `t_interval`, for fewer than two seeds or no spread.
+pub fn prediction_interval(values: &[f64], bounds: Option<[f64; 2]>) -> Estimate {
+    let s = Summary::of(values);
+    if s.n < 2 || s.sd == 0.0 || !s.sd.is_finite() {
+        return t_interval(values, bounds);
+    }
+    let half = t_critical((s.n - 1) as f64) * s.sd * (1.0 + 1.0 / s.n as f64).sqrt();
+    let [lo, hi] = bounds.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
+    Estimate {
+        mean: s.mean,
+        low: (s.mean - half).max(lo),
+        high: (s.mean + half).min(hi),
+    }
+}
+
 /// Which t-test decided a pair.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TestKind {
@@ -256,6 +274,21 @@ pub fn pooled_sd(sd_a: f64, sd_b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The one-run prediction interval, held to scipy: for values [0.6, 0.7, 0.8, 0.75],
+    /// `m ± stats.t.ppf(0.975, 3) * s * sqrt(1 + 1/4)` with s = 0.0853913, t = 3.1824463:
+    /// [0.4086708, 1.0163292], clipped to 1 for a rate.
+    #[test]
+    fn the_prediction_interval_is_scipys() {
+        let e = prediction_interval(&[0.6, 0.7, 0.8, 0.75], Some([0.0, 1.0]));
+        assert!((e.mean - 0.7125).abs() < 1e-12);
+        assert!((e.low - 0.408_670_8).abs() < 1e-7, "{e:?}");
+        assert_eq!(e.high, 1.0);
+        let wider = prediction_interval(&[0.6, 0.7, 0.8, 0.75], None);
+        assert!((wider.high - 1.016_329_2).abs() < 1e-7, "{wider:?}");
+        let mean_only = t_interval(&[0.6, 0.7, 0.8, 0.75], None);
+        assert!(wider.high - wider.low > 2.0 * (mean_only.high - mean_only.low));
+    }
 
     fn close(got: f64, want: f64, tol: f64) {
         assert!((got - want).abs() <= tol, "got {got}, want {want}");
