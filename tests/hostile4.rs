@@ -341,3 +341,56 @@ fn a_lock_listing_a_run_it_lacks_fails_verify() {
     let out = repro(&["verify", "--results", "r"], dir.path());
     refused(&out, 1, "not among its runs");
 }
+
+/// Finding 9: a plain `repro run` after `run --seeds 0,1` keeps the extra seed's runs listed,
+/// so that the report still reads both seeds.
+#[test]
+fn a_plain_run_after_more_seeds_keeps_them_listed() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    table6(d);
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "t6.yaml", "--profile", "smoke", "--results", "r"];
+        args.extend_from_slice(extra);
+        common::ok(&repro(&args, d)).clone()
+    };
+    run(&["--seeds", "0,1"]);
+    let listed = |d: &Path| -> usize {
+        let lock: serde_yaml::Value =
+            serde_yaml::from_str(&std::fs::read_to_string(d.join("r/smoke/repro.lock")).unwrap())
+                .unwrap();
+        lock["manifests"]
+            .as_mapping()
+            .unwrap()
+            .values()
+            .next()
+            .unwrap()
+            .as_sequence()
+            .unwrap()
+            .len()
+    };
+    assert_eq!(listed(d), 6);
+    let out = run(&[]);
+    assert!(
+        text(&out).contains("kept 3 runs of other seeds"),
+        "{}",
+        text(&out)
+    );
+    assert_eq!(listed(d), 6, "the seed-1 runs stay listed");
+    common::ok(&repro(&["verify", "--results", "r"], d));
+    let report = repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--experiments",
+            d.to_str().unwrap(),
+        ],
+        d,
+    );
+    common::ok(&report);
+    let md = std::fs::read_to_string(d.join("r/smoke/REPORT.md")).unwrap();
+    assert!(md.contains("training seeds [0, 1]"), "{}", &md[..300]);
+}

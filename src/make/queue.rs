@@ -354,11 +354,28 @@ pub fn run(
     )? {
         lock.record_derived(&profile_dir, &rel)?;
     }
-    lock.record_manifest(
-        manifest_path,
-        results,
-        runs.iter().map(|r| r.name.clone()).collect(),
-    );
+    // The runs of other seeds that an earlier `run --seeds` listed stay listed while the lock
+    // holds them: a plain run after one with more seeds unlisted them, and the report then
+    // dropped seeds without a word (issue 47). The report reads them as it always did
+    // (`report::data::runs_of`: those the current manifest makes for their seeds).
+    let mut names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
+    let key = crate::store::layout::manifest_key(manifest_path, results);
+    if let Some(before) = lock.manifests.get(&key) {
+        let kept: Vec<String> = before
+            .iter()
+            .filter(|n| !names.contains(n) && lock.runs.contains_key(*n))
+            .cloned()
+            .collect();
+        if !kept.is_empty() {
+            progress(&Event::Note(format!(
+                "kept {} of other seeds listed before (made with --seeds): {}",
+                crate::io::count_of(kept.len(), "run"),
+                kept.join(", ")
+            )));
+        }
+        names.extend(kept);
+    }
+    lock.record_manifest(manifest_path, results, names);
     lock.save(&lock_file)?;
     Ok(RunReport {
         made: todo.iter().map(|r| r.name.clone()).collect(),
