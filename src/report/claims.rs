@@ -81,12 +81,86 @@ pub enum ClaimVerdict {
 }
 
 impl ClaimVerdict {
+    /// The verdict in one word.
+    pub fn word(self) -> &'static str {
+        match self {
+            ClaimVerdict::Reproduced => "reproduced",
+            ClaimVerdict::Contradicted => "contradicted",
+            ClaimVerdict::Undecided => "undecided",
+            ClaimVerdict::NotMeasured | ClaimVerdict::NotConverged | ClaimVerdict::Undefined => {
+                "not measured"
+            }
+        }
+    }
+
     /// Whether the claim was tested at all (every row has a number).
     pub fn tested(self) -> bool {
         matches!(
             self,
             ClaimVerdict::Reproduced | ClaimVerdict::Contradicted | ClaimVerdict::Undecided
         )
+    }
+}
+
+/// Error control over every pair test of a report at once (issue 49): the claims' own answers
+/// adjust by Holm within each claim; here the family is every tested pair of the report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Family {
+    /// The tested pairs.
+    pub pairs: usize,
+    /// Pairs significant at α after Holm over the family (family-wise error) and after
+    /// Benjamini–Hochberg (false discovery rate).
+    pub holm_significant: usize,
+    pub bh_significant: usize,
+    /// The claims' verdicts, in the report's order, with the pairs answered after each.
+    pub holm: Vec<ClaimVerdict>,
+    pub bh: Vec<ClaimVerdict>,
+}
+
+impl Family {
+    /// Every tested pair of `claims` adjusted together.
+    pub fn of(claims: &[ClaimResult]) -> Self {
+        let raw: Vec<f64> = claims
+            .iter()
+            .flat_map(|c| c.pairs.iter().filter_map(|p| p.test.map(|t| t.p)))
+            .collect();
+        let verdicts = |adjusted: &[f64]| -> (usize, Vec<ClaimVerdict>) {
+            let mut next = adjusted.iter();
+            let mut significant = 0;
+            let verdicts = claims
+                .iter()
+                .map(|c| {
+                    let answers: Vec<Answer> = c
+                        .pairs
+                        .iter()
+                        .map(|p| {
+                            match (p.test, p.test.map(|_| *next.next().expect("one a test"))) {
+                                (Some(t), Some(q)) if q < ALPHA => {
+                                    significant += 1;
+                                    if t.t > 0.0 {
+                                        Answer::Reproduced
+                                    } else {
+                                        Answer::Contradicted
+                                    }
+                                }
+                                _ => Answer::Undecided,
+                            }
+                        })
+                        .collect();
+                    c.verdict_with(&answers)
+                })
+                .collect();
+            (significant, verdicts)
+        };
+        let (holm_significant, holm) = verdicts(&seeds::holm(&raw));
+        let (bh_significant, bh) = verdicts(&seeds::benjamini_hochberg(&raw));
+        Self {
+            pairs: raw.len(),
+            holm_significant,
+            bh_significant,
+            holm,
+            bh,
+        }
     }
 }
 
@@ -204,12 +278,17 @@ impl ClaimResult {
     }
 
     pub fn verdict(&self) -> ClaimVerdict {
+        self.verdict_with(&self.pairs.iter().map(|p| p.answer).collect::<Vec<_>>())
+    }
+
+    /// The verdict by the claim's rule with its pairs answered `answers` (one a pair).
+    fn verdict_with(&self, answers: &[Answer]) -> ClaimVerdict {
         if let Some(v) = self.verdict_of_rows() {
             return v;
         }
-        if self.pairs.iter().any(|p| p.answer == Answer::Contradicted) {
+        if answers.contains(&Answer::Contradicted) {
             ClaimVerdict::Contradicted
-        } else if self.pairs.iter().all(|p| p.answer == Answer::Reproduced) {
+        } else if answers.iter().all(|a| *a == Answer::Reproduced) {
             ClaimVerdict::Reproduced
         } else {
             ClaimVerdict::Undecided

@@ -163,6 +163,61 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     }
 }
 
+/// Error control over the report (issue 49): the claims' verdicts with every tested pair of the
+/// report adjusted together, by Holm (the family-wise error) and by Benjamini–Hochberg (the
+/// false discovery rate), and the verdicts that do not survive Holm.
+fn family_markdown(report: &Report, out: &mut String) {
+    let family = super::claims::Family::of(&report.claims);
+    if family.pairs == 0 {
+        return;
+    }
+    let counts = |v: &[ClaimVerdict]| {
+        let n = |x: ClaimVerdict| v.iter().filter(|y| **y == x).count();
+        format!(
+            "{} reproduced, {} contradicted, {} undecided",
+            n(ClaimVerdict::Reproduced),
+            n(ClaimVerdict::Contradicted),
+            n(ClaimVerdict::Undecided)
+        )
+    };
+    let changed: Vec<String> = report
+        .claims
+        .iter()
+        .zip(&family.holm)
+        .filter(|(c, h)| c.verdict() != **h)
+        .map(|(c, h)| {
+            format!(
+                "{} \"{}\" ({} → {})",
+                report.items[c.item].manifest.reproduces.paper,
+                c.says,
+                c.verdict().word(),
+                h.word()
+            )
+        })
+        .collect();
+    let _ = write!(
+        out,
+        "- Error control over the whole report (each claim above adjusts by Holm over its own \
+         pairs; here all {n} tested pairs are one family): with Holm over all {n} (family-wise \
+         5 %), **{}** ({} pairs significant); with Benjamini–Hochberg (5 % false discovery \
+         rate), **{}** ({} pairs significant).",
+        counts(&family.holm),
+        family.holm_significant,
+        counts(&family.bh),
+        family.bh_significant,
+        n = family.pairs,
+    );
+    if changed.is_empty() {
+        let _ = writeln!(out, " Every verdict survives Holm over the report.");
+    } else {
+        let _ = writeln!(
+            out,
+            " Verdicts that do not survive Holm over the report: {}.",
+            changed.join("; ")
+        );
+    }
+}
+
 /// How the item's tracking rows end (issue 46): a row per learned row and scripted row, the
 /// share of its episodes in each of the five endings, with a 95 % t interval over the seeds.
 fn endings_markdown(item: &super::data::ItemData, out: &mut String) {
@@ -313,6 +368,18 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         ),
     };
     let compared = count(&|c| matches!(c.agreement(), Verdict::Within | Verdict::Outside));
+    let family = super::claims::Family::of(&report.claims);
+    let bh = if family.pairs == 0 {
+        String::new()
+    } else {
+        let n = |x: ClaimVerdict| family.bh.iter().filter(|y| **y == x).count();
+        format!(
+            "; with Benjamini–Hochberg over all of them, claims {} / {} / {}",
+            n(ClaimVerdict::Reproduced),
+            n(ClaimVerdict::Contradicted),
+            n(ClaimVerdict::Undecided)
+        )
+    };
     let incomparable = count(&|c| c.paper.is_some() && c.incomparable.is_some());
     let left_out = match incomparable {
         0 => String::new(),
@@ -340,7 +407,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         "# Reproduction report: profile `{p}`\n\n\
          **Headline** (training seeds {seeds:?}; seed-level tests, α = 0.05): of the paper's \
          {tested} claims tested, **{} reproduced, {} contradicted, {} undecided** (their {} \
-         pairs: {} reproduced, {} contradicted, {} undecided); the paper's value lies inside \
+         pairs: {} reproduced, {} contradicted, {} undecided{bh}); the paper's value lies inside \
          the 95 % interval of one run of ours in **{agree} of {compared}** cells{left_out}.\n\n\
          Liu, Wei & Liu, \"A Two-Stage Target Search and Tracking Method for UAV Based on Deep \
          Reinforcement Learning\", *Drones* 2024, 8, 544. Written by `repro report --profile {p}` \
@@ -366,6 +433,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         p = report.profile,
         source = repository_relative(report),
     );
+    family_markdown(report, &mut out);
     if let Some(why) = report
         .items
         .first()

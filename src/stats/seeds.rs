@@ -182,6 +182,21 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     adjusted
 }
 
+/// Benjamini–Hochberg's adjusted p-values (step-up; the false discovery rate over the family):
+/// p_(i)·m/i made monotone from the largest down, capped at 1, in the input's order.
+pub fn benjamini_hochberg(p: &[f64]) -> Vec<f64> {
+    let m = p.len();
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&i, &j| p[i].total_cmp(&p[j]));
+    let mut adjusted = vec![0.0; m];
+    let mut running = 1.0_f64;
+    for (rank, &i) in order.iter().enumerate().rev() {
+        running = running.min(p[i] * m as f64 / (rank + 1) as f64).min(1.0);
+        adjusted[i] = running;
+    }
+    adjusted
+}
+
 /// rliable's probability of improvement P(X > Y): the chance that a run drawn from `a` beats one
 /// drawn from `b`, ties counting half (the Mann–Whitney U over the product of the sizes).
 pub fn probability_of_improvement(a: &[f64], b: &[f64]) -> f64 {
@@ -274,6 +289,17 @@ pub fn pooled_sd(sd_a: f64, sd_b: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Benjamini–Hochberg held to scipy's `false_discovery_control([0.01, 0.04, 0.03, 0.2,
+    /// 0.005], method='bh')`: [0.025, 0.05, 0.05, 0.2, 0.025].
+    #[test]
+    fn benjamini_hochberg_is_scipys() {
+        let got = benjamini_hochberg(&[0.01, 0.04, 0.03, 0.2, 0.005]);
+        for (g, want) in got.iter().zip([0.025, 0.05, 0.05, 0.2, 0.025]) {
+            assert!((g - want).abs() < 1e-12, "{got:?}");
+        }
+        assert!(benjamini_hochberg(&[]).is_empty());
+    }
 
     /// The one-run prediction interval, held to scipy: for values [0.6, 0.7, 0.8, 0.75],
     /// `m ± stats.t.ppf(0.975, 3) * s * sqrt(1 + 1/4)` with s = 0.0853913, t = 3.1824463:
