@@ -61,6 +61,11 @@ pub struct Pair {
     /// spread to size it from.
     pub seeds_observed: Option<u64>,
     pub seeds_paper: Option<u64>,
+    /// Our difference higher − lower (of the means; of the per-seed differences where paired)
+    /// with its 95 % interval, and the paper's (issue 49: a direction reproduced says nothing
+    /// of the size).
+    pub difference: Option<Estimate>,
+    pub paper_difference: Option<f64>,
 }
 
 /// How a claim fares on our runs.
@@ -256,6 +261,8 @@ impl ClaimResult {
                         (Some(pa), Some(pb)) => seeds::seeds_to_decide(pa - pb, sd, kind),
                         _ => None,
                     },
+                    difference: test.map(|t| seeds::difference_interval(diff, &t)),
+                    paper_difference: pa.zip(pb).map(|(pa, pb)| pa - pb),
                 }
             })
             .collect();

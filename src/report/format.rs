@@ -155,7 +155,7 @@ pub(super) fn claim_word(v: ClaimVerdict) -> &'static str {
 /// A pair's test, as the report states it: "DDPG > TD3: undecided (Welch's t on seed means,
 /// t = 1.10, df 2.0, p = 0.39, Holm p = 0.77; P(DDPG > TD3) = 0.67 [0.22, 1.00]; seeds per arm
 /// to decide: 14 for ours, 230 for the paper's)".
-pub(super) fn pair_text(p: &Pair) -> String {
+pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
     let (hi, lo) = (p.higher.label(), p.lower.label());
     let mut s = format!("{hi} > {lo}: {}", p.answer.word());
     match (p.test, p.p_holm) {
@@ -171,6 +171,29 @@ pub(super) fn pair_text(p: &Pair) -> String {
             );
         }
         _ => s.push_str(" (fewer than two seeds a row: no test"),
+    }
+    if let Some(d) = &p.difference {
+        let (scale, unit) = if metric.is_rate() {
+            (100.0, " points")
+        } else {
+            (1.0, "")
+        };
+        let _ = write!(
+            s,
+            "; difference {:+.2} [{:+.2}, {:+.2}]{unit}",
+            scale * d.mean,
+            scale * d.low,
+            scale * d.high
+        );
+        if let Some(pd) = p.paper_difference {
+            let inside = (d.low..=d.high).contains(&pd);
+            let _ = write!(
+                s,
+                ", the paper's {:+.2} {}",
+                scale * pd,
+                if inside { "inside it" } else { "outside it" }
+            );
+        }
     }
     let e = &p.improvement;
     let _ = write!(
@@ -341,18 +364,31 @@ mod tests {
             },
             seeds_observed: Some(14),
             seeds_paper: Some(MAX_SEEDS + 1),
+            // scipy: 0.05 ± stats.t.ppf(0.975, 2.0413) · 0.05 / 1.0958.
+            difference: Some(crate::stats::seeds::difference_interval(
+                0.05,
+                &TTest {
+                    kind: TestKind::Welch,
+                    t: 1.0958,
+                    df: 2.0413,
+                    p: 0.38553,
+                },
+            )),
+            paper_difference: Some(0.004),
         };
         assert_eq!(
-            pair_text(&pair),
+            pair_text(&pair, Metric::CollisionRate),
             "DDPG > TD3: undecided (Welch's t on seed means, t = 1.10, df 2.0, p = 0.386, \
-             Holm p = 0.771; P(DDPG > TD3) = 0.67 [0.25, 1.00]; seeds per arm to decide at \
-             power 0.8: 14 for our difference, more than 100000 for the paper's)"
+             Holm p = 0.771; difference +5.00 [-14.26, +24.26] points, the paper's +0.40 inside \
+             it; P(DDPG > TD3) = 0.67 [0.25, 1.00]; seeds per arm to decide at power 0.8: 14 for \
+             our difference, more than 100000 for the paper's)"
         );
         pair.answer = Answer::Reproduced;
         pair.p_holm = Some(0.0004);
         pair.test = None;
+        pair.difference = None;
         assert_eq!(
-            pair_text(&pair),
+            pair_text(&pair, Metric::CollisionRate),
             "DDPG > TD3: reproduced (fewer than two seeds a row: no test; \
              P(DDPG > TD3) = 0.67 [0.25, 1.00])"
         );

@@ -485,8 +485,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          rows' per-seed values (Welch's t on seed means; a paired t by seed where both rows share \
          their seeds and episodes, as Table 7's two controllers do), two-sided at α = 0.05, Holm's \
          adjustment over the pairs of one claim. *Reproduced*: the claimed order, significant; \
-         *contradicted*: the reverse, significant; *undecided*: neither. Each pair also gives \
-         rliable's probability of improvement over runs with its 95 % stratified-bootstrap \
+         *contradicted*: the reverse, significant; *undecided*: neither. A verdict is about the \
+         direction only: each tested pair gives our difference (higher − lower, rates in \
+         percentage points) with its 95 % interval beside the paper's difference, and whether \
+         the paper's lies inside ours. Each pair also gives rliable's probability of improvement over runs with its 95 % stratified-bootstrap \
          interval and, when undecided, the seeds per arm that would decide at power 0.8 our \
          observed difference and the paper's (with our seeds' spread).\n\n\
          | claim | item | ours, in the claimed order (largest first) | verdict | pairs |\n\
@@ -494,7 +496,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     );
     for c in &report.claims {
         let item = &report.items[c.item];
-        let pairs: Vec<String> = c.pairs.iter().map(pair_text).collect();
+        let pairs: Vec<String> = c.pairs.iter().map(|p| pair_text(p, c.metric)).collect();
         let _ = writeln!(
             out,
             "| {} | {} | {} ({}) | {} | {} |",

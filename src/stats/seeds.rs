@@ -182,6 +182,22 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     adjusted
 }
 
+/// The 95 % interval of a difference of means `diff` that `test` tested: diff ± t(1 − α/2, df)·se,
+/// se = diff / t (`diff` itself where t is 0 or the spread none: no interval to give).
+pub fn difference_interval(diff: f64, test: &TTest) -> Estimate {
+    let se = if test.t != 0.0 && test.t.is_finite() {
+        (diff / test.t).abs()
+    } else {
+        0.0
+    };
+    let half = t_critical(test.df) * se;
+    Estimate {
+        mean: diff,
+        low: diff - half,
+        high: diff + half,
+    }
+}
+
 /// Benjamini–Hochberg's adjusted p-values (step-up; the false discovery rate over the family):
 /// p_(i)·m/i made monotone from the largest down, capped at 1, in the input's order.
 pub fn benjamini_hochberg(p: &[f64]) -> Vec<f64> {
