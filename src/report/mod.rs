@@ -40,6 +40,9 @@ pub struct Report {
     /// The claims decided without the seeds the profile's settings were chosen on, where the
     /// profile names them (`chosen_on_seeds`).
     pub held_out: Option<HeldOut>,
+    /// Each claim's stability (issue 49), in `claims`' order: how many of the leave-one-seed-out
+    /// subsets of the training seeds keep its verdict, of how many (none under three seeds).
+    pub stability: Vec<Option<(usize, usize)>>,
     /// The optional profiles' reports whose stores exist (a required profile's report shows
     /// their tables beside its own; an optional profile's report has none).
     pub beside: Vec<Report>,
@@ -204,6 +207,35 @@ impl Report {
                 .collect();
             HeldOut { chosen, claims }
         });
+        // Each claim decided again with one training seed left out, each seed in turn.
+        let seeds = crate::experiment::runs::seeds(
+            items.iter().flat_map(|i| i.runs.iter().map(|r| &r.spec)),
+        );
+        let subsets: Vec<Vec<ClaimResult>> = if seeds.len() >= 3 {
+            seeds
+                .iter()
+                .map(|&s| {
+                    items
+                        .iter()
+                        .enumerate()
+                        .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&[s])))
+                        .collect()
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let stability = (0..claims.len())
+            .map(|k| {
+                (!subsets.is_empty()).then(|| {
+                    let kept = subsets
+                        .iter()
+                        .filter(|sub| sub[k].verdict() == claims[k].verdict())
+                        .count();
+                    (kept, subsets.len())
+                })
+            })
+            .collect();
         Ok(Self {
             profile: profile.to_string(),
             profile_dir,
@@ -212,6 +244,7 @@ impl Report {
             tables,
             claims,
             held_out,
+            stability,
             beside,
         })
     }

@@ -494,8 +494,17 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          | claim | item | ours, in the claimed order (largest first) | verdict | pairs |\n\
          |---|---|---|---|---|"
     );
-    for c in &report.claims {
+    for (k, c) in report.claims.iter().enumerate() {
         let item = &report.items[c.item];
+        let stability = match report.stability.get(k).copied().flatten() {
+            Some((kept, n)) if kept == n => {
+                format!("<br>kept in all {n} leave-one-seed-out subsets")
+            }
+            Some((kept, n)) => {
+                format!("<br>**fragile**: kept in {kept} of {n} leave-one-seed-out subsets")
+            }
+            None => String::new(),
+        };
         let pairs: Vec<String> = c.pairs.iter().map(|p| pair_text(p, c.metric)).collect();
         let _ = writeln!(
             out,
@@ -504,7 +513,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             item.manifest.reproduces.paper,
             claim_order(c),
             c.metric.heading(),
-            claim_word(c.verdict()),
+            format!("{}{stability}", claim_word(c.verdict())),
             pairs.join("<br>")
         );
     }
