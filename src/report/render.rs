@@ -508,12 +508,12 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         let pairs: Vec<String> = c.pairs.iter().map(|p| pair_text(p, c.metric)).collect();
         let _ = writeln!(
             out,
-            "| {} | {} | {} ({}) | {} | {} |",
+            "| {} | {} | {} ({}) | {}{stability} | {} |",
             c.says,
             item.manifest.reproduces.paper,
             claim_order(c),
             c.metric.heading(),
-            format!("{}{stability}", claim_word(c.verdict())),
+            claim_word(c.verdict()),
             pairs.join("<br>")
         );
     }
