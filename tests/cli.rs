@@ -1769,7 +1769,9 @@ fn evaluate_adopts_the_actors_world() {
     let out = ok(&evaluate(&[])).stderr.clone();
     let said = String::from_utf8_lossy(&out);
     assert!(
-        said.contains("world: --obstacle-offset-range 50, as the actor's file records"),
+        said.contains(
+            "world: --obstacle-offset-range 50, as the run's spec.yaml beside the actor records"
+        ),
         "{said}"
     );
     let out = evaluate(&["--obstacle-offset-range", "100"]);
@@ -2183,5 +2185,99 @@ fn convergence_says_what_table_5_says() {
         &repro(&["convergence", &not_a_run], empty.path()),
         2,
         "spec.yaml",
+    );
+}
+
+/// Issue 48, item 7: an actor of the store carries its whole world (its run's spec.yaml): `repro
+/// evaluate` of a committed reference actor with no world flags plays its own world, the unit
+/// of r_pro included, and gives the committed outcomes' returns; `--world reference` is that
+/// world by name.
+#[test]
+fn a_committed_actor_is_evaluated_in_its_own_world() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let run = std::fs::read_dir(root.join("results/reference/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| {
+            p.file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with("tracking-ddpg3c-s0-")
+        })
+        .unwrap();
+    let dir = repro::io::TempDir::new();
+    let actor = run.join("actor.safetensors");
+    let out = common::repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            actor.to_str().unwrap(),
+            "--episodes",
+            "100",
+            "--out",
+            "m.yaml",
+        ],
+        dir.path(),
+    );
+    common::ok(&out);
+    assert!(common::text(&out).contains("as the run's spec.yaml beside the actor records"));
+    assert!(!common::text(&out).contains("give --proximity-unit"));
+    let made: repro::eval::Metrics =
+        serde_yaml::from_str(&std::fs::read_to_string(dir.path().join("m.yaml")).unwrap()).unwrap();
+    let committed = repro::outcomes::read(&run.join("outcomes.parquet")).unwrap();
+    let first: Vec<f64> = committed[..100].iter().map(|r| r.episode_return).collect();
+    let mean = first.iter().sum::<f64>() / 100.0;
+    assert!(
+        (made.mean_return - mean).abs() < 1e-9,
+        "{} vs {mean}",
+        made.mean_return
+    );
+    assert!(made.mean_return > 1000.0, "returns in sensor ranges");
+    // The same world by name, for any policy.
+    // From the repository, where the profiles file is.
+    let w = dir.path().join("w.yaml");
+    let named = common::repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "pursuit",
+            "--episodes",
+            "20",
+            "--world",
+            "reference",
+            "--out",
+            w.to_str().unwrap(),
+        ],
+        root,
+    );
+    common::ok(&named);
+    let flags = common::repro(
+        &[
+            "evaluate",
+            "--task",
+            "tracking",
+            "--policy",
+            "pursuit",
+            "--episodes",
+            "20",
+            "--proximity-unit",
+            "200",
+            "--target-offset-range",
+            "25",
+            "--obstacle-offset-range",
+            "50",
+            "--out",
+            "f.yaml",
+        ],
+        dir.path(),
+    );
+    common::ok(&flags);
+    assert_eq!(
+        std::fs::read(dir.path().join("w.yaml")).unwrap(),
+        std::fs::read(dir.path().join("f.yaml")).unwrap()
     );
 }

@@ -158,8 +158,19 @@ impl clap::FromArgMatches for WorldArgs {
                 Some((d.field, value))
             })
             .collect();
-        let flags = WorldOverlay::from_values(&values)
+        let given = WorldOverlay::from_values(&values)
             .map_err(|e| clap::Error::raw(clap::error::ErrorKind::InvalidValue, e))?;
+        // `--world PROFILE`: a profile's world by name (the paper profile's under it), as the
+        // Python environments take `world="reference"`; a setting flag given beside it wins.
+        let flags = match matches.get_one::<String>(WORLD_PROFILE) {
+            None => given,
+            Some(name) => given.over(&profile_world(name).map_err(|e| {
+                clap::Error::raw(
+                    clap::error::ErrorKind::InvalidValue,
+                    format!("--world {name}: {e}\n"),
+                )
+            })?),
+        };
         Ok(Self { flags })
     }
 
@@ -171,7 +182,15 @@ impl clap::FromArgMatches for WorldArgs {
 
 impl clap::Args for WorldArgs {
     fn augment_args(cmd: clap::Command) -> clap::Command {
-        let cmd = cmd.next_help_heading("World (departures from SPEC's)");
+        let cmd = cmd.next_help_heading("World (departures from SPEC's)").arg(
+            clap::Arg::new(WORLD_PROFILE)
+                .long("world")
+                .value_name("PROFILE")
+                .help(
+                    "A profile's world by name (experiments/profiles/profiles.yaml: \
+                         reference, literal, …); the settings below given beside it win",
+                ),
+        );
         WorldOverlay::SETTINGS.iter().fold(cmd, |cmd, d| {
             let arg = clap::Arg::new(d.field)
                 .long(d.long)
@@ -200,18 +219,30 @@ impl WorldArgs {
         let repro::policy::PolicySpec::Actor(actor) = policy else {
             return Ok(own);
         };
-        let taken = actor.info().world.without(&self.flags);
+        // A store's run folder records the whole world its actor trained in (its spec.yaml,
+        // locked with it), the unit of r_pro included; an actor elsewhere records its inputs.
+        let run_world = actor.source().and_then(run_world_beside);
+        let (recorded, from) = match &run_world {
+            Some(w) => (*w, "the run's spec.yaml beside the actor records"),
+            None => (actor.info().world, "the actor's file records"),
+        };
+        let taken = recorded.without(&self.flags);
+        let reads_r_pro = matches!(actor.info().task, Task::Tracking | Task::SingleStage);
+        let hint = if run_world.is_none() && reads_r_pro && self.flags.proximity_unit.is_none() {
+            " (the unit of r_pro is not recorded there: give --proximity-unit for its returns)"
+        } else {
+            ""
+        };
         if taken.is_empty() {
+            if !hint.is_empty() {
+                say!("world: SPEC's{hint}");
+            }
             return Ok(own);
         }
         let cfg = self.flags.over(&taken).config();
         cfg.validate()
             .map_err(|(field, msg)| usage(format!("--policy: {}: {msg}", flag_of(field))))?;
-        say!(
-            "world: {}, as the actor's file records (the unit of r_pro is not recorded: give \
-             --proximity-unit for its returns)",
-            taken.to_flags().join(" ")
-        );
+        say!("world: {}, as {from}{hint}", taken.to_flags().join(" "));
         Ok(cfg)
     }
 
@@ -221,6 +252,39 @@ impl WorldArgs {
             .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(field))))?;
         Ok(cfg)
     }
+}
+
+/// The id of `--world`'s argument (no world setting is named so).
+const WORLD_PROFILE: &str = "world_profile";
+
+/// The world of profile `name`, the paper profile's under its own, from the repository's
+/// profiles file.
+fn profile_world(name: &str) -> Result<WorldOverlay, String> {
+    use repro::experiment::profiles::Profiles;
+    let experiments = repo_folder(None, "experiments").map_err(|_| {
+        "a profile's world is read from the repository's experiments/profiles/profiles.yaml: \
+         run in the repository (or give the world's settings as flags)"
+            .to_string()
+    })?;
+    let profiles = Profiles::load(&experiments).map_err(|e| e.to_string())?;
+    let paper = profiles.get("paper").map(|p| p.world).unwrap_or_default();
+    match profiles.get(name) {
+        Some(p) => Ok(p.world.over(&paper)),
+        None => Err(format!(
+            "{} declares no such profile (it declares {})",
+            profiles.file.display(),
+            profiles.names().collect::<Vec<_>>().join(", ")
+        )),
+    }
+}
+
+/// The world departures of the run whose folder holds `actor`: its `spec.yaml`'s world, where
+/// that parses as a run's spec (a regular file, bounded); `None` elsewhere.
+fn run_world_beside(actor: &Path) -> Option<WorldOverlay> {
+    let spec = actor.parent()?.join(repro::store::layout::SPEC_FILE);
+    let text = repro::io::read_regular_text(&spec, repro::io::MAX_INPUT_BYTES).ok()?;
+    let spec: repro::learn::train::TrainSpec = serde_yaml::from_str(&text).ok()?;
+    Some(WorldOverlay::departures(&spec.env))
 }
 
 /// The `repro train` flag that sets a spec field, for errors; a field without a flag is named

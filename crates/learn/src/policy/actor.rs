@@ -1,6 +1,6 @@
 //! A trained actor as a policy.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use super::Policy;
 use crate::env::overlay::Difference;
@@ -15,6 +15,8 @@ pub struct ActorPolicy {
     net: Mlp,
     info: ActorInfo,
     thrust_max: f64,
+    /// The file it was loaded from (`None` for one made in memory).
+    source: Option<PathBuf>,
 }
 
 impl ActorPolicy {
@@ -23,7 +25,13 @@ impl ActorPolicy {
             net,
             info,
             thrust_max,
+            source: None,
         }
+    }
+
+    /// The file it was loaded from, if it was.
+    pub fn source(&self) -> Option<&Path> {
+        self.source.as_deref()
     }
 
     /// The policy with its network on `kernel` (the caller refuses a kernel the CPU lacks).
@@ -39,7 +47,10 @@ impl ActorPolicy {
 
     pub fn load(path: &Path) -> Result<Self, WeightsError> {
         let (net, info) = load_actor(path)?;
-        Ok(Self::new(net, info, EnvConfig::default().thrust_max))
+        Ok(Self {
+            source: Some(path.to_path_buf()),
+            ..Self::new(net, info, EnvConfig::default().thrust_max)
+        })
     }
 
     /// Whether the world `cfg` encodes the observation this actor was trained on and steps as
