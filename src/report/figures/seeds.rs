@@ -41,7 +41,7 @@ pub fn per_seed(table: &Table, title: &str, file: &Path) -> Result<(), DataError
         top.draw(&Text::new(
             format!(
                 "{title}: each training seed (dot), the mean with its 95 % t interval over \
-                 seeds (bar), the paper's value (red dashes)"
+                 seeds (bar), the paper's value (orange dashes)"
             ),
             (16, 8),
             (FONT, 18),
