@@ -35,7 +35,6 @@ import statistics
 import sys
 
 import yaml
-from scipy import stats
 
 RATES = {"collision_rate", "tracking_success", "reached_safely", "coverage"}
 # Counts of steps: never negative.
@@ -57,6 +56,9 @@ def prediction(metric, values, alpha, rerun=None):
     """The band for the mean of a rerun of `rerun` seeds (default: as many as `values`)."""
     n, m = len(values), rerun or len(values)
     mean = statistics.fmean(values)
+    # Imported here: checking the arguments needs no scipy.
+    from scipy import stats
+
     half = stats.t.ppf(1 - alpha / 2, n - 1) * statistics.stdev(values) * math.sqrt(1 / n + 1 / m)
     half = max(half, 0.005 if metric in RATES else 0.01 * abs(mean))
     return clip(metric, mean - half, mean + half)
