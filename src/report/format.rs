@@ -170,7 +170,12 @@ pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
                 fmt_p(holm)
             );
         }
-        _ => s.push_str(" (fewer than two seeds a row: no test"),
+        // One seed a row: nothing to test, and a probability of improvement over one run
+        // each is 0 or 1, an interval of nothing (issue 49).
+        _ => {
+            s.push_str(" (not testable: fewer than two seeds a row)");
+            return s;
+        }
     }
     if let Some(d) = &p.difference {
         let (scale, unit) = if metric.is_rate() {
@@ -389,8 +394,7 @@ mod tests {
         pair.difference = None;
         assert_eq!(
             pair_text(&pair, Metric::CollisionRate),
-            "DDPG > TD3: reproduced (fewer than two seeds a row: no test; \
-             P(DDPG > TD3) = 0.67 [0.25, 1.00])"
+            "DDPG > TD3: reproduced (not testable: fewer than two seeds a row)"
         );
         assert_eq!(
             (fmt_p(0.0004), fmt_p(0.0123)),
