@@ -229,8 +229,9 @@ fn arena_panel(
     Ok(())
 }
 
-/// One episode of `repro rollout --png`: the whole trace in one arena, its start (hollow marks)
-/// and end, a collision marked with a cross, and what it did, drawn with the report's arena code.
+/// One episode of `repro rollout --png`: the whole trace in one arena, its start (a hollow
+/// circle, a triangle) and end, a collision marked with a cross, and what it did, drawn with
+/// the report's arena code.
 pub fn episode(
     trace_file: &Path,
     obstacles: &[(f64, f64)],
@@ -248,7 +249,7 @@ pub fn episode(
         top.draw(&Text::new(title.to_string(), (16, 8), (FONT, 20)))?;
         top.draw(&Text::new(
             format!(
-                "{}; the hollow marks are the starts{}",
+                "{}; the hollow circle is the UAV's start{}",
                 outcome.replace("**", ""),
                 if trace.collided {
                     ", the cross the collision"
