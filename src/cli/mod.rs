@@ -106,18 +106,13 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
             return refuse("a folder; name a file".into())
         }
         Output::Png if !is_png => return refuse("a picture is written as a .png file".into()),
-        Output::File | Output::Png
-            if path
-                .symlink_metadata()
-                .is_ok_and(|m| !m.file_type().is_file()) =>
-        {
-            return refuse(
-                "exists and is not a regular file (a link, a FIFO or a device is never \
-                 written over)"
-                    .into(),
-            )
+        // The writer's own rule (`io::check_replaceable`), checked here before any work.
+        Output::File | Output::Png => {
+            if let Err(e) = repro::io::check_replaceable(path) {
+                return refuse(e.to_string());
+            }
+            path.parent().unwrap_or(Path::new("."))
         }
-        Output::File | Output::Png => path.parent().unwrap_or(Path::new(".")),
         Output::Folder if path.is_file() => return refuse("a file; name a folder".into()),
         Output::Folder if depth < 2 => {
             return refuse("the root or a top-level system folder; name a run's own folder".into())

@@ -166,8 +166,7 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
 /// Error control over the report (issue 49): the claims' verdicts with every tested pair of the
 /// report adjusted together, by Holm (the family-wise error) and by Benjamini–Hochberg (the
 /// false discovery rate), and the verdicts that do not survive Holm.
-fn family_markdown(report: &Report, out: &mut String) {
-    let family = super::claims::Family::of(&report.claims);
+fn family_markdown(report: &Report, family: &super::claims::Family, out: &mut String) {
     if family.pairs == 0 {
         return;
     }
@@ -433,7 +432,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         p = report.profile,
         source = repository_relative(report),
     );
-    family_markdown(report, &mut out);
+    family_markdown(report, &family, &mut out);
     if let Some(why) = report
         .items
         .first()

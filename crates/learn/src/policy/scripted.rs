@@ -14,7 +14,7 @@
 //!   at full speed, lets such a reading bound its speed in every direction (braking at the full
 //!   F_max/m). The pursuit does not: it would lose a target that runs along a wall.
 
-use crate::env::obs::{layout, Quantity};
+use crate::env::obs::{self, layout, Quantity};
 use crate::env::{EnvConfig, Observation, ObstacleReading, StepContext, Vec2};
 use crate::policy::Policy;
 
@@ -63,7 +63,7 @@ impl Decoder {
             }
             ObstacleReading::PerAxis => {
                 let r = self.cfg.obstacle_offset_range();
-                let axis = |a: f32| (a != 1.0).then(|| (2.0 * f64::from(a) - 1.0) * r);
+                let axis = |a: f32| (a != 1.0).then(|| obs::offset_axis(a, r));
                 match (axis(pair[0]), axis(pair[1])) {
                     (Some(x), Some(y)) if y.abs() < x.abs() => Some(Vec2::new(0.0, y)),
                     (Some(x), _) => Some(Vec2::new(x, 0.0)),
@@ -78,12 +78,7 @@ impl Decoder {
     /// reads (1, 1), from one not sensed.
     fn target_offset(&self, pair: &[f32], read: bool) -> Option<Vec2> {
         let r = self.cfg.target_offset_range();
-        read.then(|| {
-            Vec2::new(
-                (2.0 * f64::from(pair[0]) - 1.0) * r,
-                (2.0 * f64::from(pair[1]) - 1.0) * r,
-            )
-        })
+        read.then(|| Vec2::new(obs::offset_axis(pair[0], r), obs::offset_axis(pair[1], r)))
     }
 
     fn target_velocity(&self, pair: &[f32]) -> Vec2 {

@@ -162,7 +162,8 @@ impl Quantity {
                     Quantity::TargetOffset => cfg.target_offset_range(),
                     _ => cfg.obstacle_offset_range(),
                 };
-                (pair != [1.0, 1.0]).then(|| Vec2::new((2.0 * a - 1.0) * r, (2.0 * b - 1.0) * r))
+                (pair != [1.0, 1.0])
+                    .then(|| Vec2::new(offset_axis(pair[0], r), offset_axis(pair[1], r)))
             }
         }
     }
@@ -233,6 +234,13 @@ pub fn offset(delta: Option<Vec2>, range: f64) -> [f32; 2] {
             [enc(d.x), enc(d.y)]
         }
     }
+}
+
+/// One axis of an encoded offset back in metres, at range `range` ((2a − 1)·range; an axis at
+/// the range's end reads at the range: the encoding clipped it). No sentinel is decided here:
+/// whether a reading was sensed is the world's to say (`Observation::target_read`).
+pub fn offset_axis(a: f32, range: f64) -> f64 {
+    (2.0 * f64::from(a) - 1.0) * range
 }
 
 /// The action space (SPEC §2): an actor's tanh output a in [−1, 1]² is the thrust a·F_max, N.
