@@ -11,10 +11,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 py=${PY:-work/sb3/bin/python}
 manifest=experiments/peers/sb3.yaml
-read -r store learners seeds < <("$py" -c '
+store=$(basename "$manifest" .yaml)
+read -r learners seeds < <("$py" -c '
 import sys, yaml
 m = yaml.safe_load(open(sys.argv[1]))
-print(m["store"], ",".join(m["learners"]), ",".join(map(str, m["seeds"])))' "$manifest")
+print(",".join(m["learners"]), ",".join(map(str, m["seeds"])))' "$manifest")
 [ $# -gt 0 ] && seeds=$(IFS=,; echo "$*")
 out=work/peers/$store
 mkdir -p "$out"

@@ -1,15 +1,15 @@
 # The field's learners beside the paper's (issue 50): Stable-Baselines3's TD3, DDPG and SAC on
 # the tracking task of a profile's world, trained outside repro by python/peers/sb3_peers.py (torch,
 # not bit-exact across CPUs) and adopted by `repro peers`, which evaluates each final actor on
-# the profile's episodes (bit-exact) and locks it in results/<store>/. Not a paper table: the
-# reference's REPORT.md reads the store for its section "The field's learners".
+# the profile's episodes (bit-exact) and locks it in results/sb3/ (a peers manifest's store is
+# named by its file). Not a paper table: the reference's REPORT.md reads the store for its
+# section "The field's learners".
 #
 # Each learner's settings are SB3's keyword arguments. TD3's and DDPG's are the reference's
 # own, field by field (a test holds them to the reference profile's training spec); what cannot
 # match is in docs/CHOICES.md ("The field's learners"). SAC keeps SB3's defaults but for the
 # reference's γ and networks.
 profile: reference
-store: sb3
 task: tracking
 steps: 400000
 seeds: [0, 1, 2, 3, 4]

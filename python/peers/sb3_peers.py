@@ -13,7 +13,7 @@ written (``action_noise_sigma`` becomes a ``NormalActionNoise``, ``net_arch`` th
 torch runs on one thread.
 
 A checkpoint (the model, its replay buffer, how far the stream is) is written every
-``--checkpoint-every`` steps under ``work/peers/<store>/<learner>-s<seed>/checkpoint/``, each file
+``--checkpoint-every`` steps under ``work/peers/<manifest's name>/<learner>-s<seed>/checkpoint/``, each file
 atomically; a killed run started again resumes from it. A resumed run is not the one an unbroken
 run would have been (SB3 does not save its random generators' states; the episode in progress
 at the checkpoint is dropped and the next one starts), so ``made.yaml`` lists the steps it
@@ -90,7 +90,7 @@ class TrainingStarts(gymnasium.Wrapper):
 def load_manifest(path):
     with open(path) as f:
         manifest = yaml.safe_load(f)
-    for field in ("profile", "store", "task", "steps", "seeds", "learners"):
+    for field in ("profile", "task", "steps", "seeds", "learners"):
         if field not in manifest:
             sys.exit(f"{path}: {field}: missing")
     return manifest
@@ -185,7 +185,8 @@ def main():
     import torch
 
     torch.set_num_threads(1)
-    folder = args.out / manifest["store"] / f"{args.learner}-s{args.seed}"
+    # A peers manifest's store is named by its file: experiments/peers/sb3.yaml, results/sb3/.
+    folder = args.out / args.manifest.stem / f"{args.learner}-s{args.seed}"
     ckpt = folder / "checkpoint"
     ckpt.mkdir(parents=True, exist_ok=True)
     if (folder / "made.yaml").exists():
