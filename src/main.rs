@@ -54,6 +54,9 @@ enum Command {
     Convergence(cli::convergence::Args),
     /// Evaluate a policy over seeded episodes (SPEC §5 metrics).
     Evaluate(cli::evaluate::Args),
+    /// Adopt the field's learners (a peers manifest's runs, trained by python/peers/) into
+    /// their store: each trained actor evaluated on its item's episodes and locked.
+    Peers(cli::peers::Args),
     /// List the world settings (departures from SPEC's world) that `train`, `evaluate` and
     /// `rollout` take as flags and a manifest's `world:` takes as fields, one per line:
     /// flag, field, description (with SPEC's value), tab-separated.
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::PlotStudy(a) => cli::report::plot_study(a),
         Command::Convergence(a) => cli::convergence::run(a),
         Command::Evaluate(a) => cli::evaluate::run(a),
+        Command::Peers(a) => cli::peers::run(a),
         Command::World(a) => cli::world::run(a),
     };
     match done {

@@ -9,7 +9,10 @@
 # own, field by field (a test holds them to the reference profile's training spec); what cannot
 # match is in docs/CHOICES.md ("The field's learners"). SAC keeps SB3's defaults but for the
 # reference's γ and networks.
+# The reference's Table 6 runs of the task: the peers are trained in their world and evaluated
+# on their episodes.
 profile: reference
+beside: table6
 task: tracking
 steps: 400000
 seeds: [0, 1, 2, 3, 4]

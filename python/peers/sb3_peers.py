@@ -23,7 +23,8 @@ resumed at. At the end it writes what ``repro peers`` adopts, beside the checkpo
                          DDPG's actor; SAC's mean, whose tanh is the action), no metadata: repro
                          writes the actor file with its world and the spec it was made by
     episodes.csv         every training episode, in repro's episodes.csv columns
-    made.yaml            the learner, seed, steps, library versions, CPU, wall time and resumes
+    made.yaml            the learner, seed, steps, world, library versions, CPU, wall time and
+                         the steps it resumed at
 
 SB3's training is not bit-exact across CPUs (nor across torch builds); the evaluation of its
 actor by repro is.
@@ -90,7 +91,7 @@ class TrainingStarts(gymnasium.Wrapper):
 def load_manifest(path):
     with open(path) as f:
         manifest = yaml.safe_load(f)
-    for field in ("profile", "task", "steps", "seeds", "learners"):
+    for field in ("profile", "beside", "task", "steps", "seeds", "learners"):
         if field not in manifest:
             sys.exit(f"{path}: {field}: missing")
     return manifest
@@ -251,6 +252,9 @@ def main():
         "learner": args.learner,
         "seed": args.seed,
         "steps": int(model.num_timesteps),
+        "library": learner["library"],
+        "version": versions()["stable_baselines3"],
+        "world": repro_gym.world_kwargs(manifest["profile"]),
         "versions": versions(),
         "cpu_model": cpu_model(),
         "threads": 1,

@@ -124,6 +124,7 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
 
 pub mod convergence;
 pub mod evaluate;
+pub mod peers;
 pub mod plan;
 pub mod progress;
 pub mod report;

@@ -4,6 +4,7 @@
 //! spec) and the fixed starts of Figures 9–10 (`scenario`).
 
 pub mod manifest;
+pub mod peers;
 pub mod profiles;
 pub mod runs;
 // Fixed starts belong to the simulator crate (the Python environments read them too).

@@ -12,6 +12,7 @@ use runner::RunError;
 
 pub mod derive;
 pub mod estimate;
+pub mod peers;
 pub mod queue;
 pub mod reevaluate;
 pub mod runner;

@@ -7,11 +7,13 @@ use std::path::Path;
 
 use super::runner::{self, RunError};
 use super::{file_error, MakeError};
-use crate::eval::{EpisodeRecord, Metrics};
+use crate::eval::{EpisodeRecord, EvalSpec, Metrics};
 use crate::experiment::manifest::Manifest;
+use crate::experiment::peers::{is_peers_key, PeerSpec};
 use crate::experiment::runs::RunSpec;
+use crate::learn::nn::Kernel;
 use crate::policy::ActorPolicy;
-use crate::store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE};
+use crate::store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE, SPEC_FILE};
 use crate::store::lock::read_lock;
 
 /// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
@@ -35,11 +37,46 @@ pub fn reevaluate(
         return Err(file_error(&lock_file, "no lock: nothing to re-evaluate"));
     }
     let lock = read_lock(&lock_file)?;
-    let mut runs: BTreeMap<String, RunSpec> = BTreeMap::new();
-    for key in lock.manifests.keys() {
+    let runs_dir = profile_dir.join(crate::store::layout::RUNS_DIR);
+    // Each run's evaluation (its episodes' count comes from its metrics) and its id.
+    let mut runs: BTreeMap<String, (EvalSpec, Kernel, String)> = BTreeMap::new();
+    for (key, names) in &lock.manifests {
         let manifest = manifest_of_key(results, key);
+        if is_peers_key(key) {
+            // A peer run's evaluation is its spec's (`make::peers`), the file verify holds to
+            // its id.
+            for name in names {
+                let file = runs_dir.join(name).join(SPEC_FILE);
+                let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
+                    .map_err(|e| file_error(&file, e))?;
+                let spec: PeerSpec =
+                    serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
+                let run = spec.run();
+                let eval = crate::make::peers::eval_spec(&run);
+                runs.insert(name.clone(), (eval, run.spec.kernel, run.id));
+            }
+            continue;
+        }
         let m = Manifest::load(&manifest).map_err(|e| file_error(&manifest, e))?;
-        runs.extend(m.resolve(profile).into_iter().map(|r| (r.name.clone(), r)));
+        for RunSpec {
+            name,
+            id,
+            train,
+            eval_episodes,
+            eval_seed,
+        } in m.resolve(profile)
+        {
+            let eval = EvalSpec {
+                task: train.task,
+                cfg: train.env,
+                max_steps: train.max_steps,
+                seed: eval_seed,
+                episodes: eval_episodes,
+                threads: runner::EVAL_THREADS,
+                batch: runner::EVAL_BATCH,
+            };
+            runs.insert(name, (eval, train.kernel, id));
+        }
     }
     if runs.is_empty() {
         return Err(file_error(
@@ -48,9 +85,18 @@ pub fn reevaluate(
         ));
     }
     let mut problems = Vec::new();
-    for (i, (name, r)) in runs.iter().enumerate() {
-        let dir = profile_dir.join(crate::store::layout::RUNS_DIR).join(name);
+    for (i, (name, (eval, kernel, id))) in runs.iter().enumerate() {
+        let dir = runs_dir.join(name);
         let actor = ActorPolicy::load(&dir.join(ACTOR_FILE)).map_err(RunError::from)?;
+        // An actor that records the run that made it is that run's (issue 47).
+        if let Some(made_by) = actor.info().made_by.as_ref().filter(|m| *m != id) {
+            problems.push(format!(
+                "{}: the actor of another run (its file says it was made by spec {made_by}, \
+                 not this run's {id})",
+                dir.join(ACTOR_FILE).display()
+            ));
+            continue;
+        }
         let file = dir.join(METRICS_FILE);
         let committed = crate::io::read_regular_text(&file, crate::io::MAX_INPUT_BYTES)
             .map_err(|e| file_error(&file, e))?;
@@ -69,14 +115,18 @@ pub fn reevaluate(
             i + 1,
             runs.len()
         )));
-        let records =
-            runner::evaluate_actor(&r.train, &actor, played, r.eval_seed, runner::EVAL_THREADS)?;
+        let eval_seed = eval.seed;
+        let played_eval = EvalSpec {
+            episodes: played,
+            ..*eval
+        };
+        let records = runner::evaluate_on(&played_eval, *kernel, &actor)?;
         let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
         let bytes_of = |records: &[EpisodeRecord]| {
             crate::outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
         };
         if played == episodes {
-            let metrics = crate::eval::Metrics::of(&records, r.eval_seed);
+            let metrics = crate::eval::Metrics::of(&records, eval_seed);
             let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
             if made != committed {
                 problems.push(format!(
@@ -106,7 +156,7 @@ pub fn reevaluate(
                 outcomes.display()
             ));
         }
-        let from = crate::eval::Metrics::of(&there, r.eval_seed);
+        let from = crate::eval::Metrics::of(&there, eval_seed);
         if serde_yaml::to_string(&from).map_err(|e| file_error(&dir, e))? != committed {
             problems.push(format!(
                 "{}: not the metrics its outcomes give",

@@ -333,9 +333,18 @@ pub fn evaluate_actor(
         threads,
         batch: EVAL_BATCH,
     };
-    check_kernel(spec.kernel)?;
-    let actor = actor.clone().on(spec.kernel);
-    Ok(evaluate(&eval, &|| {
+    evaluate_on(&eval, spec.kernel, actor)
+}
+
+/// `actor`'s episodes of `eval`, its network on `kernel` (refused where the CPU lacks it).
+pub fn evaluate_on(
+    eval: &EvalSpec,
+    kernel: Kernel,
+    actor: &ActorPolicy,
+) -> Result<Vec<EpisodeRecord>, RunError> {
+    check_kernel(kernel)?;
+    let actor = actor.clone().on(kernel);
+    Ok(evaluate(eval, &|| {
         Box::new(actor.clone()) as Box<dyn Policy>
     })?)
 }
@@ -369,7 +378,7 @@ pub fn actor_info(t: &Trainer) -> ActorInfo {
 
 /// The curves as CSV: one row per finished episode, one per block of target-Q updates.
 pub fn curves_csv(c: &Curves) -> (String, String) {
-    let mut e = String::from("step,return,length,collided,coverage,final_distance\n");
+    let mut e = format!("{}\n", crate::store::layout::EPISODE_COLUMNS);
     for p in &c.episodes {
         let _ = writeln!(
             e,

@@ -34,6 +34,24 @@ pub const ARTIFACTS: [&str; 7] = [
     SPEC_FILE,
 ];
 
+/// The columns of a run's `episodes.csv` (a peer's too): one row per finished training episode.
+pub const EPISODE_COLUMNS: &str = "step,return,length,collided,coverage,final_distance";
+
+/// How a peer run was trained (`python/peers/`: the library's versions, the CPU, the wall time,
+/// the steps it resumed at), as its trainer wrote it.
+pub const MADE_FILE: &str = "made.yaml";
+
+/// The artifacts of a peer run (`make::peers`), all hashed: no critics and no Q curve (the
+/// library's learner is not ours), and how it was trained.
+pub const PEER_ARTIFACTS: [&str; 6] = [
+    ACTOR_FILE,
+    EPISODES_FILE,
+    MADE_FILE,
+    OUTCOMES_FILE,
+    METRICS_FILE,
+    SPEC_FILE,
+];
+
 /// The checkpoint of a run being made (networks, optimizers, replay), in its `scratch/`.
 pub fn checkpoint_path(dir: &Path) -> PathBuf {
     dir.join("scratch").join("checkpoint.safetensors")

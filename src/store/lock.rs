@@ -61,8 +61,19 @@ impl Lock {
         spec_sha256: &str,
         dir: &Path,
     ) -> Result<(), FileError> {
+        self.record_run_of(name, spec_sha256, dir, &ARTIFACTS)
+    }
+
+    /// `record_run` of a run made of `files` (a peer run's: `layout::PEER_ARTIFACTS`).
+    pub fn record_run_of(
+        &mut self,
+        name: &str,
+        spec_sha256: &str,
+        dir: &Path,
+        files: &[&str],
+    ) -> Result<(), FileError> {
         let mut artifacts = BTreeMap::new();
-        for file in ARTIFACTS {
+        for file in files {
             artifacts.insert(file.to_string(), hash_file(&dir.join(file))?);
         }
         let run = LockedRun {

@@ -111,10 +111,17 @@ pub fn header_metadata(path: &Path) -> Option<String> {
     let n = usize::try_from(u64::from_le_bytes(len))
         .ok()?
         .min(100_000_000);
-    let mut header = len.to_vec();
+    let mut header = Vec::new();
     file.take(n as u64).read_to_end(&mut header).ok()?;
-    let (_, meta) = SafeTensors::read_metadata(&header).ok()?;
-    meta.metadata().as_ref()?.get("repro").cloned()
+    // safetensors' own reader wants the tensors' bytes after the header (it checks their
+    // length), so a header alone never parsed and every checkpoint read as none. The header is
+    // JSON, which YAML reads.
+    let header: serde_yaml::Value = serde_yaml::from_slice(&header).ok()?;
+    header
+        .get("__metadata__")?
+        .get("repro")?
+        .as_str()
+        .map(str::to_string)
 }
 
 /// The first key the JSON object `header` names twice at its top level (a tensor or
@@ -284,6 +291,11 @@ pub struct ActorInfo {
     /// existed.
     #[serde(flatten)]
     pub world: WorldOverlay,
+    /// The id of the run that made it (the sha256 of its `spec.yaml`), where recorded: a
+    /// peer's actor (`repro peers`) records it, so that its store can refuse an actor moved
+    /// from another run's folder. Absent in the files `repro train` writes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub made_by: Option<String>,
 }
 
 impl ActorInfo {
@@ -294,6 +306,7 @@ impl ActorInfo {
             obs_dim: task.obs_dim(),
             hidden,
             world: WorldOverlay::departures(&world.for_task(task)).inputs(),
+            made_by: None,
         }
     }
 }
@@ -304,6 +317,38 @@ pub fn save_actor(path: &Path, net: &Mlp, info: &ActorInfo) -> Result<(), Weight
     f.network("", net);
     let meta = serde_yaml::to_string(info).expect("serializable");
     f.save(path, &meta)
+}
+
+/// The actor network of another library's learner (`python/peers/`) from a safetensors file of
+/// its layers alone, in repro's names and layout (`l{i}.weight` [out, in], `l{i}.bias`; no
+/// metadata): ReLU between them and tanh last, as every actor here; shaped for `task`'s
+/// observation and `hidden`, every tensor finite, and no tensor besides them.
+pub fn load_peer_actor(path: &Path, task: Task, hidden: &[usize]) -> Result<Mlp, WeightsError> {
+    let bytes = crate::io::read_regular(path, crate::io::MAX_INPUT_BYTES).map_err(|source| {
+        WeightsError::Io {
+            file: path.to_path_buf(),
+            source,
+        }
+    })?;
+    let loaded = Loaded::parse(path, &bytes)?;
+    let arch = Arch {
+        inputs: vec![task.obs_dim()],
+        hidden: hidden.to_vec(),
+        output: 2,
+    };
+    let mut net = Mlp::zeros(arch, Output::Tanh);
+    let wanted = net.params().len();
+    if loaded.tensors.len() != wanted {
+        return Err(WeightsError::invalid(
+            path,
+            format!(
+                "{} tensors; an actor of {hidden:?} hidden units has {wanted} (l0.weight, l0.bias, …)",
+                loaded.tensors.len()
+            ),
+        ));
+    }
+    loaded.load_network("", &mut net)?;
+    Ok(net)
 }
 
 /// Reads an actor written by `save_actor`.
@@ -399,6 +444,18 @@ mod tests {
             .unwrap()
             .to_string()
             .contains("not a safetensors file"));
+    }
+
+    /// The header alone gives the metadata entry (a checkpoint's step count is read so).
+    #[test]
+    fn the_metadata_is_read_from_the_header_alone() {
+        let (arch, info) = small_tracking_actor();
+        let net = Mlp::new(arch, Output::Tanh, &mut Streams::new(0, "w").get(0));
+        let dir = crate::io::TempDir::new();
+        let file = dir.path().join("a.safetensors");
+        save_actor(&file, &net, &info).unwrap();
+        let meta = header_metadata(&file).expect("a metadata entry");
+        assert_eq!(meta, serde_yaml::to_string(&info).unwrap());
     }
 
     /// The description's YAML is the one actor files have always held (the committed
