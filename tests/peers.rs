@@ -18,6 +18,7 @@ beside: table6
 task: tracking
 steps: 3000
 seeds: [0, 1]
+margins: {tracking_success: 0.05, collision_rate: 0.02}
 learners:
   td3:
     library: stable-baselines3
@@ -220,4 +221,56 @@ fn a_peer_trained_otherwise_than_its_manifest_is_refused() {
     )
     .unwrap();
     refused(&peers(d), 2, "mini.yaml");
+}
+
+#[test]
+fn the_report_shows_the_peers_beside_their_item_and_decides_them() {
+    let dir = setup();
+    let d = dir.path();
+    let run = [
+        "run",
+        "experiments/table6.yaml",
+        "--profile",
+        "smoke",
+        "--results",
+        "results",
+        "--seeds",
+        "0-1",
+    ];
+    ok(&repro(&run, d));
+    trained(d, 0, 1, &made(0, 3000));
+    trained(d, 1, 2, &made(1, 3000));
+    ok(&peers(d));
+    let report = [
+        "report",
+        "--profile",
+        "smoke",
+        "--results",
+        "results",
+        "--experiments",
+        "experiments",
+    ];
+    ok(&repro(&report, d));
+    let text = std::fs::read_to_string(d.join("results/smoke/REPORT.md")).unwrap();
+    let section = text
+        .split("### The field's learners beside Table 6")
+        .nth(1)
+        .expect("the section after Table 6");
+    for wanted in [
+        "**2 of 2 runs** (3.0 k steps each)",
+        "| *SB3 TD3* (the field's) | 2 |",
+        "| TD3 (ours) | 2 |",
+        "| TD3 (2) vs SB3 TD3 (2) | collision rate |",
+        "| ±2 |",
+        "| ±5 |",
+        "our TD3 against SB3 TD3: **",
+    ] {
+        assert!(section.contains(wanted), "{wanted:?} in {section}");
+    }
+    // The same store gives the same report.
+    ok(&repro(&report, d));
+    assert_eq!(
+        std::fs::read_to_string(d.join("results/smoke/REPORT.md")).unwrap(),
+        text
+    );
 }

@@ -16,6 +16,9 @@ beside: table6
 task: tracking
 steps: 400000
 seeds: [0, 1, 2, 3, 4]
+# The rule's equivalence margins, as fractions (docs/LEARNING.md, "The field's learners",
+# written before the runs): a learner is held to its peer on these metrics.
+margins: {tracking_success: 0.05, collision_rate: 0.02}
 learners:
   td3:
     library: stable-baselines3

@@ -12,10 +12,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use super::manifest::{Manifest, ManifestError, MAX_SEEDS};
+use super::manifest::{Manifest, ManifestError, Metric, MAX_SEEDS};
 use super::profiles::check_name;
 use super::runs::RunSpec;
-use crate::env::{EnvConfig, Task};
+use crate::env::{EnvConfig, Task, WorldOverlay};
 use crate::learn::nn::Kernel;
 
 /// The folder of the peers manifests, under the manifests' (`experiments/peers/`).
@@ -30,6 +30,7 @@ struct Written {
     task: Task,
     steps: u64,
     seeds: Vec<u64>,
+    margins: BTreeMap<Metric, f64>,
     learners: BTreeMap<String, Learner>,
 }
 
@@ -72,6 +73,8 @@ pub struct Peers {
     pub task: Task,
     pub steps: u64,
     pub seeds: Vec<u64>,
+    /// The equivalence margin of each metric the peers are decided on (a rate's, as a fraction).
+    pub margins: BTreeMap<Metric, f64>,
     pub learners: BTreeMap<String, Learner>,
     /// The item's first run of `task` under `profile`: the world, step limit, kernel and
     /// evaluation the peers share with it.
@@ -101,6 +104,25 @@ pub struct PeerSpec {
     pub eval_seed: u64,
     #[serde(default, skip_serializing_if = "Kernel::is_portable")]
     pub kernel: Kernel,
+}
+
+/// A trainer's `made.yaml` (`python/peers/`), kept in the run's folder as it was written.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Made {
+    pub learner: String,
+    pub seed: u64,
+    pub steps: u64,
+    pub library: String,
+    pub version: String,
+    /// The world settings its environment was made with (`repro_gym.world_kwargs`).
+    pub world: WorldOverlay,
+    pub versions: BTreeMap<String, String>,
+    pub cpu_model: String,
+    pub threads: u32,
+    pub wall_seconds: f64,
+    /// The steps at which it resumed from a checkpoint (not the run an unbroken one would be).
+    pub resumed_at: Vec<u64>,
 }
 
 /// A peer run: its name, id and spec.
@@ -199,6 +221,20 @@ impl Peers {
         {
             return Err(invalid("seeds", format!("seed {s} is listed twice")));
         }
+        if w.margins.is_empty() {
+            return Err(invalid(
+                "margins",
+                "names no metric to decide the peers on".into(),
+            ));
+        }
+        for (metric, margin) in &w.margins {
+            if !(metric.is_rate() && *margin > 0.0 && *margin < 1.0) {
+                return Err(invalid(
+                    &format!("margins.{}", metric.name()),
+                    format!("{margin}: a margin is a rate's, a fraction in (0, 1)"),
+                ));
+            }
+        }
         if w.learners.is_empty() {
             return Err(invalid("learners", "names no learner".into()));
         }
@@ -247,6 +283,7 @@ impl Peers {
             task: w.task,
             steps: w.steps,
             seeds: w.seeds,
+            margins: w.margins,
             learners: w.learners,
             reference,
         })
@@ -409,6 +446,12 @@ mod tests {
                 "has no whole_period run",
             ),
             ("learners:", "learnerz:", "unknown field `learnerz`"),
+            (
+                "collision_rate: 0.02",
+                "collision_rate: 2",
+                "margins.collision_rate",
+            ),
+            ("collision_rate: 0.02", "final_q: 0.02", "margins.final_q"),
         ];
         for (from, to, wanted) in cases {
             assert!(good.contains(from), "{from}");

@@ -4,14 +4,12 @@
 //! (repro's evaluation, bit-exact), and the run adopted into `results/<store>/runs/` and
 //! locked; a locked run whose files are as locked is reused. Nothing is trained here.
 
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use super::runner::{self, RunError};
 use super::{file_error, MakeError};
-use crate::env::WorldOverlay;
 use crate::eval::EvalSpec;
-use crate::experiment::peers::{PeerRun, Peers};
+use crate::experiment::peers::{Made, PeerRun, Peers};
 use crate::learn::weights::{load_peer_actor, save_actor, ActorInfo};
 use crate::policy::ActorPolicy;
 use crate::progress::{Event, Sink};
@@ -25,25 +23,6 @@ use crate::store::lock::{check_artifact, lock_profile, read_lock, Lock};
 /// The actor's layers as a trainer of `python/peers/` writes them (repro's tensor names, no
 /// metadata).
 pub const WEIGHTS_FILE: &str = "weights.safetensors";
-
-/// A trainer's `made.yaml`.
-#[derive(Clone, Debug, PartialEq, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Made {
-    pub learner: String,
-    pub seed: u64,
-    pub steps: u64,
-    pub library: String,
-    pub version: String,
-    /// The world settings its environment was made with (`repro_gym.world_kwargs`).
-    pub world: WorldOverlay,
-    pub versions: BTreeMap<String, String>,
-    pub cpu_model: String,
-    pub threads: u32,
-    pub wall_seconds: f64,
-    /// The steps at which it resumed from a checkpoint (not the run an unbroken one would be).
-    pub resumed_at: Vec<u64>,
-}
 
 /// What `adopt` did, pair by pair.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]

@@ -86,6 +86,14 @@ fn sample(metric: Metric, m: &Metrics, run: Option<&RunData>) -> Option<Sample> 
     })
 }
 
+/// A rate metric's value in `m` (`None` for a metric that is not one of its rates).
+pub(super) fn rate(metric: Metric, m: &Metrics) -> Option<f64> {
+    match sample(metric, m, None)? {
+        Sample::Rate(r) => Some(r.rate),
+        _ => None,
+    }
+}
+
 /// The mean over seeds of `per_seed` with its t-interval over seeds, clipped to [0, 1] for a
 /// rate (NaN where no seed has a value: what it averages never happened).
 fn over_seeds(per_seed: Vec<(Option<u64>, f64)>, counts: Option<(u64, u64)>, rate: bool) -> Value {

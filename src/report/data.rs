@@ -22,7 +22,7 @@ pub struct DataError {
     pub message: String,
 }
 
-fn data_error(file: &Path, message: impl std::fmt::Display) -> DataError {
+pub(super) fn data_error(file: &Path, message: impl std::fmt::Display) -> DataError {
     DataError {
         file: file.to_path_buf(),
         message: message.to_string(),
@@ -75,7 +75,7 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
         .collect()
 }
 
-fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
+pub(super) fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
     let text = crate::io::read_regular_text(path, crate::io::MAX_INPUT_BYTES)
         .map_err(|e| data_error(path, e))?;
     serde_yaml::from_str(&text).map_err(|e| data_error(path, e))

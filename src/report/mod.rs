@@ -12,6 +12,7 @@ mod csv;
 pub mod data;
 pub mod figures;
 mod format;
+pub mod peers;
 mod provenance;
 pub mod readings;
 pub mod render;
@@ -46,6 +47,9 @@ pub struct Report {
     /// The optional profiles' reports whose stores exist (a required profile's report shows
     /// their tables beside its own; an optional profile's report has none).
     pub beside: Vec<Report>,
+    /// The field's learners evaluated beside this profile's items (`peers`), where their
+    /// stores exist.
+    pub peers: Vec<peers::PeerGroup>,
 }
 
 /// The claims decided on the seeds not used to choose the profile's settings.
@@ -246,6 +250,7 @@ impl Report {
             held_out,
             stability,
             beside,
+            peers: peers::load(experiments, results, profile)?,
         })
     }
 

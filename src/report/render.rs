@@ -476,6 +476,12 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
                 table_markdown(b, bt, &mut out, Some(report));
             }
         }
+        super::peers::markdown(
+            &report.peers,
+            &report.items[t.item],
+            &report.profile_dir,
+            &mut out,
+        );
     }
     let _ = writeln!(
         out,

@@ -198,6 +198,49 @@ pub fn difference_interval(diff: f64, test: &TTest) -> Estimate {
     }
 }
 
+/// `a` against `b` (one value per run each) by Welch's t, with an equivalence margin: the
+/// difference of means with its 95 % interval, and its 90 % interval, which lies inside
+/// ± `margin` when two one-sided tests at α = 0.05 find the two equivalent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Equivalence {
+    pub test: TTest,
+    /// mean(a) − mean(b), with its 95 % interval.
+    pub difference: Estimate,
+    /// The same difference with its 90 % interval.
+    pub tost: Estimate,
+    pub margin: f64,
+}
+
+impl Equivalence {
+    /// Two one-sided tests at α = 0.05: the 90 % interval inside ± the margin.
+    pub fn equivalent(&self) -> bool {
+        self.tost.low > -self.margin && self.tost.high < self.margin
+    }
+}
+
+/// `Equivalence` of `a` and `b` at `margin`; `None` below two values a side.
+pub fn equivalence(a: &[f64], b: &[f64], margin: f64) -> Option<Equivalence> {
+    let test = welch(a, b)?;
+    let diff = Summary::of(a).mean - Summary::of(b).mean;
+    let difference = difference_interval(diff, &test);
+    let se = if test.t != 0.0 && test.t.is_finite() {
+        (diff / test.t).abs()
+    } else {
+        0.0
+    };
+    let half = students_t(test.df).inverse_cdf(1.0 - ALPHA) * se;
+    Some(Equivalence {
+        test,
+        difference,
+        tost: Estimate {
+            mean: diff,
+            low: diff - half,
+            high: diff + half,
+        },
+        margin,
+    })
+}
+
 /// Benjamini–Hochberg's adjusted p-values (step-up; the false discovery rate over the family):
 /// p_(i)·m/i made monotone from the largest down, capped at 1, in the input's order.
 pub fn benjamini_hochberg(p: &[f64]) -> Vec<f64> {
@@ -442,5 +485,29 @@ mod tests {
             seeds_to_decide(1e-6, 1.0, TestKind::Welch),
             Some(MAX_SEEDS + 1)
         );
+    }
+
+    /// The equivalence of two sets of runs against scipy: a = [0.70, 0.72, 0.68, 0.71],
+    /// b = [0.69, 0.70, 0.71]: diff 0.0025, Welch's se 0.0103078 and df 4.84960;
+    /// `scipy.stats.t.ppf` 2.028936 at 0.95 and 2.594747 at 0.975 on that df.
+    #[test]
+    fn equivalence_is_welch_with_a_ninety_percent_interval() {
+        let e = equivalence(&[0.70, 0.72, 0.68, 0.71], &[0.69, 0.70, 0.71], 0.05).unwrap();
+        assert!((e.difference.mean - 0.0025).abs() < 1e-12);
+        assert!((e.test.df - 4.849596).abs() < 1e-5, "{}", e.test.df);
+        let se = 0.010307764;
+        assert!(
+            (e.tost.high - e.tost.mean - 2.028936 * se).abs() < 1e-7,
+            "{:?}",
+            e.tost
+        );
+        assert!((e.difference.high - e.difference.mean - 2.594747 * se).abs() < 1e-7);
+        assert!(e.equivalent());
+        assert!(
+            !equivalence(&[0.70, 0.72, 0.68, 0.71], &[0.69, 0.70, 0.71], 0.01)
+                .unwrap()
+                .equivalent()
+        );
+        assert!(equivalence(&[0.7], &[0.6, 0.5], 0.05).is_none());
     }
 }
