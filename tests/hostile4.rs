@@ -394,3 +394,90 @@ fn a_plain_run_after_more_seeds_keeps_them_listed() {
     let md = std::fs::read_to_string(d.join("r/smoke/REPORT.md")).unwrap();
     assert!(md.contains("training seeds [0, 1]"), "{}", &md[..300]);
 }
+
+/// Finding 7: an actor records the run that made it, so that TD3's actor (with its metrics,
+/// outcomes and curves) moved into the DDPG run's folder is refused by adoption, by
+/// re-evaluation and by `evaluate`, where it was adopted, verified and reported as DDPG.
+#[test]
+fn an_actor_moved_into_another_runs_folder_is_refused() {
+    let dir = fresh_smoke();
+    let d = dir.path();
+    let runs = d.join("r/smoke/runs");
+    let find = |prefix: &str| {
+        std::fs::read_dir(&runs)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.file_name().unwrap().to_str().unwrap().starts_with(prefix))
+            .unwrap()
+    };
+    let (td3, ddpg) = (find("tracking-td3-s0-"), find("tracking-ddpg-s0-"));
+    for f in [
+        "actor.safetensors",
+        "metrics.yaml",
+        "outcomes.parquet",
+        "episodes.csv",
+        "q.csv",
+    ] {
+        std::fs::copy(td3.join(f), ddpg.join(f)).unwrap();
+    }
+    let actor = ddpg.join("actor.safetensors");
+    let out = repro(
+        &[
+            "evaluate",
+            "--policy",
+            actor.to_str().unwrap(),
+            "--task",
+            "tracking",
+            "--episodes",
+            "5",
+        ],
+        d,
+    );
+    refused(&out, 2, "the actor of another run");
+    // The lock made to match the copied files: verify passes, re-evaluation does not.
+    let name = ddpg.file_name().unwrap().to_str().unwrap().to_string();
+    let td3_name = td3.file_name().unwrap().to_str().unwrap().to_string();
+    common::edit_lock(d, |lock| {
+        for f in [
+            "actor.safetensors",
+            "metrics.yaml",
+            "outcomes.parquet",
+            "episodes.csv",
+            "q.csv",
+        ] {
+            let hash = lock["runs"][td3_name.as_str()]["artifacts"][f].clone();
+            lock["runs"][name.as_str()]["artifacts"][f] = hash;
+        }
+    });
+    common::ok(&repro(&["verify", "--results", "r"], d));
+    let out = repro(
+        &[
+            "verify",
+            "--results",
+            "r",
+            "--reevaluate",
+            "smoke",
+            "--first",
+            "5",
+        ],
+        d,
+    );
+    refused(&out, 1, "the actor of another run");
+    // Unlisted, the run is adopted only if its actor is its own.
+    common::edit_lock(d, |lock| {
+        lock["runs"].as_mapping_mut().unwrap().remove(name.as_str());
+    });
+    let out = repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--adopt",
+        ],
+        d,
+    );
+    refused(&out, 1, "not adopted: the actor of another run");
+}

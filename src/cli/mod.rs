@@ -217,7 +217,18 @@ impl WorldArgs {
         };
         // A store's run folder records the whole world its actor trained in (its spec.yaml,
         // locked with it), the unit of r_pro included; an actor elsewhere records its inputs.
-        let run_world = actor.source().and_then(run_world_beside);
+        let beside = actor.source().and_then(run_beside);
+        // An actor that records the run that made it must be that run's (issue 47).
+        if let (Some((_, id)), Some(made_by)) = (&beside, &actor.info().made_by) {
+            if id != made_by {
+                return Err(usage(format!(
+                    "--policy {}: the actor of another run: it was made by spec {made_by}, \
+                     the spec.yaml beside it is {id}",
+                    actor.source().unwrap_or(Path::new("")).display()
+                )));
+            }
+        }
+        let run_world = beside.map(|(w, _)| w);
         let (recorded, from) = match &run_world {
             Some(w) => (*w, "the run's spec.yaml beside the actor records"),
             None => (actor.info().world, "the actor's file records"),
@@ -274,13 +285,23 @@ fn profile_world(name: &str) -> Result<WorldOverlay, String> {
     }
 }
 
-/// The world departures of the run whose folder holds `actor`: its `spec.yaml`'s world, where
-/// that parses as a run's spec (a regular file, bounded); `None` elsewhere.
-fn run_world_beside(actor: &Path) -> Option<WorldOverlay> {
+/// The world departures of the run whose folder holds `actor` (its `spec.yaml`'s world, a run's
+/// or a peer run's) and that spec's id (the sha256 of its bytes), where it parses as one (a
+/// regular file, bounded); `None` elsewhere.
+fn run_beside(actor: &Path) -> Option<(WorldOverlay, String)> {
+    use sha2::Digest as _;
     let spec = actor.parent()?.join(repro::store::layout::SPEC_FILE);
     let text = repro::io::read_regular_text(&spec, repro::io::MAX_INPUT_BYTES).ok()?;
-    let spec: repro::learn::train::TrainSpec = serde_yaml::from_str(&text).ok()?;
-    Some(WorldOverlay::departures(&spec.env))
+    let env = match serde_yaml::from_str::<repro::learn::train::TrainSpec>(&text) {
+        Ok(spec) => spec.env,
+        Err(_) => {
+            serde_yaml::from_str::<repro::experiment::peers::PeerSpec>(&text)
+                .ok()?
+                .env
+        }
+    };
+    let id = format!("{:x}", sha2::Sha256::digest(text.as_bytes()));
+    Some((WorldOverlay::departures(&env), id))
 }
 
 /// The `repro train` flag that sets a spec field, for errors; a field without a flag is named

@@ -129,8 +129,19 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
         r.name
     )));
     let metrics_file = dir.join(layout::METRICS_FILE);
-    let actor = crate::policy::ActorPolicy::load(&dir.join(layout::ACTOR_FILE))
-        .map_err(runner::RunError::from)?;
+    let actor_file = dir.join(layout::ACTOR_FILE);
+    let actor = crate::policy::ActorPolicy::load(&actor_file).map_err(runner::RunError::from)?;
+    // An actor that records the run that made it is that run's (issue 47); one written before
+    // actors recorded it is taken on its metrics alone.
+    if let Some(made_by) = actor.info().made_by.as_ref().filter(|m| **m != r.id) {
+        return Err(file_error(
+            &actor_file,
+            format!(
+                "not adopted: the actor of another run (made by spec {made_by}, not run {}'s)",
+                r.name
+            ),
+        ));
+    }
     let records = runner::evaluate_actor(&r.train, &actor, episodes, seed, runner::EVAL_THREADS)?;
     let again = crate::eval::Metrics::of(&records, seed);
     let text = crate::io::read_regular(&metrics_file, crate::io::MAX_YAML_BYTES as u64)

@@ -373,7 +373,12 @@ fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<
 
 /// The description saved with the trainer's actor.
 pub fn actor_info(t: &Trainer) -> ActorInfo {
-    ActorInfo::new(t.spec.task, t.spec.agent.hidden.clone(), &t.spec.env)
+    ActorInfo {
+        // The run that made it (issue 47: an actor moved into another run's folder was adopted
+        // and reported as that run's).
+        made_by: Some(crate::experiment::runs::run_id(&t.spec)),
+        ..ActorInfo::new(t.spec.task, t.spec.agent.hidden.clone(), &t.spec.env)
+    }
 }
 
 /// The curves as CSV: one row per finished episode, one per block of target-Q updates.
