@@ -1,6 +1,6 @@
 actors:
-  search: f8b99ed782cdc77d9eea11ce1458bc2c830f6cc56644684c3a80eb06939425d6
-  tracking: 5f9e47e136b22aa5eb8c76cde992539980798a917679f97108abcc2db8a27c00
+  search: 4caf0ba27a3b9437c115b0b6a2e38bf1c2095ef4f2de4fe8a8531171fa930c8c
+  tracking: ae5358744bd2eba846daf499bec032c28f53283b9879b779b42acca14b45af10
 episodes: 50
 eval_seed: 0
 world:

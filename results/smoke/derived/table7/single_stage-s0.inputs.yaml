@@ -1,5 +1,5 @@
 actors:
-  single_stage: 9aa6b0f2e479e81a2c43e614fb775414d2ad31854141fbca0b479fda05c95899
+  single_stage: 4e218db662203d36fea83ec24a9092b3f28bbd7e460203c5727f0981d58495d8
 episodes: 50
 eval_seed: 0
 world:
