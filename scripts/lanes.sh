@@ -35,7 +35,12 @@ mkdir -p "$out"
 # Training resumes with the binary it started with (a copy kept beside the runs), so that a
 # rebuild while a run trains changes none of its bytes; snapshots are evaluated with `bin`.
 trainer_bin=$out/repro-train
-[ -x "$trainer_bin" ] || cp "$bin" "$trainer_bin"
+# Only a binary that runs as repro is kept (a bad REPRO was copied and kept for every later
+# lane; issue 47), and the copy lands whole or not at all.
+if [ ! -x "$trainer_bin" ]; then
+  "$bin" --version 2>/dev/null | grep -q '^repro ' || { echo "REPRO=$bin: not a repro binary" >&2; exit 2; }
+  cp "$bin" "$trainer_bin.tmp" && mv "$trainer_bin.tmp" "$trainer_bin"
+fi
 csv=$out/study-rows.csv
 [ -f "$csv" ] || echo "variant,task,algorithm,hidden,seed,flags,steps,collision_rate,tracking_success,reached_any,reached_safely,found,coverage,mean_return" > "$csv"
 reference_world=(--proximity-unit 200 --target-offset-range 25 --obstacle-offset-range 50)
@@ -122,10 +127,19 @@ adopt() {
     id=$(sha256sum < "$dir/spec.yaml" | cut -c1-12)
     dest=results/$profile/runs/tracking-$algorithm-s$seed-$id
     [ -e "$dest" ] && continue
+    local files=(actor.safetensors critics.safetensors episodes.csv q.csv spec.yaml provenance.yaml metrics.yaml)
+    # An incomplete run is left where it is: nothing is staged in the store for it (a failed
+    # copy left a `.adopting` folder in a committed store; issue 47).
+    local missing=()
+    for f in "${files[@]}"; do [ -f "$dir/$f" ] || missing+=("$f"); done
+    if [ ${#missing[@]} -gt 0 ]; then
+      echo "$dir: not finished (no ${missing[*]}): not adopted" >&2
+      continue
+    fi
     rm -rf "$dest.adopting"
     mkdir -p "$dest.adopting"
-    for f in actor.safetensors critics.safetensors episodes.csv q.csv spec.yaml provenance.yaml metrics.yaml; do
-      cp "$dir/$f" "$dest.adopting/$f"
+    for f in "${files[@]}"; do
+      cp "$dir/$f" "$dest.adopting/$f" || { rm -rf "$dest.adopting"; exit 1; }
     done
     mv "$dest.adopting" "$dest"
     echo "adopted $dir as $dest"

@@ -481,3 +481,225 @@ fn an_actor_moved_into_another_runs_folder_is_refused() {
     );
     refused(&out, 1, "not adopted: the actor of another run");
 }
+
+/// Finding 12: the texts that were unclear. `verify --reevaluate` on a store whose manifest
+/// does not load names the file once, with the reason (it printed the path twice and no
+/// reason), as bad input.
+#[test]
+fn a_manifest_that_does_not_load_is_named_once_with_its_reason() {
+    let dir = fresh_smoke();
+    let d = dir.path();
+    let t6 = d.join("t6.yaml");
+    let manifest = std::fs::read_to_string(&t6).unwrap();
+    std::fs::write(&t6, format!("{manifest}\nbogus: 1\n")).unwrap();
+    let out = repro(
+        &[
+            "verify",
+            "--results",
+            "r",
+            "--reevaluate",
+            "smoke",
+            "--first",
+            "2",
+        ],
+        d,
+    );
+    refused(&out, 2, "unknown field `bogus`");
+    assert_eq!(text(&out).matches("t6.yaml").count(), 1, "{}", text(&out));
+}
+
+/// Finding 12: an actor outside a run folder says what its file records and what it does not,
+/// without saying both "as the actor's file records" and "not recorded".
+#[test]
+fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
+    let dir = fresh_smoke();
+    let d = dir.path();
+    let run = first_run(d);
+    let actor = run.join("actor.safetensors");
+    let copy = d.join("a.safetensors");
+    std::fs::copy(&actor, &copy).unwrap();
+    let task = if run.to_str().unwrap().contains("search-") {
+        "search"
+    } else {
+        "tracking"
+    };
+    let out = repro(
+        &[
+            "evaluate",
+            "--policy",
+            "a.safetensors",
+            "--task",
+            task,
+            "--episodes",
+            "2",
+        ],
+        d,
+    );
+    common::ok(&out);
+    let said = text(&out);
+    if task != "search" {
+        assert!(
+            said.contains("an actor's file does not record the unit of r_pro"),
+            "{said}"
+        );
+    }
+    assert!(!said.contains("not recorded there"), "{said}");
+}
+
+/// Finding 12: a CSV polars cannot read is described in repro's words, without the advice
+/// polars gives its own API's users.
+#[test]
+fn a_ragged_csv_is_described_without_polars_advice() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    std::fs::write(d.join("s.csv"), "variant,task\na,b,c\n").unwrap();
+    let out = repro(
+        &[
+            "plot-study",
+            "s.csv",
+            "--task",
+            "tracking",
+            "--out",
+            "o.png",
+        ],
+        d,
+    );
+    refused(&out, 2, "more fields than the header");
+    assert!(
+        !text(&out).contains("truncate_ragged_lines"),
+        "{}",
+        text(&out)
+    );
+}
+
+/// Finding 12: a file that is not a YAML mapping (a link to a system file, say) is refused
+/// without quoting it back.
+#[test]
+fn a_file_that_is_no_mapping_is_refused_without_being_quoted() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    std::fs::write(
+        d.join("secret"),
+        "root:x:0:0:SECRET-CONTENT:/root:/bin/bash\n",
+    )
+    .unwrap();
+    std::os::unix::fs::symlink(d.join("secret"), d.join("s.yaml")).unwrap();
+    let out = repro(
+        &[
+            "rollout",
+            "--scenario",
+            "s.yaml",
+            "--policy",
+            "pursuit",
+            "--trace",
+            "t.csv",
+        ],
+        d,
+    );
+    refused(&out, 2, "not a YAML mapping of fields");
+    assert!(!text(&out).contains("SECRET-CONTENT"), "{}", text(&out));
+}
+
+/// Finding 13: a training curve holding a return no episode can give (1e308) is refused, not
+/// called converged.
+#[test]
+fn an_impossible_return_is_refused_not_converged() {
+    let dir = fresh_smoke();
+    let d = dir.path();
+    let run = first_run(d);
+    let scratch = d.join("copy");
+    std::fs::create_dir_all(&scratch).unwrap();
+    for f in ["spec.yaml", "episodes.csv"] {
+        std::fs::copy(run.join(f), scratch.join(f)).unwrap();
+    }
+    let csv = std::fs::read_to_string(scratch.join("episodes.csv")).unwrap();
+    let mut lines: Vec<String> = csv.lines().map(String::from).collect();
+    let mut cells: Vec<String> = lines[1].split(',').map(String::from).collect();
+    cells[1] = "1e308".into();
+    lines[1] = cells.join(",");
+    std::fs::write(scratch.join("episodes.csv"), lines.join("\n") + "\n").unwrap();
+    let out = repro(&["convergence", "copy"], d);
+    refused(&out, 2, "is no value an episode can give");
+}
+
+/// Finding 13: a profile whose settings were chosen on a seed the report has no run of says
+/// so (it said that seed's runs were among its runs); a profile may not be named `study`, the
+/// learning study's folder of `results/`; a run folder with a file that is no artifact is not
+/// adopted (verify refused it once adopted).
+#[test]
+fn lesser_findings_of_the_fourth_pass_hold() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    table6(d);
+    profiles_in(d, |t| {
+        edited(
+            t,
+            "smoke:\n  training:",
+            "smoke:\n  chosen_on_seeds: [99]\n  training:",
+        )
+    });
+    common::ok(&repro(
+        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+        d,
+    ));
+    let report = [
+        "report",
+        "--profile",
+        "smoke",
+        "--results",
+        "r",
+        "--experiments",
+        d.to_str().unwrap(),
+    ];
+    common::ok(&repro(&report, d));
+    let md = std::fs::read_to_string(d.join("r/smoke/REPORT.md")).unwrap();
+    assert!(
+        md.contains("none of which has a run in this report"),
+        "{md}"
+    );
+    assert!(!md.contains("those seeds' runs are among this report's"));
+
+    profiles_in(d, |t| format!("{t}study:\n  items: [Table 6]\n"));
+    let out = repro(&["plan", "t6.yaml", "--profile", "smoke"], d);
+    refused(&out, 2, "the learning study's folder");
+
+    profiles_in(d, str::to_string);
+    let run = first_run(d);
+    let name = run.file_name().unwrap().to_str().unwrap().to_string();
+    std::fs::write(run.join("notes.txt"), "mine").unwrap();
+    common::edit_lock(d, |lock| {
+        lock["runs"].as_mapping_mut().unwrap().remove(name.as_str());
+    });
+    let out = repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--adopt",
+        ],
+        d,
+    );
+    refused(&out, 1, "not adopted: a file that is no artifact of a run");
+}
+
+/// Finding 13: `scripts/lanes.sh` keeps no trainer copy of a `REPRO` that is not repro.
+#[test]
+fn lanes_keep_no_copy_of_a_bad_trainer() {
+    let dir = repro::io::TempDir::new();
+    let d = dir.path();
+    std::fs::create_dir_all(d.join("scripts")).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join("scripts/lanes.sh"), d.join("scripts/lanes.sh")).unwrap();
+    let out = Command::new("bash")
+        .arg(d.join("scripts/lanes.sh"))
+        .arg("wide128:ddpg3c:0")
+        .env("REPRO", "/bin/true")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a repro binary"));
+    assert!(!d.join("work/lanes/repro-train").exists());
+}

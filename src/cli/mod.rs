@@ -231,12 +231,13 @@ impl WorldArgs {
         let run_world = beside.map(|(w, _)| w);
         let (recorded, from) = match &run_world {
             Some(w) => (*w, "the run's spec.yaml beside the actor records"),
-            None => (actor.info().world, "the actor's file records"),
+            None => (actor.info().world, "its file records"),
         };
         let taken = recorded.without(&self.flags);
         let reads_r_pro = matches!(actor.info().task, Task::Tracking | Task::SingleStage);
         let hint = if run_world.is_none() && reads_r_pro && self.flags.proximity_unit.is_none() {
-            " (the unit of r_pro is not recorded there: give --proximity-unit for its returns)"
+            " (an actor's file does not record the unit of r_pro: give --proximity-unit for its \
+             returns)"
         } else {
             ""
         };
@@ -462,6 +463,10 @@ fn check_kernel_flag(kernel: repro::learn::nn::Kernel) -> Result<(), Box<dyn Err
 pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
     let bad_input = e.is::<Usage>()
         || e.is::<repro::experiment::InputError>()
+        || matches!(
+            e.downcast_ref::<repro::make::MakeError>(),
+            Some(repro::make::MakeError::Input(_))
+        )
         || matches!(
             e.downcast_ref::<repro::report::Error>(),
             Some(repro::report::Error::Manifest(_))

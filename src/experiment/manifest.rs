@@ -409,7 +409,7 @@ impl Manifest {
     /// Parses `text`, composes it with `profiles` and validates it; `file` names it in errors,
     /// and scenario paths are relative to its directory.
     pub fn parse(text: &str, file: &Path, profiles: &Profiles) -> Result<Self, ManifestError> {
-        crate::io::check_yaml_size(text).map_err(|message| ManifestError::Parse {
+        crate::io::check_yaml_text(text).map_err(|message| ManifestError::Parse {
             file: file.to_path_buf(),
             message,
         })?;

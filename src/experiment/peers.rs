@@ -176,7 +176,7 @@ impl Peers {
                 source,
             },
         )?;
-        crate::io::check_yaml_size(&text).map_err(|message| ManifestError::Parse {
+        crate::io::check_yaml_text(&text).map_err(|message| ManifestError::Parse {
             file: path.to_path_buf(),
             message,
         })?;

@@ -72,7 +72,7 @@ impl Profiles {
             file: file.to_path_buf(),
             message,
         };
-        repro_io::check_yaml_size(text).map_err(parse)?;
+        repro_io::check_yaml_text(text).map_err(parse)?;
         let Ordered(declared) = serde_yaml::from_str(text).map_err(|e| parse(e.to_string()))?;
         let profiles = Self {
             file: file.to_path_buf(),
@@ -176,7 +176,7 @@ impl Profiles {
         text: &str,
         file: &Path,
     ) -> Result<(), InputError> {
-        repro_io::check_yaml_size(text).map_err(|message| InputError::Parse {
+        repro_io::check_yaml_text(text).map_err(|message| InputError::Parse {
             file: file.to_path_buf(),
             message,
         })?;
@@ -334,6 +334,9 @@ fn is_item_stem(key: &str) -> bool {
     })
 }
 
+/// Folders of `results/` that are not stores.
+const RESERVED: [&str; 1] = ["study"];
+
 /// A profile's name names a folder of the store (`results/<profile>/`): lower-case letters,
 /// digits and `-`, nothing a path could make more of.
 pub fn check_name(name: &str) -> Result<(), String> {
@@ -344,6 +347,14 @@ pub fn check_name(name: &str) -> Result<(), String> {
         return Err(format!(
             "{name:?}: a profile's name is lower-case letters, digits and `-`, at most 40 \
              (a folder of the store)"
+        ));
+    }
+    // `results/study/` holds the learning study's rows and figures (a profile of that name put
+    // its store inside it; issue 47).
+    if RESERVED.contains(&name) {
+        return Err(format!(
+            "{name:?}: results/{name}/ is the learning study's folder, not a store: name the \
+             profile otherwise"
         ));
     }
     Ok(())

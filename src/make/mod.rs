@@ -25,6 +25,10 @@ pub enum MakeError {
     /// A file of the store, named with what is wrong with it.
     #[error(transparent)]
     File(#[from] FileError),
+    /// A manifest the store's lock names, which does not load (its own error names the file
+    /// and the field).
+    #[error(transparent)]
+    Input(#[from] crate::experiment::InputError),
 }
 
 /// A file of the store that cannot be read, written, parsed or trusted, as a `MakeError`.

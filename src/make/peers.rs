@@ -106,7 +106,7 @@ fn adopt_one(
     let made_file = trained.join(MADE_FILE);
     let made_text = crate::io::read_regular_text(&made_file, crate::io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&made_file, e))?;
-    crate::io::check_yaml_size(&made_text).map_err(|m| file_error(&made_file, m))?;
+    crate::io::check_yaml_text(&made_text).map_err(|m| file_error(&made_file, m))?;
     let made: Made = serde_yaml::from_str(&made_text).map_err(|e| file_error(&made_file, e))?;
     let wanted = &peers.learners[learner];
     let refuse =

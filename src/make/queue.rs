@@ -111,6 +111,18 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
             "not adopted: a link in a run folder (the store holds plain files and folders only)",
         ));
     }
+    // A run folder holds its artifacts and provenance alone: what else is there, verify would
+    // refuse once adopted (issue 47).
+    if let Some(extra) = crate::store::lock::files_under(dir)
+        .into_iter()
+        .find(|f| !layout::ARTIFACTS.contains(&f.as_str()) && f != layout::PROVENANCE_FILE)
+    {
+        return Err(file_error(
+            &dir.join(extra),
+            "not adopted: a file that is no artifact of a run (a run folder holds its artifacts \
+             and provenance.yaml alone); remove it",
+        ));
+    }
     let spec_file = dir.join(layout::SPEC_FILE);
     let made = crate::io::read_regular(&spec_file, crate::io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&spec_file, e))?;

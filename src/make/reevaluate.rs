@@ -57,7 +57,8 @@ pub fn reevaluate(
             }
             continue;
         }
-        let m = Manifest::load(&manifest).map_err(|e| file_error(&manifest, e))?;
+        // Its error names the file already (issue 47: the path was printed twice).
+        let m = Manifest::load(&manifest)?;
         for RunSpec {
             name,
             id,

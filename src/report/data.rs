@@ -45,7 +45,7 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
         .with_schema_overwrite(Some(Arc::new(numbers)))
         .try_into_reader_with_file_path(Some(path.to_path_buf()))
         .and_then(|r| r.finish())
-        .map_err(|e| data_error(path, e))?;
+        .map_err(|e| data_error(path, polars_message(&e)))?;
     names
         .iter()
         .map(|name| {
@@ -75,6 +75,23 @@ pub fn read_columns(path: &Path, names: &[&str]) -> Result<Vec<Vec<f64>>, DataEr
         .collect()
 }
 
+/// What polars says of a CSV it cannot read, without the advice it gives its own API's users
+/// (`Consider setting 'truncate_ragged_lines=true'` names an option no user of repro has;
+/// issue 47).
+pub(super) fn polars_message(e: &PolarsError) -> String {
+    let text = e.to_string();
+    let said: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with("Consider ") && !l.starts_with("You might"))
+        .collect();
+    let said = said.join(" ");
+    match said.contains("found more fields than defined in 'Schema'") {
+        true => "a row has more fields than the header names: not a CSV of this table".into(),
+        false => said,
+    }
+}
+
 pub(super) fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
     let text = crate::io::read_regular_text(path, crate::io::MAX_INPUT_BYTES)
         .map_err(|e| data_error(path, e))?;
@@ -88,9 +105,25 @@ pub struct Curve {
     pub smoothed: Vec<f64>,
 }
 
+/// The largest magnitude of a return or a target value a curve may hold: no task's rewards
+/// come near it (a few hundred at most a step, over at most 1,000 steps), so a larger number is
+/// a corrupt file, not a result (a return of 1e308 made a run "converged"; issue 47).
+pub const MAX_CURVE_VALUE: f64 = 1e7;
+
 impl Curve {
     fn read(path: &Path, y: &str) -> Result<Self, DataError> {
         let cols = read_columns(path, &["step", y])?;
+        if let Some(row) = cols[1].iter().position(|v| v.abs() > MAX_CURVE_VALUE) {
+            return Err(data_error(
+                path,
+                format!(
+                    "column `{y}`, data row {}: {} is no value an episode can give (at most \
+                     {MAX_CURVE_VALUE:e} in magnitude)",
+                    row + 1,
+                    cols[1][row]
+                ),
+            ));
+        }
         Ok(Self {
             steps: cols[0].iter().map(|&s| s as u64).collect(),
             smoothed: ema(&cols[1], EMA_S),

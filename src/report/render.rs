@@ -301,16 +301,28 @@ fn held_out(report: &Report, h: &super::HeldOut, out: &mut String) {
             .iter()
             .flat_map(|i| i.runs.iter().map(|r| &r.spec)),
     );
+    let among: Vec<u64> = seeds
+        .iter()
+        .copied()
+        .filter(|s| h.chosen.contains(s))
+        .collect();
     let rest: Vec<u64> = seeds
         .into_iter()
         .filter(|s| !h.chosen.contains(s))
         .collect();
+    // Only the chosen seeds this report has runs of are left out (a `chosen_on_seeds: [99]`
+    // with no seed 99 left nothing out, and the text said its runs were here; issue 47).
+    let which = match among.len() {
+        0 => "none of which has a run in this report, so the claims below are its own".to_string(),
+        n if n == h.chosen.len() => "and those seeds' runs are among this report's".to_string(),
+        _ => format!("of which this report has runs of seeds {among:?}"),
+    };
     let _ = writeln!(
         out,
         "\n## The claims on the seeds not used to choose the settings\n\n\
          The `{p}` profile's settings were chosen on the learning study's training seeds \
-         {chosen:?} (docs/LEARNING.md, docs/CHOICES.md), and those seeds' runs are among this \
-         report's. Every claim decided again on seeds {rest:?} alone, by the same tests:\n\n\
+         {chosen:?} (docs/LEARNING.md, docs/CHOICES.md), {which}. Every claim decided again \
+         on seeds {rest:?} alone, by the same tests:\n\n\
          | claim | item | every seed | seeds {rest:?} |\n|---|---|---|---|",
         p = report.profile,
         chosen = h.chosen,

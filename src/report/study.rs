@@ -47,7 +47,7 @@ fn panels(task: &str) -> [(&'static str, &'static str); 3] {
 fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     let error = |e: PolarsError| DataError {
         file: csv.to_path_buf(),
-        message: e.to_string(),
+        message: super::data::polars_message(&e),
     };
     // A regular file only, read whole and bounded: a FIFO or a device is never opened (polars
     // would block on a FIFO; issue 38).

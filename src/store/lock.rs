@@ -191,7 +191,7 @@ pub fn read_lock(path: &Path) -> Result<Lock, FileError> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Lock::default()),
         Err(e) => return Err(file_error(path, e)),
     };
-    crate::io::check_yaml_size(&text).map_err(|m| file_error(path, m))?;
+    crate::io::check_yaml_text(&text).map_err(|m| file_error(path, m))?;
     // The schema first, so that a newer lock is named as such, not as unknown fields.
     #[derive(Deserialize)]
     struct Schema {
@@ -335,7 +335,7 @@ pub fn lock_profile(profile_dir: &Path, progress: &Sink) -> Result<ProfileLock, 
 /// Every entry under `dir` that is not a folder (files, links, anything else), relative to it,
 /// sorted; none if it does not exist. The walk never follows a link: a link is listed, never
 /// entered, so that a loop of links or a link out of the store is never walked.
-pub(super) fn files_under(dir: &Path) -> Vec<String> {
+pub fn files_under(dir: &Path) -> Vec<String> {
     let mut out = Vec::new();
     let mut stack = vec![dir.to_path_buf()];
     while let Some(d) = stack.pop() {

@@ -165,8 +165,26 @@ pub const MAX_YAML_BYTES: usize = 1 << 20;
 pub const MAX_YAML_DEPTH: usize = 64;
 
 /// Refuses a YAML text too large or too deeply nested to be parsed quickly, before parsing
-/// (a parser's cost can grow with the square of the depth).
-pub fn check_yaml_size(text: &str) -> Result<(), String> {
+/// (a parser's cost can grow with the square of the depth), and one whose top level is not a
+/// mapping of fields (every file the project reads as YAML is one), saying so without echoing
+/// the text: a file that is not the project's (a link to `/etc/passwd`) was quoted back in a
+/// parser's "invalid type: string …" (issue 47).
+pub fn check_yaml_text(text: &str) -> Result<(), String> {
+    check_yaml_bounds(text)?;
+    let kind = match serde_yaml::from_str::<serde_yaml::Value>(text) {
+        // What does not parse is the typed parser's to describe (its line and column).
+        Err(_) | Ok(serde_yaml::Value::Mapping(_) | serde_yaml::Value::Null) => return Ok(()),
+        Ok(serde_yaml::Value::Sequence(_)) => "a list",
+        Ok(serde_yaml::Value::Tagged(_)) => "a tagged value",
+        Ok(_) => "a single value (a string or a number)",
+    };
+    Err(format!(
+        "not a YAML mapping of fields: the whole file is {kind}"
+    ))
+}
+
+/// The size and depth bounds of `check_yaml_text`.
+fn check_yaml_bounds(text: &str) -> Result<(), String> {
     if text.len() > MAX_YAML_BYTES {
         return Err(format!(
             "{} bytes of YAML; at most {MAX_YAML_BYTES}",
@@ -391,6 +409,26 @@ mod tests {
                 want,
                 "{from} -> {to}"
             );
+        }
+    }
+
+    #[test]
+    fn a_yaml_text_that_is_no_mapping_is_named_by_its_kind_alone() {
+        assert!(check_yaml_text("a: 1\nb: [1, 2]\n").is_ok());
+        assert!(
+            check_yaml_text("").is_ok(),
+            "empty: the typed parser says what is missing"
+        );
+        assert!(
+            check_yaml_text("a: [").is_ok(),
+            "broken: the typed parser says where"
+        );
+        for (text, kind) in [
+            ("root:x:0:0 SECRET", "a single value"),
+            ("- 1\n- 2\n", "a list"),
+        ] {
+            let e = check_yaml_text(text).unwrap_err();
+            assert!(e.contains(kind) && !e.contains("SECRET"), "{e}");
         }
     }
 }

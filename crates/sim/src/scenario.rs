@@ -85,7 +85,7 @@ impl Scenario {
 
     /// Parses and validates `text`; `file` names it in errors.
     pub fn parse(text: &str, file: &Path, cfg: &EnvConfig) -> Result<Self, ScenarioError> {
-        repro_io::check_yaml_size(text).map_err(|message| ScenarioError::Parse {
+        repro_io::check_yaml_text(text).map_err(|message| ScenarioError::Parse {
             file: file.to_path_buf(),
             message,
         })?;
