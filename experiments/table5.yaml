@@ -9,6 +9,12 @@ checks:
   - {row: ddpg3c, metric: convergence_step, paper: 3000000}
   - {row: td3, metric: convergence_step, paper: 4000000}
   - {row: ddpg, metric: convergence_step, paper: 7000000}
+# §5.2: "the DDPG-3C ... gain a higher reward of approximately 200. In contrast, the TD3 model
+# ... with a reward of approximately 180, and the traditional DDPG model ... with a lower reward
+# of roughly 160". Our rewards are on another scale under the reference (the cells cannot agree
+# by design); their order is testable on any scale.
+claims:
+  - {says: 'Tracking reward: DDPG-3C > TD3 > DDPG (§5.2: ~200, ~180, ~160)', metric: convergence_reward, descending: [ddpg3c, td3, ddpg]}
 faults:
   - fault: >-
       Table 5 prints DDPG ~200 at ~3 M and DDPG-3C ~160 at ~7 M, but the text of §5.2 gives

@@ -368,11 +368,15 @@ fn row_names(m: &Manifest) -> Vec<RowName> {
     rows
 }
 
-pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
-    let m = &item.manifest;
-    // The paper's returns are in its reward's units: a world whose r_pro reads d in another
-    // unit pays other returns for the same flight, so its convergence rewards of the tasks
-    // that earn r_pro cannot agree by design.
+/// Why `metric` of manifest `m` under `profile` cannot be held to the paper's value, if it
+/// cannot: the paper's returns are in its reward's units, and a world whose r_pro reads d in
+/// another unit pays other returns for the same flight, so the convergence rewards of the tasks
+/// that earn r_pro cannot agree by design (nor their differences).
+pub(super) fn incomparable(
+    m: &crate::experiment::manifest::Manifest,
+    profile: &str,
+    metric: Metric,
+) -> Option<&'static str> {
     let world = m.world_config(profile);
     let earns_r_pro = m.needs.iter().any(|n| {
         matches!(
@@ -380,12 +384,14 @@ pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
             crate::env::Task::Tracking | crate::env::Task::SingleStage
         )
     });
-    let incomparable = |metric: Metric| {
-        (metric == Metric::ConvergenceReward && earns_r_pro && world.proximity_unit != 1.0)
-            .then_some(
-                "another reward scale by design (r_pro with d in the profile's unit, not metres)",
-            )
-    };
+    (metric == Metric::ConvergenceReward && earns_r_pro && world.proximity_unit != 1.0).then_some(
+        "another reward scale by design (r_pro with d in the profile's unit, not metres)",
+    )
+}
+
+pub(super) fn table(index: usize, item: &ItemData, profile: &str) -> Table {
+    let m = &item.manifest;
+    let incomparable = |metric: Metric| incomparable(m, profile, metric);
     let mut columns: Vec<Metric> = Vec::new();
     for c in &m.checks {
         if !columns.contains(&c.metric) {

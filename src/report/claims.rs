@@ -18,8 +18,12 @@ pub struct ClaimResult {
     /// The rows from the largest claimed to the smallest, with ours and the paper's value.
     pub order: Vec<(RowName, Option<Value>, Option<f64>)>,
     /// Each neighbouring pair of `order`, decided; empty where a row has no number to test
-    /// (`verdict` says why).
+    /// (`verdict` says why). The claim's verdict is theirs.
     pub pairs: Vec<Pair>,
+    /// The other pairs the order implies (the first row against the last, DDPG-3C against
+    /// DDPG in a three-row order; issue 49), decided by the same tests with Holm over every pair
+    /// of the order; shown, never part of the verdict.
+    pub beyond: Vec<Pair>,
 }
 
 /// One answer of a seed-level test on a claimed "higher > lower".
@@ -66,6 +70,9 @@ pub struct Pair {
     /// of the size).
     pub difference: Option<Estimate>,
     pub paper_difference: Option<f64>,
+    /// The exact two-sided permutation p of the difference over the runs' relabellings, a
+    /// check beside Welch's (`None` for a paired test).
+    pub permutation_p: Option<f64>,
 }
 
 /// How a claim fares on our runs.
@@ -198,6 +205,44 @@ fn spread(a: &Value, b: &Value, test: Option<TTest>) -> (f64, f64, TestKind) {
     )
 }
 
+/// "`hi` > `lo`" decided by `test`, its Holm-adjusted p `p_holm`.
+fn decide_pair(
+    (hi, a, pa): (RowName, &Value, Option<f64>),
+    (lo, b, pb): (RowName, &Value, Option<f64>),
+    test: Option<TTest>,
+    p_holm: Option<f64>,
+    paper_item: &str,
+    metric: Metric,
+) -> Pair {
+    let answer = match (test, p_holm) {
+        (Some(t), Some(p)) if p < ALPHA && t.t > 0.0 => Answer::Reproduced,
+        (Some(t), Some(p)) if p < ALPHA && t.t < 0.0 => Answer::Contradicted,
+        _ => Answer::Undecided,
+    };
+    let (diff, sd, kind) = spread(a, b, test);
+    let stream = stream_of(paper_item, &format!("{hi}>{lo}"), metric);
+    let (xa, xb) = (a.seed_values(), b.seed_values());
+    Pair {
+        higher: hi,
+        lower: lo,
+        test,
+        p_holm,
+        answer,
+        improvement: seeds::probability_of_improvement_interval(&xa, &xb, stream),
+        seeds_observed: seeds::seeds_to_decide(diff, sd, kind),
+        seeds_paper: match (pa, pb) {
+            (Some(pa), Some(pb)) => seeds::seeds_to_decide(pa - pb, sd, kind),
+            _ => None,
+        },
+        difference: test.map(|t| seeds::difference_interval(diff, &t)),
+        paper_difference: pa.zip(pb).map(|(pa, pb)| pa - pb),
+        permutation_p: match test {
+            Some(t) if t.kind == TestKind::Welch => seeds::permutation_p(&xa, &xb, stream),
+            _ => None,
+        },
+    }
+}
+
 impl ClaimResult {
     /// Decides `order`'s neighbouring pairs; `item` names the paper item, for the bootstrap
     /// streams of the probability of improvement.
@@ -214,6 +259,7 @@ impl ClaimResult {
             metric,
             order,
             pairs: Vec::new(),
+            beyond: Vec::new(),
         };
         if claim.verdict_of_rows().is_some() {
             return claim;
@@ -223,49 +269,41 @@ impl ClaimResult {
             .iter()
             .filter_map(|(r, v, p)| Some((*r, v.as_ref()?, *p)))
             .collect();
-        let tests: Vec<Option<TTest>> = rows
-            .windows(2)
-            .map(|w| {
-                let methods = matches!((w[0].0, w[1].0), (RowName::Method(_), RowName::Method(_)));
-                test_pair(w[0].1, w[1].1, methods)
-            })
+        let test_of = |i: usize, j: usize| {
+            let methods = matches!(
+                (rows[i].0, rows[j].0),
+                (RowName::Method(_), RowName::Method(_))
+            );
+            test_pair(rows[i].1, rows[j].1, methods)
+        };
+        let neighbours: Vec<(usize, usize)> = (1..rows.len()).map(|j| (j - 1, j)).collect();
+        let beyond: Vec<(usize, usize)> = (0..rows.len())
+            .flat_map(|i| (i + 2..rows.len()).map(move |j| (i, j)))
             .collect();
-        let tested: Vec<f64> = tests.iter().flatten().map(|t| t.p).collect();
-        let mut adjusted = seeds::holm(&tested).into_iter();
-        claim.pairs = rows
-            .windows(2)
-            .zip(tests)
-            .map(|(w, test)| {
-                let ((hi, a, pa), (lo, b, pb)) = (w[0], w[1]);
-                let p_holm = test.map(|_| adjusted.next().expect("one per test"));
-                let answer = match (test, p_holm) {
-                    (Some(t), Some(p)) if p < ALPHA && t.t > 0.0 => Answer::Reproduced,
-                    (Some(t), Some(p)) if p < ALPHA && t.t < 0.0 => Answer::Contradicted,
-                    _ => Answer::Undecided,
-                };
-                let (diff, sd, kind) = spread(a, b, test);
-                let stream = stream_of(paper_item, &format!("{hi}>{lo}"), metric);
-                Pair {
-                    higher: hi,
-                    lower: lo,
-                    test,
-                    p_holm,
-                    answer,
-                    improvement: seeds::probability_of_improvement_interval(
-                        &a.seed_values(),
-                        &b.seed_values(),
-                        stream,
-                    ),
-                    seeds_observed: seeds::seeds_to_decide(diff, sd, kind),
-                    seeds_paper: match (pa, pb) {
-                        (Some(pa), Some(pb)) => seeds::seeds_to_decide(pa - pb, sd, kind),
-                        _ => None,
-                    },
-                    difference: test.map(|t| seeds::difference_interval(diff, &t)),
-                    paper_difference: pa.zip(pb).map(|(pa, pb)| pa - pb),
-                }
-            })
-            .collect();
+        // The claim's own pairs adjust among themselves (its rule); the others with them.
+        let decided = |pairs: &[(usize, usize)], family: &[(usize, usize)]| -> Vec<Pair> {
+            let tests: Vec<Option<TTest>> = family.iter().map(|&(i, j)| test_of(i, j)).collect();
+            let tested: Vec<f64> = tests.iter().flatten().map(|t| t.p).collect();
+            let mut adjusted = seeds::holm(&tested).into_iter();
+            let holm: Vec<Option<f64>> = tests
+                .iter()
+                .map(|t| t.map(|_| adjusted.next().expect("one per test")))
+                .collect();
+            pairs
+                .iter()
+                .map(|pair| {
+                    let k = family
+                        .iter()
+                        .position(|f| f == pair)
+                        .expect("in its family");
+                    let (i, j) = *pair;
+                    decide_pair(rows[i], rows[j], tests[k], holm[k], paper_item, metric)
+                })
+                .collect()
+        };
+        claim.pairs = decided(&neighbours, &neighbours);
+        let every: Vec<(usize, usize)> = neighbours.iter().chain(&beyond).copied().collect();
+        claim.beyond = decided(&beyond, &every);
         claim
     }
 
@@ -354,6 +392,27 @@ mod tests {
         );
         assert_eq!(c.verdict(), ClaimVerdict::Reproduced);
         assert_eq!(c.pairs[0].improvement.mean, 1.0);
+        // The first row against the last (issue 49): Welch p = 5.1650e-05 (scipy), Holm over
+        // the order's three pairs 3 · 5.1650e-05 = 1.5495e-04; the exact permutation p of
+        // three runs against three is scipy's 0.1 (2 of 20 relabellings).
+        assert_eq!(c.beyond.len(), 1);
+        let b = &c.beyond[0];
+        assert_eq!(
+            (b.higher, b.lower),
+            (RowName::Algorithm(ddpg), RowName::Algorithm(ddpg3c))
+        );
+        assert!(
+            (b.test.unwrap().p - 5.165036e-5).abs() < 1e-9,
+            "{:?}",
+            b.test
+        );
+        assert!(
+            (b.p_holm.unwrap() - 3.0 * 5.165036e-5).abs() < 1e-9,
+            "{:?}",
+            b.p_holm
+        );
+        assert!((b.permutation_p.unwrap() - 0.1).abs() < 1e-12);
+        assert_eq!(b.answer, Answer::Reproduced);
         // The second pair reversed and significant: contradicted.
         let c = decide(vec![
             (RowName::Algorithm(ddpg), seeded(&[0.30, 0.32, 0.31])),

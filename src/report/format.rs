@@ -160,9 +160,13 @@ pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
     let mut s = format!("{hi} > {lo}: {}", p.answer.word());
     match (p.test, p.p_holm) {
         (Some(t), Some(holm)) => {
+            let permutation = p
+                .permutation_p
+                .map(|q| format!(", permutation {}", fmt_p(q)))
+                .unwrap_or_default();
             let _ = write!(
                 s,
-                " ({}, t = {:.2}, df {:.1}, {}, Holm {}",
+                " ({}, t = {:.2}, df {:.1}, {}{permutation}, Holm {}",
                 t.kind.name(),
                 t.t,
                 t.df,
@@ -380,11 +384,12 @@ mod tests {
                 },
             )),
             paper_difference: Some(0.004),
+            permutation_p: Some(0.4),
         };
         assert_eq!(
             pair_text(&pair, Metric::CollisionRate),
             "DDPG > TD3: undecided (Welch's t on seed means, t = 1.10, df 2.0, p = 0.386, \
-             Holm p = 0.771; difference +5.00 [-14.26, +24.26] points, the paper's +0.40 inside \
+             permutation p = 0.400, Holm p = 0.771; difference +5.00 [-14.26, +24.26] points, the paper's +0.40 inside \
              it; P(DDPG > TD3) = 0.67 [0.25, 1.00]; seeds per arm to decide at power 0.8: 14 for \
              our difference, more than 100000 for the paper's)"
         );

@@ -62,12 +62,17 @@ pub struct HeldOut {
 }
 
 /// The claims of `item` (the report's item `index`), each decided pair by pair on its rows.
-fn claims_of(index: usize, item: &ItemData) -> Vec<ClaimResult> {
+fn claims_of(index: usize, item: &ItemData, profile: &str) -> Vec<ClaimResult> {
     item.manifest
         .claims
         .iter()
         .map(|c| {
+            // On another scale by design, the paper's values give no difference to compare.
+            let comparable = cells::incomparable(&item.manifest, profile, c.metric).is_none();
             let paper = |row| {
+                if !comparable {
+                    return None;
+                }
                 let mut checks = item.manifest.checks.iter();
                 checks
                     .find(|k| k.row == row && k.metric == c.metric)
@@ -197,7 +202,7 @@ impl Report {
             if item.manifest.reproduces.item().0 == ItemKind::Table {
                 tables.push(cells::table(i, item, profile));
             }
-            claims.extend(claims_of(i, item));
+            claims.extend(claims_of(i, item, profile));
         }
         // The claims again without the seeds the profile's settings were chosen on.
         let chosen_on = items
@@ -207,7 +212,7 @@ impl Report {
             let claims = items
                 .iter()
                 .enumerate()
-                .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&chosen)))
+                .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&chosen), profile))
                 .collect();
             HeldOut { chosen, claims }
         });
@@ -222,7 +227,7 @@ impl Report {
                     items
                         .iter()
                         .enumerate()
-                        .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&[s])))
+                        .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&[s]), profile))
                         .collect()
                 })
                 .collect()

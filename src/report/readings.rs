@@ -178,8 +178,9 @@ pub fn markdown(report: &Report, out: &mut String) {
     }
 }
 
-/// The CSV: one line per (claim, reading that has it, pair of the claim; one line with empty
-/// pair fields where the claim could not be tested).
+/// The CSV: one line per (claim, reading that has it, pair of the claim's order: its
+/// neighbouring pairs, which decide it, then the others, `pair_of` saying which; one line with
+/// empty pair fields where the claim could not be tested).
 pub fn csv(report: &Report) -> PolarsResult<String> {
     let (mut item, mut says, mut metric, mut profile) = (vec![], vec![], vec![], vec![]);
     let (mut verdict, mut order, mut robust, mut seeds) = (vec![], vec![], vec![], vec![]);
@@ -187,17 +188,31 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
     let (mut p, mut p_holm, mut poi, mut poi_low, mut poi_high) =
         (vec![], vec![], vec![], vec![], vec![]);
     let (mut needed_ours, mut needed_paper) = (vec![], vec![]);
+    let (mut kind, mut diff, mut diff_low, mut diff_high) = (vec![], vec![], vec![], vec![]);
+    let (mut paper_diff, mut perm) = (vec![], vec![]);
     for c in claims_across(report) {
         let line = c.robustness();
         for (name, r) in &c.readings {
             let Some(r) = r else { continue };
             let none = [None];
-            let pairs: Vec<Option<&super::Pair>> = if r.pairs.is_empty() {
-                none.to_vec()
+            // The claim's own pairs, then the others its order implies (issue 49).
+            let pairs: Vec<(Option<&super::Pair>, &str)> = if r.pairs.is_empty() {
+                none.iter().map(|x| (*x, "")).collect()
             } else {
-                r.pairs.iter().map(Some).collect()
+                r.pairs
+                    .iter()
+                    .map(|x| (Some(x), "neighbours"))
+                    .chain(r.beyond.iter().map(|x| (Some(x), "beyond")))
+                    .collect()
             };
-            for x in pairs {
+            for (x, k) in pairs {
+                kind.push(k);
+                let d = x.and_then(|x| x.difference.as_ref());
+                diff.push(d.map(|d| d.mean));
+                diff_low.push(d.map(|d| d.low));
+                diff_high.push(d.map(|d| d.high));
+                paper_diff.push(x.and_then(|x| x.paper_difference));
+                perm.push(x.and_then(|x| x.permutation_p));
                 item.push(c.item.clone());
                 says.push(c.says.clone());
                 metric.push(c.metric.name());
@@ -232,8 +247,10 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
     let mut df = df!(
         "item" => item, "claim" => says, "metric" => metric, "profile" => profile,
         "verdict" => verdict, "seeds" => seeds, "means_in_claimed_order" => order,
-        "pair" => pair, "answer" => answer, "test" => test, "t" => t, "df" => df, "p" => p,
-        "p_holm" => p_holm, "probability_of_improvement" => poi, "poi_low" => poi_low,
+        "pair" => pair, "pair_of" => kind, "answer" => answer, "test" => test, "t" => t,
+        "df" => df, "p" => p, "permutation_p" => perm, "p_holm" => p_holm,
+        "difference" => diff, "difference_low" => diff_low, "difference_high" => diff_high,
+        "paper_difference" => paper_diff, "probability_of_improvement" => poi, "poi_low" => poi_low,
         "poi_high" => poi_high, "seeds_to_decide_ours" => needed_ours,
         "seeds_to_decide_paper" => needed_paper, "across_readings" => robust,
     )?;

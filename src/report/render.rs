@@ -294,6 +294,56 @@ fn episodes_per_seed(item: &super::data::ItemData) -> String {
 
 /// The claims decided again without the seeds the profile's settings were chosen on, beside
 /// their verdicts on every seed, and whether any verdict changes.
+/// The paper's thesis, that DDPG-3C beats both baselines (issue 49): every pair of a claimed
+/// order with DDPG-3C on one side, the pairs its verdict rests on and the others its order
+/// implies, each by the claim's own test.
+fn thesis_markdown(report: &Report, out: &mut String) {
+    let is_3c = |r: Row| r.name() == "ddpg3c";
+    let mut lines = Vec::new();
+    let (mut wins, mut of) = (0, 0);
+    for c in &report.claims {
+        let item = &report.items[c.item].manifest.reproduces.paper;
+        for (p, own) in c
+            .pairs
+            .iter()
+            .map(|p| (p, true))
+            .chain(c.beyond.iter().map(|p| (p, false)))
+        {
+            if !(is_3c(p.higher) || is_3c(p.lower)) {
+                continue;
+            }
+            of += 1;
+            wins += usize::from(p.answer == Answer::Reproduced);
+            let role = if own {
+                "decides the claim"
+            } else {
+                "implied by its order"
+            };
+            lines.push(format!(
+                "| {} | {item} | {} ({role}) |",
+                c.says,
+                pair_text(p, c.metric)
+            ));
+        }
+    }
+    if lines.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "\n## The paper's thesis: DDPG-3C against each baseline\n\n\
+         The paper's main claim is that DDPG-3C beats both DDPG and TD3; a claimed order tests \
+         its neighbouring pairs only, so DDPG-3C against the baseline at the other end of an \
+         order is tested here too, by the same test (Holm over every pair of the order). \
+         **{wins} of {of} of DDPG-3C's pairs are reproduced**: significantly in the paper's \
+         direction (DDPG-3C ahead, or for the target Q below, as the paper says).\n\n\
+         | claim | item | DDPG-3C's pair |\n|---|---|---|"
+    );
+    for l in lines {
+        let _ = writeln!(out, "{l}");
+    }
+}
+
 fn held_out(report: &Report, h: &super::HeldOut, out: &mut String) {
     let seeds = crate::experiment::runs::seeds(
         report
@@ -505,7 +555,8 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
          *contradicted*: the reverse, significant; *undecided*: neither. A verdict is about the \
          direction only: each tested pair gives our difference (higher − lower, rates in \
          percentage points) with its 95 % interval beside the paper's difference, and whether \
-         the paper's lies inside ours. Each pair also gives rliable's probability of improvement over runs with its 95 % stratified-bootstrap \
+         the paper's lies inside ours, and beside Welch's p the exact permutation p over the runs' \
+         relabellings (a check that needs no normality). Each pair also gives rliable's probability of improvement over runs with its 95 % stratified-bootstrap \
          interval and, when undecided, the seeds per arm that would decide at power 0.8 our \
          observed difference and the paper's (with our seeds' spread).\n\n\
          | claim | item | ours, in the claimed order (largest first) | verdict | pairs |\n\
@@ -534,6 +585,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             pairs.join("<br>")
         );
     }
+    thesis_markdown(report, &mut out);
     if let Some(h) = &report.held_out {
         held_out(report, h, &mut out);
     }

@@ -241,6 +241,64 @@ pub fn equivalence(a: &[f64], b: &[f64], margin: f64) -> Option<Equivalence> {
     })
 }
 
+/// The most relabellings a permutation test enumerates; beyond them it draws this many at random
+/// (ten seeds a side have 184,756).
+pub const PERMUTATIONS: u64 = 200_000;
+
+/// The two-sided permutation p-value of mean(a) − mean(b) over the runs' relabellings (every run
+/// is exchangeable under "no difference"), as `scipy.stats.permutation_test` computes it with
+/// `permutation_type='independent'`: twice the smaller one-sided share of relabellings at least
+/// as extreme, counted with a relative tolerance of 100 ε, capped at 1. Exact where the
+/// relabellings number at most `PERMUTATIONS`; else over that many drawn from the seeded
+/// stream `stream` (the drawn ones count with the observed one, as scipy's do). `None` below
+/// one value a side.
+pub fn permutation_p(a: &[f64], b: &[f64], stream: u64) -> Option<f64> {
+    if a.is_empty() || b.is_empty() {
+        return None;
+    }
+    let all: Vec<f64> = a.iter().chain(b).copied().collect();
+    let (n, k) = (all.len(), a.len());
+    let total: f64 = all.iter().sum();
+    let diff = |sum_a: f64| sum_a / k as f64 - (total - sum_a) / (n - k) as f64;
+    let observed = diff(a.iter().sum());
+    let gamma = (100.0 * f64::EPSILON * observed).abs();
+    let (mut less, mut greater, mut count) = (0u64, 0u64, 0u64);
+    let mut tally = |d: f64| {
+        less += u64::from(d <= observed + gamma);
+        greater += u64::from(d >= observed - gamma);
+        count += 1;
+    };
+    let combinations = (0..k).fold(1.0_f64, |c, i| c * (n - i) as f64 / (i + 1) as f64);
+    if combinations <= PERMUTATIONS as f64 {
+        // Every k-subset of the n runs as the first group, in lexicographic order.
+        let mut pick: Vec<usize> = (0..k).collect();
+        loop {
+            tally(diff(pick.iter().map(|&i| all[i]).sum()));
+            let Some(i) = (0..k).rev().find(|&i| pick[i] < n - k + i) else {
+                break;
+            };
+            pick[i] += 1;
+            for j in i + 1..k {
+                pick[j] = pick[j - 1] + 1;
+            }
+        }
+    } else {
+        let mut rng = Streams::new(0, crate::rng::purpose::REPORT_PERMUTATION).get(stream);
+        let mut order: Vec<usize> = (0..n).collect();
+        tally(observed);
+        for _ in 0..PERMUTATIONS {
+            // A partial Fisher–Yates shuffle: the first k places are a uniform k-subset.
+            for i in 0..k {
+                let j = rng.gen_range(i..n);
+                order.swap(i, j);
+            }
+            tally(diff(order[..k].iter().map(|&i| all[i]).sum()));
+        }
+    }
+    let share = |m: u64| m as f64 / count as f64;
+    Some((2.0 * share(less).min(share(greater))).min(1.0))
+}
+
 /// Benjamini–Hochberg's adjusted p-values (step-up; the false discovery rate over the family):
 /// p_(i)·m/i made monotone from the largest down, capped at 1, in the input's order.
 pub fn benjamini_hochberg(p: &[f64]) -> Vec<f64> {
@@ -509,5 +567,35 @@ mod tests {
                 .equivalent()
         );
         assert!(equivalence(&[0.7], &[0.6, 0.5], 0.05).is_none());
+    }
+
+    /// The exact permutation p against scipy 1.x (`scipy.stats.permutation_test((a, b),
+    /// lambda x, y: np.mean(x) - np.mean(y), permutation_type='independent',
+    /// n_resamples=np.inf)`): 0.2857142857142857 for a = [0.70, 0.72, 0.68, 0.71],
+    /// b = [0.69, 0.70, 0.71, 0.60, 0.65]; 0.1 for [1, 2, 3] against [4, 5, 6].
+    #[test]
+    fn the_permutation_p_is_scipys() {
+        let p = permutation_p(
+            &[0.70, 0.72, 0.68, 0.71],
+            &[0.69, 0.70, 0.71, 0.60, 0.65],
+            0,
+        );
+        assert!((p.unwrap() - 0.2857142857142857).abs() < 1e-12, "{p:?}");
+        let p = permutation_p(&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0], 0).unwrap();
+        assert!((p - 0.1).abs() < 1e-12, "{p}");
+        // Equal groups: every relabelling is as extreme.
+        assert_eq!(permutation_p(&[1.0, 1.0], &[1.0, 1.0], 0), Some(1.0));
+        assert_eq!(permutation_p(&[], &[1.0], 0), None);
+        // Too many relabellings to enumerate (155,117,520): drawn, seeded, within Monte Carlo
+        // error of scipy's 0.08239 (200,000 drawn, `random_state=0`).
+        let a: Vec<f64> = (0..15).map(|i| f64::from(i) + 3.0).collect();
+        let b: Vec<f64> = (0..15).map(f64::from).collect();
+        let drawn = permutation_p(&a, &b, 7).unwrap();
+        assert_eq!(
+            permutation_p(&a, &b, 7).unwrap(),
+            drawn,
+            "the same stream, the same p"
+        );
+        assert!((drawn - 0.08239).abs() < 0.004, "{drawn}");
     }
 }

@@ -34,6 +34,8 @@ pub mod purpose {
     pub const TARGET_NOISE: &str = "train.target_noise";
     /// The report's bootstrap resamples over seeds.
     pub const REPORT_BOOTSTRAP: &str = "report.bootstrap";
+    /// The report's random relabellings, where a permutation test has too many to enumerate.
+    pub const REPORT_PERMUTATION: &str = "report.permutation";
 }
 
 /// The 32-byte ChaCha key of (seed, purpose).
