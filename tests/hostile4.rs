@@ -703,3 +703,34 @@ fn lanes_keep_no_copy_of_a_bad_trainer() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("not a repro binary"));
     assert!(!d.join("work/lanes/repro-train").exists());
 }
+
+/// Issue 48, item 9: a report of a store whose lock lists no finished run (a `repro run`
+/// stopped before it locked one) says how to finish, naming the lock once.
+#[test]
+fn an_interrupted_store_says_how_to_finish() {
+    let dir = fresh_smoke();
+    let d = dir.path();
+    common::edit_lock(d, |lock| {
+        lock["runs"] = serde_yaml::Value::Mapping(Default::default());
+        lock["manifests"] = serde_yaml::Value::Mapping(Default::default());
+    });
+    let out = repro(
+        &[
+            "report",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--experiments",
+            d.to_str().unwrap(),
+        ],
+        d,
+    );
+    refused(&out, 1, "run the same `repro run` again to finish");
+    assert_eq!(
+        text(&out).matches("repro.lock").count(),
+        1,
+        "{}",
+        text(&out)
+    );
+}

@@ -16,14 +16,14 @@ const ASK_FRESH_ABOVE_SECONDS: f64 = 15.0 * 60.0;
 
 /// Asks before `repro run` starts more than two hours of training, or more than 15 minutes into
 /// a store that holds nothing of the profile: on a terminal, a question; elsewhere, an error
-/// unless `--yes` says so.
+/// unless `--yes` says so. Returns the runs left to make.
 fn confirm_work(
     manifests: &[Manifest],
     profile: &str,
     results: &Path,
     jobs: usize,
     yes: bool,
-) -> Result<(), Box<dyn Error>> {
+) -> Result<usize, Box<dyn Error>> {
     let (runs, seconds) = repro::make::estimate::work_left(manifests, profile, results, jobs);
     // A store that holds nothing of the profile reuses nothing: a long start there is more
     // often the wrong store than the wanted one (issue 35), so it is asked about sooner.
@@ -34,7 +34,7 @@ fn confirm_work(
         ASK_ABOVE_SECONDS
     };
     if yes || seconds <= limit {
-        return Ok(());
+        return Ok(runs);
     }
     let what = format!(
         "{} to make, {} on {} by the estimate{}",
@@ -61,7 +61,7 @@ fn confirm_work(
     let mut answer = String::new();
     std::io::stdin().read_line(&mut answer)?;
     if matches!(answer.trim(), "y" | "Y" | "yes") {
-        Ok(())
+        Ok(runs)
     } else {
         Err(usage(format!("{what}: not started")))
     }
@@ -168,7 +168,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         }
     }
     check_kernels(&manifests, &loaded, &profile, &results)?;
-    confirm_work(&loaded, &profile, &results, jobs, yes)?;
+    let to_make = confirm_work(&loaded, &profile, &results, jobs, yes)?;
+    if to_make > 0 {
+        // What a stop leaves (issue 48: Ctrl-C said nothing).
+        say!(
+            "a stop (Ctrl-C, a kill) keeps each run's checkpoint: the same command resumes from it"
+        );
+    }
     let progress = super::progress::sink();
     for (path, m) in manifests.iter().zip(&loaded) {
         let report = repro::make::queue::run(path, m, &profile, &results, jobs, reuse, &progress)?;

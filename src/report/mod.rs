@@ -133,6 +133,17 @@ fn check_store(profile_dir: &Path) -> Result<(), Error> {
         }
         return Ok(());
     }
+    // A lock that lists nothing yet is a `repro run` stopped before its first run was locked:
+    // say how to finish it (it said the lock's path twice, and no way on; issue 48).
+    let unlisted = crate::store::lock::read_lock(&lock)
+        .is_ok_and(|l| l.manifests.is_empty() || l.runs.is_empty());
+    if unlisted {
+        return refuse(
+            "the lock lists no finished run yet (a `repro run` stopped before it locked one?): \
+             run the same `repro run` again to finish, then report"
+                .into(),
+        );
+    }
     let problems =
         crate::store::verify::verify_profile(profile_dir).map_err(|e| data::DataError {
             file: lock.clone(),

@@ -100,6 +100,19 @@ pub fn load(experiments: &Path, results: &Path, profile: &str) -> Result<Vec<Pee
     Ok(groups)
 }
 
+/// `n` with a comma every three digits (10,000), as the paper writes counts.
+fn thousands(n: u64) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
 /// The value of a rate metric, or the mean return.
 fn value(metric: Option<Metric>, m: &Metrics) -> f64 {
     match metric {
@@ -214,7 +227,7 @@ fn group_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut 
         manifest_name = p.file.display(),
         store_name = p.store,
         lock = layout::LOCK_FILE,
-        episodes = p.reference.eval_episodes,
+        episodes = thousands(p.reference.eval_episodes),
         steps = crate::report::format::fmt_steps(p.steps as f64),
     );
     let cell = |metric: Option<Metric>, xs: &[f64]| -> String {
@@ -409,5 +422,16 @@ fn paper_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
                 parts.join("; ")
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn counts_are_written_with_thousands_commas() {
+        let t: Vec<String> = [0, 50, 999, 1000, 10_000, 1_234_567]
+            .map(super::thousands)
+            .into();
+        assert_eq!(t, ["0", "50", "999", "1,000", "10,000", "1,234,567"]);
     }
 }
