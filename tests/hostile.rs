@@ -215,6 +215,15 @@ fn a_swapped_actor_is_found_by_reevaluating_all_or_the_first_episodes() {
         ddpg.join("actor.safetensors"),
     )
     .unwrap();
+    // The actor records the run that made it (issue 47): named as another run's at once.
+    refused(&verify(&["--first", "20"]), 1, "the actor of another run");
+    // An actor written before actors recorded their run is found by what it does.
+    let (net, info) = repro::learn::weights::load_actor(&td3.join("actor.safetensors")).unwrap();
+    let older = repro::learn::weights::ActorInfo {
+        made_by: None,
+        ..info
+    };
+    repro::learn::weights::save_actor(&ddpg.join("actor.safetensors"), &net, &older).unwrap();
     let out = verify(&["--first", "20"]);
     refused(
         &out,

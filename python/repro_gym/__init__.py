@@ -34,6 +34,9 @@ on the default episodes is scored on episodes it never saw. Without an episode, 
 at its episode 0 and each further reset takes the next one.
 ``reset(options={"scenario": PATH})`` starts the fixed scenario of a YAML file (``repro rollout
 --scenario``'s format), validated against the world; its task must be the environment's.
+``options={"scenario": DICT}`` starts one given by its values (the same fields: ``uav``
+position and velocity, ``target`` position, heading and speed, ``obstacles``, ``max_steps``);
+``scenario_of(env)`` reads the current episode's start, obstacles included, in that form.
 
 A trained actor acts from Python: ``actor = Actor("results/reference/runs/…/actor.safetensors")``,
 ``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, ``evaluate(env,
@@ -52,7 +55,7 @@ from gymnasium import spaces
 from ._repro import Actor as _Actor, BatchSimulator, Simulator, StepInfo
 
 __all__ = [
-    "Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS", "TwoStage", "evaluate", "world_kwargs",
+    "Actor", "BatchSimulator", "ReproEnv", "ReproVectorEnv", "Simulator", "StepInfo", "TASKS", "TwoStage", "evaluate", "scenario_of", "world_kwargs",
 ]
 
 # Gymnasium's ids, and the simulator's task names.
@@ -167,8 +170,12 @@ class ReproEnv(gymnasium.Env):
         if seed is not None:
             self._seed, self._episode = _index("seed", seed), 0
         if "scenario" in options:
-            obs = self.sim.reset_to_scenario(str(options["scenario"]))
-            return self._observed(obs), {"scenario": str(options["scenario"])}
+            scenario = options["scenario"]
+            if isinstance(scenario, dict):
+                obs = self.sim.reset_to_start(**_start_kwargs(scenario))
+                return self._observed(obs), {"scenario": scenario}
+            obs = self.sim.reset_to_scenario(str(scenario))
+            return self._observed(obs), {"scenario": str(scenario)}
         if "episode" in options:
             self._episode = _index("options['episode']", options["episode"])
         stream = options.get("stream", "training")
@@ -192,15 +199,69 @@ class ReproEnv(gymnasium.Env):
         return {"search": search, "tracking": tracking, "target_sensed": int(sensed)}
 
 
+# A start's fields, as a scenario file writes them (repro rollout --scenario's format).
+_START = {"uav": ("position", "velocity"), "target": ("position", "heading", "speed")}
+
+
+def _start_kwargs(scenario):
+    """``Simulator.reset_to_start``'s arguments from a scenario dict (a scenario file's fields)."""
+    unknown = sorted(set(scenario) - {"uav", "target", "obstacles", "max_steps", "task"})
+    if unknown:
+        raise ValueError(f"scenario: {', '.join(map(_clip, unknown))}: not a field (the fields are uav, target, obstacles, max_steps)")
+    kwargs = {}
+    for body, fields in _START.items():
+        part = scenario.get(body)
+        if not isinstance(part, dict):
+            raise ValueError(f"scenario: {body}: a dict of {', '.join(fields)}")
+        bad = sorted(set(part) - set(fields))
+        if bad:
+            raise ValueError(f"scenario: {body}.{_clip(bad[0])}: not a field (its fields are {', '.join(fields)})")
+        for field in fields:
+            if field in part:
+                value = part[field]
+                kwargs[f"{body}_{field}"] = float(value) if field in ("heading", "speed") else [float(v) for v in value]
+    for body, field in (("uav", "position"), ("target", "position"), ("target", "heading")):
+        if f"{body}_{field}" not in kwargs:
+            raise ValueError(f"scenario: {body}.{field}: missing")
+    kwargs["obstacles"] = [[float(x), float(y)] for x, y in scenario.get("obstacles", [])]
+    if "max_steps" in scenario:
+        kwargs["max_steps"] = _index("scenario: max_steps", scenario["max_steps"])
+    return kwargs
+
+
+def scenario_of(env):
+    """The environment's state as a scenario (the fields of a scenario file): the UAV's and the
+    target's positions and velocities as they are now, and the episode's obstacle centres.
+    Right after ``reset`` it is the episode's start: ``env.reset(options={"scenario":
+    scenario_of(env)})`` plays it again, and a changed copy plays another start, no file needed."""
+    sim = getattr(env, "unwrapped", env).sim
+    ux, uy, uvx, uvy, tx, ty, tvx, tvy = sim.state()
+    return {
+        "uav": {"position": [ux, uy], "velocity": [uvx, uvy]},
+        "target": {"position": [tx, ty], "heading": float(np.arctan2(tvy, tvx)), "speed": float(np.hypot(tvx, tvy))},
+        "obstacles": [list(c) for c in sim.obstacles()],
+    }
+
+
 def evaluate(env, act, episodes, seed=0):
-    """SPEC section 5's metrics of ``act`` (an observation to an action in [-1, 1]^2: an
-    ``Actor``'s, a ``TwoStage``'s, any learner's) over episodes 0..episodes of evaluation seed
-    ``seed`` of ``env`` (a ``ReproEnv``, or what ``gymnasium.make`` gives): the episodes every
-    ``repro evaluate --seed`` policy is compared on, each episode recorded and the metrics made
-    by repro's own code. A dict as metrics.yaml writes it (rates as {count, of, rate, low, high})."""
+    """SPEC section 5's metrics of ``act`` over episodes 0..episodes of evaluation seed ``seed``
+    of ``env``: the episodes every ``repro evaluate --seed`` policy is compared on, each episode
+    recorded and the metrics made by repro's own code. A dict as metrics.yaml writes it (rates
+    as {count, of, rate, low, high}).
+
+    ``env`` a ``ReproEnv`` (or what ``gymnasium.make`` gives): ``act`` maps one observation to
+    an action in [-1, 1]^2 (an ``Actor``'s, a ``TwoStage``'s, any learner's). ``env`` a
+    ``ReproVectorEnv`` (``gymnasium.make_vec``): ``act`` maps a batch [m, obs] to actions
+    [m, 2] (``actor.act``, ``lambda o: model.predict(o, deterministic=True)[0]``), one call a
+    step for all its worlds at once, tens of times faster; the metrics are the same. The vector
+    env is left mid-episode (reset it before stepping)."""
     episodes = _index("episodes", episodes)
     if episodes == 0:
         raise ValueError("episodes must be >= 1: the metrics of no episode are not defined")
+    vector = getattr(env, "batch", None)
+    if isinstance(vector, BatchSimulator):
+        seed = _index("seed", seed)
+        return vector.evaluate(lambda o: np.asarray(act(o), dtype=np.float32), episodes, seed)
     env = getattr(env, "unwrapped", env)
     if not hasattr(env, "sim"):
         raise TypeError(f"env: a ReproEnv (or what gymnasium.make gives for a repro id), got {type(env).__name__}")

@@ -5,7 +5,7 @@
 //! `RuntimeError` for a step after the end), never a crash of the interpreter.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use repro_learn::eval::{EpisodeRecord, Metrics, Rate, Tally};
@@ -227,6 +227,66 @@ impl Simulator {
         Ok(self.observation(py))
     }
 
+    /// Start a scenario given by its values, the fields of a scenario file (issue 48: a start
+    /// without a file): the UAV's position and velocity, the target's position, heading
+    /// (radians from the x axis) and speed (the world's when absent), the obstacle centres (m)
+    /// and the step limit (the task's when absent); validated against this world as a file's
+    /// would be. Returns the first observation.
+    #[pyo3(signature = (uav_position, target_position, target_heading, uav_velocity = [0.0, 0.0], target_speed = None, obstacles = Vec::new(), max_steps = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn reset_to_start<'py>(
+        &mut self,
+        py: Python<'py>,
+        uav_position: [f64; 2],
+        target_position: [f64; 2],
+        target_heading: f64,
+        uav_velocity: [f64; 2],
+        target_speed: Option<f64>,
+        obstacles: Vec<[f64; 2]>,
+        max_steps: Option<u32>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        use repro_sim::scenario::{ScenarioFile, TargetStart, UavStart};
+        let file = ScenarioFile {
+            task: self.task,
+            max_steps,
+            uav: UavStart {
+                position: uav_position,
+                velocity: uav_velocity,
+            },
+            target: TargetStart {
+                position: target_position,
+                heading: target_heading,
+                speed: target_speed,
+            },
+            obstacles,
+        };
+        let cfg = *self.env.config();
+        let s = file
+            .validate(&cfg)
+            .map_err(|(field, message)| PyValueError::new_err(format!("{field}: {message}")))?;
+        self.env = Env::new(self.task, cfg, s.max_steps);
+        self.env.reset_to(&s.start);
+        self.done = false;
+        self.tally = Tally::new(0);
+        Ok(self.observation(py))
+    }
+
+    /// The obstacle centres of the episode, m (each a disc of `obstacle_radius`).
+    fn obstacles(&self) -> Vec<[f64; 2]> {
+        self.env
+            .world()
+            .obstacles
+            .iter()
+            .map(|c| [c.x, c.y])
+            .collect()
+    }
+
+    /// The obstacles' radius, m.
+    #[getter]
+    fn obstacle_radius(&self) -> f64 {
+        self.env.config().obstacle_radius
+    }
+
     /// One step with the action a in [−1, 1]² (an actor's tanh output; the thrust is a·F_max,
     /// SPEC §2). Returns (observation, reward, terminated, truncated, info).
     fn step<'py>(&mut self, py: Python<'py>, ax: f32, ay: f32) -> PyResult<Step<'py>> {
@@ -268,30 +328,7 @@ impl Simulator {
     /// records cleared, by `repro evaluate`'s code (`Metrics::of` over each episode's record):
     /// a dict as metrics.yaml writes it (rates as {count, of, rate, low, high}).
     fn metrics<'py>(&self, py: Python<'py>, seed: u64) -> PyResult<Bound<'py, PyDict>> {
-        let m = Metrics::of(&self.records, seed);
-        let d = PyDict::new(py);
-        let rate = |r: &Rate| -> PyResult<Bound<'py, PyDict>> {
-            let d = PyDict::new(py);
-            d.set_item("count", r.count)?;
-            d.set_item("of", r.of)?;
-            d.set_item("rate", r.rate)?;
-            d.set_item("low", r.low)?;
-            d.set_item("high", r.high)?;
-            Ok(d)
-        };
-        d.set_item("episodes", m.episodes)?;
-        d.set_item("seed", m.seed)?;
-        d.set_item("collisions", rate(&m.collisions)?)?;
-        d.set_item("coverage", m.coverage)?;
-        d.set_item("tracking_success", rate(&m.tracking_success)?)?;
-        d.set_item("found", rate(&m.found)?)?;
-        d.set_item("mean_steps_to_find", m.mean_steps_to_find)?;
-        d.set_item("reached_safely", rate(&m.reached_safely)?)?;
-        d.set_item("mean_steps_to_track", m.mean_steps_to_track)?;
-        d.set_item("reached_any", rate(&m.reached_any)?)?;
-        d.set_item("mean_return", m.mean_return)?;
-        d.set_item("mean_steps", m.mean_steps)?;
-        Ok(d)
+        metrics_dict(py, &Metrics::of(&self.records, seed))
     }
 
     /// Forgets the finished episodes' records (`metrics` then counts from here).
@@ -387,6 +424,33 @@ fn profile_worlds() -> Result<
         out.insert(name, settings_of(world.over(&paper).values()));
     }
     Ok(out)
+}
+
+/// Metrics as a dict, as metrics.yaml writes them (rates as {count, of, rate, low, high}).
+fn metrics_dict<'py>(py: Python<'py>, m: &Metrics) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let rate = |r: &Rate| -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("count", r.count)?;
+        d.set_item("of", r.of)?;
+        d.set_item("rate", r.rate)?;
+        d.set_item("low", r.low)?;
+        d.set_item("high", r.high)?;
+        Ok(d)
+    };
+    d.set_item("episodes", m.episodes)?;
+    d.set_item("seed", m.seed)?;
+    d.set_item("collisions", rate(&m.collisions)?)?;
+    d.set_item("coverage", m.coverage)?;
+    d.set_item("tracking_success", rate(&m.tracking_success)?)?;
+    d.set_item("found", rate(&m.found)?)?;
+    d.set_item("mean_steps_to_find", m.mean_steps_to_find)?;
+    d.set_item("reached_safely", rate(&m.reached_safely)?)?;
+    d.set_item("mean_steps_to_track", m.mean_steps_to_track)?;
+    d.set_item("reached_any", rate(&m.reached_any)?)?;
+    d.set_item("mean_return", m.mean_return)?;
+    d.set_item("mean_steps", m.mean_steps)?;
+    Ok(d)
 }
 
 /// `n` worlds of one task stepped together (`BatchSimulator(task, n, **world)`): world `i`
@@ -534,6 +598,84 @@ impl BatchSimulator {
     #[getter]
     fn episodes(&self) -> Vec<u64> {
         self.episodes.clone()
+    }
+
+    /// SPEC §5's metrics of `act` over episodes 0..episodes of evaluation seed `seed`, the
+    /// worlds playing them side by side (world i: episodes i, i + n, …), one call of `act` a
+    /// step for every world still playing: `act` takes a float32 batch [m, obs] and gives its
+    /// actions [m, 2] in [−1, 1] (an `Actor`'s `act`, a learner's batched policy). Each episode
+    /// is recorded and the metrics made by `repro evaluate`'s code (the dict `Simulator.metrics`
+    /// gives); an episode's outcome depends on its index alone, so the metrics are those of one
+    /// world playing every episode in turn. The worlds are left mid-episode: reset before
+    /// stepping them again.
+    #[pyo3(signature = (act, episodes, seed = 0))]
+    fn evaluate<'py>(
+        &mut self,
+        py: Python<'py>,
+        act: Bound<'py, PyAny>,
+        episodes: u64,
+        seed: u64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        repro_learn::eval::check_episodes(episodes)
+            .map_err(|e| PyValueError::new_err(format!("episodes: {e}")))?;
+        self.stream = starts_of(seed, "evaluation")?;
+        self.seed = seed;
+        self.started = false;
+        let n = self.envs.len() as u64;
+        let mut playing: Vec<(usize, Tally)> = Vec::new();
+        for i in 0..n.min(episodes) as usize {
+            self.episodes[i] = i as u64;
+            self.start(i)?;
+            playing.push((i, Tally::new(i as u64)));
+        }
+        let mut records = Vec::with_capacity(episodes as usize);
+        let dim = self.task.obs_dim();
+        while !playing.is_empty() {
+            let flat: Vec<f32> = playing
+                .iter()
+                .flat_map(|(i, _)| self.envs[*i].observe().for_task(self.task).to_vec())
+                .collect();
+            let states = matrix(py, flat, dim)?;
+            let out = act.call1((states,))?;
+            let actions: PyReadonlyArray2<'py, f32> = out.extract().map_err(|_| {
+                PyTypeError::new_err(format!(
+                    "act: a float32 array [{}, 2] of actions, got {}",
+                    playing.len(),
+                    out.get_type()
+                        .name()
+                        .map(|n| n.to_string())
+                        .unwrap_or_default()
+                ))
+            })?;
+            let a = actions.as_array();
+            if a.dim() != (playing.len(), 2) || !a.iter().all(|x| x.is_finite()) {
+                return Err(PyValueError::new_err(format!(
+                    "act: finite actions of shape ({}, 2), got shape {:?}",
+                    playing.len(),
+                    a.dim()
+                )));
+            }
+            let mut still = Vec::with_capacity(playing.len());
+            for (row, (i, mut tally)) in playing.into_iter().enumerate() {
+                let thrust_max = self.envs[i].config().thrust_max;
+                let step = self.envs[i].step(obs::thrust([a[(row, 0)], a[(row, 1)]], thrust_max));
+                tally.add(&step);
+                if !step.done() {
+                    still.push((i, tally));
+                    continue;
+                }
+                records.push(tally.record().clone());
+                let next = self.episodes[i] + n;
+                if next < episodes {
+                    self.episodes[i] = next;
+                    self.start(i)?;
+                    still.push((i, Tally::new(next)));
+                }
+            }
+            playing = still;
+        }
+        records.sort_by_key(|r| r.episode);
+        metrics_dict(py, &Metrics::of(&records, seed))
     }
 }
 

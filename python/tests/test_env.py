@@ -173,6 +173,15 @@ def test_an_actor_evaluated_from_python_gives_repro_evaluates_metrics(tmp_path, 
         assert metrics[block]["count"] == count and metrics[block]["of"] == episodes, block
     for key in ("mean_return", "mean_steps", "coverage"):
         assert metrics[key] == float(made[key]), key
+    # Batched over the vector env (issue 48): the same metrics, whole, for any world count
+    # (7 worlds: episodes end out of order and a world runs out before the others).
+    for worlds in (1, 7, 64):
+        vec = repro_gym.ReproVectorEnv(actor.task, worlds, **world)
+        assert repro_gym.evaluate(vec, actor.act, episodes) == metrics, worlds
+    with pytest.raises(ValueError, match=r"act: finite actions of shape \(7, 2\)"):
+        repro_gym.evaluate(repro_gym.ReproVectorEnv(actor.task, 7, **world), lambda o: np.zeros((1, 2)), episodes)
+    with pytest.raises(RuntimeError, match="step before reset"):
+        vec.step(np.zeros((64, 2), np.float32))
 
 
 def test_an_actor_refuses_a_state_of_another_width():
@@ -318,3 +327,37 @@ def test_training_episodes_are_not_evaluation_episodes():
         assert tuple(obs.tolist()) not in evaluation, e
     chosen, _ = env.reset(seed=3, options={"episode": 7, "stream": "evaluation"})
     assert tuple(chosen.tolist()) in evaluation
+
+
+def test_a_start_is_read_and_set_from_python_values():
+    """Issue 48, item 4: an episode's start (obstacles included) read as a scenario dict and
+    played again from it, no file; a changed start is validated as a file's would be."""
+    env = repro_gym.ReproEnv("tracking", world="reference")
+    env.reset(seed=0, options={"episode": 3, "stream": "evaluation"})
+    start = repro_gym.scenario_of(env)
+    assert len(start["obstacles"]) == 2 and env.sim.obstacle_radius == 50.0
+    assert [list(c) for c in env.sim.obstacles()] == start["obstacles"]
+
+    def fly(steps=60):
+        states = []
+        for _ in range(steps):
+            env.step(np.array([0.3, -0.2], np.float32))
+            states.append(env.sim.state())
+        return np.array(states)
+
+    first = fly()
+    obs, info = env.reset(options={"scenario": start})
+    assert info["scenario"] is start
+    again = fly()
+    # The target's velocity goes through (heading, speed) and back: equal to a few ulps.
+    np.testing.assert_allclose(again, first, rtol=0, atol=1e-9)
+    moved = {**start, "uav": {"position": start["obstacles"][0], "velocity": [0.0, 0.0]}}
+    with pytest.raises(ValueError, match="uav.position"):
+        env.reset(options={"scenario": moved})
+    with pytest.raises(ValueError, match="not a field"):
+        env.reset(options={"scenario": {**start, "wind": 3}})
+    with pytest.raises(ValueError, match="target.heading: missing"):
+        env.reset(options={"scenario": {**start, "target": {"position": [100.0, 100.0]}}})
+    # The task's own episodes are as they were after it.
+    obs, _ = env.reset(seed=0, options={"episode": 3, "stream": "evaluation"})
+    assert repro_gym.scenario_of(env) == start

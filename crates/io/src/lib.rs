@@ -183,8 +183,9 @@ pub fn check_yaml_text(text: &str) -> Result<(), String> {
     ))
 }
 
-/// The size and depth bounds of `check_yaml_text`.
-fn check_yaml_bounds(text: &str) -> Result<(), String> {
+/// The size and depth bounds of `check_yaml_text` alone, for a YAML text that need not be a
+/// mapping (a checkpoint's metadata is a sequence).
+pub fn check_yaml_bounds(text: &str) -> Result<(), String> {
     if text.len() > MAX_YAML_BYTES {
         return Err(format!(
             "{} bytes of YAML; at most {MAX_YAML_BYTES}",
@@ -317,6 +318,7 @@ pub fn names_a_place(message: &str) -> bool {
         "missing field",
         "invalid type",
         "EOF",
+        "the whole file",
     ]
     .iter()
     .any(|w| message.contains(w))

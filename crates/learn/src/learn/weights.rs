@@ -191,7 +191,7 @@ impl<'a> Loaded<'a> {
             .metadata
             .as_deref()
             .ok_or_else(|| WeightsError::invalid(self.file, "no `repro` metadata entry"))?;
-        crate::io::check_yaml_text(text)
+        crate::io::check_yaml_bounds(text)
             .map_err(|m| WeightsError::invalid(self.file, format!("metadata: {m}")))?;
         Ok(text)
     }

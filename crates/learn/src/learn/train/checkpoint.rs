@@ -72,7 +72,7 @@ fn adam_name(k: usize, moment: &str, param: &str) -> String {
 /// The env steps done by the checkpoint at `path`, from its header; `None` without a readable one.
 pub fn checkpoint_steps(path: &std::path::Path) -> Option<u64> {
     let text = crate::learn::weights::header_metadata(path)?;
-    crate::io::check_yaml_text(&text).ok()?;
+    crate::io::check_yaml_bounds(&text).ok()?;
     let (_, c): (serde_yaml::Value, Counters) = serde_yaml::from_str(&text).ok()?;
     Some(c.step)
 }
