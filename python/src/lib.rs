@@ -5,7 +5,7 @@
 //! `RuntimeError` for a step after the end), never a crash of the interpreter.
 
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
-use pyo3::exceptions::{PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use repro_learn::eval::{EpisodeRecord, Metrics, Rate, Tally};
@@ -638,13 +638,19 @@ impl BatchSimulator {
             let states = matrix(py, flat, dim)?;
             let out = act.call1((states,))?;
             let actions: PyReadonlyArray2<'py, f32> = out.extract().map_err(|_| {
-                PyTypeError::new_err(format!(
-                    "act: a float32 array [{}, 2] of actions, got {}",
-                    playing.len(),
-                    out.get_type()
-                        .name()
-                        .map(|n| n.to_string())
-                        .unwrap_or_default()
+                // Say what it gave: a shape where it has one, else its type.
+                let shape = out
+                    .getattr("shape")
+                    .and_then(|s| s.str().map(|s| format!("shape {s}")))
+                    .unwrap_or_else(|_| {
+                        out.get_type()
+                            .name()
+                            .map(|n| n.to_string())
+                            .unwrap_or_default()
+                    });
+                PyValueError::new_err(format!(
+                    "act: finite actions of shape ({}, 2), float32, got {shape}",
+                    playing.len()
                 ))
             })?;
             let a = actions.as_array();

@@ -341,8 +341,10 @@ def test_a_start_is_read_and_set_from_python_values():
     def fly(steps=60):
         states = []
         for _ in range(steps):
-            env.step(np.array([0.3, -0.2], np.float32))
+            _, _, terminated, truncated, _ = env.step(np.array([0.3, -0.2], np.float32))
             states.append(env.sim.state())
+            if terminated or truncated:
+                break
         return np.array(states)
 
     first = fly()

@@ -69,8 +69,11 @@ def test_shapes_dtypes_and_numbers_are_checked_by_name():
         repro_gym.evaluate(env, lambda o: np.zeros(2, np.float32), -5)
     with pytest.raises(ValueError, match="episodes must be >= 1"):
         repro_gym.evaluate(env, lambda o: np.zeros(2, np.float32), 0)
-    with pytest.raises(TypeError, match="env: a ReproEnv"):
+    # The vector env evaluates a batched policy (issue 48): a single action is refused by shape.
+    with pytest.raises(ValueError, match=r"act: finite actions of shape \(3, 2\), float32, got shape \(2,\)"):
         repro_gym.evaluate(vec4, lambda o: np.zeros(2, np.float32), 3)
+    with pytest.raises(TypeError, match="env: a ReproEnv"):
+        repro_gym.evaluate(object(), lambda o: np.zeros(2, np.float32), 3)
     with pytest.raises(ValueError, match="this id's task is 'tracking'"):
         gymnasium.make("repro/Tracking-v0", task="search")
     assert gymnasium.make("repro/Tracking-v0").unwrapped.task == "tracking"

@@ -50,6 +50,8 @@ pub struct Report {
     /// The field's learners evaluated beside this profile's items (`peers`), where their
     /// stores exist.
     pub peers: Vec<peers::PeerGroup>,
+    /// The tracking-success claims under Table 7's criterion too.
+    pub other_criterion: Vec<OtherCriterion>,
 }
 
 /// The claims decided on the seeds not used to choose the profile's settings.
@@ -66,30 +68,97 @@ fn claims_of(index: usize, item: &ItemData, profile: &str) -> Vec<ClaimResult> {
     item.manifest
         .claims
         .iter()
-        .map(|c| {
-            // On another scale by design, the paper's values give no difference to compare.
-            let comparable = cells::incomparable(&item.manifest, profile, c.metric).is_none();
-            let paper = |row| {
-                if !comparable {
-                    return None;
-                }
-                let mut checks = item.manifest.checks.iter();
-                checks
-                    .find(|k| k.row == row && k.metric == c.metric)
-                    .map(|k| k.paper)
-            };
-            ClaimResult::decide(
-                index,
-                &item.manifest.reproduces.paper,
-                c.says.clone(),
-                c.metric,
-                c.descending
-                    .iter()
-                    .map(|&row| (row, cells::value(item, row, c.metric), paper(row)))
-                    .collect(),
-            )
-        })
+        .map(|c| claim_of(index, item, profile, c))
         .collect()
+}
+
+/// Claim `c` of `item` decided on its rows under `profile`.
+fn claim_of(
+    index: usize,
+    item: &ItemData,
+    profile: &str,
+    c: &crate::experiment::manifest::Claim,
+) -> ClaimResult {
+    // On another scale by design, the paper's values give no difference to compare.
+    let comparable = cells::incomparable(&item.manifest, profile, c.metric).is_none();
+    let paper = |row| {
+        if !comparable {
+            return None;
+        }
+        let mut checks = item.manifest.checks.iter();
+        checks
+            .find(|k| k.row == row && k.metric == c.metric)
+            .map(|k| k.paper)
+    };
+    ClaimResult::decide(
+        index,
+        &item.manifest.reproduces.paper,
+        c.says.clone(),
+        c.metric,
+        c.descending
+            .iter()
+            .map(|&row| (row, cells::value(item, row, c.metric), paper(row)))
+            .collect(),
+    )
+}
+
+/// A tracking-success claim decided again with Table 7's criterion (reached safely: within
+/// 20 m for 10 steps at some point, no collision), the paper's only definition of tracking,
+/// where its item checks that reading (issue 49: Table 6 never defines its success).
+#[derive(Clone, Debug)]
+pub struct OtherCriterion {
+    /// The claim's index in `Report::claims`.
+    pub claim: usize,
+    pub decided: ClaimResult,
+    /// Leave-one-seed-out: the subsets that keep its verdict, of how many.
+    pub stability: Option<(usize, usize)>,
+}
+
+/// Every tracking-success claim of `claims` decided again on reached safely.
+fn other_criterion(
+    items: &[ItemData],
+    claims: &[ClaimResult],
+    profile: &str,
+    seeds: &[u64],
+) -> Vec<OtherCriterion> {
+    use crate::experiment::manifest::Metric;
+    let mut out = Vec::new();
+    for (k, c) in claims.iter().enumerate() {
+        let item = &items[c.item];
+        let checks = |m: Metric| item.manifest.checks.iter().any(|x| x.metric == m);
+        if c.metric != Metric::TrackingSuccess || !checks(Metric::ReachedSafely) {
+            continue;
+        }
+        let Some(written) = item
+            .manifest
+            .claims
+            .iter()
+            .find(|w| w.says == c.says && w.metric == c.metric)
+        else {
+            continue;
+        };
+        let other = crate::experiment::manifest::Claim {
+            metric: Metric::ReachedSafely,
+            ..written.clone()
+        };
+        let decided = claim_of(c.item, item, profile, &other);
+        let stability = (seeds.len() >= 3).then(|| {
+            let kept = seeds
+                .iter()
+                .filter(|&&s| {
+                    claim_of(c.item, &item.without_seeds(&[s]), profile, &other).verdict()
+                        == decided.verdict()
+                })
+                .count();
+            (kept, seeds.len())
+        });
+        out.push(OtherCriterion {
+            claim: k,
+            decided,
+            stability,
+        });
+    }
+    out
 }
 
 /// The manifests under `experiments`, in name order.
@@ -256,6 +325,7 @@ impl Report {
                 })
             })
             .collect();
+        let other_criterion = other_criterion(&items, &claims, profile, &seeds);
         Ok(Self {
             profile: profile.to_string(),
             profile_dir,
@@ -267,6 +337,7 @@ impl Report {
             stability,
             beside,
             peers: peers::load(experiments, results, profile)?,
+            other_criterion,
         })
     }
 

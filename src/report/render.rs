@@ -294,6 +294,50 @@ fn episodes_per_seed(item: &super::data::ItemData) -> String {
 
 /// The claims decided again without the seeds the profile's settings were chosen on, beside
 /// their verdicts on every seed, and whether any verdict changes.
+/// Each tracking-success claim under both readings of Table 6's undefined success, side by
+/// side, with each one's leave-one-seed-out stability (issue 49).
+fn other_criterion_markdown(report: &Report, out: &mut String) {
+    if report.other_criterion.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "\n### Tracking success under both criteria\n\n\
+         Table 6 never defines its success (SPEC §5): the strict reading (within 20 m at each of \
+         the last 50 steps) decides its claim above; Table 7's criterion (within 20 m for 10 \
+         steps at some point, no collision), the paper's only definition of tracking, decides \
+         it here too, by the same tests.\n\n\
+         | claim | item | criterion | verdict | leave-one-seed-out | pairs |\n|---|---|---|---|---|---|"
+    );
+    let stable = |s: Option<(usize, usize)>| match s {
+        Some((kept, n)) if kept == n => format!("kept in all {n}"),
+        Some((kept, n)) => format!("**fragile**: kept in {kept} of {n}"),
+        None => "fewer than three seeds".to_string(),
+    };
+    for o in &report.other_criterion {
+        let c = &report.claims[o.claim];
+        let item = &report.items[c.item].manifest.reproduces.paper;
+        for (name, decided, stability) in [
+            ("strict (the claim's)", c, report.stability.get(o.claim).copied().flatten()),
+            ("reached safely (Table 7's)", &o.decided, o.stability),
+        ] {
+            let pairs: Vec<String> = decided
+                .pairs
+                .iter()
+                .map(|p| pair_text(p, decided.metric))
+                .collect();
+            let _ = writeln!(
+                out,
+                "| {} | {item} | {name} | {} | {} | {} |",
+                c.says,
+                claim_word(decided.verdict()),
+                stable(stability),
+                pairs.join("<br>")
+            );
+        }
+    }
+}
+
 /// The paper's thesis, that DDPG-3C beats both baselines (issue 49): every pair of a claimed
 /// order with DDPG-3C on one side, the pairs its verdict rests on and the others its order
 /// implies, each by the claim's own test.
@@ -585,6 +629,7 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             pairs.join("<br>")
         );
     }
+    other_criterion_markdown(report, &mut out);
     thesis_markdown(report, &mut out);
     if let Some(h) = &report.held_out {
         held_out(report, h, &mut out);
