@@ -65,6 +65,10 @@ pub struct Pair {
     /// spread to size it from.
     pub seeds_observed: Option<u64>,
     pub seeds_paper: Option<u64>,
+    /// The same over our difference's 95 % interval (issue 49: one number from the observed
+    /// effect is observed power): the seeds its far end needs, and its near end's (`None` where
+    /// the interval reaches no difference, which no number of seeds decides).
+    pub seeds_range: Option<(u64, Option<u64>)>,
     /// Our difference higher − lower (of the means; of the per-seed differences where paired)
     /// with its 95 % interval, and the paper's (issue 49: a direction reproduced says nothing
     /// of the size).
@@ -235,6 +239,19 @@ fn decide_pair(
             _ => None,
         },
         difference: test.map(|t| seeds::difference_interval(diff, &t)),
+        seeds_range: test.and_then(|t| {
+            let d = seeds::difference_interval(diff, &t);
+            let (near, far) = match d.low.abs() < d.high.abs() {
+                true => (d.low, d.high),
+                false => (d.high, d.low),
+            };
+            let reaches_zero = d.low <= 0.0 && d.high >= 0.0;
+            let far = seeds::seeds_to_decide(far, sd, kind)?;
+            let near = (!reaches_zero)
+                .then(|| seeds::seeds_to_decide(near, sd, kind))
+                .flatten();
+            Some((far, near))
+        }),
         paper_difference: pa.zip(pb).map(|(pa, pb)| pa - pb),
         permutation_p: match test {
             Some(t) if t.kind == TestKind::Welch => seeds::permutation_p(&xa, &xb, stream),

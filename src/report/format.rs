@@ -212,7 +212,8 @@ pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
     );
     if p.answer == Answer::Undecided {
         let seeds = |n: Option<u64>| match n {
-            None => "none".to_string(),
+            // No difference, or no spread, to size it from (issue 48: "none" read as zero).
+            None => "no number (nothing to size it from)".to_string(),
             Some(n) if n > MAX_SEEDS => format!("more than {MAX_SEEDS}"),
             Some(n) => n.to_string(),
         };
@@ -226,6 +227,17 @@ pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
             },
             seeds(p.seeds_observed)
         );
+        if let Some((far, near)) = p.seeds_range {
+            let near = match near {
+                Some(n) => seeds(Some(n)),
+                None => "no finite number, since it reaches no difference".to_string(),
+            };
+            let _ = write!(
+                s,
+                " (over its 95 % interval, {} to {near})",
+                seeds(Some(far))
+            );
+        }
         if p.seeds_paper.is_some() {
             let _ = write!(s, ", {} for the paper's", seeds(p.seeds_paper));
         }
@@ -385,13 +397,15 @@ mod tests {
             )),
             paper_difference: Some(0.004),
             permutation_p: Some(0.4),
+            seeds_range: Some((3, None)),
         };
         assert_eq!(
             pair_text(&pair, Metric::CollisionRate),
             "DDPG > TD3: undecided (Welch's t on seed means, t = 1.10, df 2.0, p = 0.386, \
              permutation p = 0.400, Holm p = 0.771; difference +5.00 [-14.26, +24.26] points, the paper's +0.40 inside \
              it; P(DDPG > TD3) = 0.67 [0.25, 1.00]; seeds per arm to decide at power 0.8: 14 for \
-             our difference, more than 100000 for the paper's)"
+             our difference (over its 95 % interval, 3 to no finite number, since it reaches no \
+             difference), more than 100000 for the paper's)"
         );
         pair.answer = Answer::Reproduced;
         pair.p_holm = Some(0.0004);

@@ -318,7 +318,11 @@ fn other_criterion_markdown(report: &Report, out: &mut String) {
         let c = &report.claims[o.claim];
         let item = &report.items[c.item].manifest.reproduces.paper;
         for (name, decided, stability) in [
-            ("strict (the claim's)", c, report.stability.get(o.claim).copied().flatten()),
+            (
+                "strict (the claim's)",
+                c,
+                report.stability.get(o.claim).copied().flatten(),
+            ),
             ("reached safely (Table 7's)", &o.decided, o.stability),
         ] {
             let pairs: Vec<String> = decided
