@@ -16,6 +16,9 @@ macro_rules! say {
     }};
 }
 
+/// `repro run`'s runs side by side unless `--jobs` says otherwise (`plan` estimates for it too).
+pub const DEFAULT_JOBS: usize = 2;
+
 /// `--seeds`'s value: training seeds in the order given.
 #[derive(Clone, Debug)]
 pub struct SeedList(pub Vec<u64>);
@@ -29,9 +32,12 @@ fn parse_seeds(text: &str) -> Result<SeedList, String> {
     let mut seen = std::collections::BTreeSet::new();
     for part in text.split(',') {
         let number = |s: &str| {
-            s.trim()
-                .parse::<u64>()
-                .map_err(|_| format!("`{s}` is not a seed (a whole number from 0)"))
+            s.trim().parse::<u64>().map_err(|_| {
+                format!(
+                    "`{s}` is not a seed (a whole number from 0; a list of seeds and ranges \
+                         is written 0-9 or 0,2,5-7)"
+                )
+            })
         };
         let (from, to) = match part.split_once('-') {
             Some((a, b)) => (number(a)?, number(b)?),

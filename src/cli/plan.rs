@@ -76,12 +76,22 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         text += &if todo.is_empty() {
             "  nothing to make: every run is done\n".to_string()
         } else {
+            // On one job, and on `repro run`'s default two (issue 48: the plan said one job
+            // where the run used two).
+            let (_, two) = repro::make::estimate::work_left(
+                std::slice::from_ref(&m),
+                &profile,
+                &results,
+                super::DEFAULT_JOBS,
+            );
             format!(
-                "  estimate for the {} still to make: {} on one job\n",
+                "  estimate for the {} still to make: {} on one job, {} on {} (`repro run`'s default --jobs)\n",
                 repro::io::count_of(todo.len(), "run"),
                 repro::make::estimate::fmt_duration(repro::make::estimate::estimate_left(
                     &todo, &root
-                ))
+                )),
+                repro::make::estimate::fmt_duration(two),
+                super::DEFAULT_JOBS
             )
         };
     }

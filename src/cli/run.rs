@@ -109,7 +109,7 @@ pub struct Args {
     #[arg(long)]
     pub results: Option<PathBuf>,
     /// Runs made side by side, one thread each (1 to 64; results do not depend on it).
-    #[arg(long, default_value_t = 2, value_parser = super::threads())]
+    #[arg(long, default_value_t = super::DEFAULT_JOBS, value_parser = super::threads())]
     pub jobs: usize,
     /// Make again a finished run whose artifacts no longer match the lock, or that the lock
     /// does not list (without it, such a run is an error naming the file).
@@ -185,5 +185,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             repro::store::layout::lock_path(&results, &profile).display()
         );
     }
+    // Where the tables go next (issue 48: the last line named no report).
+    say!(
+        "next: `repro report --profile {profile}` writes {}",
+        results
+            .join(&profile)
+            .join(repro::store::layout::REPORT_FILE)
+            .display()
+    );
     Ok(())
 }

@@ -126,9 +126,13 @@ pub(super) fn claim_order(c: &ClaimResult) -> String {
         .order
         .iter()
         .map(|(row, v, _)| {
+            // A mean over no episode is "never", not NaN (issue 48).
             let x = v
                 .as_ref()
-                .map_or("—".to_string(), |v| fmt_metric(c.metric, v.estimate.mean));
+                .map_or("—".to_string(), |v| match v.estimate.mean.is_nan() {
+                    true => "never".to_string(),
+                    false => fmt_metric(c.metric, v.estimate.mean),
+                });
             format!("{} {x}", row_label(*row))
         })
         .collect();
