@@ -594,6 +594,67 @@ impl BatchSimulator {
         ))
     }
 
+    /// One step of every world with its action ([n, 2] in [−1, 1]), a world whose episode ends
+    /// restarting at once at its next episode (same-step autoreset, Stable-Baselines3's
+    /// `VecEnv`): returns the observations (a restarted world's is its new episode's first),
+    /// rewards, terminated, truncated, each ended world's last observation (`None` for the
+    /// others), whether each collided, and its distance to the target after the move.
+    #[allow(clippy::type_complexity)]
+    fn step_autoreset<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<(
+        Bound<'py, PyArray2<f32>>,
+        Vec<f64>,
+        Vec<bool>,
+        Vec<bool>,
+        Vec<Option<Bound<'py, PyArray1<f32>>>>,
+        Vec<bool>,
+        Vec<f64>,
+    )> {
+        if !self.started {
+            return Err(PyRuntimeError::new_err("step before reset: reset first"));
+        }
+        let a = actions.as_array();
+        let n = self.envs.len();
+        if a.dim() != (n, 2) || !a.iter().all(|x| x.is_finite()) {
+            return Err(PyValueError::new_err(format!(
+                "actions: finite, shape ({n}, 2), got {:?}",
+                a.dim()
+            )));
+        }
+        let (mut rewards, mut terminated, mut truncated) =
+            (vec![0.0; n], vec![false; n], vec![false; n]);
+        let (mut last, mut collided, mut distance) =
+            (Vec::with_capacity(n), vec![false; n], vec![0.0; n]);
+        for i in 0..n {
+            let thrust_max = self.envs[i].config().thrust_max;
+            let out = self.envs[i].step(obs::thrust([a[(i, 0)], a[(i, 1)]], thrust_max));
+            (rewards[i], terminated[i], truncated[i]) = (out.reward, out.terminated, out.truncated);
+            (collided[i], distance[i]) = (out.collided, out.target_distance);
+            if out.done() {
+                last.push(Some(PyArray1::from_slice(
+                    py,
+                    self.envs[i].observe().for_task(self.task),
+                )));
+                self.episodes[i] += n as u64;
+                self.start(i)?;
+            } else {
+                last.push(None);
+            }
+        }
+        Ok((
+            self.observations(py)?,
+            rewards,
+            terminated,
+            truncated,
+            last,
+            collided,
+            distance,
+        ))
+    }
+
     /// The episode each world runs.
     #[getter]
     fn episodes(&self) -> Vec<u64> {
