@@ -112,7 +112,8 @@ pub(super) fn curves_caption(paper: &str, task: &str) -> String {
 pub(super) fn trajectory_caption(paper: &str, scenario: &str) -> String {
     format!(
         "{paper} ({scenario}): the two-stage DDPG-3C controller from the fixed start, at three \
-         instants: searching, just after detection, tracking."
+         instants (each panel's title says which: searching, after detection and tracking, or \
+         evenly spread when the target is never sensed)."
     )
 }
 

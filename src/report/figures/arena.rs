@@ -69,20 +69,31 @@ impl Trajectory {
         }
     }
 
-    /// Three instants: searching, just after detection, tracking (the last step); evenly
-    /// spread when the target is never sensed.
-    fn snapshots(&self) -> [(usize, &'static str); 3] {
+    /// Three instants and their panel titles: searching, 10 steps after detection (saying the
+    /// step of detection, which the episode's text gives: a panel titled by its own step alone
+    /// read as a contradiction; issue 48), tracking (the last step); evenly spread when the
+    /// target is never sensed.
+    fn snapshots(&self) -> [(usize, String); 3] {
         let last = self.uav.len() - 1;
         match self.sensed.iter().position(|&s| s) {
-            Some(d) => [
-                (d / 2, "searching"),
-                ((d + 10).min(last), "just after detection"),
-                (last, "tracking"),
-            ],
+            Some(d) => {
+                let after = (d + 10).min(last);
+                [
+                    (d / 2, format!("searching, step {}", d / 2)),
+                    (
+                        after,
+                        format!("step {after}, {} after detection at {d}", after - d),
+                    ),
+                    (last, format!("tracking, step {last}")),
+                ]
+            }
             None => [
-                (last / 3, "searching"),
-                (2 * last / 3, "searching (never sensed)"),
-                (last, "end (never sensed)"),
+                (last / 3, format!("searching, step {}", last / 3)),
+                (
+                    2 * last / 3,
+                    format!("searching (never sensed), step {}", 2 * last / 3),
+                ),
+                (last, format!("end (never sensed), step {last}")),
             ],
         }
     }
@@ -355,15 +366,8 @@ pub fn trajectories(
                 (FONT, 20),
             ))?;
             let panels = body.split_evenly((1, 3));
-            for (panel, (t, what)) in panels.iter().zip(trace.snapshots()) {
-                arena_panel(
-                    panel,
-                    &format!("{what}, step {t}"),
-                    &obstacles,
-                    &trace,
-                    t,
-                    &cfg,
-                )?;
+            for (panel, (t, title)) in panels.iter().zip(trace.snapshots()) {
+                arena_panel(panel, &title, &obstacles, &trace, t, &cfg)?;
             }
             root.present()?;
             Ok(())
