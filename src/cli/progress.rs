@@ -43,7 +43,11 @@ impl Bars {
         )
         .expect("a valid template")
         .with_key("rate", |s: &ProgressState, w: &mut dyn std::fmt::Write| {
-            let _ = write!(w, "{:.0}/s", s.per_sec());
+            // Just after the warm-up the estimator has no training step yet (it read 0/s).
+            let _ = match s.per_sec() {
+                r if r >= 1.0 => write!(w, "{r:.0}/s"),
+                _ => write!(w, "…/s"),
+            };
         })
         .with_key(
             "eta_clock",
@@ -52,6 +56,15 @@ impl Bars {
             },
         )
         .progress_chars("=> ")
+    }
+
+    /// The warm-up's bar: random actions without updates run far faster than training, so it
+    /// shows no rate or time left (it read 2.8 M steps/s, then 0/s once training began; issue
+    /// 48).
+    fn warmup_style() -> ProgressStyle {
+        ProgressStyle::with_template("{prefix} [{bar:24}] {pos}/{len} steps {msg}")
+            .expect("a valid template")
+            .progress_chars("=> ")
     }
 
     fn show(&self, e: &Event) {
@@ -73,16 +86,19 @@ impl Bars {
                 ..
             } => {
                 if let Some(bar) = bars.get(run) {
-                    bar.set_position(*steps);
                     if steps <= warmup {
+                        bar.set_style(Self::warmup_style());
                         bar.set_message("warm-up: random actions, no updates yet");
                     } else if recent_return.is_finite() {
                         if bar.message().starts_with("warm-up") {
                             // The warm-up's rate says nothing of training's.
+                            bar.set_style(Self::style());
                             bar.reset_eta();
                         }
                         bar.set_message(format!("return {recent_return:.1}"));
                     }
+                    // After the style: the warm-up's first position draws without a rate.
+                    bar.set_position(*steps);
                 }
             }
             Event::Evaluating { run, episodes } => {
