@@ -92,6 +92,31 @@ pub(super) fn polars_message(e: &PolarsError) -> String {
     }
 }
 
+/// A run's metrics on the item's own `episodes`: a run shared with an item that evaluates more
+/// (Table 7's 20,000 episodes for DDPG-3C's tracking runs) is held to the others on the first
+/// `episodes` of its outcomes, the episodes every row of the item shares (an episode's outcome
+/// depends on its index alone; issue 49: DDPG-3C's rows averaged 20,000 episodes against the
+/// others' 10,000).
+fn metrics_on(dir: &Path, episodes: u64) -> Result<Metrics, DataError> {
+    let metrics: Metrics = read_yaml(&dir.join(METRICS_FILE))?;
+    if metrics.episodes <= episodes {
+        return Ok(metrics);
+    }
+    let file = dir.join(layout::OUTCOMES_FILE);
+    let records = crate::outcomes::read(&file).map_err(|e| data_error(&file, e))?;
+    if (records.len() as u64) < episodes {
+        return Err(data_error(
+            &file,
+            format!(
+                "{} episodes; its metrics say {}",
+                records.len(),
+                metrics.episodes
+            ),
+        ));
+    }
+    Ok(Metrics::of(&records[..episodes as usize], metrics.seed))
+}
+
 pub(super) fn read_yaml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, DataError> {
     let text = crate::io::read_regular_text(path, crate::io::MAX_INPUT_BYTES)
         .map_err(|e| data_error(path, e))?;
@@ -294,7 +319,7 @@ impl ItemData {
             }
             let provenance = dir.join(PROVENANCE_FILE);
             runs.push(RunData {
-                metrics: read_yaml(&dir.join(METRICS_FILE))?,
+                metrics: metrics_on(&dir, spec.eval_episodes)?,
                 reward: Curve::read(&dir.join(EPISODES_FILE), "return")?,
                 q: Curve::read(&dir.join(Q_FILE), "mean_y")?,
                 provenance: provenance
@@ -346,7 +371,7 @@ impl ItemData {
             .any(|c| matches!(c.metric, Metric::TrackingSuccess | Metric::StepsToTrack));
         let mut endings: Vec<(Row, Vec<[f64; 5]>)> = Vec::new();
         if tracks {
-            let mut files: Vec<(Row, PathBuf)> = Vec::new();
+            let mut files: Vec<(Row, PathBuf, Option<u64>)> = Vec::new();
             // A whole-period item's rows are its methods; its tracking runs are their parts.
             let learned = runs.iter().filter(|r| {
                 r.spec.train.task == crate::env::Task::Tracking && manifest.whole_period.is_none()
@@ -358,6 +383,7 @@ impl ItemData {
                 files.push((
                     Row::Algorithm(r.spec.train.algorithm),
                     dir.join(layout::OUTCOMES_FILE),
+                    Some(r.spec.eval_episodes),
                 ));
             }
             for (method, seed, _) in &methods {
@@ -366,12 +392,14 @@ impl ItemData {
                 files.push((
                     Row::Method(*method),
                     profile_dir.join(layout::outcomes_beside(&rel)),
+                    None,
                 ));
             }
-            files.extend(scripted_outcomes);
-            for (row, file) in files {
+            files.extend(scripted_outcomes.into_iter().map(|(r, f)| (r, f, None)));
+            for (row, file, first) in files {
                 let records = crate::outcomes::read(&file).map_err(|e| data_error(&file, e))?;
-                let shares = Ending::shares(&records);
+                let n = first.map_or(records.len(), |n| (n as usize).min(records.len()));
+                let shares = Ending::shares(&records[..n]);
                 match endings.iter_mut().find(|(r, _)| *r == row) {
                     Some((_, seeds)) => seeds.push(shares),
                     None => endings.push((row, vec![shares])),
@@ -401,6 +429,35 @@ pub enum Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 49: a run evaluated on more episodes than its item asks (DDPG-3C's 20,000, shared
+    /// with Table 7) is held to the item's first episodes, from its outcomes, as a run
+    /// evaluated on that count would be; one evaluated on as many is read as it is.
+    #[test]
+    fn a_run_is_held_to_the_episodes_its_item_shares() {
+        let dir = crate::io::TempDir::new();
+        let records: Vec<crate::eval::EpisodeRecord> = (0..30)
+            .map(|i| crate::eval::EpisodeRecord {
+                episode: i,
+                steps: 10 + i as u32,
+                episode_return: f64::from(i as u32) * 1.5,
+                collided: i % 4 == 0,
+                coverage: 0.1,
+                tracking_success: i % 3 == 0,
+                steps_to_find: Some(3),
+                steps_to_track: None,
+                final_distance: 12.5,
+            })
+            .collect();
+        crate::outcomes::write(&dir.path().join(layout::OUTCOMES_FILE), &records).unwrap();
+        let all = Metrics::of(&records, 0);
+        crate::io::write_yaml(&dir.path().join(METRICS_FILE), &all).unwrap();
+        assert_eq!(metrics_on(dir.path(), 30).unwrap(), all);
+        assert_eq!(metrics_on(dir.path(), 40).unwrap(), all);
+        let first = metrics_on(dir.path(), 20).unwrap();
+        assert_eq!(first, Metrics::of(&records[..20], 0));
+        assert_eq!((first.episodes, first.collisions.count), (20, 5));
+    }
 
     /// Issue 38: an `inf` laundered into a curve is refused when read, by file, column and row
     /// (it made the figures' axes spin until killed).
