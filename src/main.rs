@@ -42,6 +42,10 @@ enum Command {
     /// Exit status 1 when any checked cell of the profile lies outside its band, naming the
     /// table, the cell, the value and the band.
     Check(cli::report::CheckArgs),
+    /// Measure the profile's bands on its per-seed values: each cell's false-alarm rate over
+    /// every split of the seeds into halves, the shift each band catches, the bands that
+    /// cannot fail (tab-separated, a line a cell).
+    Bands(cli::report::BandsArgs),
     /// List the training runs a manifest needs under a profile, with their status; with
     /// `--commands`, one self-contained `repro train` command per run still to do (for a
     /// cluster's scheduler: each writes only its own run directory).
@@ -73,6 +77,7 @@ fn main() -> ExitCode {
         Command::CompareLock(a) => cli::verify::compare_lock(a),
         Command::Report(a) => cli::report::report(a),
         Command::Check(a) => cli::report::check(a),
+        Command::Bands(a) => cli::report::bands(a),
         Command::Plan(a) => cli::plan::run(a),
         Command::PlotStudy(a) => cli::report::plot_study(a),
         Command::Convergence(a) => cli::convergence::run(a),

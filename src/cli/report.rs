@@ -134,6 +134,45 @@ pub fn check(args: CheckArgs) -> Result<(), Box<dyn Error>> {
 }
 
 #[derive(clap::Args)]
+pub struct BandsArgs {
+    #[command(flatten)]
+    pub store: StoreArgs,
+}
+
+/// `repro bands`: each checked cell's band measured on the store's per-seed values (the
+/// report's section "The bands, measured"), a tab-separated line a cell.
+pub fn bands(args: BandsArgs) -> Result<(), Box<dyn Error>> {
+    let report = args.store.report()?.0;
+    let m = repro::report::bands::measure(&report);
+    let mut text = format!(
+        "# {} splits; alpha per cell {:.6}; share of splits with a cell out: {}\n\
+         item\trow\tmetric\tlow\thigh\tseeds\tfalse_alarm\tshift_down\tshift_up\tnote\n",
+        m.splits,
+        m.alpha,
+        m.family_false_alarm
+            .map_or("-".to_string(), |f| format!("{f:.4}"))
+    );
+    let opt = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x}"));
+    for c in &m.cells {
+        text += &format!(
+            "{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\t{}\n",
+            c.item,
+            c.row.name(),
+            c.metric.name(),
+            c.band[0],
+            c.band[1],
+            c.seeds,
+            opt(c.false_alarm),
+            opt(c.shift_down),
+            opt(c.shift_up),
+            c.blind_side().unwrap_or_default()
+        );
+    }
+    print_piped(&text)?;
+    Ok(())
+}
+
+#[derive(clap::Args)]
 pub struct PlotStudyArgs {
     /// The study's CSV (results/study/study.csv, or work/study/study.csv while it runs).
     pub csv: PathBuf,

@@ -6,6 +6,7 @@
 //! profile's band, the paper's band), and writes markdown and CSV (`render`) and PNG/GIF
 //! (`figures`). The same store gives the same bytes.
 
+pub mod bands;
 mod cells;
 mod claims;
 mod csv;

@@ -30,7 +30,7 @@ fn repository_relative(report: &Report) -> String {
 fn claims_with(report: &Report, v: ClaimVerdict) -> usize {
     report.claims.iter().filter(|c| c.verdict() == v).count()
 }
-use crate::experiment::manifest::Row;
+use crate::experiment::manifest::{Metric, Row};
 
 /// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
 /// another profile's (its links then lead from that report's folder to this one's).
@@ -676,8 +676,69 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             );
         }
     }
+    bands_markdown(report, &mut out);
     super::provenance::section(report, &mut out);
     out
+}
+
+/// The bands measured (`bands::measure`): how often they would fail an unchanged rerun, and
+/// what shift they catch.
+fn bands_markdown(report: &Report, out: &mut String) {
+    let m = super::bands::measure(report);
+    if m.cells.is_empty() {
+        return;
+    }
+    let pct = |x: f64| format!("{:.1} %", 100.0 * x);
+    let summary = match m.family_false_alarm {
+        Some(f) => {
+            let rates: Vec<f64> = m.cells.iter().filter_map(|c| c.false_alarm).collect();
+            let measured = rates.len();
+            let mean = rates.iter().sum::<f64>() / rates.len().max(1) as f64;
+            format!(
+                "Over all {} splits of the seeds into two halves, a band blessed on one half \
+                 (`scripts/bless_bands.py`'s rule, α = {:.5} a cell: 0.05 over the {measured} \
+                 checked cells with a mean) fails the other half's mean in **{}** of cells on \
+                 average ({} nominal) and some cell fails in **{}** of splits (5 % intended).",
+                m.splits,
+                m.alpha,
+                pct(mean),
+                pct(m.alpha),
+                pct(f)
+            )
+        }
+        None => "Fewer than four seeds: no split of them to measure a false-alarm rate on.".into(),
+    };
+    let _ = writeln!(
+        out,
+        "\n## The bands, measured (`repro bands --profile {p}`)\n\n{summary} The shifts are \
+         the smallest change of a cell's mean, in its units, that a rerun of as many seeds \
+         leaves the committed band with probability 0.8 (normal approximation); a band with no \
+         such shift on a side cannot fail there.\n\n\
+         | item | row | metric | band | false alarm over the splits | shift caught down / up | |\n\
+         |---|---|---|---|---|---|---|",
+        p = report.profile
+    );
+    let f = |metric: Metric, x: Option<f64>| match x {
+        Some(x) if metric.is_rate() => format!("{:.2} points", 100.0 * x),
+        Some(x) => format!("{x:.1}"),
+        None => "none".into(),
+    };
+    for c in &m.cells {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} / {} | {} |",
+            c.item,
+            row_label(c.row),
+            c.metric.heading(),
+            fmt_band(c.metric, c.band),
+            c.false_alarm.map(pct).unwrap_or_else(|| "—".into()),
+            f(c.metric, c.shift_down),
+            f(c.metric, c.shift_up),
+            c.blind_side()
+                .map(|b| format!("**{b}**"))
+                .unwrap_or_default()
+        );
+    }
 }
 
 /// `docs/<name>` of the project whose manifests the report read.

@@ -37,6 +37,11 @@ impl Summary {
     }
 }
 
+/// The `p` quantile of Student's t on `df` degrees of freedom.
+pub fn students_t_quantile(df: f64, p: f64) -> f64 {
+    students_t(df).inverse_cdf(p)
+}
+
 fn students_t(df: f64) -> StudentsT {
     StudentsT::new(0.0, 1.0, df).expect("a positive number of degrees of freedom")
 }
