@@ -105,11 +105,11 @@ PATH=$tmp/bin:$PATH sbatch --quiet --wait --array=1-"$jobs" --cpus-per-task=1 \
 echo "slurm: $jobs array tasks done in $(( $(date +%s) - start )) s"
 # Back on the head node: `repro run --adopt` adopts the jobs' runs (checking each) and locks them
 # (marked adopted; compare-lock compares artifacts, not the marks).
-adopted=$("$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" --adopt 2>&1 | tail -n 1)
+adopted=$("$bin" run "$manifest" --profile "$profile" --results "$tmp/cluster" --adopt 2>&1 | grep -E '^[0-9]+ made, ' | tail -n 1)
 echo "$adopted"
 # The jobs made every run: the head node only adopts and locks them, it makes none.
 [[ $adopted == "0 made, "* ]] || { echo "slurm: the head node made runs itself; the jobs did not make them" >&2; exit 1; }
 # The same manifest made here, one job.
-"$bin" run "$manifest" --profile "$profile" --results "$tmp/local" 2>&1 | tail -n 1
+"$bin" run "$manifest" --profile "$profile" --results "$tmp/local" 2>&1 | grep -E '^[0-9]+ made, ' | tail -n 1
 "$bin" compare-lock "$tmp/local/$profile" "$tmp/cluster/$profile"
 echo "slurm: same lock"
