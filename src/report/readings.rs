@@ -178,6 +178,26 @@ pub fn markdown(report: &Report, out: &mut String) {
     }
 }
 
+/// Each claim's pairs' p-values of report `r`, adjusted by Benjamini–Hochberg over every tested
+/// pair of the report (its family; the headline's), by claim and pair.
+fn bh_of(r: &Report) -> Vec<Vec<Option<f64>>> {
+    let raw: Vec<f64> = r
+        .claims
+        .iter()
+        .flat_map(|c| c.pairs.iter().filter_map(|p| p.test.map(|t| t.p)))
+        .collect();
+    let mut adjusted = crate::stats::seeds::benjamini_hochberg(&raw).into_iter();
+    r.claims
+        .iter()
+        .map(|c| {
+            c.pairs
+                .iter()
+                .map(|p| p.test.map(|_| adjusted.next().expect("one per test")))
+                .collect()
+        })
+        .collect()
+}
+
 /// The CSV: one line per (claim, reading that has it, pair of the claim's order: its
 /// neighbouring pairs, which decide it, then the others, `pair_of` saying which; one line with
 /// empty pair fields where the claim could not be tested).
@@ -190,10 +210,25 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
     let (mut needed_ours, mut needed_paper) = (vec![], vec![]);
     let (mut kind, mut diff, mut diff_low, mut diff_high) = (vec![], vec![], vec![], vec![]);
     let (mut paper_diff, mut perm) = (vec![], vec![]);
+    let (mut p_bh, mut stability) = (vec![], vec![]);
+    let reports = profiles(report);
+    let families: Vec<Vec<Vec<Option<f64>>>> = reports.iter().map(|r| bh_of(r)).collect();
     for c in claims_across(report) {
         let line = c.robustness();
         for (name, r) in &c.readings {
             let Some(r) = r else { continue };
+            // The reading's report and the claim's place in it: its family and its stability.
+            let (k, at) = reports
+                .iter()
+                .enumerate()
+                .find_map(|(k, rep)| {
+                    (rep.profile == *name)
+                        .then(|| rep.claims.iter().position(|o| std::ptr::eq(o, *r)))
+                        .flatten()
+                        .map(|at| (k, at))
+                })
+                .expect("a reading is one of the reports' claims");
+            let kept = reports[k].stability.get(at).copied().flatten();
             let none = [None];
             // The claim's own pairs, then the others its order implies (issue 49).
             let pairs: Vec<(Option<&super::Pair>, &str)> = if r.pairs.is_empty() {
@@ -205,8 +240,15 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
                     .chain(r.beyond.iter().map(|x| (Some(x), "beyond")))
                     .collect()
             };
-            for (x, k) in pairs {
-                kind.push(k);
+            for (j, (x, which)) in pairs.into_iter().enumerate() {
+                kind.push(which);
+                // Neighbouring pairs come first: their index is the pair's.
+                p_bh.push(
+                    (which == "neighbours")
+                        .then(|| families[k][at][j])
+                        .flatten(),
+                );
+                stability.push(kept.map(|(kept, n)| format!("{kept}/{n}")));
                 let d = x.and_then(|x| x.difference.as_ref());
                 diff.push(d.map(|d| d.mean));
                 diff_low.push(d.map(|d| d.low));
@@ -250,7 +292,8 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
         "pair" => pair, "pair_of" => kind, "answer" => answer, "test" => test, "t" => t,
         "df" => df, "p" => p, "permutation_p" => perm, "p_holm" => p_holm,
         "difference" => diff, "difference_low" => diff_low, "difference_high" => diff_high,
-        "paper_difference" => paper_diff, "probability_of_improvement" => poi, "poi_low" => poi_low,
+        "paper_difference" => paper_diff, "p_bh_report" => p_bh,
+        "stability_leave_one_out" => stability, "probability_of_improvement" => poi, "poi_low" => poi_low,
         "poi_high" => poi_high, "seeds_to_decide_ours" => needed_ours,
         "seeds_to_decide_paper" => needed_paper, "across_readings" => robust,
     )?;
