@@ -352,13 +352,14 @@ fn plan_commands_make_the_runs_the_manifest_names() {
     assert_eq!(lines.len(), 3);
     // Run one of them as a scheduler would: a shell, in the results' parent folder.
     let first = lines[0].replacen("repro", env!("CARGO_BIN_EXE_repro"), 1);
-    let status = Command::new("sh")
+    // Its log captured, not printed into the test harness's output (issue 48).
+    let out = Command::new("sh")
         .arg("-c")
         .arg(&first)
         .current_dir(dir.path())
-        .status()
+        .output()
         .unwrap();
-    assert!(status.success());
+    assert!(out.status.success(), "{}", text(&out));
     let listing = plan(&[]);
     assert_eq!(
         (
