@@ -516,15 +516,13 @@ fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
     let d = dir.path();
     let run = first_run(d);
     let actor = run.join("actor.safetensors");
-    let copy = d.join("a.safetensors");
-    std::fs::copy(&actor, &copy).unwrap();
     let task = if run.to_str().unwrap().contains("search-") {
         "search"
     } else {
         "tracking"
     };
-    let out = repro(
-        &[
+    let evaluate = || {
+        let args = [
             "evaluate",
             "--policy",
             "a.safetensors",
@@ -532,11 +530,23 @@ fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
             task,
             "--episodes",
             "2",
-        ],
-        d,
-    );
-    common::ok(&out);
-    let said = text(&out);
+        ];
+        let out = repro(&args, d);
+        common::ok(&out);
+        text(&out)
+    };
+    // A file that records its maker records its rewards' settings too (issue 48): no hint.
+    std::fs::copy(&actor, d.join("a.safetensors")).unwrap();
+    let said = evaluate();
+    assert!(!said.contains("unit of r_pro"), "{said}");
+    // An older file (no maker, no unit) says plainly what it lacks.
+    let (net, info) = repro::learn::weights::load_actor(&actor).unwrap();
+    let older = repro::learn::weights::ActorInfo {
+        made_by: None,
+        ..info
+    };
+    repro::learn::weights::save_actor(&d.join("a.safetensors"), &net, &older).unwrap();
+    let said = evaluate();
     if task != "search" {
         assert!(
             said.contains("an actor's file does not record the unit of r_pro"),

@@ -42,8 +42,8 @@ A trained actor acts from Python: ``actor = Actor("results/reference/runs/…/ac
 ``actor.act(states)`` for a [n, obs] float32 batch gives its [n, 2] actions, ``evaluate(env,
 lambda o: actor.act(o[None])[0], 1000)`` its metrics as ``repro evaluate`` gives them, and
 ``actor.world`` is the world its file records, the keyword arguments of an environment that runs
-it (``repro evaluate`` adopts the same; the unit of r_pro is not recorded: give
-``proximity_unit`` for its returns).
+it (``repro evaluate`` adopts the same; a file written before issue 48 does not record the unit
+of r_pro: give ``proximity_unit`` for its returns).
 """
 
 import operator

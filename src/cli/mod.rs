@@ -241,7 +241,14 @@ impl WorldArgs {
         };
         let taken = recorded.without(&self.flags);
         let reads_r_pro = matches!(actor.info().task, Task::Tracking | Task::SingleStage);
-        let hint = if run_world.is_none() && reads_r_pro && self.flags.proximity_unit.is_none() {
+        // A file that records its maker records its rewards' settings too (issue 48): only an
+        // older one leaves the unit of r_pro unsaid.
+        let older = actor.info().made_by.is_none() && actor.info().world.proximity_unit.is_none();
+        let hint = if run_world.is_none()
+            && reads_r_pro
+            && older
+            && self.flags.proximity_unit.is_none()
+        {
             " (an actor's file does not record the unit of r_pro: give --proximity-unit for its \
              returns)"
         } else {

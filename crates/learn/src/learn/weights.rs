@@ -305,7 +305,7 @@ impl ActorInfo {
             task,
             obs_dim: task.obs_dim(),
             hidden,
-            world: WorldOverlay::departures(&world.for_task(task)).inputs(),
+            world: WorldOverlay::departures(&world.for_task(task)).recorded(),
             made_by: None,
         }
     }
@@ -472,10 +472,14 @@ mod tests {
         .config();
         let yaml =
             |task| serde_yaml::to_string(&ActorInfo::new(task, vec![64, 64], &world)).unwrap();
+        // The unit of r_pro too since issue 48 (committed reference actors, written before,
+        // hold the inputs alone, and are read as they are).
         assert_eq!(
             yaml(Task::Tracking),
-            "task: tracking\nobs_dim: 10\nhidden:\n- 64\n- 64\ntarget_offset_range: 25.0\nobstacle_offset_range: 50.0\n"
+            "task: tracking\nobs_dim: 10\nhidden:\n- 64\n- 64\nproximity_unit: 200.0\ntarget_offset_range: 25.0\nobstacle_offset_range: 50.0\n"
         );
+        let committed = "task: tracking\nobs_dim: 10\nhidden:\n- 64\n- 64\ntarget_offset_range: 25.0\nobstacle_offset_range: 50.0\n";
+        assert!(serde_yaml::from_str::<ActorInfo>(committed).is_ok());
         assert_eq!(
             yaml(Task::Search),
             "task: search\nobs_dim: 6\nhidden:\n- 64\n- 64\nobstacle_offset_range: 50.0\n"

@@ -307,6 +307,19 @@ impl WorldOverlay {
         }
     }
 
+    /// What an actor's file records (issue 48): its inputs, and the settings of the rewards it
+    /// was trained on (`proximity_unit`, `collision_reward`, `braking_reward`), so that a world
+    /// made from the file alone pays the returns its training saw; the target's spawn, which
+    /// changes only the starts, is left out.
+    pub fn recorded(&self) -> WorldOverlay {
+        WorldOverlay {
+            proximity_unit: self.proximity_unit,
+            collision_reward: self.collision_reward,
+            braking_reward: self.braking_reward,
+            ..self.inputs()
+        }
+    }
+
     /// The settings given, as the command-line words that set them (`--dt 0.125 …`).
     pub fn to_flags(&self) -> Vec<String> {
         let entries = self.entries();
