@@ -363,3 +363,20 @@ def test_a_start_is_read_and_set_from_python_values():
     # The task's own episodes are as they were after it.
     obs, _ = env.reset(seed=0, options={"episode": 3, "stream": "evaluation"})
     assert repro_gym.scenario_of(env) == start
+
+
+def test_batched_evaluate_gives_a_committed_runs_metrics_on_its_10000_episodes():
+    """Issue 48: ``evaluate`` over the vector env gives the committed metrics.yaml of a reference
+    actor, whole, on its 10,000 episodes (the reference's TD3 seed 0; the world its run's spec
+    records: the actor's file, and the unit of r_pro)."""
+    path = committed_actor("reference", "tracking-td3-s0")
+    actor = repro_gym.Actor(str(path))
+    text = (path.parent / "metrics.yaml").read_text()
+    vec = repro_gym.ReproVectorEnv("tracking", 256, **{**actor.world, "proximity_unit": 200.0})
+    metrics = repro_gym.evaluate(vec, actor.act, 10_000)
+    for block in ("collisions", "tracking_success", "found", "reached_safely", "reached_any"):
+        count = int(re.search(rf"^{block}:\n  count: (\d+)$", text, re.M).group(1))
+        assert metrics[block]["count"] == count and metrics[block]["of"] == 10_000, block
+    made = dict(re.findall(r"^(\w+): ([-0-9.e]+)$", text, re.M))
+    for key in ("mean_return", "mean_steps", "coverage"):
+        assert metrics[key] == float(made[key]), key

@@ -45,7 +45,7 @@ def test_td3_learns_on_it():
     env = ReproSB3VecEnv("tracking", 8, world="reference")
     model = sb3.TD3("MlpPolicy", env, learning_starts=200, batch_size=64, seed=0, device="cpu",
                     policy_kwargs={"net_arch": [16, 16]})
-    model.learn(total_timesteps=800)
-    # 100 steps of 8 worlds: 800 transitions in its replay, one row of 8 a step.
-    assert model.num_timesteps == 800
-    assert model.replay_buffer.size() == 100 and model.replay_buffer.n_envs == 8
+    model.learn(total_timesteps=2000)
+    # 250 steps of 8 worlds: 2,000 transitions in its replay, one row of 8 a step.
+    assert model.num_timesteps == 2000
+    assert model.replay_buffer.size() == 250 and model.replay_buffer.n_envs == 8
