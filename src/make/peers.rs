@@ -185,12 +185,7 @@ fn adopt_one(
     save_actor(&stage.join(ACTOR_FILE), &net, &info).map_err(RunError::from)?;
     write(EPISODES_FILE, curve.as_bytes())?;
     write(MADE_FILE, made_text.as_bytes())?;
-    write(
-        SPEC_FILE,
-        serde_yaml::to_string(&run.spec)
-            .expect("a peer spec serializes")
-            .as_bytes(),
-    )?;
+    runner::write_yaml(&stage, SPEC_FILE, &run.spec)?;
     progress(&Event::Note(format!(
         "adopting {}: evaluating its actor on {} episodes",
         run.name, run.spec.episodes
@@ -200,19 +195,9 @@ fn adopt_one(
     let outcomes = stage.join(OUTCOMES_FILE);
     let metrics = crate::outcomes::record(&outcomes, &records, run.spec.eval_seed)
         .map_err(|e| file_error(&outcomes, e))?;
-    write(
-        METRICS_FILE,
-        serde_yaml::to_string(&metrics)
-            .expect("metrics serialize")
-            .as_bytes(),
-    )?;
+    runner::write_yaml(&stage, METRICS_FILE, &metrics)?;
     let provenance = Provenance::here(runner::EVAL_THREADS, started.elapsed().as_secs_f64());
-    write(
-        PROVENANCE_FILE,
-        serde_yaml::to_string(&provenance)
-            .expect("provenance serializes")
-            .as_bytes(),
-    )?;
+    runner::write_yaml(&stage, PROVENANCE_FILE, &provenance)?;
     std::fs::rename(&stage, &final_dir).map_err(|e| file_error(&final_dir, e))?;
     Ok(run)
 }

@@ -366,7 +366,11 @@ fn evaluate_into(
     Ok(metrics)
 }
 
-fn write_yaml<T: serde::Serialize>(dir: &Path, name: &str, value: &T) -> Result<(), RunError> {
+pub(super) fn write_yaml<T: serde::Serialize>(
+    dir: &Path,
+    name: &str,
+    value: &T,
+) -> Result<(), RunError> {
     let file = dir.join(name);
     crate::io::write_yaml(&file, value).map_err(io_error(&file))
 }

@@ -12,7 +12,7 @@ use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::{Report, Verdict};
 use crate::experiment::manifest::{Kind, Metric, Row};
-use crate::stats::seeds::{students_t_quantile, Summary};
+use crate::stats::seeds::{for_each_subset, students_t_quantile, Summary};
 
 /// One checked cell's band, measured.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,19 +77,8 @@ pub fn blessed(metric: Metric, values: &[f64], alpha: f64, rerun: usize) -> [f64
 
 /// Every split of `n` items into a first half of `n / 2` (lexicographic), as index lists.
 fn halves(n: usize) -> Vec<Vec<usize>> {
-    let k = n / 2;
     let mut out = Vec::new();
-    let mut pick: Vec<usize> = (0..k).collect();
-    loop {
-        out.push(pick.clone());
-        let Some(i) = (0..k).rev().find(|&i| pick[i] < n - k + i) else {
-            break;
-        };
-        pick[i] += 1;
-        for j in i + 1..k {
-            pick[j] = pick[j - 1] + 1;
-        }
-    }
+    for_each_subset(n, n / 2, |pick| out.push(pick.to_vec()));
     out
 }
 

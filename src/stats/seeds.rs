@@ -190,12 +190,17 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
 /// The 95 % interval of a difference of means `diff` that `test` tested: diff ± t(1 − α/2, df)·se,
 /// se = diff / t (`diff` itself where t is 0 or the spread none: no interval to give).
 pub fn difference_interval(diff: f64, test: &TTest) -> Estimate {
+    interval_at(diff, test, ALPHA / 2.0)
+}
+
+/// diff ± t(1 − `tail`, df)·se of `test`: the two-sided interval of level 1 − 2·`tail`.
+fn interval_at(diff: f64, test: &TTest, tail: f64) -> Estimate {
     let se = if test.t != 0.0 && test.t.is_finite() {
         (diff / test.t).abs()
     } else {
         0.0
     };
-    let half = t_critical(test.df) * se;
+    let half = students_t(test.df).inverse_cdf(1.0 - tail) * se;
     Estimate {
         mean: diff,
         low: diff - half,
@@ -227,21 +232,10 @@ impl Equivalence {
 pub fn equivalence(a: &[f64], b: &[f64], margin: f64) -> Option<Equivalence> {
     let test = welch(a, b)?;
     let diff = Summary::of(a).mean - Summary::of(b).mean;
-    let difference = difference_interval(diff, &test);
-    let se = if test.t != 0.0 && test.t.is_finite() {
-        (diff / test.t).abs()
-    } else {
-        0.0
-    };
-    let half = students_t(test.df).inverse_cdf(1.0 - ALPHA) * se;
     Some(Equivalence {
         test,
-        difference,
-        tost: Estimate {
-            mean: diff,
-            low: diff - half,
-            high: diff + half,
-        },
+        difference: difference_interval(diff, &test),
+        tost: interval_at(diff, &test, ALPHA),
         margin,
     })
 }
@@ -249,6 +243,24 @@ pub fn equivalence(a: &[f64], b: &[f64], margin: f64) -> Option<Equivalence> {
 /// The most relabellings a permutation test enumerates; beyond them it draws this many at random
 /// (ten seeds a side have 184,756).
 pub const PERMUTATIONS: u64 = 200_000;
+
+/// Calls `f` with every k-subset of 0..n, ascending indices, in lexicographic order.
+pub fn for_each_subset(n: usize, k: usize, mut f: impl FnMut(&[usize])) {
+    if k > n {
+        return;
+    }
+    let mut pick: Vec<usize> = (0..k).collect();
+    loop {
+        f(&pick);
+        let Some(i) = (0..k).rev().find(|&i| pick[i] < n - k + i) else {
+            return;
+        };
+        pick[i] += 1;
+        for j in i + 1..k {
+            pick[j] = pick[j - 1] + 1;
+        }
+    }
+}
 
 /// The two-sided permutation p-value of mean(a) − mean(b) over the runs' relabellings (every run
 /// is exchangeable under "no difference"), as `scipy.stats.permutation_test` computes it with
@@ -275,18 +287,8 @@ pub fn permutation_p(a: &[f64], b: &[f64], stream: u64) -> Option<f64> {
     };
     let combinations = (0..k).fold(1.0_f64, |c, i| c * (n - i) as f64 / (i + 1) as f64);
     if combinations <= PERMUTATIONS as f64 {
-        // Every k-subset of the n runs as the first group, in lexicographic order.
-        let mut pick: Vec<usize> = (0..k).collect();
-        loop {
-            tally(diff(pick.iter().map(|&i| all[i]).sum()));
-            let Some(i) = (0..k).rev().find(|&i| pick[i] < n - k + i) else {
-                break;
-            };
-            pick[i] += 1;
-            for j in i + 1..k {
-                pick[j] = pick[j - 1] + 1;
-            }
-        }
+        // Every k-subset of the n runs as the first group.
+        for_each_subset(n, k, |pick| tally(diff(pick.iter().map(|&i| all[i]).sum())));
     } else {
         let mut rng = Streams::new(0, crate::rng::purpose::REPORT_PERMUTATION).get(stream);
         let mut order: Vec<usize> = (0..n).collect();

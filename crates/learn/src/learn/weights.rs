@@ -319,24 +319,32 @@ pub fn save_actor(path: &Path, net: &Mlp, info: &ActorInfo) -> Result<(), Weight
     f.save(path, &meta)
 }
 
+/// A weights file's bytes (a regular file, bounded).
+fn read_file(path: &Path) -> Result<Vec<u8>, WeightsError> {
+    crate::io::read_regular(path, crate::io::MAX_INPUT_BYTES).map_err(|source| WeightsError::Io {
+        file: path.to_path_buf(),
+        source,
+    })
+}
+
+/// An actor's network of zeros, to be loaded into: `obs_dim` inputs, `hidden`, two tanh outputs.
+fn actor_net(obs_dim: usize, hidden: &[usize]) -> Mlp {
+    let arch = Arch {
+        inputs: vec![obs_dim],
+        hidden: hidden.to_vec(),
+        output: 2,
+    };
+    Mlp::zeros(arch, Output::Tanh)
+}
+
 /// The actor network of another library's learner (`python/peers/`) from a safetensors file of
 /// its layers alone, in repro's names and layout (`l{i}.weight` [out, in], `l{i}.bias`; no
 /// metadata): ReLU between them and tanh last, as every actor here; shaped for `task`'s
 /// observation and `hidden`, every tensor finite, and no tensor besides them.
 pub fn load_peer_actor(path: &Path, task: Task, hidden: &[usize]) -> Result<Mlp, WeightsError> {
-    let bytes = crate::io::read_regular(path, crate::io::MAX_INPUT_BYTES).map_err(|source| {
-        WeightsError::Io {
-            file: path.to_path_buf(),
-            source,
-        }
-    })?;
+    let bytes = read_file(path)?;
     let loaded = Loaded::parse(path, &bytes)?;
-    let arch = Arch {
-        inputs: vec![task.obs_dim()],
-        hidden: hidden.to_vec(),
-        output: 2,
-    };
-    let mut net = Mlp::zeros(arch, Output::Tanh);
+    let mut net = actor_net(task.obs_dim(), hidden);
     let wanted = net.params().len();
     if loaded.tensors.len() != wanted {
         return Err(WeightsError::invalid(
@@ -353,12 +361,7 @@ pub fn load_peer_actor(path: &Path, task: Task, hidden: &[usize]) -> Result<Mlp,
 
 /// Reads an actor written by `save_actor`.
 pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
-    let bytes = crate::io::read_regular(path, crate::io::MAX_INPUT_BYTES).map_err(|source| {
-        WeightsError::Io {
-            file: path.to_path_buf(),
-            source,
-        }
-    })?;
+    let bytes = read_file(path)?;
     let loaded = Loaded::parse(path, &bytes)?;
     // A run's critics file has the actor's metadata but other tensors: say what it is.
     if loaded.tensors.tensor("critic0/l0.bias").is_ok() {
@@ -387,12 +390,7 @@ pub fn load_actor(path: &Path) -> Result<(Mlp, ActorInfo), WeightsError> {
             ),
         ));
     }
-    let arch = Arch {
-        inputs: vec![info.obs_dim],
-        hidden: info.hidden.clone(),
-        output: 2,
-    };
-    let mut net = Mlp::zeros(arch, Output::Tanh);
+    let mut net = actor_net(info.obs_dim, &info.hidden);
     loaded.load_network("", &mut net)?;
     Ok((net, info))
 }
