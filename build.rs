@@ -33,6 +33,7 @@ fn main() {
     for path in [
         "build.rs",
         "src",
+        "crates",
         "Cargo.toml",
         ".git/HEAD",
         ".git/index",

@@ -1,4 +1,4 @@
-//! Evaluation throughput: 10,000 tracking episodes on two threads (`repro::eval::evaluate`, 256
+//! Evaluation throughput: 10,000 tracking episodes on two threads (`repro_learn::eval::evaluate`, 256
 //! worlds a thread, one batched actor forward a step), with
 //! - `eval.tracking.10k`: an actor of Table 2's shape (400-300) whose last layer is zero, so that
 //!   it outputs no thrust and episodes run to their 500 steps unless the UAV's random start
@@ -14,12 +14,12 @@
 use std::path::Path;
 use std::time::Instant;
 
-use repro::env::{EnvConfig, Task};
-use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::learn::nn::{Arch, Mlp, Output};
-use repro::learn::weights::ActorInfo;
-use repro::policy::{ActorPolicy, Policy};
-use repro::rng::Streams;
+use repro_learn::eval::{evaluate, EvalSpec, Metrics};
+use repro_learn::learn::nn::{Arch, Mlp, Output};
+use repro_learn::learn::weights::ActorInfo;
+use repro_learn::policy::{ActorPolicy, Policy};
+use repro_sim::env::{EnvConfig, Task};
+use repro_sim::rng::Streams;
 
 const EPISODES: u64 = 10_000;
 

@@ -5,8 +5,8 @@
 
 use std::time::{Duration, Instant};
 
-use repro::env::{Env, EnvConfig, EpisodeStarts, Observation, Task, VecEnv};
-use repro::policy::{Policy, Random};
+use repro_learn::policy::{Policy, Random};
+use repro_sim::env::{Env, EnvConfig, EpisodeStarts, Observation, Task, VecEnv};
 
 /// Wall time each figure runs for.
 const BUDGET: Duration = Duration::from_millis(1500);
@@ -26,7 +26,7 @@ fn single(task: Task, seed: u64) -> u64 {
     let mut steps = 0;
     while started.elapsed() < BUDGET {
         for _ in 0..1000 {
-            let ctx = [repro::env::StepContext {
+            let ctx = [repro_sim::env::StepContext {
                 episode: Some(episode),
                 step: env.steps(),
             }];

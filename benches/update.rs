@@ -11,10 +11,10 @@
 use std::time::Instant;
 
 use dfdx::prelude::*;
-use repro::learn::agent::{Agent, Algorithm};
-use repro::learn::nn::Kernel;
-use repro::learn::replay::Batch;
-use repro::rng::Streams;
+use repro_learn::learn::agent::{Agent, Algorithm};
+use repro_learn::learn::nn::Kernel;
+use repro_learn::learn::replay::Batch;
+use repro_sim::rng::Streams;
 
 const OBS: usize = 10;
 

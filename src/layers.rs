@@ -8,62 +8,51 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-/// What each folder (or top-level file) may import besides itself. A folder without a rule
-/// fails the check: a new part states its place.
+/// The crates whose parts have rules among themselves, with their parts: what a crate may use
+/// of another is its `Cargo.toml` (Cargo refuses the rest, and `the_crates_depend_on_what_the_architecture_says`
+/// holds each to ARCHITECTURE.md); inside a crate only this check can say it. A module of a
+/// crate that is no part of its own belongs to the crate's `rest` part (the report's every
+/// module but `stats`).
+const CRATES: [(&str, &[&str], Option<&str>); 4] = [
+    ("crates/sim/src", &["env", "rng", "scenario"], None),
+    ("crates/learn/src", &["learn", "policy", "eval"], None),
+    (
+        "crates/experiment/src",
+        &[
+            "vocabulary",
+            "settings",
+            "profiles",
+            "manifest",
+            "runs",
+            "peers",
+        ],
+        None,
+    ),
+    ("crates/report/src", &["stats"], Some("report")),
+];
+
+/// What each part may import of its own crate besides itself. A part without a rule fails the
+/// check: a new part states its place.
 fn allowed(part: &str) -> &'static [&'static str] {
     match part {
-        // The simulator knows nothing above it (crates/sim: Cargo holds it to this too).
+        // The simulator: the world knows only its streams; fixed starts know the world.
         "env" => &["rng"],
-        // Fixed starts read from files: the world they start and the file primitives.
-        "scenario" => &["env", "io"],
-        // Learning knows the simulator, never a policy, an evaluation or a file layout.
-        "learn" => &["env", "rng", "io"],
-        "policy" => &["env", "learn", "rng", "io"],
-        "eval" => &["env", "policy", "rng", "io"],
-        "experiment" => &["env", "eval", "learn", "policy", "io"],
-        // What is on disk knows nothing of what makes it or what it holds.
-        "store" => &["io", "progress", "provenance"],
-        // The pipeline makes the store: the only part above training and the store at once.
-        // The per-episode outcomes file: its bytes and what it says (the failure anatomy).
-        "outcomes" => &["eval", "io"],
-        "make" => &[
-            "outcomes",
-            "store",
-            "experiment",
-            "eval",
-            "policy",
-            "learn",
-            "env",
-            "io",
-            "progress",
-            "provenance",
-        ],
-        // The report reads the store; it never trains, and never makes what it reads.
-        "report" => &[
-            "outcomes",
-            "store",
-            "experiment",
-            "eval",
-            "env",
-            "stats",
-            "io",
-            "provenance",
-        ],
-        "stats" => &["rng"],
-        "rng" | "io" | "provenance" | "progress" => &[],
-        // The binary parses, calls the library and prints.
-        "cli" => &[
-            "make",
-            "report",
-            "store",
-            "experiment",
-            "eval",
-            "policy",
-            "learn",
-            "env",
-            "io",
-            "progress",
-        ],
+        "scenario" => &["env"],
+        "rng" => &[],
+        // Learning knows no policy or evaluation; evaluation plays policies.
+        "learn" => &[],
+        "policy" => &["learn"],
+        "eval" => &["policy"],
+        // The words a manifest is written in and the settings it gives know nothing above
+        // them; the profiles know no manifest (a manifest is composed with them).
+        "vocabulary" | "settings" => &[],
+        "profiles" => &["settings", "vocabulary"],
+        "manifest" => &["profiles", "settings", "vocabulary"],
+        "runs" => &["manifest"],
+        "peers" => &["manifest", "profiles", "runs"],
+        // The report's statistics know no report.
+        "stats" => &[],
+        "report" => &["stats"],
         other => panic!("src/layers.rs: no rule for `{other}`: say what it may import"),
     }
 }
@@ -83,8 +72,8 @@ fn sources(dir: &Path) -> Vec<PathBuf> {
     out
 }
 
-/// The module path of a source file (`src/store/lock.rs` → `store::lock`, `src/env/mod.rs` →
-/// `env`); the binary's files are `cli` (`src/main.rs` → `cli`).
+/// The module path of a source file (`src/policy/actor.rs` → `policy::actor`, `src/env/mod.rs`
+/// → `env`).
 fn module_of(src: &Path, file: &Path) -> String {
     let rel = file.strip_prefix(src).unwrap().with_extension("");
     let parts: Vec<String> = rel
@@ -92,10 +81,7 @@ fn module_of(src: &Path, file: &Path) -> String {
         .map(|c| c.as_os_str().to_string_lossy().into_owned())
         .filter(|c| c != "mod")
         .collect();
-    match parts.join("::").as_str() {
-        "main" => "cli".to_string(),
-        other => other.to_string(),
-    }
+    parts.join("::")
 }
 
 /// The folder (or top-level file) a module belongs to.
@@ -226,35 +212,45 @@ fn named(code: &str, root: &str) -> Vec<String> {
     out
 }
 
-/// Every import edge outside tests, as (file, line, importing module, imported module).
+/// Every import edge inside a crate outside tests, as (file, line, importing module, imported
+/// module).
 fn edges() -> Vec<(String, usize, String, String)> {
     let root_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut out = Vec::new();
-    // Every crate's sources: a crate's `lib.rs` only declares and re-exports (`io`'s is the
-    // module itself, which imports nothing of the project).
-    for tree in SOURCE_TREES {
-        out.extend(edges_in(&root_dir.join(tree), tree));
+    for (tree, parts, rest) in CRATES {
+        out.extend(edges_in(&root_dir.join(tree), tree, parts, rest));
     }
     out
 }
 
-/// The folders whose `.rs` files hold the parts: this crate's and the workspace's other crates'.
-const SOURCE_TREES: [&str; 3] = ["src", "crates/learn/src", "crates/sim/src"];
-
-fn edges_in(src: &Path, tree: &str) -> Vec<(String, usize, String, String)> {
+fn edges_in(
+    src: &Path,
+    tree: &str,
+    parts: &[&str],
+    rest: Option<&str>,
+) -> Vec<(String, usize, String, String)> {
     let src = src.to_path_buf();
+    // A module's part: its first segment where that is a part, else the crate's rest.
+    let part_of = |module: &str| -> Option<String> {
+        let first = part(module);
+        if parts.contains(&first) {
+            Some(module.to_string())
+        } else {
+            rest.map(|r| format!("{r}::{module}"))
+        }
+    };
     let mut out = Vec::new();
     for file in sources(&src) {
         let module = module_of(&src, &file);
         let test_file = module.ends_with("::tests") || module == "learn::dfdx_oracle";
-        if module == "layers" || module == "lib" || test_file {
+        if module == "lib" || test_file {
             continue;
         }
-        let root = if part(&module) == "cli" {
-            "repro"
-        } else {
-            "crate"
+        let Some(from) = part_of(&module) else {
+            continue;
         };
+        // A top-level module's `super::` is the crate's root.
+        let top = !module.contains("::");
         let text = std::fs::read_to_string(&file).unwrap();
         let rel = file.strip_prefix(&src).unwrap().display().to_string();
         let lines = code_lines(&text);
@@ -270,8 +266,11 @@ fn edges_in(src: &Path, tree: &str) -> Vec<(String, usize, String, String)> {
                 code.push_str(&lines[k].1);
                 k += 1;
             }
-            for to in named(&code, root) {
-                out.push((format!("{tree}/{rel}"), n, module.clone(), to));
+            if top {
+                code = code.replace("super::", "crate::");
+            }
+            for to in named(&code, "crate").iter().filter_map(|m| part_of(m)) {
+                out.push((format!("{tree}/{rel}"), n, from.clone(), to));
             }
         }
     }
@@ -325,12 +324,17 @@ fn folder_cycles(edges: &[(String, usize, String, String)]) -> Vec<String> {
 #[test]
 fn imports_follow_the_architecture() {
     let edges = edges();
-    assert!(edges.len() > 100, "the check reads the sources");
-    let from_cli = edges.iter().filter(|e| part(&e.2) == "cli").count();
     assert!(
-        from_cli > 20,
-        "the check reads the binary: {from_cli} edges"
+        edges.len() > 30,
+        "the check reads the sources: {} edges",
+        edges.len()
     );
+    for (tree, ..) in CRATES {
+        assert!(
+            edges.iter().any(|e| e.0.starts_with(tree)),
+            "the check reads {tree}"
+        );
+    }
     assert_eq!(violations(&edges), Vec::<String>::new());
     assert_eq!(folder_cycles(&edges), Vec::<String>::new());
 }
@@ -339,40 +343,34 @@ fn imports_follow_the_architecture() {
 fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
     assert_eq!(
         named(
-            "use crate::{env::Task, make::runner::{self, X}}; crate::learn::nn::Mlp::new",
+            "use crate::{env::Task, scenario::{self, X}}; crate::learn::nn::Mlp::new",
             "crate"
         ),
-        ["env", "make::runner", "learn::nn"]
-    );
-    assert_eq!(
-        named("use repro::store::lock::Lock;", "repro"),
-        ["store::lock"]
+        ["env", "scenario", "learn::nn"]
     );
     assert!(named("microcrate::env::x()", "crate").is_empty());
-    let text = "use crate::env::Task;\n// crate::learn in a comment\n#[cfg(test)]\nfn helper() {\n    crate::make::x();\n}\nfn code() {\n    crate::io::y(); // crate::stats\n}\n#[cfg(test)]\nmod tests {\n    use crate::report;\n}\n";
+    let text = "use crate::env::Task;\n// crate::learn in a comment\n#[cfg(test)]\nfn helper() {\n    crate::policy::x();\n}\nfn code() {\n    crate::rng::y(); // crate::eval\n}\n#[cfg(test)]\nmod tests {\n    use crate::eval;\n}\n";
     let kept: Vec<String> = code_lines(text)
         .into_iter()
         .flat_map(|(_, l)| named(&l, "crate"))
         .collect();
-    // A function's name may end a path (`io::y`): no rule minds, rules are per folder.
-    assert_eq!(kept, ["env", "io::y"]);
+    // A function's name may end a path (`rng::y`): no rule minds, rules are per part.
+    assert_eq!(kept, ["env", "rng::y"]);
     let src = Path::new("/p/src");
     assert_eq!(
-        module_of(src, Path::new("/p/src/report/data.rs")),
-        "report::data"
+        module_of(src, Path::new("/p/src/policy/actor.rs")),
+        "policy::actor"
     );
     assert_eq!(module_of(src, Path::new("/p/src/env/mod.rs")), "env");
-    assert_eq!(module_of(src, Path::new("/p/src/main.rs")), "cli");
     let edge = |from: &str, to: &str| ("f.rs".to_string(), 1, from.to_string(), to.to_string());
     let bad = [
         edge("env", "policy"),
-        edge("report::data", "make::queue"),
-        edge("report::data", "learn::train"),
-        edge("store::layout", "experiment::manifest"),
-        edge("store::lock", "learn::weights"),
+        edge("learn::train", "eval"),
+        edge("profiles", "manifest::compose"),
+        edge("stats::seeds", "report::cells"),
     ];
     assert_eq!(violations(&bad).len(), bad.len(), "{:?}", violations(&bad));
-    assert!(violations(&[edge("make::queue", "learn::train")]).is_empty());
+    assert!(violations(&[edge("report::cells", "stats::seeds")]).is_empty());
     let cycle = [edge("eval", "policy"), edge("policy::scripted", "eval")];
     assert_eq!(
         folder_cycles(&cycle).len(),
@@ -380,6 +378,12 @@ fn the_check_reads_groups_skips_tests_and_sees_a_forbidden_edge_and_a_cycle() {
         "{:?}",
         folder_cycles(&cycle)
     );
+    // In the report's crate every module but `stats` is the report.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/report/src");
+    let report = edges_in(&src, "crates/report/src", &["stats"], Some("report"));
+    assert!(report
+        .iter()
+        .any(|e| e.2.starts_with("report::") && e.3.starts_with("stats")));
 }
 
 /// ARCHITECTURE.md's table of what each part may import is this file's rules, row for row.
@@ -406,11 +410,52 @@ fn the_architecture_table_is_these_rules() {
             rows += 1;
         }
     }
-    assert_eq!(rows, 16, "every part has its row");
+    assert_eq!(rows, 14, "every part has its row");
 }
 
+/// What a crate must never depend on, and why (the rule a layer's `Cargo.toml` keeps).
+const NEVER: [(&str, &[&str]); 6] = [
+    // The world the Python environments build on parses no command line, reads no table,
+    // draws nothing and trains nothing.
+    (
+        "repro-sim",
+        &["clap", "polars", "plotters", "dfdx", "gemm", "repro-learn"],
+    ),
+    (
+        "repro-learn",
+        &[
+            "clap",
+            "polars",
+            "plotters",
+            "repro-experiment",
+            "repro-store",
+        ],
+    ),
+    // Files in, specs out: a manifest or profile test waits for no polars.
+    (
+        "repro-experiment",
+        &["clap", "polars", "plotters", "repro-store", "repro-report"],
+    ),
+    // What is on disk knows nothing of what makes it or what it holds.
+    (
+        "repro-store",
+        &["polars", "repro-learn", "repro-experiment", "repro-sim"],
+    ),
+    (
+        "repro-outcomes",
+        &[
+            "repro-experiment",
+            "repro-store",
+            "repro-report",
+            "plotters",
+        ],
+    ),
+    // The report reads the store and never trains.
+    ("repro-report", &["clap", "gemm", "repro"]),
+];
+
 /// Each crate of the workspace depends on exactly what ARCHITECTURE.md's table of crates says,
-/// and the simulator on nothing that parses a command line, reads tables, draws or trains.
+/// and on nothing `NEVER` names for it.
 #[test]
 fn the_crates_depend_on_what_the_architecture_says() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -420,6 +465,11 @@ fn the_crates_depend_on_what_the_architecture_says() {
         ("repro-sim", "crates/sim"),
         ("repro-io", "crates/io"),
         ("repro-learn", "crates/learn"),
+        ("repro-experiment", "crates/experiment"),
+        ("repro-store", "crates/store"),
+        ("repro-outcomes", "crates/outcomes"),
+        ("repro-report", "crates/report"),
+        ("repro", "."),
         ("repro-py", "python"),
     ] {
         let cargo = std::fs::read_to_string(root.join(folder).join("Cargo.toml")).unwrap();
@@ -450,15 +500,12 @@ fn the_crates_depend_on_what_the_architecture_says() {
             deps, documented,
             "{folder}/Cargo.toml against ARCHITECTURE.md"
         );
-        if name == "repro-sim" {
-            for banned in ["clap", "polars", "plotters", "dfdx", "gemm", "repro-learn"] {
-                assert!(
-                    !deps.iter().any(|d| d == banned),
-                    "the simulator depends on {banned}"
-                );
+        for (_, banned) in NEVER.iter().filter(|(n, _)| *n == name) {
+            for b in *banned {
+                assert!(!deps.iter().any(|d| d == b), "{name} depends on {b}");
             }
         }
         checked += 1;
     }
-    assert_eq!(checked, 4);
+    assert_eq!(checked, 9);
 }

@@ -88,7 +88,7 @@ fn main() -> ExitCode {
     match done {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            say!("error: {}", repro::io::error_chain(e.as_ref()));
+            say!("error: {}", repro_io::error_chain(e.as_ref()));
             ExitCode::from(cli::exit_code(e.as_ref()))
         }
     }

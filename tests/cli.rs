@@ -56,7 +56,7 @@ fn read_trace(path: &Path) -> Vec<Vec<String>> {
 
 #[test]
 fn rollout_writes_the_trace_format() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let trace = dir.path().join("fig9a.csv");
     ok(&repro(
         &[
@@ -110,7 +110,7 @@ fn rollout_writes_the_trace_format() {
 
 #[test]
 fn thrust_file_rows_repeat_and_are_clipped() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     std::fs::write(
         dir.path().join("f.csv"),
         "force_x,force_y\n1000,-1000\n0,50\n",
@@ -141,7 +141,7 @@ fn thrust_file_rows_repeat_and_are_clipped() {
 
 #[test]
 fn same_command_same_bytes() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     for name in ["a.csv", "b.csv"] {
         ok(&repro(
             &[
@@ -167,7 +167,7 @@ fn same_command_same_bytes() {
 
 #[test]
 fn figure_10_as_printed_is_refused_by_field() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let out = repro(
         &[
             "rollout",
@@ -193,7 +193,7 @@ fn figure_10_as_printed_is_refused_by_field() {
 
 #[test]
 fn every_committed_scenario_but_the_faulty_one_runs() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     for name in [
         "fig9a.yaml",
         "fig9b.yaml",
@@ -218,7 +218,7 @@ fn every_committed_scenario_but_the_faulty_one_runs() {
 
 #[test]
 fn evaluate_writes_metrics() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let out = ok(&repro(
         &[
             "evaluate",
@@ -258,7 +258,7 @@ fn evaluate_writes_metrics() {
 
 #[test]
 fn train_stopped_and_resumed_gives_the_same_bytes() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let args = |out: &str| -> Vec<String> {
         [
             "train",
@@ -329,7 +329,7 @@ fn train_stopped_and_resumed_gives_the_same_bytes() {
 
 #[test]
 fn plan_commands_make_the_runs_the_manifest_names() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let manifest: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table7.yaml"]
         .iter()
         .collect();
@@ -379,16 +379,16 @@ fn plan_commands_make_the_runs_the_manifest_names() {
             .join("spec.yaml"),
     )
     .unwrap();
-    let spec: repro::learn::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
+    let spec: repro_learn::learn::train::TrainSpec = serde_yaml::from_str(&spec_text).unwrap();
     assert!(
-        name.ends_with(&repro::experiment::runs::run_id(&spec)[..12]),
+        name.ends_with(&repro_experiment::runs::run_id(&spec)[..12]),
         "{name}"
     );
 }
 
 #[test]
 fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = |name: &str| -> String {
         let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", name]
             .iter()
@@ -477,7 +477,7 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
 
 #[test]
 fn every_manifest_plans_and_runs_its_smoke_profile() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments"].iter().collect();
     let mut manifests: Vec<PathBuf> = std::fs::read_dir(&exp)
         .unwrap()
@@ -653,7 +653,7 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
 
 #[test]
 fn run_killed_and_restarted_gives_the_same_lock() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "table6.yaml"]
         .iter()
         .collect();
@@ -743,7 +743,7 @@ fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
 /// cannot pass by running nothing.
 #[test]
 fn bad_input_is_refused_by_name_and_changes_nothing() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     let train = |extra: &[&str]| -> Vec<String> {
         let mut a = tiny_train("3000", "t");
@@ -808,7 +808,9 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
         (unknown_profile("report"), "--profile nonexistent: "),
     ];
     // The native kernel where the CPU cannot run it.
-    let native_runs_here = repro::learn::nn::Kernel::Native.unavailable().is_none();
+    let native_runs_here = repro_learn::learn::nn::Kernel::Native
+        .unavailable()
+        .is_none();
     if !native_runs_here {
         cases.push((train(&["--kernel", "native"]), "--kernel native: "));
         cases.push((evaluate(&["--kernel", "native"]), "--kernel native: "));
@@ -828,7 +830,7 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
 /// Manifests a user could get wrong: refused with exit status 2 naming the file and field.
 #[test]
 fn bad_manifests_are_refused_by_field() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let table6 = std::fs::read_to_string(common::experiments().join("table6.yaml")).unwrap();
     let profiles =
         std::fs::read_to_string(common::experiments().join("profiles/profiles.yaml")).unwrap();
@@ -905,10 +907,13 @@ fn bad_manifests_are_refused_by_field() {
 /// naming the manifest, the profile and the field; nothing is written.
 #[test]
 fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
-    if repro::learn::nn::Kernel::Native.unavailable().is_none() {
+    if repro_learn::learn::nn::Kernel::Native
+        .unavailable()
+        .is_none()
+    {
         return; // this CPU runs the native kernel: nothing to refuse
     }
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let table6 = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml"),
     )
@@ -946,7 +951,7 @@ fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
 /// inject a command makes the command's folder that name, and runs nothing else.
 #[test]
 fn plan_commands_are_quoted_for_the_shell() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     let out = ok(&repro(
         &[
@@ -983,7 +988,7 @@ fn plan_commands_are_quoted_for_the_shell() {
 /// re-evaluating a profile with no lock.
 #[test]
 fn nothing_to_check_is_an_error() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     std::fs::create_dir(dir.path().join("empty")).unwrap();
     for args in [
         vec!["verify", "--results", "empty"],
@@ -1001,7 +1006,7 @@ fn nothing_to_check_is_an_error() {
 /// the file; `run --remake` makes the edited run again.
 #[test]
 fn a_tampered_store_is_refused_by_every_reader() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let table6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy().into_owned();
@@ -1114,7 +1119,7 @@ fn a_tampered_store_is_refused_by_every_reader() {
 /// the first (saying so), reuses what it made, and the lock lists both manifests.
 #[test]
 fn concurrent_runs_on_one_store_lose_nothing() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let spawn = |manifest: &str| {
         Command::new(env!("CARGO_BIN_EXE_repro"))
@@ -1159,7 +1164,7 @@ fn concurrent_runs_on_one_store_lose_nothing() {
 /// does not start unasked: without a terminal, an error telling the estimate and `--yes`.
 #[test]
 fn long_work_needs_a_yes() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     let out = repro(
         &[
@@ -1205,7 +1210,7 @@ fn long_work_needs_a_yes() {
 /// episodes than its metrics hold, and reused as it is when a manifest asks for fewer.
 #[test]
 fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     let text = std::fs::read_to_string(exp).unwrap();
     let text = text.split("\nscripted:").next().unwrap().to_string();
@@ -1253,7 +1258,7 @@ fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
 /// `script`) and prints plain lines in a log, each run's start, evaluation and end.
 #[test]
 fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     // Table 6's smoke profile, long enough that every run reports a few times.
     let text = std::fs::read_to_string(exp).unwrap();
@@ -1325,7 +1330,7 @@ fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
 /// profile is refused: `a_report_of_nothing_names_what_the_store_holds`.)
 #[test]
 fn a_partial_store_reports_what_is_missing() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy();
@@ -1363,7 +1368,7 @@ fn a_partial_store_reports_what_is_missing() {
 /// says where it was read from.
 #[test]
 fn a_report_elsewhere_links_to_what_exists() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let exp = root.join("experiments").to_string_lossy().into_owned();
     ok(&repro(
@@ -1411,7 +1416,7 @@ fn a_report_elsewhere_links_to_what_exists() {
 /// report, and shows its tables beside a required profile's, with links that resolve.
 #[test]
 fn an_optional_profile_is_reported_beside_the_required_ones() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let read = |name: &str| std::fs::read_to_string(exp.join(name)).unwrap();
     std::fs::create_dir(dir.path().join("exp")).unwrap();
@@ -1487,7 +1492,7 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
 /// A reader that stops early (`repro evaluate … | head -1`) is not an error: no panic, exit 0.
 #[test]
 fn a_closed_pipe_ends_quietly() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
         .args([
             "evaluate",
@@ -1514,7 +1519,7 @@ fn a_closed_pipe_ends_quietly() {
 /// `eprintln!` panicked with exit 101.
 #[test]
 fn a_closed_stderr_ends_quietly() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let evaluate = [
         "evaluate",
         "--task",
@@ -1552,7 +1557,7 @@ fn a_closed_stderr_ends_quietly() {
 /// (before, the checkpoint was gone by then and the rerun trained from step 0).
 #[test]
 fn a_kill_during_the_final_evaluation_keeps_the_training() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let run = dir.path().join("t");
     let mut long = tiny_train("1500", "t");
     let at = long.iter().position(|a| a == "--eval-episodes").unwrap() + 1;
@@ -1601,7 +1606,7 @@ fn a_kill_during_the_final_evaluation_keeps_the_training() {
 /// cannot write before it trains, and on its own finished run does no work again.
 #[test]
 fn train_keeps_what_a_folder_holds() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let train = |steps: &str, out: &str| repro_args(&tiny_train(steps, out), dir.path());
     ok(&train("1500", "t"));
     let before = snapshot(&dir.path().join("t"));
@@ -1631,7 +1636,7 @@ fn train_keeps_what_a_folder_holds() {
 /// negative value included.
 #[test]
 fn world_flags_are_in_the_runs_spec() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let mut args = tiny_train("1000", "t");
     args.extend(
         [
@@ -1653,7 +1658,7 @@ fn world_flags_are_in_the_runs_spec() {
 #[test]
 fn paths_need_not_be_utf8() {
     use std::os::unix::ffi::OsStrExt;
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let results = std::ffi::OsStr::from_bytes(b"r\xff");
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     for args in [
@@ -1685,7 +1690,7 @@ fn paths_need_not_be_utf8() {
 /// metadata asking for a network too large to allocate.
 #[test]
 fn actor_files_are_checked_before_they_act() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     ok(&repro_args(&tiny_train("1500", "t"), dir.path()));
     let evaluate = |task: &str, actor: &str| {
         repro(
@@ -1750,7 +1755,7 @@ fn actor_files_are_checked_before_they_act() {
 /// metrics file records the world (issue 38).
 #[test]
 fn evaluate_adopts_the_actors_world() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let mut train = tiny_train("1500", "t");
     train.extend(["--obstacle-offset-range".to_string(), "50".to_string()]);
     ok(&repro_args(&train, dir.path()));
@@ -1791,7 +1796,7 @@ fn evaluate_adopts_the_actors_world() {
 /// included (issue 25); a derived artifact whose inputs changed is made again.
 #[test]
 fn a_complete_store_is_run_again_without_work() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     std::fs::create_dir(dir.path().join("exp")).unwrap();
     std::fs::create_dir(dir.path().join("exp/scenarios")).unwrap();
@@ -1843,7 +1848,7 @@ fn a_complete_store_is_run_again_without_work() {
 /// manifest's repository, and says so (issue 25 item 4).
 #[test]
 fn plan_from_elsewhere_reads_the_manifests_results() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
     let out = ok(&repro(
         &[
@@ -1858,7 +1863,7 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(said.contains("beside the manifests' folder"), "{said}");
     let listed = String::from_utf8_lossy(&out.stdout);
-    let runs = repro::experiment::manifest::Manifest::load(&manifest)
+    let runs = repro_experiment::manifest::Manifest::load(&manifest)
         .unwrap()
         .resolve("reference")
         .len();
@@ -1870,7 +1875,7 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
 /// `experiments/` and from outside it use one store, say which, and write the same report bytes.
 #[test]
 fn one_store_and_one_report_from_any_folder() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let repo = dir.path().join("repo");
     let exp = repo.join("experiments");
     std::fs::create_dir_all(&exp).unwrap();
@@ -1925,7 +1930,7 @@ fn one_store_and_one_report_from_any_folder() {
 /// command prints.
 #[test]
 fn an_episode_as_a_picture_and_a_trace_that_stands_alone() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let args = [
         "rollout",
         "--task",
@@ -1962,7 +1967,7 @@ fn an_episode_as_a_picture_and_a_trace_that_stands_alone() {
 /// faster than training); a run's folder or its critics file as `--policy` says what to give.
 #[test]
 fn progress_and_policy_errors_say_what_they_mean() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let out = ok(&repro_args(&tiny_train("1500", "t"), dir.path())).clone();
     let log = String::from_utf8_lossy(&out.stderr).into_owned();
     let warm: Vec<&str> = log.lines().filter(|l| l.contains("warm-up")).collect();
@@ -1992,7 +1997,7 @@ fn progress_and_policy_errors_say_what_they_mean() {
 /// shows all five although the manifest names one; a bad list is refused by flag.
 #[test]
 fn more_seeds_in_one_flag() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy().into_owned();
@@ -2061,7 +2066,7 @@ fn more_seeds_in_one_flag() {
 /// files" and exited 0).
 #[test]
 fn a_report_of_nothing_names_what_the_store_holds() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let exp = exp.to_string_lossy();
     std::fs::create_dir_all(dir.path().join("empty")).unwrap();
@@ -2132,7 +2137,7 @@ fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag()
         said.contains("every checked cell of profile smoke is within its band"),
         "{said}"
     );
-    let elsewhere = repro::io::TempDir::new();
+    let elsewhere = repro_io::TempDir::new();
     let out = repro(&["check", "--profile", "smoke"], elsewhere.path());
     refused(
         &out,
@@ -2180,7 +2185,7 @@ fn convergence_says_what_table_5_says() {
         let converged = row("convergence_step")[12] != "not converged";
         assert_eq!(fields[9] == "converged", converged, "{line}");
     }
-    let empty = repro::io::TempDir::new();
+    let empty = repro_io::TempDir::new();
     let not_a_run = empty.path().to_string_lossy().into_owned();
     refused(
         &repro(&["convergence", &not_a_run], empty.path()),
@@ -2206,7 +2211,7 @@ fn a_committed_actor_is_evaluated_in_its_own_world() {
                 .starts_with("tracking-ddpg3c-s0-")
         })
         .unwrap();
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let actor = run.join("actor.safetensors");
     let out = common::repro(
         &[
@@ -2225,9 +2230,9 @@ fn a_committed_actor_is_evaluated_in_its_own_world() {
     common::ok(&out);
     assert!(common::text(&out).contains("as the run's spec.yaml beside the actor records"));
     assert!(!common::text(&out).contains("give --proximity-unit"));
-    let made: repro::eval::Metrics =
+    let made: repro_learn::eval::Metrics =
         serde_yaml::from_str(&std::fs::read_to_string(dir.path().join("m.yaml")).unwrap()).unwrap();
-    let committed = repro::outcomes::read(&run.join("outcomes.parquet")).unwrap();
+    let committed = repro_outcomes::read(&run.join("outcomes.parquet")).unwrap();
     let first: Vec<f64> = committed[..100].iter().map(|r| r.episode_return).collect();
     let mean = first.iter().sum::<f64>() / 100.0;
     assert!(

@@ -123,7 +123,7 @@ fn citations_are_read_as_written() {
 /// included) and every world setting is named there as `field`.
 #[test]
 fn the_manifest_schema_is_documented() {
-    use repro::experiment::manifest::Manifest;
+    use repro_experiment::manifest::Manifest;
     let doc = std::fs::read_to_string(root().join("docs/MANIFESTS.md")).unwrap();
     let mut fields = std::collections::BTreeSet::new();
     let keys = |v: &serde_yaml::Value, out: &mut std::collections::BTreeSet<String>| {
@@ -149,7 +149,7 @@ fn the_manifest_schema_is_documented() {
         keys(&reference["training"], &mut fields);
     }
     fields.extend(
-        repro::env::WorldOverlay::settings()
+        repro_sim::env::WorldOverlay::settings()
             .into_iter()
             .map(|s| s.field.to_string()),
     );
@@ -169,7 +169,7 @@ fn the_manifest_schema_is_documented() {
 #[test]
 fn spec_2s_table_is_the_declared_observation() {
     let spec = std::fs::read_to_string(root().join("docs/SPEC.md")).unwrap();
-    let table = repro::env::obs::spec_table();
+    let table = repro_sim::env::obs::spec_table();
     assert!(
         spec.contains(&table),
         "docs/SPEC.md §2 should hold\n{table}"

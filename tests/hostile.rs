@@ -51,7 +51,7 @@ fn unlock_run(dir: &Path, name: &str) {
 /// the study's folder; a manifest's paper item never becomes a path out of the store.
 #[test]
 fn data_is_never_code_nor_a_path_out() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/learning_study.sh");
     for (line, says) in [
         (
@@ -148,7 +148,7 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
 /// only --remake (training again) got past it.
 #[test]
 fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
     ok(&run_smoke(dir.path()));
     smoke_evaluation(dir.path(), "{episodes: 4000}");
@@ -218,12 +218,13 @@ fn a_swapped_actor_is_found_by_reevaluating_all_or_the_first_episodes() {
     // The actor records the run that made it (issue 47): named as another run's at once.
     refused(&verify(&["--first", "20"]), 1, "the actor of another run");
     // An actor written before actors recorded their run is found by what it does.
-    let (net, info) = repro::learn::weights::load_actor(&td3.join("actor.safetensors")).unwrap();
-    let older = repro::learn::weights::ActorInfo {
+    let (net, info) =
+        repro_learn::learn::weights::load_actor(&td3.join("actor.safetensors")).unwrap();
+    let older = repro_learn::learn::weights::ActorInfo {
         made_by: None,
         ..info
     };
-    repro::learn::weights::save_actor(&ddpg.join("actor.safetensors"), &net, &older).unwrap();
+    repro_learn::learn::weights::save_actor(&ddpg.join("actor.safetensors"), &net, &older).unwrap();
     let out = verify(&["--first", "20"]);
     refused(
         &out,
@@ -323,7 +324,7 @@ fn the_kernel_that_decides_the_comparison_is_locked() {
 /// a manifest's duplicated scripted row and same-stem scenarios are `manifest::tests` cases.
 #[test]
 fn outputs_that_collide_are_refused_by_name() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let t6 = std::fs::read_to_string(table6(dir.path())).unwrap();
     let exp = dir.path().join("exp");
     std::fs::create_dir(&exp).unwrap();
@@ -373,7 +374,7 @@ fn outputs_that_collide_are_refused_by_name() {
 /// reads the committed study.csv (it failed on a column renamed by issue 22).
 #[test]
 fn the_study_scripts_refuse_a_missing_file_and_read_their_csv() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let out = Command::new("bash")
         .arg(root.join("scripts/learning_study.sh"))
@@ -459,7 +460,7 @@ fn links_in_the_store_are_refused_and_never_walked() {
 /// Item 5: a FIFO or a device as an input file is refused at once, never read.
 #[test]
 fn a_fifo_or_a_device_is_never_read() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let fifo = dir.path().join("fifo.yaml");
     let weights = dir.path().join("fifo.safetensors");
     let made = Command::new("mkfifo")
@@ -511,7 +512,7 @@ fn a_fifo_or_a_device_is_never_read() {
 /// folder the lock does not list is adopted only if its actor makes its metrics.
 #[test]
 fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     table6(dir.path());
     ok(&run_smoke(dir.path()));
     let run = first_run(dir.path());
@@ -610,7 +611,7 @@ fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
 /// name before any work, and nothing vacuous passes.
 #[test]
 fn impossible_settings_and_empty_locks_are_refused() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let train = |extra: &[&str]| {
         let task = if extra.contains(&"whole_period") {
             vec![]
@@ -881,7 +882,7 @@ fn every_writer_is_behind_the_lock() {
 #[test]
 fn plan_commands_refuse_paths_that_break_a_command_line() {
     use std::os::unix::ffi::OsStrExt;
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     table6(dir.path());
     let plan = |results: &std::ffi::OsStr| {
         let mut arg = std::ffi::OsString::from("--results=");

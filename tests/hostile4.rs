@@ -21,7 +21,7 @@ fn mkfifo(path: &Path) {
 /// file).
 #[test]
 fn outputs_that_are_not_regular_files_are_refused_and_left_as_they_were() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let fifo = dir.path().join("fifo");
     mkfifo(&fifo);
     let link = dir.path().join("link");
@@ -92,7 +92,7 @@ fn outputs_that_are_not_regular_files_are_refused_and_left_as_they_were() {
     }
     // The one writer refuses them too, whoever calls it.
     for target in &targets {
-        let e = repro::io::write_atomic(target, b"x").unwrap_err();
+        let e = repro_io::write_atomic(target, b"x").unwrap_err();
         assert!(e.to_string().contains("not a regular file"), "{e}");
     }
 }
@@ -116,7 +116,7 @@ fn a_bands_file_with_a_misspelt_or_repeated_key_is_refused() {
             "`collision_rate` is given twice",
         ),
     ] {
-        let dir = repro::io::TempDir::new();
+        let dir = repro_io::TempDir::new();
         table6(dir.path());
         std::fs::write(dir.path().join("profiles/bands/smoke.yaml"), text).unwrap();
         let out = repro(&["plan", "t6.yaml", "--profile", "smoke"], dir.path());
@@ -164,7 +164,7 @@ fn a_fifo_inside_a_run_folder_never_blocks() {
 /// refused at once.
 #[test]
 fn seeds_are_counted_before_they_are_expanded() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     table6(dir.path());
     let ranges: Vec<String> = (0..8000)
         .map(|i| format!("{}-{}", i * 100, i * 100 + 99))
@@ -179,37 +179,88 @@ fn seeds_are_counted_before_they_are_expanded() {
     refused(&out, 2, "at most 100 seeds");
 }
 
-/// Finding 10: `scripts/bless_bands.py` takes a profile's name, never a path; a misspelt one
-/// writes nothing and exits 2. (Skipped, saying so, where python3 lacks PyYAML.)
+/// Finding 10: blessing takes a profile's name, never a path; a misspelt one writes nothing and
+/// exits 2 (found in `scripts/bless_bands.py`, which `repro bands --bless` replaced, issue 51).
+/// A bless writes the bands the profile then reads, the same bytes when blessed again, and
+/// `--metric` blesses only those metrics, keeping the rest.
 #[test]
 fn bless_bands_takes_a_declared_profile_by_name() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let has_yaml = Command::new("python3")
-        .args(["-c", "import yaml"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !has_yaml {
-        eprintln!("python3 with PyYAML is not here: bless_bands.py's refusals are not run");
-        return;
+    let dir = fresh_smoke();
+    let d = dir.path();
+    let bands = d.join("profiles/bands");
+    let listing = || -> Vec<(String, Vec<u8>)> {
+        let mut files: Vec<_> = std::fs::read_dir(&bands)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .map(|p| (p.display().to_string(), std::fs::read(&p).unwrap()))
+            .collect();
+        files.sort();
+        files
+    };
+    let before = listing();
+    let bless = |profile: &str, more: &[&str]| {
+        let mut args = vec!["bands", "--profile", profile, "--bless", "--results", "r"];
+        args.extend(["--experiments", "."]);
+        args.extend(more);
+        repro(&args, d)
+    };
+    for (arg, says) in [
+        ("../../../tmp/x", "a profile's name is lower-case letters"),
+        (
+            "refernce",
+            "declares no such profile (it declares paper, reference",
+        ),
+        ("Reference", "a profile's name is lower-case letters"),
+    ] {
+        refused(&bless(arg, &[]), 2, says);
     }
-    let bands = root.join("experiments/profiles/bands");
-    let before: Vec<_> = std::fs::read_dir(&bands)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    for arg in ["../../../tmp/x", "refernce", "Reference"] {
-        let out = Command::new("python3")
-            .arg(root.join("scripts/bless_bands.py"))
-            .arg(arg)
-            .output()
-            .unwrap();
-        refused(&out, 2, "is not a profile");
-    }
-    let after: Vec<_> = std::fs::read_dir(&bands)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    assert_eq!(before.len(), after.len(), "no bands file written");
+    refused(&repro(&["bands", "--metric", "coverage"], d), 2, "--bless");
+    assert_eq!(listing(), before, "no bands file written");
+    // Blessed afresh: the smoke store's one seed widens each cell's interval.
+    let file = bands.join("smoke.yaml");
+    std::fs::write(
+        &file,
+        "# head 1\n# head 2\ntable6:\n  ddpg: {collision_rate: [0.0, 0.5]}\n",
+    )
+    .unwrap();
+    let out = bless("smoke", &["--metric", "tracking_success"]);
+    assert!(text(&out).contains("bands blessed"), "{}", text(&out));
+    let once = std::fs::read_to_string(&file).unwrap();
+    assert!(once.starts_with("# head 1\n# head 2\ntable6:\n"), "{once}");
+    assert!(
+        once.contains("ddpg: {collision_rate: [0.0, 0.5], tracking_success: ["),
+        "{once}"
+    );
+    let out = bless("smoke", &[]);
+    assert!(
+        text(&out).contains("by prediction interval"),
+        "{}",
+        text(&out)
+    );
+    let all = std::fs::read_to_string(&file).unwrap();
+    assert!(
+        !all.contains("[0.0, 0.5]"),
+        "every band blessed afresh: {all}"
+    );
+    bless("smoke", &[]);
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        all,
+        "a bless is a function of the store"
+    );
+    // What it wrote is what the profiles read, and the store it was blessed on is inside it.
+    common::ok(&repro(
+        &[
+            "check",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--experiments",
+            ".",
+        ],
+        d,
+    ));
 }
 
 /// Finding 11: one exit-code rule for every command: 2 for bad input (a manifest with an
@@ -346,7 +397,7 @@ fn a_lock_listing_a_run_it_lacks_fails_verify() {
 /// so that the report still reads both seeds.
 #[test]
 fn a_plain_run_after_more_seeds_keeps_them_listed() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     table6(d);
     let run = |extra: &[&str]| {
@@ -540,12 +591,12 @@ fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
     let said = evaluate();
     assert!(!said.contains("unit of r_pro"), "{said}");
     // An older file (no maker, no unit) says plainly what it lacks.
-    let (net, info) = repro::learn::weights::load_actor(&actor).unwrap();
-    let older = repro::learn::weights::ActorInfo {
+    let (net, info) = repro_learn::learn::weights::load_actor(&actor).unwrap();
+    let older = repro_learn::learn::weights::ActorInfo {
         made_by: None,
         ..info
     };
-    repro::learn::weights::save_actor(&d.join("a.safetensors"), &net, &older).unwrap();
+    repro_learn::learn::weights::save_actor(&d.join("a.safetensors"), &net, &older).unwrap();
     let said = evaluate();
     if task != "search" {
         assert!(
@@ -560,7 +611,7 @@ fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
 /// polars gives its own API's users.
 #[test]
 fn a_ragged_csv_is_described_without_polars_advice() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     std::fs::write(d.join("s.csv"), "variant,task\na,b,c\n").unwrap();
     let out = repro(
@@ -586,7 +637,7 @@ fn a_ragged_csv_is_described_without_polars_advice() {
 /// without quoting it back.
 #[test]
 fn a_file_that_is_no_mapping_is_refused_without_being_quoted() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     std::fs::write(
         d.join("secret"),
@@ -638,7 +689,7 @@ fn an_impossible_return_is_refused_not_converged() {
 /// adopted (verify refused it once adopted).
 #[test]
 fn lesser_findings_of_the_fourth_pass_hold() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     table6(d);
     profiles_in(d, |t| {
@@ -698,7 +749,7 @@ fn lesser_findings_of_the_fourth_pass_hold() {
 /// Finding 13: `scripts/lanes.sh` keeps no trainer copy of a `REPRO` that is not repro.
 #[test]
 fn lanes_keep_no_copy_of_a_bad_trainer() {
-    let dir = repro::io::TempDir::new();
+    let dir = repro_io::TempDir::new();
     let d = dir.path();
     std::fs::create_dir_all(d.join("scripts")).unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));

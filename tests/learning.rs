@@ -2,12 +2,12 @@
 //! docs/LEARNING.md), each algorithm's trained deterministic policy beats the zero and the random
 //! policies on mean return, on the same evaluation episodes, by a clear margin.
 
-use repro::env::{EnvConfig, Task};
-use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::learn::agent::Algorithm;
-use repro::learn::train::{TrainSpec, Trainer};
-use repro::learn::weights::ActorInfo;
-use repro::policy::{ActorPolicy, Policy, PolicySpec};
+use repro_learn::eval::{evaluate, EvalSpec, Metrics};
+use repro_learn::learn::agent::Algorithm;
+use repro_learn::learn::train::{TrainSpec, Trainer};
+use repro_learn::learn::weights::ActorInfo;
+use repro_learn::policy::{ActorPolicy, Policy, PolicySpec};
+use repro_sim::env::{EnvConfig, Task};
 
 /// Env steps of training: enough for all three at this size (docs/LEARNING.md).
 const STEPS: u64 = 40_000;

@@ -8,9 +8,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{ok, refused, repro, text};
-use repro::learn::nn::{Arch, Mlp, Output};
-use repro::learn::weights::TensorFile;
-use repro::rng::Streams;
+use repro_learn::learn::nn::{Arch, Mlp, Output};
+use repro_learn::learn::weights::TensorFile;
+use repro_sim::rng::Streams;
 
 const MANIFEST: &str = "\
 profile: smoke
@@ -27,8 +27,8 @@ learners:
 ";
 
 /// A folder with the committed Table 6 and profiles, and `experiments/peers/mini.yaml`.
-fn setup() -> repro::io::TempDir {
-    let dir = repro::io::TempDir::new();
+fn setup() -> repro_io::TempDir {
+    let dir = repro_io::TempDir::new();
     let ex = dir.path().join("experiments");
     std::fs::create_dir_all(ex.join("peers")).unwrap();
     std::fs::copy(
@@ -109,7 +109,8 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
     let run = d.join("results/mini/runs").join(&runs[0]);
     // The actor records its world and the run that made it; the metrics are the smoke
     // profile's 50 evaluation episodes.
-    let (_, info) = repro::learn::weights::load_actor(&run.join("actor.safetensors")).unwrap();
+    let (_, info) =
+        repro_learn::learn::weights::load_actor(&run.join("actor.safetensors")).unwrap();
     let made_by = info.made_by.expect("a peer's actor records its run");
     assert_eq!(&made_by[..12], &runs[0][16..], "{runs:?}");
     let metrics = std::fs::read_to_string(run.join("metrics.yaml")).unwrap();

@@ -4,7 +4,10 @@
 # and the reference's report shows its tables beside its own, in this file's order. A
 # manifest keeps only what is the item's own: what it reproduces, needs, checks and claims,
 # and where the item differs from every profile (Table 7's 20,000 episodes, the one run of
-# Figures 9-10). The checked cells' bands are data beside this file: bands/<profile>.yaml.
+# Figures 9-10). A profile may `extend` one declared above it: its training, evaluation, world
+# and seeds are written over that one's, field by field (its items, why and chosen_on_seeds
+# stay its own), so the reference world is written once. The checked cells' bands are data
+# beside this file: bands/<profile>.yaml.
 # docs/MANIFESTS.md documents every field; docs/CHOICES.md says why each profile departs.
 paper:
   # Table 2 and §5: millions of steps at batch 1024 with 400-300 networks (SPEC §4).
@@ -52,8 +55,8 @@ literal:
     long-literal), so more steps would not change the table.
 wide128:
   items: [Table 5, Table 6, Figure 8]
-  training: {steps: 400000, batch: 256, hidden: [128, 128], gamma: 0.95}
-  world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+  extends: reference
+  training: {steps: 400000, hidden: [128, 128], gamma: 0.95}
   seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
   why: >-
     The reference with 128-128 networks (issue 22's width ladder, docs/LEARNING.md): the same
@@ -61,8 +64,8 @@ wide128:
     width alone; DDPG-3C on seeds 0 and 1, TD3 and DDPG on seed 0.
 wide400:
   items: [Table 5, Table 6, Figure 8]
-  training: {steps: 400000, batch: 256, hidden: [400, 300], gamma: 0.95}
-  world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+  extends: reference
+  training: {steps: 400000, hidden: [400, 300], gamma: 0.95}
   seeds: {ddpg: [0], td3: [0], ddpg3c: [0, 1]}
   why: >-
     The reference with Table 2's 400-300 networks (issue 22's width ladder,
@@ -72,8 +75,8 @@ wide400:
     on seeds 0 and 1, TD3 and DDPG on seed 0.
 long-reference:
   items: [Table 5, Table 6, Figure 8]
-  training: {steps: 3200000, batch: 256, hidden: [64, 64], gamma: 0.95}
-  world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+  extends: reference
+  training: {steps: 3200000, gamma: 0.95}
   seeds: {ddpg: [], td3: [], ddpg3c: [0, 1]}
   why: >-
     The reference at the paper's step budget (issue 34, docs/LEARNING.md): 3.2 M env steps,
@@ -82,7 +85,8 @@ long-reference:
     alone; DDPG-3C on seeds 0 and 1.
 long-literal:
   items: [Table 5, Table 6, Figure 8]
-  training: {steps: 3200000, batch: 256, hidden: [64, 64]}
+  extends: literal
+  training: {steps: 3200000}
   seeds: {ddpg: [], td3: [0], ddpg3c: [0, 1]}
   why: >-
     The literal reading (d in r_pro in metres, SPEC's world and gamma) at the paper's step
@@ -91,8 +95,8 @@ long-literal:
     DDPG-3C on seeds 0 and 1, TD3 on seed 0.
 long-b1024:
   items: [Table 5, Table 6, Figure 8]
-  training: {steps: 3200000, batch: 1024, hidden: [64, 64], gamma: 0.95}
-  world: {proximity_unit: 200, target_offset_range: 25, obstacle_offset_range: 50}
+  extends: long-reference
+  training: {batch: 1024}
   seeds: {ddpg: [], td3: [], ddpg3c: [0]}
   why: >-
     long-reference at the paper's batch 1024 (Table 2; about 4 times the work of an update

@@ -399,31 +399,21 @@ impl Simulator {
 /// The profiles file of the repository this module was built in.
 const PROFILES: &str = include_str!("../../experiments/profiles/profiles.yaml");
 
-/// Each declared profile's world (the paper profile's world under its own), by field.
+/// Each declared profile's world (the paper profile's world under its own, and under the one
+/// it extends), by field: the profiles read by repro-experiment, as the manifests compose them.
 fn profile_worlds() -> Result<
     std::collections::BTreeMap<String, std::collections::BTreeMap<&'static str, Setting>>,
     String,
 > {
-    let file: serde_yaml::Mapping =
-        serde_yaml::from_str(PROFILES).map_err(|e| format!("profiles.yaml: {e}"))?;
-    let world_of = |entry: &serde_yaml::Value| -> Result<WorldOverlay, String> {
-        match entry.get("world") {
-            None => Ok(WorldOverlay::default()),
-            Some(w) => serde_yaml::from_value(w.clone()).map_err(|e| e.to_string()),
-        }
-    };
-    let paper = file
-        .get("paper")
-        .map(world_of)
-        .transpose()?
-        .unwrap_or_default();
-    let mut out = std::collections::BTreeMap::new();
-    for (name, entry) in &file {
-        let name = name.as_str().unwrap_or_default().to_string();
-        let world = world_of(entry).map_err(|e| format!("profiles.yaml: {name}.world: {e}"))?;
-        out.insert(name, settings_of(world.over(&paper).values()));
-    }
-    Ok(out)
+    let file = std::path::Path::new("experiments/profiles/profiles.yaml");
+    let profiles =
+        repro_experiment::profiles::Profiles::parse(PROFILES, file).map_err(|e| e.to_string())?;
+    let paper = profiles.get("paper").map(|p| p.world).unwrap_or_default();
+    Ok(profiles
+        .names()
+        .filter_map(|name| profiles.get(name).map(|p| (name, p)))
+        .map(|(name, p)| (name.to_string(), settings_of(p.world.over(&paper).values())))
+        .collect())
 }
 
 /// Metrics as a dict, as metrics.yaml writes them (rates as {count, of, rate, low, high}).

@@ -252,6 +252,8 @@ def test_a_profiles_world_is_taken_by_name():
     worlds = Simulator.profile_worlds()
     assert worlds["reference"] == REFERENCE and worlds["paper"] == {} and worlds["smoke"] == {}
     assert worlds["long-literal"] == {} and worlds["wide400"] == REFERENCE
+    # Read as repro reads them: a profile that extends one that extends the reference.
+    assert worlds["long-b1024"] == REFERENCE
     by_name = repro_gym.ReproEnv("tracking", world="reference")
     by_hand = repro_gym.ReproEnv("tracking", **REFERENCE)
     actions = np.random.default_rng(5).uniform(-1, 1, size=(40, 2)).astype(np.float32)

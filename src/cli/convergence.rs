@@ -26,7 +26,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     for dir in &args.runs {
         // A folder that is not a finished run's is bad input, named by its file.
         let (budget, c) =
-            repro::report::data::run_convergence(dir).map_err(|e| usage(e.to_string()))?;
+            repro_report::data::run_convergence(dir).map_err(|e| usage(e.to_string()))?;
         // The folder as given: two profiles' runs may share a name.
         let name = dir.display();
         let Some(c) = c else {

@@ -3,19 +3,19 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::env::Task;
-use repro::eval::{evaluate, EvalSpec, Metrics};
-use repro::learn::nn::Kernel;
-use repro::learn::train::defaults;
-use repro::policy::PolicySpec;
+use repro_learn::eval::{evaluate, EvalSpec, Metrics};
+use repro_learn::learn::nn::Kernel;
+use repro_learn::learn::train::defaults;
+use repro_learn::policy::PolicySpec;
+use repro_sim::env::Task;
 
-use repro::env::WorldOverlay;
+use repro_sim::env::WorldOverlay;
 
 use super::*;
 
 /// The metrics as the lines `repro train` and `repro evaluate` print.
 pub(super) fn metrics_text(task: Task, m: &Metrics) -> String {
-    let pct = |r: &repro::eval::Rate| {
+    let pct = |r: &repro_learn::eval::Rate| {
         format!(
             "{} of {} = {:.2} % [{:.2}, {:.2}]",
             r.count,
@@ -87,7 +87,7 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// The matmul of a trained actor's network: portable (dfdx 0.13's bytes) or native
     /// (gemm 0.19's AVX-512 kernel, refused on a CPU without AVX-512F).
-    #[arg(long, value_enum, default_value_t = Kernel::Portable)]
+    #[arg(long, value_parser = super::kernels(), default_value = "portable")]
     pub kernel: Kernel,
     #[command(flatten)]
     pub world: WorldArgs,
@@ -112,7 +112,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     policy
         .check(task, &cfg)
         .map_err(|e| usage(format!("--policy: {e}")))?;
-    repro::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
+    repro_learn::eval::check_episodes(episodes).map_err(|e| usage(format!("--episodes: {e}")))?;
     if let Some(out) = &out {
         super::guard_output("--out", out, super::Output::File)?;
     }
@@ -149,7 +149,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             task: task.name(),
             world: WorldOverlay::departures(&cfg),
         };
-        repro::io::write_yaml(&out, &made).map_err(|e| format!("{}: {e}", out.display()))?;
+        repro_io::write_yaml(&out, &made).map_err(|e| format!("{}: {e}", out.display()))?;
     }
     Ok(())
 }

@@ -4,8 +4,8 @@
 use std::error::Error;
 use std::path::Path;
 
-use repro::env::{EnvConfig, SettingValue, Task, WorldOverlay};
-use repro::learn::agent::Algorithm;
+use repro_learn::learn::agent::Algorithm;
+use repro_sim::env::{EnvConfig, SettingValue, Task, WorldOverlay};
 
 /// A line on stderr that never panics: a reader that closed the pipe ends the command's
 /// messages, not the command (`eprintln!` panics on a closed stderr; issue 38).
@@ -27,7 +27,7 @@ pub struct SeedList(pub Vec<u64>);
 /// at most `MAX_SEEDS` in all, counted before a range is expanded (a long list of ranges was
 /// expanded for minutes before the limit; issue 47).
 fn parse_seeds(text: &str) -> Result<SeedList, String> {
-    let max = repro::experiment::manifest::MAX_SEEDS;
+    let max = repro_experiment::manifest::MAX_SEEDS;
     let mut seeds = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
     for part in text.split(',') {
@@ -66,8 +66,8 @@ fn load_with_seeds(
     path: &Path,
     profile: &str,
     seeds: Option<&SeedList>,
-) -> Result<repro::experiment::manifest::Manifest, Box<dyn Error>> {
-    let m = repro::experiment::manifest::Manifest::load_for(path, profile)?;
+) -> Result<repro_experiment::manifest::Manifest, Box<dyn Error>> {
+    let m = repro_experiment::manifest::Manifest::load_for(path, profile)?;
     Ok(match seeds {
         None => m,
         Some(seeds) => m
@@ -93,7 +93,7 @@ pub enum Output {
 /// place is writable.
 pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn Error>> {
     let refuse = |why: String| Err(usage(format!("{flag} {}: {why}", path.display())));
-    if let Some(lock) = repro::store::lock::locked_by(path) {
+    if let Some(lock) = repro_store::lock::locked_by(path) {
         return refuse(format!(
             "locked by {}; a locked artifact changes only through `repro run`",
             lock.display()
@@ -114,7 +114,7 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
         Output::Png if !is_png => return refuse("a picture is written as a .png file".into()),
         // The writer's own rule (`io::check_replaceable`), checked here before any work.
         Output::File | Output::Png => {
-            if let Err(e) = repro::io::check_replaceable(path) {
+            if let Err(e) = repro_io::check_replaceable(path) {
                 return refuse(e.to_string());
             }
             path.parent().unwrap_or(Path::new("."))
@@ -125,7 +125,7 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
         }
         Output::Folder => path,
     };
-    repro::io::check_writable(dir).or_else(|e| refuse(format!("cannot write there: {e}")))
+    repro_io::check_writable(dir).or_else(|e| refuse(format!("cannot write there: {e}")))
 }
 
 pub mod convergence;
@@ -216,9 +216,12 @@ impl WorldArgs {
     /// The world for `policy`: these flags, and for a trained actor the settings its file
     /// records wherever no flag sets them (a flag that contradicts the file is refused later,
     /// by the actor's check). Says on stderr what it took from the file.
-    fn config_for(&self, policy: &repro::policy::PolicySpec) -> Result<EnvConfig, Box<dyn Error>> {
+    fn config_for(
+        &self,
+        policy: &repro_learn::policy::PolicySpec,
+    ) -> Result<EnvConfig, Box<dyn Error>> {
         let own = self.config()?;
-        let repro::policy::PolicySpec::Actor(actor) = policy else {
+        let repro_learn::policy::PolicySpec::Actor(actor) = policy else {
             return Ok(own);
         };
         // A store's run folder records the whole world its actor trained in (its spec.yaml,
@@ -281,7 +284,7 @@ const WORLD_PROFILE: &str = "world_profile";
 /// The world of profile `name`, the paper profile's under its own, from the repository's
 /// profiles file.
 fn profile_world(name: &str) -> Result<WorldOverlay, String> {
-    use repro::experiment::profiles::Profiles;
+    use repro_experiment::profiles::Profiles;
     let experiments = repo_folder(None, "experiments").map_err(|_| {
         "a profile's world is read from the repository's experiments/profiles/profiles.yaml: \
          run in the repository (or give the world's settings as flags)"
@@ -304,12 +307,12 @@ fn profile_world(name: &str) -> Result<WorldOverlay, String> {
 /// regular file, bounded); `None` elsewhere.
 fn run_beside(actor: &Path) -> Option<(WorldOverlay, String)> {
     use sha2::Digest as _;
-    let spec = actor.parent()?.join(repro::store::layout::SPEC_FILE);
-    let text = repro::io::read_regular_text(&spec, repro::io::MAX_INPUT_BYTES).ok()?;
-    let env = match serde_yaml::from_str::<repro::learn::train::TrainSpec>(&text) {
+    let spec = actor.parent()?.join(repro_store::layout::SPEC_FILE);
+    let text = repro_io::read_regular_text(&spec, repro_io::MAX_INPUT_BYTES).ok()?;
+    let env = match serde_yaml::from_str::<repro_learn::learn::train::TrainSpec>(&text) {
         Ok(spec) => spec.env,
         Err(_) => {
-            serde_yaml::from_str::<repro::experiment::peers::PeerSpec>(&text)
+            serde_yaml::from_str::<repro_experiment::peers::PeerSpec>(&text)
                 .ok()?
                 .env
         }
@@ -322,7 +325,7 @@ fn run_beside(actor: &Path) -> Option<(WorldOverlay, String)> {
 /// as a field.
 fn flag_of(field: &str) -> String {
     WorldOverlay::flag_of(field)
-        .or_else(|| repro::learn::train::settings::flag_of(field))
+        .or_else(|| repro_learn::learn::train::settings::flag_of(field))
         .unwrap_or_else(|| format!("spec field `{field}`"))
 }
 
@@ -423,6 +426,28 @@ fn threads() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS)
 }
 
+/// A flag whose values are the names of one of the library's enums (`all` in help order, `name`
+/// the name a manifest uses too): the library knows no clap.
+fn named<T: Copy + Send + Sync + 'static>(
+    all: &'static [T],
+    name: fn(T) -> &'static str,
+) -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    clap::builder::PossibleValuesParser::new(all.iter().map(|&v| name(v))).map(move |s| {
+        *all.iter()
+            .find(|&&v| name(v) == s)
+            .expect("a possible value")
+    })
+}
+
+/// `--kernel`'s values.
+fn kernels() -> impl clap::builder::TypedValueParser<Value = repro_learn::learn::nn::Kernel> {
+    named(
+        &repro_learn::learn::nn::Kernel::ALL,
+        repro_learn::learn::nn::Kernel::name,
+    )
+}
+
 fn parse_task(s: &str) -> Result<Task, String> {
     Task::ALL
         .into_iter()
@@ -463,7 +488,7 @@ fn usage(message: impl Into<String>) -> Box<dyn Error> {
 }
 
 /// `--kernel`'s value, refused as a usage error where this CPU cannot run it.
-fn check_kernel_flag(kernel: repro::learn::nn::Kernel) -> Result<(), Box<dyn Error>> {
+fn check_kernel_flag(kernel: repro_learn::learn::nn::Kernel) -> Result<(), Box<dyn Error>> {
     match kernel.unavailable() {
         Some(reason) => Err(usage(format!("--kernel {}: {reason}", kernel.name()))),
         None => Ok(()),
@@ -475,14 +500,14 @@ fn check_kernel_flag(kernel: repro::learn::nn::Kernel) -> Result<(), Box<dyn Err
 /// else.
 pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
     let bad_input = e.is::<Usage>()
-        || e.is::<repro::experiment::InputError>()
+        || e.is::<repro_experiment::InputError>()
         || matches!(
             e.downcast_ref::<repro::make::MakeError>(),
             Some(repro::make::MakeError::Input(_))
         )
         || matches!(
-            e.downcast_ref::<repro::report::Error>(),
-            Some(repro::report::Error::Manifest(_))
+            e.downcast_ref::<repro_report::Error>(),
+            Some(repro_report::Error::Manifest(_))
         );
     if bad_input {
         2
@@ -493,7 +518,7 @@ pub fn exit_code(e: &(dyn Error + 'static)) -> u8 {
 
 /// `--profile`: a profile that the profiles file of `experiments` declares.
 fn check_profile(profile: &str, experiments: &Path) -> Result<(), Box<dyn Error>> {
-    use repro::experiment::profiles::{check_name, Profiles};
+    use repro_experiment::profiles::{check_name, Profiles};
     check_name(profile).map_err(|m| usage(format!("--profile {m}")))?;
     let profiles = Profiles::load(experiments)?;
     if profiles.get(profile).is_some() {

@@ -4,7 +4,7 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::experiment::peers::Peers;
+use repro_experiment::peers::Peers;
 
 use super::*;
 
@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         "{} adopted, {} reused; lock: {}",
         done.adopted.len(),
         done.reused.len(),
-        repro::store::layout::lock_path(&results, &peers.store).display()
+        repro_store::layout::lock_path(&results, &peers.store).display()
     );
     if !done.untrained.is_empty() {
         say!(

@@ -3,7 +3,7 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::store::layout::Status;
+use repro_store::layout::Status;
 
 use super::*;
 
@@ -39,7 +39,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         seeds,
     } = args;
     // The name first (it names a folder); whether it is declared, with the manifests.
-    repro::experiment::profiles::check_name(&profile)
+    repro_experiment::profiles::check_name(&profile)
         .map_err(|m| usage(format!("--profile {m}")))?;
     let results = results_for(results, &manifest);
     if commands {
@@ -47,7 +47,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     }
     let m = load_with_seeds(&manifest, &profile, seeds.as_ref())?;
     let runs = m.resolve(&profile);
-    let root = results.join(&profile).join(repro::store::layout::RUNS_DIR);
+    let root = results.join(&profile).join(repro_store::layout::RUNS_DIR);
     let mut text = String::new();
     if !commands {
         text += &format!(
@@ -56,7 +56,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             m.reproduces.paper,
             m.reproduces.section,
             m.reproduces.what,
-            repro::io::count_of(runs.len(), "run")
+            repro_io::count_of(runs.len(), "run")
         );
     }
     for r in &runs {
@@ -86,7 +86,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             );
             format!(
                 "  estimate for the {} still to make: {} on one job, {} on {} (`repro run`'s default --jobs)\n",
-                repro::io::count_of(todo.len(), "run"),
+                repro_io::count_of(todo.len(), "run"),
                 repro::make::estimate::fmt_duration(repro::make::estimate::estimate_left(
                     &todo, &root
                 )),

@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressState, ProgressStyle};
 use repro::make::estimate::fmt_duration;
-use repro::progress::{Event, Sink};
+use repro_store::progress::{Event, Sink};
 
 /// h:mm:ss, as a person reads a countdown.
 fn clock(d: Duration) -> String {

@@ -3,7 +3,7 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::env::Task;
+use repro_sim::env::Task;
 
 use super::*;
 
@@ -25,18 +25,18 @@ pub struct StoreArgs {
 
 impl StoreArgs {
     /// The report of the profile, and the results folder it read.
-    fn report(&self) -> Result<(repro::report::Report, PathBuf), Box<dyn Error>> {
+    fn report(&self) -> Result<(repro_report::Report, PathBuf), Box<dyn Error>> {
         let experiments = repo_folder(self.experiments.clone(), "experiments")?;
         check_profile(&self.profile, &experiments)?;
         let results = repo_folder(self.results.clone(), "results")?;
         let p = &self.profile;
-        if !repro::store::layout::lock_path(&results, p).is_file() {
+        if !repro_store::layout::lock_path(&results, p).is_file() {
             // Nothing made for this profile: no report or check of nothing (issue 35).
             let held: Vec<String> = std::fs::read_dir(&results)
                 .map(|l| {
                     let mut names: Vec<String> = l
                         .filter_map(|e| e.ok())
-                        .filter(|e| e.path().join(repro::store::layout::LOCK_FILE).is_file())
+                        .filter(|e| e.path().join(repro_store::layout::LOCK_FILE).is_file())
                         .map(|e| e.file_name().to_string_lossy().into_owned())
                         .collect();
                     names.sort();
@@ -56,14 +56,14 @@ impl StoreArgs {
             )
             .into());
         }
-        let report = repro::report::Report::build(&experiments, &results, p)?;
+        let report = repro_report::Report::build(&experiments, &results, p)?;
         Ok((report, results))
     }
 }
 
 /// `repro check`: every failing cell on stdout (those outside their band, then the tables whose
 /// results are missing), and an error unless cells were checked and all are within.
-pub(super) fn gate(report: &repro::report::Report) -> Result<(), Box<dyn std::error::Error>> {
+pub(super) fn gate(report: &repro_report::Report) -> Result<(), Box<dyn std::error::Error>> {
     let gate = report.gate();
     let lines: String = gate
         .outside
@@ -110,7 +110,7 @@ pub struct ReportArgs {
 pub fn report(args: ReportArgs) -> Result<(), Box<dyn Error>> {
     let ReportArgs { store, check } = args;
     let (report, results) = store.report()?;
-    let written = repro::report::write(&report, &results)?;
+    let written = repro_report::write(&report, &results)?;
     say!(
         "wrote {} files under {}",
         written.len(),
@@ -137,13 +137,66 @@ pub fn check(args: CheckArgs) -> Result<(), Box<dyn Error>> {
 pub struct BandsArgs {
     #[command(flatten)]
     pub store: StoreArgs,
+    /// Bless the profile's bands afresh from its store instead, and write them to
+    /// experiments/profiles/bands/PROFILE.yaml (the rule of docs/CHOICES.md); say why in the
+    /// commit that does.
+    #[arg(long)]
+    pub bless: bool,
+    /// With --bless: only these metrics' bands (comma-separated), the rest kept.
+    #[arg(long, value_delimiter = ',', value_parser = parse_metric, requires = "bless")]
+    pub metric: Vec<repro_experiment::manifest::Metric>,
+}
+
+fn parse_metric(s: &str) -> Result<repro_experiment::manifest::Metric, String> {
+    use repro_experiment::manifest::Metric;
+    Metric::ALL
+        .into_iter()
+        .find(|m| m.name() == s)
+        .ok_or_else(|| {
+            let names: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
+            format!("unknown metric `{s}`: expected one of {}", names.join(", "))
+        })
+}
+
+/// `repro bands --bless`: the bands blessed afresh, checked as the profiles read them, then
+/// written atomically over the profile's bands file.
+fn bless(
+    report: &repro_report::Report,
+    metrics: &[repro_experiment::manifest::Metric],
+) -> Result<(), Box<dyn Error>> {
+    let profiles = repro_experiment::profiles::Profiles::load(&report.experiments)?;
+    let file = profiles.bands_file(&report.profile);
+    let existing = match file.is_file() {
+        true => repro_io::read_regular_text(&file, repro_io::MAX_YAML_BYTES as u64)
+            .map_err(|e| usage(format!("{}: {e}", file.display())))?,
+        false => String::new(),
+    };
+    let b = repro_report::bands::bless(report, &existing, metrics)
+        .map_err(|e| usage(format!("{}: {e}", file.display())))?;
+    // What the profiles and every manifest will read: refused before anything is written.
+    let mut check = profiles.clone();
+    check.add_bands(report.profile.clone(), &b.text, &file)?;
+    repro_io::write_atomic(&file, b.text.as_bytes())?;
+    say!(
+        "{}: {} bands blessed\n{} cells, {} by prediction interval at a = {:.5} each",
+        file.display(),
+        b.blessed,
+        b.cells,
+        b.by_prediction,
+        b.alpha
+    );
+    Ok(())
 }
 
 /// `repro bands`: each checked cell's band measured on the store's per-seed values (the
-/// report's section "The bands, measured"), a tab-separated line a cell.
+/// report's section "The bands, measured"), a tab-separated line a cell; with `--bless`, the
+/// bands blessed afresh.
 pub fn bands(args: BandsArgs) -> Result<(), Box<dyn Error>> {
     let report = args.store.report()?.0;
-    let m = repro::report::bands::measure(&report);
+    if args.bless {
+        return bless(&report, &args.metric);
+    }
+    let m = repro_report::bands::measure(&report);
     let mut text = format!(
         "# {} splits; alpha per cell {:.6}; share of splits with a cell out: {}\n\
          item\trow\tmetric\tlow\thigh\tseeds\tfalse_alarm\tshift_down\tshift_up\tnote\n",
@@ -202,14 +255,15 @@ pub fn plot_study(args: PlotStudyArgs) -> Result<(), Box<dyn Error>> {
     } = args;
     super::guard_output("--out", &out, super::Output::Png)?;
     // The study's CSV is the command's input: what is wrong with it is bad input.
-    let n = repro::report::study::study_curves(&csv, task.name(), &only, &highlight, &out)
-        .map_err(|e| -> Box<dyn Error> {
+    let n = repro_report::study::study_curves(&csv, task.name(), &only, &highlight, &out).map_err(
+        |e| -> Box<dyn Error> {
             if e.file == csv {
                 usage(e.to_string())
             } else {
                 Box::new(e)
             }
-        })?;
+        },
+    )?;
     say!(
         "drew {n} variants of {} into {}",
         task.name(),

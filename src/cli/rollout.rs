@@ -3,10 +3,10 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::env::{Env, EpisodeStarts, Task};
-use repro::eval::rollout::{rollout, trace_csv};
-use repro::experiment::scenario::Scenario;
-use repro::policy::PolicySpec;
+use repro_learn::eval::rollout::{rollout, trace_csv};
+use repro_learn::policy::PolicySpec;
+use repro_sim::env::{Env, EpisodeStarts, Task};
+use repro_sim::scenario::Scenario;
 
 use super::*;
 
@@ -82,7 +82,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     if env.task() == Task::WholePeriod {
         say!("whole_period has no reward: the trace's reward column is 0 throughout");
     }
-    repro::io::write_atomic(&trace, trace_csv(&rows).as_bytes())
+    repro_io::write_atomic(&trace, trace_csv(&rows).as_bytes())
         .map_err(|e| format!("{}: {e}", trace.display()))?;
     let last = rows.last().expect("a trace has its start row");
     let discs = &env.world().obstacles;
@@ -90,7 +90,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     for c in discs {
         sidecar += &format!("{},{},{}\n", c.x, c.y, cfg.obstacle_radius);
     }
-    repro::io::write_atomic(&obstacles_file, sidecar.as_bytes())
+    repro_io::write_atomic(&obstacles_file, sidecar.as_bytes())
         .map_err(|e| format!("{}: {e}", obstacles_file.display()))?;
     if let Some(png) = &png {
         let centres: Vec<(f64, f64)> = discs.iter().map(|c| (c.x, c.y)).collect();
@@ -102,7 +102,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
                 None => format!("episode {episode} of seed {seed}"),
             }
         );
-        repro::report::figures::episode(&trace, &centres, &cfg, &title, png)?;
+        repro_report::figures::episode(&trace, &centres, &cfg, &title, png)?;
     }
     let obstacles: Vec<String> = discs
         .iter()

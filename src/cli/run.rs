@@ -3,9 +3,9 @@
 use std::error::Error;
 use std::path::{Path, PathBuf};
 
-use repro::experiment::manifest::Manifest;
-use repro::io::count_of;
 use repro::make::estimate::fmt_duration;
+use repro_experiment::manifest::Manifest;
+use repro_io::count_of;
 
 use super::*;
 
@@ -27,7 +27,7 @@ fn confirm_work(
     let (runs, seconds) = repro::make::estimate::work_left(manifests, profile, results, jobs);
     // A store that holds nothing of the profile reuses nothing: a long start there is more
     // often the wrong store than the wanted one (issue 35), so it is asked about sooner.
-    let fresh = !repro::store::layout::lock_path(results, profile).is_file();
+    let fresh = !repro_store::layout::lock_path(results, profile).is_file();
     let limit = if fresh {
         ASK_FRESH_ABOVE_SECONDS
     } else {
@@ -75,12 +75,12 @@ fn check_kernels(
     profile: &str,
     results: &Path,
 ) -> Result<(), Box<dyn Error>> {
-    let runs = repro::store::layout::runs_dir(results, profile);
+    let runs = repro_store::layout::runs_dir(results, profile);
     for (path, m) in paths.iter().zip(manifests) {
         let refused = m.resolve(profile).into_iter().find_map(|r| {
             let reason = r.train.kernel.unavailable()?;
-            let done = repro::store::layout::Status::of(&runs.join(&r.name))
-                == repro::store::layout::Status::Done;
+            let done = repro_store::layout::Status::of(&runs.join(&r.name))
+                == repro_store::layout::Status::Done;
             (!done).then_some((r, reason))
         });
         if let Some((run, reason)) = refused {
@@ -144,7 +144,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         seeds,
     } = args;
     // The name first (it names a folder); whether it is declared, with the manifests.
-    repro::experiment::profiles::check_name(&profile)
+    repro_experiment::profiles::check_name(&profile)
         .map_err(|m| usage(format!("--profile {m}")))?;
     let reuse = repro::make::queue::Reuse { remake, adopt };
     let results = results_for(results, &manifests[0]);
@@ -182,7 +182,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
             "{} made, {} reused; lock: {}",
             report.made.len(),
             report.reused.len(),
-            repro::store::layout::lock_path(&results, &profile).display()
+            repro_store::layout::lock_path(&results, &profile).display()
         );
     }
     // Where the tables go next (issue 48: the last line named no report).
@@ -190,7 +190,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         "next: `repro report --profile {profile}` writes {}",
         results
             .join(&profile)
-            .join(repro::store::layout::REPORT_FILE)
+            .join(repro_store::layout::REPORT_FILE)
             .display()
     );
     Ok(())

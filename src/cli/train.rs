@@ -3,11 +3,11 @@
 use std::error::Error;
 use std::path::PathBuf;
 
-use repro::env::Task;
-use repro::learn::agent::Algorithm;
-use repro::learn::nn::Kernel;
-use repro::learn::train::{defaults, Exploration, Settings, TrainSpec};
 use repro::make::runner::{self, RunOptions};
+use repro_learn::learn::agent::Algorithm;
+use repro_learn::learn::nn::Kernel;
+use repro_learn::learn::train::{defaults, Exploration, Settings, TrainSpec};
+use repro_sim::env::Task;
 
 use super::*;
 
@@ -66,7 +66,7 @@ pub struct Args {
     pub exploration_sigma: Option<f32>,
     /// The exploration noise: gaussian (SPEC §4, afresh each step) or ou (Ornstein–Uhlenbeck,
     /// DDPG's, restarted at each episode).
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = super::named(&Exploration::ALL, Exploration::name))]
     pub exploration: Option<Exploration>,
     /// θ of the OU noise per step (DDPG's 0.15; read only with --exploration ou).
     #[arg(long)]
@@ -77,7 +77,7 @@ pub struct Args {
     pub reward_scale: Option<f32>,
     /// The networks' matmul: portable (dfdx 0.13's bytes) or native (gemm 0.19's AVX-512
     /// kernel, refused on a CPU without AVX-512F; its runs are named apart).
-    #[arg(long, value_enum, default_value_t = Kernel::Portable)]
+    #[arg(long, value_parser = super::kernels(), default_value = "portable")]
     pub kernel: Kernel,
     #[command(flatten)]
     pub world: WorldArgs,
@@ -124,7 +124,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         snapshots,
         ..
     } = args;
-    repro::eval::check_episodes(eval_episodes)
+    repro_learn::eval::check_episodes(eval_episodes)
         .map_err(|e| usage(format!("--eval-episodes: {e}")))?;
     super::guard_output("--out", &out, super::Output::Folder)?;
     let opts = RunOptions {
@@ -165,12 +165,12 @@ needs: [{task: tracking, algorithms: [td3]}]
 reference: {}
 smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay_capacity: 9000, gamma: 0.9, exploration_sigma: 0.3, exploration: ou, ou_theta: 0.2, reward_scale: 0.25, kernel: portable}}
 ";
-        let profiles = repro::experiment::profiles::Profiles::parse(
+        let profiles = repro_experiment::profiles::Profiles::parse(
             profiles,
             std::path::Path::new("profiles.yaml"),
         )
         .unwrap();
-        let m = repro::experiment::manifest::Manifest::parse(
+        let m = repro_experiment::manifest::Manifest::parse(
             manifest,
             std::path::Path::new("m.yaml"),
             &profiles,
@@ -184,7 +184,7 @@ smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay
             .filter(|(_, v)| !v.is_null())
             .map(|(k, _)| k.as_str().unwrap())
             .collect();
-        let mut fields = repro::learn::train::settings::FIELDS.to_vec();
+        let mut fields = repro_learn::learn::train::settings::FIELDS.to_vec();
         let mut named_sorted = named.clone();
         fields.sort_unstable();
         named_sorted.sort_unstable();

@@ -35,12 +35,12 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
         allow_kernel_skip,
     } = args;
     let results = repo_folder(results, "results")?;
-    let mut problems = repro::store::verify::verify(&results)?;
+    let mut problems = repro_store::verify::verify(&results)?;
     if let Some(profile) = reevaluate {
-        repro::experiment::profiles::check_name(&profile)
+        repro_experiment::profiles::check_name(&profile)
             .map_err(|m| super::usage(format!("--reevaluate {m}")))?;
-        use repro::store::golden::Kernel;
-        match repro::store::golden::same_kernel(&results.join(&profile))? {
+        use repro_store::golden::Kernel;
+        match repro_store::golden::same_kernel(&results.join(&profile))? {
             Kernel::Same => problems.extend(repro::make::reevaluate::reevaluate(
                 &results,
                 &profile,
@@ -67,7 +67,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     if !problems.is_empty() {
         return Err(format!(
             "{} under {}",
-            repro::io::count_of(problems.len(), "problem"),
+            repro_io::count_of(problems.len(), "problem"),
             results.display()
         )
         .into());
@@ -76,12 +76,12 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
     // Matching bytes say nothing of whether the binary can be rebuilt: say where it cannot.
     for profile in std::fs::read_dir(&results)?.filter_map(|e| e.ok()) {
         let dir = profile.path();
-        if !repro::store::layout::lock_path(&results, &profile.file_name().to_string_lossy())
+        if !repro_store::layout::lock_path(&results, &profile.file_name().to_string_lossy())
             .is_file()
         {
             continue;
         }
-        let dirty = repro::store::golden::dirty_runs(&dir)?;
+        let dirty = repro_store::golden::dirty_runs(&dir)?;
         if let Some((run, commit)) = dirty.first() {
             let name = profile.file_name().to_string_lossy().into_owned();
             say!(
@@ -90,7 +90,7 @@ pub fn verify(args: VerifyArgs) -> Result<(), Box<dyn Error>> {
                  exactly; `scripts/remake_clean.sh {name}` remakes them from a clean commit \
                  and adopts their provenance where the bytes are the same",
                 dir.display(),
-                repro::io::count_of(dirty.len(), "run"),
+                repro_io::count_of(dirty.len(), "run"),
             );
         }
     }
@@ -116,8 +116,8 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
         made,
         experiments,
     } = args;
-    use repro::store::golden::Comparison;
-    match repro::store::golden::compare_with_golden(&golden, &made)? {
+    use repro_store::golden::Comparison;
+    match repro_store::golden::compare_with_golden(&golden, &made)? {
         Comparison::Same => {
             say!(
                 "{} and {} lock the same bytes",
@@ -147,7 +147,7 @@ pub fn compare_lock(args: CompareLockArgs) -> Result<(), Box<dyn Error>> {
         .into_owned();
     let results = made.parent().ok_or("the made folder has no parent")?;
     let experiments = repo_folder(experiments, "experiments")?;
-    super::report::gate(&repro::report::Report::build(
+    super::report::gate(&repro_report::Report::build(
         &experiments,
         results,
         &profile,

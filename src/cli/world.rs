@@ -2,7 +2,7 @@
 
 use std::error::Error;
 
-use repro::env::WorldOverlay;
+use repro_sim::env::WorldOverlay;
 
 /// `repro world`'s flags: none.
 #[derive(clap::Args)]

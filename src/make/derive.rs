@@ -7,20 +7,20 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use super::{file_error, MakeError};
-use crate::env::{Env, EnvConfig, Task};
-use crate::eval::rollout::{rollout, trace_csv};
-use crate::eval::{evaluate, EvalSpec, Metrics};
-use crate::experiment::manifest::{Manifest, Method};
-use crate::experiment::runs::RunSpec;
-use crate::experiment::scenario::Scenario;
 use crate::make::runner::{self, RunError, EVAL_BATCH, EVAL_THREADS};
-use crate::policy::{ActorPolicy, Policy, TwoStage};
-use crate::progress::{Event, Sink};
-use crate::store::layout::{
+use repro_experiment::manifest::{Manifest, Method};
+use repro_experiment::runs::RunSpec;
+use repro_learn::eval::rollout::{rollout, trace_csv};
+use repro_learn::eval::{evaluate, EvalSpec, Metrics};
+use repro_learn::policy::{ActorPolicy, Policy, TwoStage};
+use repro_sim::env::{Env, EnvConfig, Task};
+use repro_sim::scenario::Scenario;
+use repro_store::layout::{
     method_inputs_path, method_metrics_path, outcomes_beside, scripted_metrics_path, trace_path,
     ACTOR_FILE,
 };
-use crate::store::lock::{hash_file, Artifact};
+use repro_store::lock::{hash_file, Artifact};
+use repro_store::progress::{Event, Sink};
 
 /// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
 /// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
@@ -66,7 +66,7 @@ type IsLocked<'a> = dyn Fn(&str) -> Result<bool, MakeError> + 'a;
 
 /// The metrics in `file`, if they parse and were evaluated on `episodes` episodes of `seed`.
 fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
-    let text = crate::io::read_regular_text(file, crate::io::MAX_INPUT_BYTES).ok()?;
+    let text = repro_io::read_regular_text(file, repro_io::MAX_INPUT_BYTES).ok()?;
     serde_yaml::from_str::<Metrics>(&text)
         .ok()
         .filter(|m| m.episodes == episodes && m.seed == seed)
@@ -117,9 +117,9 @@ fn derive_scripted(
             let records =
                 evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
             let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = crate::outcomes::record(&outcomes, &records, eval_seed)
+            let metrics = repro_outcomes::record(&outcomes, &records, eval_seed)
                 .map_err(|e| file_error(&outcomes, e))?;
-            crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
+            repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             progress(&Event::Note(format!("made {rel}")));
         }
         written.push(outcomes_rel);
@@ -162,7 +162,7 @@ fn derive_whole_period(
     };
     let actor_file = |task: Task, seed: u64| {
         profile_dir
-            .join(crate::store::layout::RUNS_DIR)
+            .join(repro_store::layout::RUNS_DIR)
             .join(&run_of(task, seed).name)
             .join(ACTOR_FILE)
     };
@@ -195,7 +195,7 @@ fn derive_whole_period(
     }
     let item = manifest.reproduces.stem();
     let mut written = Vec::new();
-    for seed in crate::experiment::runs::seeds(runs) {
+    for seed in repro_experiment::runs::seeds(runs) {
         let (episodes, eval_seed) = runs
             .iter()
             .find(|r| r.train.seed == seed)
@@ -230,9 +230,9 @@ fn derive_whole_period(
             .into_iter()
             .chain(traces.iter().cloned())
             .collect();
-            let same_inputs = crate::io::read_regular_text(
+            let same_inputs = repro_io::read_regular_text(
                 &profile_dir.join(&inputs_rel),
-                crate::io::MAX_INPUT_BYTES,
+                repro_io::MAX_INPUT_BYTES,
             )
             .ok()
             .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
@@ -252,7 +252,7 @@ fn derive_whole_period(
                 if traces.is_empty() {
                     String::new()
                 } else {
-                    format!(" and {}", crate::io::count_of(traces.len(), "trace"))
+                    format!(" and {}", repro_io::count_of(traces.len(), "trace"))
                 }
             )));
             let policy: Box<dyn Fn() -> Box<dyn Policy> + Sync> = match method {
@@ -282,10 +282,10 @@ fn derive_whole_period(
             };
             let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
             let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = crate::outcomes::record(&outcomes, &records, eval_seed)
+            let metrics = repro_outcomes::record(&outcomes, &records, eval_seed)
                 .map_err(|e| file_error(&outcomes, e))?;
             let file = profile_dir.join(&metrics_rel);
-            crate::io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
+            repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
             // Figures 9–10: one trace per fixed start (the format of `repro rollout`).
             for (scenario, rel) in manifest.scenarios.iter().zip(&traces) {
                 let path = scenario_path(scenario);
@@ -294,12 +294,12 @@ fn derive_whole_period(
                 env.reset_to(&s.start);
                 let rows = rollout(&mut env, 0, policy().as_mut());
                 let file = profile_dir.join(rel);
-                crate::io::write_atomic(&file, trace_csv(&rows).as_bytes())
+                repro_io::write_atomic(&file, trace_csv(&rows).as_bytes())
                     .map_err(|e| file_error(&file, e))?;
             }
             // Written last: inputs without their outputs are never there.
             let file = profile_dir.join(&inputs_rel);
-            crate::io::write_yaml(&file, &inputs).map_err(|e| file_error(&file, e))?;
+            repro_io::write_yaml(&file, &inputs).map_err(|e| file_error(&file, e))?;
             written.extend(outputs);
         }
     }
@@ -314,10 +314,10 @@ mod tests {
     /// evaluation seed.
     #[test]
     fn derived_metrics_are_reused_only_on_their_own_protocol() {
-        let dir = crate::io::TempDir::new();
+        let dir = repro_io::TempDir::new();
         let file = dir.path().join("scripted-pursuit.metrics.yaml");
         assert!(metrics_of(&file, 0, 3).is_none(), "none made yet");
-        crate::io::write_yaml(&file, &Metrics::of(&[], 3)).unwrap();
+        repro_io::write_yaml(&file, &Metrics::of(&[], 3)).unwrap();
         assert!(metrics_of(&file, 0, 3).is_some());
         assert!(metrics_of(&file, 10, 3).is_none(), "other episodes");
         assert!(metrics_of(&file, 0, 4).is_none(), "another seed");

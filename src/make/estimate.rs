@@ -2,8 +2,8 @@
 
 use std::path::Path;
 
-use crate::experiment::runs::RunSpec;
 use crate::make::runner;
+use repro_experiment::runs::RunSpec;
 
 /// A rough time for a training run on one thread of this project's machine with a second job
 /// beside it (as `repro run` makes runs). Per update: a fixed 0.8 ms plus 0.12 ms per critic
@@ -14,7 +14,7 @@ use crate::make::runner;
 /// (Intel, two runs side by side), the `wide128` runs and the 400-300 DDPG-3C run of the width
 /// ladder (AMD EPYC, two runs side by side with builds and tests beside them): estimate over
 /// measured 0.90 (400-300) to 1.06.
-pub(super) fn estimate_seconds(spec: &crate::learn::train::TrainSpec) -> f64 {
+pub(super) fn estimate_seconds(spec: &repro_learn::learn::train::TrainSpec) -> f64 {
     let updates = spec.steps.saturating_sub(spec.warmup) as f64;
     let flops = spec.agent.update_flops(spec.task.obs_dim(), spec.batch);
     let fixed = 0.8e-3 + 0.12e-3 * spec.agent.critics as f64;
@@ -40,7 +40,7 @@ pub fn estimate_left(runs: &[&RunSpec], root: &Path) -> f64 {
     runs.iter()
         .map(|r| {
             let dir = root.join(&r.name);
-            if crate::store::layout::Status::of(&dir) == crate::store::layout::Status::Done {
+            if repro_store::layout::Status::of(&dir) == repro_store::layout::Status::Done {
                 return 0.0;
             }
             let done = runner::checkpoint_steps(&dir).unwrap_or(0);
@@ -53,18 +53,18 @@ pub fn estimate_left(runs: &[&RunSpec], root: &Path) -> f64 {
 /// The distinct runs `manifests` need under `profile` that are not done in `results`, and what
 /// is left of their estimate on `jobs` jobs, s.
 pub fn work_left(
-    manifests: &[crate::experiment::manifest::Manifest],
+    manifests: &[repro_experiment::manifest::Manifest],
     profile: &str,
     results: &Path,
     jobs: usize,
 ) -> (usize, f64) {
-    let root = crate::store::layout::runs_dir(results, profile);
+    let root = repro_store::layout::runs_dir(results, profile);
     let mut todo: Vec<RunSpec> = manifests
         .iter()
         .flat_map(|m| m.resolve(profile))
         .filter(|r| {
-            crate::store::layout::Status::of(&root.join(&r.name))
-                != crate::store::layout::Status::Done
+            repro_store::layout::Status::of(&root.join(&r.name))
+                != repro_store::layout::Status::Done
         })
         .collect();
     todo.sort_by(|a, b| a.name.cmp(&b.name));
@@ -85,14 +85,14 @@ mod tests {
     /// 400-300: DDPG-3C seed 0 of the width ladder made steps 102,157 to 120,000 in 946 s (18.9
     /// steps a second), scaled to 400k steps.
     const MEASURED: [(
-        crate::env::Task,
-        crate::learn::agent::Algorithm,
+        repro_sim::env::Task,
+        repro_learn::learn::agent::Algorithm,
         [usize; 2],
         u64,
         f64,
     ); 8] = {
-        use crate::env::Task::{Search, Tracking};
-        use crate::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
+        use repro_learn::learn::agent::Algorithm::{Ddpg, Ddpg3c, Td3};
+        use repro_sim::env::Task::{Search, Tracking};
         [
             (Tracking, Ddpg, [64, 64], 400_000, 814.4),
             (Tracking, Td3, [64, 64], 400_000, 883.5), // 967.5 and 799.6 s
@@ -108,7 +108,8 @@ mod tests {
     #[test]
     fn the_estimate_fits_the_runs_it_was_fitted_to() {
         for (task, algorithm, hidden, steps, wall) in MEASURED {
-            let mut spec = crate::learn::train::TrainSpec::new(task, algorithm, steps, 256, 0);
+            let mut spec =
+                repro_learn::learn::train::TrainSpec::new(task, algorithm, steps, 256, 0);
             spec.agent.hidden = hidden.to_vec();
             let ratio = estimate_seconds(&spec) / wall;
             // `cargo test estimate -- --nocapture` prints the fit, run by run.

@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use crate::store::lock::FileError;
+use repro_store::lock::FileError;
 use runner::RunError;
 
 pub mod derive;
@@ -16,6 +16,13 @@ pub mod peers;
 pub mod queue;
 pub mod reevaluate;
 pub mod runner;
+
+/// This binary's build, as every result it makes records it (build.rs sets the variables).
+pub const BUILD: repro_store::provenance::Build = repro_store::provenance::Build {
+    crate_version: env!("CARGO_PKG_VERSION"),
+    git_describe: option_env!("REPRO_GIT_DESCRIBE"),
+    rustc: env!("REPRO_RUSTC_VERSION"),
+};
 
 /// What went wrong making a store: a run (its training or evaluation), or a file of the store.
 #[derive(Debug, thiserror::Error)]
@@ -28,7 +35,7 @@ pub enum MakeError {
     /// A manifest the store's lock names, which does not load (its own error names the file
     /// and the field).
     #[error(transparent)]
-    Input(#[from] crate::experiment::InputError),
+    Input(#[from] repro_experiment::InputError),
 }
 
 /// A file of the store that cannot be read, written, parsed or trusted, as a `MakeError`.

@@ -8,17 +8,17 @@ use std::path::{Path, PathBuf};
 
 use super::runner::{self, RunError};
 use super::{file_error, MakeError};
-use crate::eval::EvalSpec;
-use crate::experiment::peers::{Made, PeerRun, Peers};
-use crate::learn::weights::{load_peer_actor, save_actor, ActorInfo};
-use crate::policy::ActorPolicy;
-use crate::progress::{Event, Sink};
-use crate::provenance::Provenance;
-use crate::store::layout::{
+use repro_experiment::peers::{Made, PeerRun, Peers};
+use repro_learn::eval::EvalSpec;
+use repro_learn::learn::weights::{load_peer_actor, save_actor, ActorInfo};
+use repro_learn::policy::ActorPolicy;
+use repro_store::layout::{
     lock_path, ACTOR_FILE, EPISODES_FILE, EPISODE_COLUMNS, MADE_FILE, METRICS_FILE, OUTCOMES_FILE,
     PEER_ARTIFACTS, PROVENANCE_FILE, RUNS_DIR, SPEC_FILE,
 };
-use crate::store::lock::{check_artifact, lock_profile, read_lock, Lock};
+use repro_store::lock::{check_artifact, lock_profile, read_lock, Lock};
+use repro_store::progress::{Event, Sink};
+use repro_store::provenance::Provenance;
 
 /// The actor's layers as a trainer of `python/peers/` writes them (repro's tensor names, no
 /// metadata).
@@ -49,7 +49,7 @@ pub fn adopt(
 ) -> Result<PeersDone, MakeError> {
     let store = results.join(&peers.store);
     let _held = lock_profile(&store, progress)?;
-    crate::io::remove_stale_temps(&store);
+    repro_io::remove_stale_temps(&store);
     let lock_file = lock_path(results, &peers.store);
     let mut lock = match lock_file.is_file() {
         true => read_lock(&lock_file)?,
@@ -104,9 +104,9 @@ fn adopt_one(
     progress: &Sink,
 ) -> Result<PeerRun, MakeError> {
     let made_file = trained.join(MADE_FILE);
-    let made_text = crate::io::read_regular_text(&made_file, crate::io::MAX_YAML_BYTES as u64)
+    let made_text = repro_io::read_regular_text(&made_file, repro_io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&made_file, e))?;
-    crate::io::check_yaml_text(&made_text).map_err(|m| file_error(&made_file, m))?;
+    repro_io::check_yaml_text(&made_text).map_err(|m| file_error(&made_file, m))?;
     let made: Made = serde_yaml::from_str(&made_text).map_err(|e| file_error(&made_file, e))?;
     let wanted = &peers.learners[learner];
     let refuse =
@@ -154,7 +154,7 @@ fn adopt_one(
         ));
     }
     let episodes = trained.join(EPISODES_FILE);
-    let curve = crate::io::read_regular_text(&episodes, crate::io::MAX_INPUT_BYTES)
+    let curve = repro_io::read_regular_text(&episodes, repro_io::MAX_INPUT_BYTES)
         .map_err(|e| file_error(&episodes, e))?;
     check_episodes(&curve, made.steps).map_err(|m| file_error(&episodes, m))?;
     let final_dir = runs.join(&run.name);
@@ -174,7 +174,7 @@ fn adopt_one(
     std::fs::create_dir_all(&stage).map_err(|e| file_error(&stage, e))?;
     let write = |name: &str, bytes: &[u8]| {
         let file = stage.join(name);
-        crate::io::write_atomic(&file, bytes).map_err(|e| file_error(&file, e))
+        repro_io::write_atomic(&file, bytes).map_err(|e| file_error(&file, e))
     };
     let net = load_peer_actor(&trained.join(WEIGHTS_FILE), task, &run.spec.hidden)
         .map_err(RunError::from)?;
@@ -193,10 +193,14 @@ fn adopt_one(
     let actor = ActorPolicy::new(net, info, run.spec.env.thrust_max);
     let records = runner::evaluate_on(&eval_spec(&run), run.spec.kernel, &actor)?;
     let outcomes = stage.join(OUTCOMES_FILE);
-    let metrics = crate::outcomes::record(&outcomes, &records, run.spec.eval_seed)
+    let metrics = repro_outcomes::record(&outcomes, &records, run.spec.eval_seed)
         .map_err(|e| file_error(&outcomes, e))?;
     runner::write_yaml(&stage, METRICS_FILE, &metrics)?;
-    let provenance = Provenance::here(runner::EVAL_THREADS, started.elapsed().as_secs_f64());
+    let provenance = Provenance::here(
+        super::BUILD,
+        runner::EVAL_THREADS,
+        started.elapsed().as_secs_f64(),
+    );
     runner::write_yaml(&stage, PROVENANCE_FILE, &provenance)?;
     std::fs::rename(&stage, &final_dir).map_err(|e| file_error(&final_dir, e))?;
     Ok(run)

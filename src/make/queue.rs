@@ -10,12 +10,12 @@ use super::derive::derive;
 use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
 use super::runner::{self, RunOptions};
 use super::{file_error, MakeError};
-use crate::experiment::manifest::Manifest;
-use crate::experiment::runs::RunSpec;
-use crate::io::count_of;
-use crate::progress::{Event, Sink};
-use crate::store::layout::{self, lock_path, Status};
-use crate::store::lock::{check_artifact, lock_profile, names_in, read_lock, Lock};
+use repro_experiment::manifest::Manifest;
+use repro_experiment::runs::RunSpec;
+use repro_io::count_of;
+use repro_store::layout::{self, lock_path, Status};
+use repro_store::lock::{check_artifact, lock_profile, names_in, read_lock, Lock};
+use repro_store::progress::{Event, Sink};
 
 /// The files an evaluation writes in a run's folder.
 const EVALUATION_FILES: [&str; 2] = [layout::METRICS_FILE, layout::OUTCOMES_FILE];
@@ -52,7 +52,7 @@ fn check_reused(
         }
         // A dead writer's temporary file in a finished run would keep verify failing: it goes
         // before the run is reused (issue 38).
-        crate::io::remove_stale_temps(&dir);
+        repro_io::remove_stale_temps(&dir);
         let Some(locked) = lock.runs.get(&r.name) else {
             if reuse.adopt {
                 check_adopted(r, &dir, progress)?;
@@ -105,7 +105,7 @@ fn check_reused(
 /// anyway). The curves and critics cannot be checked without training again: they are taken
 /// with the actor they came with.
 fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeError> {
-    if let Some(link) = crate::store::lock::links_in_run(dir) {
+    if let Some(link) = repro_store::lock::links_in_run(dir) {
         return Err(file_error(
             &link,
             "not adopted: a link in a run folder (the store holds plain files and folders only)",
@@ -113,7 +113,7 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     }
     // A run folder holds its artifacts and provenance alone: what else is there, verify would
     // refuse once adopted (issue 47).
-    if let Some(extra) = crate::store::lock::files_under(dir)
+    if let Some(extra) = repro_store::lock::files_under(dir)
         .into_iter()
         .find(|f| !layout::ARTIFACTS.contains(&f.as_str()) && f != layout::PROVENANCE_FILE)
     {
@@ -124,7 +124,7 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
         ));
     }
     let spec_file = dir.join(layout::SPEC_FILE);
-    let made = crate::io::read_regular(&spec_file, crate::io::MAX_YAML_BYTES as u64)
+    let made = repro_io::read_regular(&spec_file, repro_io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&spec_file, e))?;
     let wanted = serde_yaml::to_string(&r.train).expect("a training spec serializes");
     if made != wanted.as_bytes() {
@@ -142,7 +142,8 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     )));
     let metrics_file = dir.join(layout::METRICS_FILE);
     let actor_file = dir.join(layout::ACTOR_FILE);
-    let actor = crate::policy::ActorPolicy::load(&actor_file).map_err(runner::RunError::from)?;
+    let actor =
+        repro_learn::policy::ActorPolicy::load(&actor_file).map_err(runner::RunError::from)?;
     // An actor that records the run that made it is that run's (issue 47); one written before
     // actors recorded it is taken on its metrics alone.
     if let Some(made_by) = actor.info().made_by.as_ref().filter(|m| **m != r.id) {
@@ -155,14 +156,14 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
         ));
     }
     let records = runner::evaluate_actor(&r.train, &actor, episodes, seed, runner::EVAL_THREADS)?;
-    let again = crate::eval::Metrics::of(&records, seed);
-    let text = crate::io::read_regular(&metrics_file, crate::io::MAX_YAML_BYTES as u64)
+    let again = repro_learn::eval::Metrics::of(&records, seed);
+    let text = repro_io::read_regular(&metrics_file, repro_io::MAX_YAML_BYTES as u64)
         .map_err(|e| file_error(&metrics_file, e))?;
     // Its outcomes, where it has them, must be the ones its actor makes too.
     let outcomes = dir.join(layout::OUTCOMES_FILE);
     if outcomes.exists() {
-        let made = crate::outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
-        let there = crate::io::read_regular(&outcomes, crate::io::MAX_INPUT_BYTES)
+        let made = repro_outcomes::to_bytes(&records).map_err(|e| file_error(&outcomes, e))?;
+        let there = repro_io::read_regular(&outcomes, repro_io::MAX_INPUT_BYTES)
             .map_err(|e| file_error(&outcomes, e))?;
         if made != there {
             return Err(file_error(
@@ -192,7 +193,7 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
     // A run made before outcomes were written gets them from this evaluation, not another one
     // (the queue would evaluate it again for want of them).
     if !outcomes.exists() {
-        crate::outcomes::write(&outcomes, &records).map_err(|e| file_error(&outcomes, e))?;
+        repro_outcomes::write(&outcomes, &records).map_err(|e| file_error(&outcomes, e))?;
     }
     Ok(())
 }
@@ -219,13 +220,9 @@ pub fn run(
     let profile_dir = results.join(profile);
     let _held = lock_profile(&profile_dir, progress)?;
     // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
-    crate::io::remove_stale_temps(&profile_dir);
-    for rel in names_in(&profile_dir.join(crate::store::layout::DERIVED_DIR)) {
-        crate::io::remove_stale_temps(
-            &profile_dir
-                .join(crate::store::layout::DERIVED_DIR)
-                .join(rel),
-        );
+    repro_io::remove_stale_temps(&profile_dir);
+    for rel in names_in(&profile_dir.join(repro_store::layout::DERIVED_DIR)) {
+        repro_io::remove_stale_temps(&profile_dir.join(repro_store::layout::DERIVED_DIR).join(rel));
     }
     let runs = manifest.resolve(profile);
     let root = layout::runs_dir(results, profile);
@@ -258,7 +255,7 @@ pub fn run(
         let l = lock
             .runs
             .entry(r.name.clone())
-            .or_insert_with(|| crate::store::lock::LockedRun::being_made(&r.id));
+            .or_insert_with(|| repro_store::lock::LockedRun::being_made(&r.id));
         for f in EVALUATION_FILES {
             l.artifacts.remove(f);
         }
@@ -348,7 +345,7 @@ pub fn run(
                         // evaluation (a non-finite action, say) says which run it was.
                         let named = file_error(
                             &dir,
-                            format!("run {}: {}", r.name, crate::io::error_chain(&e)),
+                            format!("run {}: {}", r.name, repro_io::error_chain(&e)),
                         );
                         failure.lock().expect("failure").get_or_insert(named);
                     }
@@ -382,7 +379,7 @@ pub fn run(
     // dropped seeds without a word (issue 47). The report reads them as it always did
     // (`report::data::runs_of`: those the current manifest makes for their seeds).
     let mut names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
-    let key = crate::store::layout::manifest_key(manifest_path, results);
+    let key = repro_store::layout::manifest_key(manifest_path, results);
     if let Some(before) = lock.manifests.get(&key) {
         let kept: Vec<String> = before
             .iter()
@@ -392,7 +389,7 @@ pub fn run(
         if !kept.is_empty() {
             progress(&Event::Note(format!(
                 "kept {} of other seeds listed before (made with --seeds): {}",
-                crate::io::count_of(kept.len(), "run"),
+                repro_io::count_of(kept.len(), "run"),
                 kept.join(", ")
             )));
         }
@@ -409,14 +406,14 @@ pub fn run(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::env::Task;
-    use crate::learn::agent::Algorithm;
-    use crate::learn::train::TrainSpec;
+    use repro_learn::learn::agent::Algorithm;
+    use repro_learn::learn::train::TrainSpec;
+    use repro_sim::env::Task;
 
     /// A small run's spec, and a folder under a fresh store that holds a finished run of it
     /// (files of made-up bytes: nothing here trains or evaluates).
-    fn done_run() -> (crate::io::TempDir, RunSpec, std::path::PathBuf) {
-        let store = crate::io::TempDir::new();
+    fn done_run() -> (repro_io::TempDir, RunSpec, std::path::PathBuf) {
+        let store = repro_io::TempDir::new();
         let r = RunSpec::new(
             TrainSpec::new(Task::Tracking, Algorithm::Td3, 1000, 16, 0),
             10,

@@ -7,14 +7,14 @@ use std::path::Path;
 
 use super::runner::{self, RunError};
 use super::{file_error, MakeError};
-use crate::eval::{EpisodeRecord, EvalSpec, Metrics};
-use crate::experiment::manifest::Manifest;
-use crate::experiment::peers::{is_peers_key, PeerSpec};
-use crate::experiment::runs::RunSpec;
-use crate::learn::nn::Kernel;
-use crate::policy::ActorPolicy;
-use crate::store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE, SPEC_FILE};
-use crate::store::lock::read_lock;
+use repro_experiment::manifest::Manifest;
+use repro_experiment::peers::{is_peers_key, PeerSpec};
+use repro_experiment::runs::RunSpec;
+use repro_learn::eval::{EpisodeRecord, EvalSpec, Metrics};
+use repro_learn::learn::nn::Kernel;
+use repro_learn::policy::ActorPolicy;
+use repro_store::layout::{lock_path, manifest_of_key, ACTOR_FILE, METRICS_FILE, SPEC_FILE};
+use repro_store::lock::read_lock;
 
 /// Re-evaluates the final actor of every run the locked manifests of `profile` need, on its
 /// evaluation episodes, and returns the runs whose metrics or outcomes differ from their
@@ -29,7 +29,7 @@ pub fn reevaluate(
     results: &Path,
     profile: &str,
     first: Option<u64>,
-    progress: &crate::progress::Sink,
+    progress: &repro_store::progress::Sink,
 ) -> Result<Vec<String>, MakeError> {
     let profile_dir = results.join(profile);
     let lock_file = lock_path(results, profile);
@@ -37,7 +37,7 @@ pub fn reevaluate(
         return Err(file_error(&lock_file, "no lock: nothing to re-evaluate"));
     }
     let lock = read_lock(&lock_file)?;
-    let runs_dir = profile_dir.join(crate::store::layout::RUNS_DIR);
+    let runs_dir = profile_dir.join(repro_store::layout::RUNS_DIR);
     // Each run's evaluation (its episodes' count comes from its metrics) and its id.
     let mut runs: BTreeMap<String, (EvalSpec, Kernel, String)> = BTreeMap::new();
     for (key, names) in &lock.manifests {
@@ -47,7 +47,7 @@ pub fn reevaluate(
             // its id.
             for name in names {
                 let file = runs_dir.join(name).join(SPEC_FILE);
-                let text = crate::io::read_regular_text(&file, crate::io::MAX_YAML_BYTES as u64)
+                let text = repro_io::read_regular_text(&file, repro_io::MAX_YAML_BYTES as u64)
                     .map_err(|e| file_error(&file, e))?;
                 let spec: PeerSpec =
                     serde_yaml::from_str(&text).map_err(|e| file_error(&file, e))?;
@@ -99,7 +99,7 @@ pub fn reevaluate(
             continue;
         }
         let file = dir.join(METRICS_FILE);
-        let committed = crate::io::read_regular_text(&file, crate::io::MAX_INPUT_BYTES)
+        let committed = repro_io::read_regular_text(&file, repro_io::MAX_INPUT_BYTES)
             .map_err(|e| file_error(&file, e))?;
         // A run shared by manifests with different evaluation counts was evaluated by the one
         // that made it: take the count from its metrics.
@@ -111,7 +111,7 @@ pub fn reevaluate(
             true => format!("the first {played} of its {episodes} episodes"),
             false => format!("{episodes} episodes"),
         };
-        progress(&crate::progress::Event::Note(format!(
+        progress(&repro_store::progress::Event::Note(format!(
             "re-evaluating {name} on {of} ({} of {})",
             i + 1,
             runs.len()
@@ -122,12 +122,12 @@ pub fn reevaluate(
             ..*eval
         };
         let records = runner::evaluate_on(&played_eval, *kernel, &actor)?;
-        let outcomes = dir.join(crate::store::layout::OUTCOMES_FILE);
+        let outcomes = dir.join(repro_store::layout::OUTCOMES_FILE);
         let bytes_of = |records: &[EpisodeRecord]| {
-            crate::outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
+            repro_outcomes::to_bytes(records).map_err(|e| file_error(&outcomes, e))
         };
         if played == episodes {
-            let metrics = crate::eval::Metrics::of(&records, eval_seed);
+            let metrics = repro_learn::eval::Metrics::of(&records, eval_seed);
             let made = serde_yaml::to_string(&metrics).map_err(|e| file_error(&dir, e))?;
             if made != committed {
                 problems.push(format!(
@@ -138,7 +138,7 @@ pub fn reevaluate(
         }
         // The outcomes too, byte for byte (the rows played), and the committed metrics are
         // what the committed outcomes give.
-        let there = match crate::outcomes::read(&outcomes) {
+        let there = match repro_outcomes::read(&outcomes) {
             Ok(there) => there,
             Err(e) => {
                 problems.push(format!("{}: {e}", outcomes.display()));
@@ -147,7 +147,7 @@ pub fn reevaluate(
         };
         // The whole file byte for byte; a prefix as the rows it holds, written the same way.
         let same = match played == episodes {
-            true => crate::io::read_regular(&outcomes, crate::io::MAX_INPUT_BYTES)
+            true => repro_io::read_regular(&outcomes, repro_io::MAX_INPUT_BYTES)
                 .map_err(|e| file_error(&outcomes, e))?,
             false => bytes_of(&there[..(played as usize).min(there.len())])?,
         } == bytes_of(&records)?;
@@ -157,7 +157,7 @@ pub fn reevaluate(
                 outcomes.display()
             ));
         }
-        let from = crate::eval::Metrics::of(&there, eval_seed);
+        let from = repro_learn::eval::Metrics::of(&there, eval_seed);
         if serde_yaml::to_string(&from).map_err(|e| file_error(&dir, e))? != committed {
             problems.push(format!(
                 "{}: not the metrics its outcomes give",

@@ -6,18 +6,18 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::env::SpawnError;
-use crate::eval::{evaluate, EpisodeRecord, EvalSpec, Metrics};
-use crate::learn::nn::Kernel;
-use crate::learn::train::{Curves, TrainSpec, Trainer};
-use crate::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
-use crate::policy::{ActorPolicy, Policy};
-use crate::progress::{Event, Sink};
-use crate::provenance::Provenance;
-use crate::store::layout::{
+use repro_learn::eval::{evaluate, EpisodeRecord, EvalSpec, Metrics};
+use repro_learn::learn::nn::Kernel;
+use repro_learn::learn::train::{Curves, TrainSpec, Trainer};
+use repro_learn::learn::weights::{save_actor, ActorInfo, TensorFile, WeightsError};
+use repro_learn::policy::{ActorPolicy, Policy};
+use repro_sim::env::SpawnError;
+use repro_store::layout::{
     checkpoint_path, Status, ACTOR_FILE, CRITICS_FILE, EPISODES_FILE, METRICS_FILE, OUTCOMES_FILE,
     PROVENANCE_FILE, Q_FILE, SPEC_FILE,
 };
+use repro_store::progress::{Event, Sink};
+use repro_store::provenance::Provenance;
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -33,7 +33,7 @@ pub enum RunError {
     #[error(transparent)]
     Spawn(#[from] SpawnError),
     #[error(transparent)]
-    Eval(#[from] crate::eval::EvalError),
+    Eval(#[from] repro_learn::eval::EvalError),
     #[error(
         "{}: the folder holds a finished run of another spec; choose another folder or remove it",
         file.display()
@@ -86,9 +86,9 @@ impl Default for RunOptions {
     fn default() -> Self {
         Self {
             threads: 1,
-            checkpoint_every: crate::learn::train::defaults::CHECKPOINT_EVERY,
+            checkpoint_every: repro_learn::learn::train::defaults::CHECKPOINT_EVERY,
             stop_after: None,
-            progress: crate::progress::silent(),
+            progress: repro_store::progress::silent(),
             label: String::new(),
             snapshots: Vec::new(),
         }
@@ -115,10 +115,10 @@ fn train_in_pool(
 ) -> Result<Option<Trainer>, RunError> {
     let ckpt = checkpoint_path(dir);
     for d in [dir, ckpt.parent().unwrap_or(dir)] {
-        crate::io::remove_stale_temps(d);
+        repro_io::remove_stale_temps(d);
     }
     // A checkpoint holds the replay buffer: no bound but that it is a regular file.
-    let mut trainer = match crate::io::read_regular(&ckpt, u64::MAX) {
+    let mut trainer = match repro_io::read_regular(&ckpt, u64::MAX) {
         Ok(bytes) => Trainer::resume(spec.clone(), &ckpt, &bytes)?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Trainer::new(spec.clone()),
         Err(e) => return Err(io_error(&ckpt)(e)),
@@ -135,7 +135,7 @@ fn train_in_pool(
     while !trainer.done() {
         trainer.step();
         if opts.snapshots.contains(&trainer.steps()) {
-            let file = dir.join(crate::store::layout::snapshot_file(trainer.steps()));
+            let file = dir.join(repro_store::layout::snapshot_file(trainer.steps()));
             save_actor(&file, &trainer.agent.actor, &actor_info(&trainer))?;
             report(Event::Snapshot {
                 run: opts.label.clone(),
@@ -145,7 +145,7 @@ fn train_in_pool(
         }
         let stop = opts.stop_after.is_some_and(|s| trainer.steps() >= s);
         if trainer.at_episode_start() && (trainer.steps() >= next_ckpt || stop) && !trainer.done() {
-            crate::io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io_error(&ckpt))?;
+            repro_io::write_atomic(&ckpt, &trainer.checkpoint()).map_err(io_error(&ckpt))?;
             next_ckpt = trainer.steps() + opts.checkpoint_every.max(1);
             if stop {
                 return Ok(None);
@@ -173,7 +173,7 @@ fn train_in_pool(
 /// `None` without readable metrics (or metrics of an older schema).
 pub fn evaluated(dir: &Path) -> Option<(u64, u64)> {
     let text =
-        crate::io::read_regular_text(&dir.join(METRICS_FILE), crate::io::MAX_INPUT_BYTES).ok()?;
+        repro_io::read_regular_text(&dir.join(METRICS_FILE), repro_io::MAX_INPUT_BYTES).ok()?;
     serde_yaml::from_str::<Metrics>(&text)
         .ok()
         .map(|m| (m.episodes, m.seed))
@@ -182,7 +182,7 @@ pub fn evaluated(dir: &Path) -> Option<(u64, u64)> {
 /// The env steps a run in `dir` has done by its checkpoint, read from the checkpoint's header
 /// alone (the replay buffer after it may be hundreds of MB); `None` without one.
 pub fn checkpoint_steps(dir: &Path) -> Option<u64> {
-    crate::learn::train::checkpoint_steps(&checkpoint_path(dir))
+    repro_learn::learn::train::checkpoint_steps(&checkpoint_path(dir))
 }
 
 /// The mean return of the last 20 episodes (NaN before the first ends).
@@ -213,7 +213,7 @@ pub fn write_results(t: &Trainer, dir: &Path) -> Result<(), RunError> {
     let (episodes, q) = curves_csv(&t.curves);
     for (name, text) in [(EPISODES_FILE, episodes), (Q_FILE, q)] {
         let file = dir.join(name);
-        crate::io::write_atomic(&file, text.as_bytes()).map_err(io_error(&file))?;
+        repro_io::write_atomic(&file, text.as_bytes()).map_err(io_error(&file))?;
     }
     Ok(())
 }
@@ -256,7 +256,7 @@ pub fn train_and_evaluate(
 ) -> Result<Option<Metrics>, RunError> {
     // A finished run is never overwritten: the same spec is done already, another is refused.
     let spec_file = dir.join(SPEC_FILE);
-    if let Ok(made) = crate::io::read_regular_text(&spec_file, crate::io::MAX_INPUT_BYTES) {
+    if let Ok(made) = repro_io::read_regular_text(&spec_file, repro_io::MAX_INPUT_BYTES) {
         let wanted = serde_yaml::to_string(spec).expect("a training spec serializes");
         if made != wanted {
             return Err(RunError::OtherSpec { file: spec_file });
@@ -265,7 +265,7 @@ pub fn train_and_evaluate(
     if Status::of(dir) == Status::Done || (spec_file.is_file() && trained(dir)) {
         let metrics = dir.join(METRICS_FILE);
         let made: Option<Metrics> =
-            crate::io::read_regular_text(&metrics, crate::io::MAX_INPUT_BYTES)
+            repro_io::read_regular_text(&metrics, repro_io::MAX_INPUT_BYTES)
                 .ok()
                 .and_then(|text| serde_yaml::from_str(&text).ok());
         let outcomes = dir.join(OUTCOMES_FILE).is_file();
@@ -295,7 +295,7 @@ pub fn train_and_evaluate(
     write_results(&trainer, dir)?;
     let wall = started.elapsed().as_secs_f64();
     write_yaml(dir, SPEC_FILE, spec)?;
-    let provenance = Provenance::here(opts.threads, wall);
+    let provenance = Provenance::here(super::BUILD, opts.threads, wall);
     let provenance = match spec.kernel {
         Kernel::Portable => provenance,
         Kernel::Native => provenance.on_native_kernel(),
@@ -361,7 +361,7 @@ fn evaluate_into(
 ) -> Result<Metrics, RunError> {
     let records = evaluate_actor(spec, actor, episodes, eval_seed, threads)?;
     let file = dir.join(OUTCOMES_FILE);
-    let metrics = crate::outcomes::record(&file, &records, eval_seed).map_err(io_error(&file))?;
+    let metrics = repro_outcomes::record(&file, &records, eval_seed).map_err(io_error(&file))?;
     write_yaml(dir, METRICS_FILE, &metrics)?;
     Ok(metrics)
 }
@@ -372,7 +372,7 @@ pub(super) fn write_yaml<T: serde::Serialize>(
     value: &T,
 ) -> Result<(), RunError> {
     let file = dir.join(name);
-    crate::io::write_yaml(&file, value).map_err(io_error(&file))
+    repro_io::write_yaml(&file, value).map_err(io_error(&file))
 }
 
 /// The description saved with the trainer's actor.
@@ -380,14 +380,14 @@ pub fn actor_info(t: &Trainer) -> ActorInfo {
     ActorInfo {
         // The run that made it (issue 47: an actor moved into another run's folder was adopted
         // and reported as that run's).
-        made_by: Some(crate::experiment::runs::run_id(&t.spec)),
+        made_by: Some(repro_experiment::runs::run_id(&t.spec)),
         ..ActorInfo::new(t.spec.task, t.spec.agent.hidden.clone(), &t.spec.env)
     }
 }
 
 /// The curves as CSV: one row per finished episode, one per block of target-Q updates.
 pub fn curves_csv(c: &Curves) -> (String, String) {
-    let mut e = format!("{}\n", crate::store::layout::EPISODE_COLUMNS);
+    let mut e = format!("{}\n", repro_store::layout::EPISODE_COLUMNS);
     for p in &c.episodes {
         let _ = writeln!(
             e,

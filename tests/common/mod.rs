@@ -96,15 +96,15 @@ pub fn edit_lock(dir: &Path, edit: impl FnOnce(&mut serde_yaml::Value)) {
 }
 
 /// A fresh folder holding Table 6's manifest (`t6.yaml`) and its smoke store made (`r/`).
-pub fn fresh_smoke() -> repro::io::TempDir {
-    let dir = repro::io::TempDir::new();
+pub fn fresh_smoke() -> repro_io::TempDir {
+    let dir = repro_io::TempDir::new();
     table6(dir.path());
     ok(&run_smoke(dir.path()));
     dir
 }
 
 /// `fresh_smoke`, and its first run's folder.
-pub fn smoke_store() -> (repro::io::TempDir, PathBuf) {
+pub fn smoke_store() -> (repro_io::TempDir, PathBuf) {
     let dir = fresh_smoke();
     let run = first_run(dir.path());
     (dir, run)

@@ -1,5 +1,5 @@
 # The bands of the literal profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py literal`.
+# a cell without one is not checked), blessed by `repro bands --profile literal --bless`.
 table5:
   ddpg3c: {convergence_reward: [-295.3, 220.1], convergence_step: [147848.2, 251338.8]}
   td3: {convergence_reward: [-233.9, 207.2], convergence_step: [122280.7, 258843.3]}

@@ -1,5 +1,5 @@
 # The bands of the long-literal profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py long-literal`.
+# a cell without one is not checked), blessed by `repro bands --profile long-literal --bless`.
 table5:
   ddpg3c: {convergence_reward: [-209.0, 203.8]}
   td3: {convergence_reward: [-14.4, 7.0]}

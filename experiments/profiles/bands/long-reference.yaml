@@ -1,5 +1,5 @@
 # The bands of the long-reference profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py long-reference`.
+# a cell without one is not checked), blessed by `repro bands --profile long-reference --bless`.
 table5:
   ddpg3c: {convergence_reward: [2796.1, 4915.5]}
 table6:

@@ -1,5 +1,5 @@
 # The bands of the reference profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py reference`.
+# a cell without one is not checked), blessed by `repro bands --profile reference --bless`.
 table3:
   ddpg3c: {convergence_reward: [310.5, 381.0], convergence_step: [125639.1, 241623.8]}
   td3: {convergence_reward: [238.2, 402.9], convergence_step: [146750.5, 252999.9]}

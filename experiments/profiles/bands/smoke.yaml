@@ -1,5 +1,5 @@
 # The bands of the smoke profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py smoke`.
+# a cell without one is not checked), blessed by `repro bands --profile smoke --bless`.
 table3:
   ddpg3c: {convergence_reward: [-140.2, -76.8], convergence_step: [500.0, 3500.0]}
   td3: {convergence_reward: [-148.7, -82.5], convergence_step: [500.0, 3500.0]}

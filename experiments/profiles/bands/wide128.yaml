@@ -1,5 +1,5 @@
 # The bands of the wide128 profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py wide128`.
+# a cell without one is not checked), blessed by `repro bands --profile wide128 --bless`.
 table5:
   ddpg3c: {convergence_reward: [-4471.2, 10827.4]}
   td3: {convergence_reward: [2173.4, 3285.1]}

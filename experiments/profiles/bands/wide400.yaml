@@ -1,5 +1,5 @@
 # The bands of the wide400 profile's checked cells ([low, high] by paper item, row and metric;
-# a cell without one is not checked), blessed by `python3 scripts/bless_bands.py wide400`.
+# a cell without one is not checked), blessed by `repro bands --profile wide400 --bless`.
 table5:
   ddpg3c: {convergence_reward: [-10780.1, 15259.4]}
   td3: {convergence_reward: [1392.0, 2113.0]}

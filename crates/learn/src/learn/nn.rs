@@ -97,9 +97,7 @@ pub struct Layer {
 }
 
 /// The matmul a network runs on.
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Kernel {
     /// `gemm` 0.15, as dfdx 0.13 calls it: dfdx's bytes (its FMA kernel on an x86-64 CPU with
@@ -111,6 +109,9 @@ pub enum Kernel {
 }
 
 impl Kernel {
+    /// Every kernel, in the order a flag's help lists them.
+    pub const ALL: [Kernel; 2] = [Kernel::Portable, Kernel::Native];
+
     pub fn is_portable(&self) -> bool {
         *self == Kernel::Portable
     }

@@ -70,9 +70,7 @@ pub struct TrainSpec {
 }
 
 /// The exploration noise added to μ(s) after the warm-up (SPEC §4; the paper states none).
-#[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, clap::ValueEnum,
-)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Exploration {
     /// a = clip(μ(s) + σ·ε, −1, 1), ε ~ N(0, 1) afresh each step and axis (SPEC §4's).
@@ -85,6 +83,9 @@ pub enum Exploration {
 }
 
 impl Exploration {
+    /// Every exploration noise, in the order a flag's help lists them.
+    pub const ALL: [Exploration; 2] = [Exploration::Gaussian, Exploration::Ou];
+
     /// The name a manifest, a flag and a spec's YAML use.
     pub fn name(self) -> &'static str {
         match self {
