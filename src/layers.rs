@@ -509,3 +509,68 @@ fn the_crates_depend_on_what_the_architecture_says() {
     }
     assert_eq!(checked, 9);
 }
+
+/// The non-test sources under the workspace's crates and `src/` whose code names `word`, as
+/// paths from the repository.
+fn files_naming(word: &str) -> Vec<String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut trees = vec!["src".to_string()];
+    trees.extend(CRATE_FOLDERS.iter().map(|c| format!("{c}/src")));
+    let mut out = Vec::new();
+    for tree in trees {
+        for file in sources(&root.join(&tree)) {
+            let rel = file.strip_prefix(root).unwrap().display().to_string();
+            if rel.ends_with("/tests.rs")
+                || rel.ends_with("dfdx_oracle.rs")
+                || rel == "src/layers.rs"
+            {
+                continue;
+            }
+            let text = std::fs::read_to_string(&file).unwrap();
+            // A file's test module is its last item (its strings may start a line, which the
+            // indentation rule of `code_lines` cannot follow).
+            let text = text.split("\n#[cfg(test)]\nmod tests").next().unwrap();
+            if code_lines(text).iter().any(|(_, l)| l.contains(word)) {
+                out.push(rel);
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
+/// The crates' folders (besides the root's `src/`).
+const CRATE_FOLDERS: [&str; 7] = [
+    "crates/sim",
+    "crates/io",
+    "crates/learn",
+    "crates/experiment",
+    "crates/store",
+    "crates/outcomes",
+    "crates/report",
+];
+
+/// ARCHITECTURE.md's "Adding a setting", counted in files against the code: a training
+/// setting is named in its declaration and the learner that uses it, nowhere else; a world
+/// setting in its declaration, the config's field and the world that reads it.
+#[test]
+fn a_setting_is_named_where_architecture_md_says() {
+    for setting in ["ou_theta", "reward_scale"] {
+        assert_eq!(
+            files_naming(setting),
+            [
+                "crates/learn/src/learn/train.rs",
+                "crates/learn/src/learn/train/settings.rs"
+            ],
+            "{setting}"
+        );
+    }
+    assert_eq!(
+        files_naming("braking_reward"),
+        [
+            "crates/sim/src/env/config.rs",
+            "crates/sim/src/env/overlay.rs",
+            "crates/sim/src/env/task.rs"
+        ]
+    );
+}

@@ -795,7 +795,10 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
             "--exploration-sigma",
         ),
         (train(&["--gamma", "NaN"]), "--gamma"),
-        (train(&["--target-within", "1"]), "--target-within"),
+        (
+            train(&["--target-spawn-within", "1"]),
+            "--target-spawn-within",
+        ),
         (train(&["--eval-episodes", "0"]), "--eval-episodes"),
         (train(&["--proximity-unit", "0"]), "--proximity-unit"),
         (train(&["--reward-scale", "0"]), "--reward-scale"),
@@ -874,7 +877,7 @@ fn bad_manifests_are_refused_by_field() {
                 smoke_training,
                 &smoke_training.replace("500}", "500, kernel: fast}"),
             ),
-            "training.kernel",
+            "training: kernel: unknown variant `fast`",
         ),
     ];
     for (i, (manifest, profiles, names)) in cases.iter().enumerate() {
@@ -1785,7 +1788,12 @@ fn evaluate_adopts_the_actors_world() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--obstacle-offset-range"));
     // Issue 38: the metrics file records the task and the world it was made in, the actor's
     // recorded settings and the flags' alike.
-    ok(&evaluate(&["--target-within", "30", "--out", "m.yaml"]));
+    ok(&evaluate(&[
+        "--target-spawn-within",
+        "30",
+        "--out",
+        "m.yaml",
+    ]));
     let m = std::fs::read_to_string(dir.path().join("m.yaml")).unwrap();
     assert!(m.contains("task: search\nworld:\n"), "{m}");
     assert!(m.contains("  obstacle_offset_range: 50.0\n"), "{m}");

@@ -195,7 +195,7 @@ impl clap::Args for WorldArgs {
         );
         WorldOverlay::SETTINGS.iter().fold(cmd, |cmd, d| {
             let arg = clap::Arg::new(d.field)
-                .long(d.long)
+                .long(d.long())
                 .help(d.about)
                 .value_name(d.field.to_uppercase());
             cmd.arg(if d.choices.is_empty() {

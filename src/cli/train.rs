@@ -5,8 +5,7 @@ use std::path::PathBuf;
 
 use repro::make::runner::{self, RunOptions};
 use repro_learn::learn::agent::Algorithm;
-use repro_learn::learn::nn::Kernel;
-use repro_learn::learn::train::{defaults, Exploration, Settings, TrainSpec};
+use repro_learn::learn::train::{defaults, settings, Settings, TrainSpec};
 use repro_sim::env::Task;
 
 use super::*;
@@ -19,21 +18,6 @@ pub struct Args {
     /// ddpg, td3 or ddpg3c.
     #[arg(long, value_parser = parse_algorithm)]
     pub algorithm: Algorithm,
-    /// Budget in env steps.
-    #[arg(long, default_value_t = defaults::STEPS)]
-    pub steps: u64,
-    /// Mini-batch (Table 2: 1024).
-    #[arg(long, default_value_t = defaults::BATCH)]
-    pub batch: usize,
-    /// Hidden widths of actor and critics, comma-separated, given once (Table 2: 400,300).
-    #[arg(long, value_delimiter = ',', action = clap::ArgAction::Set)]
-    pub hidden: Option<Vec<usize>>,
-    /// Env steps of uniform random actions before learning starts.
-    #[arg(long, default_value_t = defaults::WARMUP)]
-    pub warmup: u64,
-    /// Replay capacity in transitions (SPEC §4: 1,000,000).
-    #[arg(long, default_value_t = defaults::REPLAY_CAPACITY)]
-    pub replay_capacity: usize,
     /// The training seed: every random draw of the run derives from it.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -58,48 +42,83 @@ pub struct Args {
     /// Also save the actor after these env steps (comma-separated).
     #[arg(long, value_delimiter = ',')]
     pub snapshots: Vec<u64>,
-    /// Override the discount γ (SPEC §4: 0.99).
-    #[arg(long)]
-    pub gamma: Option<f32>,
-    /// Override σ of the exploration noise (SPEC §4: 0.1).
-    #[arg(long)]
-    pub exploration_sigma: Option<f32>,
-    /// The exploration noise: gaussian (SPEC §4, afresh each step) or ou (Ornstein–Uhlenbeck,
-    /// DDPG's, restarted at each episode).
-    #[arg(long, value_parser = super::named(&Exploration::ALL, Exploration::name))]
-    pub exploration: Option<Exploration>,
-    /// θ of the OU noise per step (DDPG's 0.15; read only with --exploration ou).
-    #[arg(long)]
-    pub ou_theta: Option<f32>,
-    /// Store rewards in the replay times this factor, so the critics learn Q in scaled
-    /// units (SPEC: 1).
-    #[arg(long)]
-    pub reward_scale: Option<f32>,
-    /// The networks' matmul: portable (dfdx 0.13's bytes) or native (gemm 0.19's AVX-512
-    /// kernel, refused on a CPU without AVX-512F; its runs are named apart).
-    #[arg(long, value_parser = super::kernels(), default_value = "portable")]
-    pub kernel: Kernel,
+    #[command(flatten)]
+    pub training: TrainingArgs,
     #[command(flatten)]
     pub world: WorldArgs,
+}
+
+/// The training settings' flags, one a declared setting (`settings::DECLARED`, issue 51): the
+/// flag is the field's name with hyphens, its help the declaration's doc, and a command always
+/// states (`always`) defaults to a fresh spec's value.
+pub struct TrainingArgs {
+    pub settings: Settings,
+}
+
+impl clap::FromArgMatches for TrainingArgs {
+    fn from_arg_matches(matches: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut settings = Settings::default();
+        for d in settings::DECLARED {
+            if let Some(text) = matches.get_one::<String>(d.field) {
+                settings.set(d.field, text).map_err(|e| {
+                    let flag = settings::flag_of(d.field).expect("a declared field");
+                    clap::Error::raw(
+                        clap::error::ErrorKind::InvalidValue,
+                        format!("{flag} {text}: {e}\n"),
+                    )
+                })?;
+            }
+        }
+        Ok(Self { settings })
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(matches)?;
+        Ok(())
+    }
+}
+
+impl clap::Args for TrainingArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        // What a command states when not told: a fresh spec's budget, batch, widths, warm-up
+        // and replay (the task and algorithm change none of them).
+        let fresh = Settings::of(&TrainSpec::new(
+            Task::Tracking,
+            Algorithm::Td3,
+            defaults::STEPS,
+            defaults::BATCH,
+            0,
+        ));
+        let cmd = cmd.next_help_heading("Training (departures from SPEC §4's)");
+        settings::DECLARED.iter().fold(cmd, |cmd, d| {
+            let long = settings::flag_of(d.field).expect("a declared field");
+            let help: Vec<&str> = d.help.lines().map(str::trim).collect();
+            let mut arg = clap::Arg::new(d.field)
+                .long(long.trim_start_matches("--").to_string())
+                .value_name(d.field.to_uppercase())
+                .help(help.join(" "));
+            if !d.choices.is_empty() {
+                arg = arg.value_parser(clap::builder::PossibleValuesParser::new(d.choices));
+            }
+            if let Some(default) = fresh.to_flags().chunks(2).find(|w| w[0] == long) {
+                arg = arg.default_value(default[1].clone());
+            }
+            cmd.arg(arg)
+        })
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }
 
 /// The run's spec the flags give (every training setting through `Settings`, the one type a
 /// manifest's `training:` gives too), validated; a bad value is a usage error naming its flag.
 fn spec_of(args: &Args) -> Result<TrainSpec, Box<dyn Error>> {
-    let settings = Settings {
-        steps: Some(args.steps),
-        batch: Some(args.batch),
-        hidden: args.hidden.clone(),
-        warmup: Some(args.warmup),
-        replay_capacity: Some(args.replay_capacity),
-        gamma: args.gamma,
-        exploration_sigma: args.exploration_sigma,
-        exploration: args.exploration,
-        ou_theta: args.ou_theta,
-        reward_scale: args.reward_scale,
-        kernel: Some(args.kernel),
-    };
-    let mut spec = TrainSpec::new(args.task, args.algorithm, args.steps, args.batch, args.seed);
+    let settings = &args.training.settings;
+    let steps = settings.steps.unwrap_or(defaults::STEPS);
+    let batch = settings.batch.unwrap_or(defaults::BATCH);
+    let mut spec = TrainSpec::new(args.task, args.algorithm, steps, batch, args.seed);
     settings.apply(&mut spec);
     spec.env = args.world.config()?.for_task(args.task);
     spec.validate()
@@ -110,7 +129,7 @@ fn spec_of(args: &Args) -> Result<TrainSpec, Box<dyn Error>> {
 /// `repro train`.
 pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let spec = spec_of(&args)?;
-    check_kernel_flag(args.kernel)?;
+    check_kernel_flag(spec.kernel)?;
     let Args {
         task,
         algorithm,
@@ -184,7 +203,7 @@ smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay
             .filter(|(_, v)| !v.is_null())
             .map(|(k, _)| k.as_str().unwrap())
             .collect();
-        let mut fields = repro_learn::learn::train::settings::FIELDS.to_vec();
+        let mut fields: Vec<&str> = settings::fields().collect();
         let mut named_sorted = named.clone();
         fields.sort_unstable();
         named_sorted.sort_unstable();
@@ -205,12 +224,53 @@ smoke: {training: {steps: 3000, batch: 48, hidden: [24, 12], warmup: 600, replay
             (t.agent.gamma, t.exploration_sigma, t.reward_scale),
             (0.9, 0.3, 0.25)
         );
-        assert_eq!((t.exploration, t.ou_theta), (Exploration::Ou, 0.2));
+        assert_eq!(
+            (t.exploration, t.ou_theta),
+            (repro_learn::learn::train::Exploration::Ou, 0.2)
+        );
         let plain = m.resolve("reference").remove(0);
         assert_ne!(run.name, plain.name, "the settings are in the run's name");
         let command = run.command(std::path::Path::new("d"));
         let words: Vec<&str> = command.split_whitespace().skip(1).collect();
         let parsed = Train::try_parse_from(&words).unwrap().args;
         assert_eq!(&spec_of(&parsed).unwrap(), t, "{command}");
+    }
+
+    /// `repro train`'s flags are the declared settings' fields with hyphens, every one of them,
+    /// and every training setting the committed profiles give is one of them (issue 51).
+    #[test]
+    fn the_flags_and_the_profiles_name_the_same_settings() {
+        use clap::CommandFactory;
+        let cmd = Train::command();
+        let longs: Vec<String> = cmd
+            .get_arguments()
+            .filter_map(|a| a.get_long().map(str::to_string))
+            .collect();
+        for field in settings::fields() {
+            assert!(longs.contains(&field.replace('_', "-")), "no --{field}");
+        }
+        for d in WorldOverlay::SETTINGS {
+            assert_eq!(d.long(), d.field.replace('_', "-"));
+            assert!(longs.contains(&d.long()), "no --{}", d.long());
+        }
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let profiles =
+            repro_experiment::profiles::Profiles::load(&root.join("experiments")).unwrap();
+        let mut given = 0;
+        for name in profiles.names() {
+            let training = serde_yaml::to_value(&profiles.get(name).unwrap().training).unwrap();
+            for (key, value) in training.as_mapping().unwrap() {
+                let key = key.as_str().unwrap();
+                assert!(
+                    settings::fields().any(|f| f == key),
+                    "{name}.training.{key}"
+                );
+                if !value.is_null() {
+                    assert!(longs.contains(&key.replace('_', "-")), "{name}: --{key}");
+                    given += 1;
+                }
+            }
+        }
+        assert!(given > 10, "the profiles give settings: {given}");
     }
 }

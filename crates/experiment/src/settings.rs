@@ -1,85 +1,100 @@
 //! The settings a manifest's item and a profile give (`Training`, `Evaluation`), settings given
-//! once or per task (`steps`, `gamma`), and training seeds given once or per algorithm.
+//! once or per task (every training setting), and training seeds given once or per algorithm.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
 use repro_learn::learn::agent::Algorithm;
-use repro_learn::learn::nn::Kernel;
-use repro_learn::learn::train::{Exploration, Settings};
+use repro_learn::learn::train::Settings;
 use repro_sim::env::Task;
 
-/// Training settings; absent fields keep SPEC §4's values.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Training {
-    /// Budget in env steps: one for every task, or one per task (`{search: 200000, tracking:
-    /// 400000}`), which must then name every task the manifest needs.
-    pub steps: Option<Budget>,
-    /// Mini-batch size.
-    pub batch: Option<usize>,
-    /// Hidden widths of actor and critics.
-    pub hidden: Option<Vec<usize>>,
-    /// Env steps of uniform random actions before learning.
-    pub warmup: Option<u64>,
-    /// Replay capacity.
-    pub replay_capacity: Option<usize>,
-    /// σ of the exploration noise on the tanh scale (SPEC §4: 0.1).
-    pub exploration_sigma: Option<f32>,
-    /// The exploration noise: `gaussian` (SPEC §4) or `ou` (Ornstein–Uhlenbeck, DDPG's).
-    pub exploration: Option<Exploration>,
-    /// θ of the OU noise per step (DDPG's 0.15).
-    pub ou_theta: Option<f32>,
-    /// The factor rewards are stored in the replay with (SPEC: 1; a departure).
-    pub reward_scale: Option<f32>,
-    /// The discount γ (SPEC §4: 0.99, the TD3 authors' default, not the paper's): one for every
-    /// task or one per task, like `steps`.
-    pub gamma: Option<PerTask<f32>>,
-    /// The networks' matmul: `portable` (dfdx's bytes, the default) or `native` (AVX-512 CPUs
-    /// only; its runs are named apart).
-    pub kernel: Option<Kernel>,
+/// A manifest's or a profile's `training:`, made from the one declaration of the training
+/// settings (`repro_learn::training_settings!`): each setting once for every task, or one per
+/// task (`{search: 240000, tracking: 400000}`), which must then name every task the manifest
+/// needs; absent fields keep SPEC §4's values.
+macro_rules! define_training {
+    ($($(#[doc = $doc:literal])* $field:ident: $ty:ty => $($path:ident).+, $when:ident, $what:literal;)*) => {
+        #[derive(Clone, Debug, Default, PartialEq, Serialize)]
+        pub struct Training {
+            $(
+                $(#[doc = $doc])*
+                pub $field: Option<PerTask<$ty>>,
+            )*
+        }
+
+        /// Read key by key, so that an error names its setting (`training: kernel: unknown
+        /// variant`), which a derive cannot where every value may be one or one per task.
+        impl<'de> Deserialize<'de> for Training {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct Visitor;
+                impl<'de> serde::de::Visitor<'de> for Visitor {
+                    type Value = Training;
+                    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                        f.write_str("a mapping of training settings")
+                    }
+                    fn visit_map<A: serde::de::MapAccess<'de>>(
+                        self,
+                        mut map: A,
+                    ) -> Result<Training, A::Error> {
+                        use serde::de::Error;
+                        const FIELDS: &[&str] = &[$(stringify!($field)),*];
+                        let mut out = Training::default();
+                        while let Some(name) = map.next_key::<String>()? {
+                            $(if name == stringify!($field) {
+                                if out.$field.is_some() {
+                                    return Err(A::Error::custom(format!(
+                                        "duplicate entry with key \"{name}\""
+                                    )));
+                                }
+                                // Read whole, then as the setting: its error names it.
+                                let value: serde_yaml::Value = map.next_value()?;
+                                out.$field = serde_yaml::from_value(value)
+                                    .map_err(|e| A::Error::custom(format!("{name}: {e}")))?;
+                                continue;
+                            })*
+                            return Err(A::Error::unknown_field(&name, FIELDS));
+                        }
+                        Ok(out)
+                    }
+                }
+                d.deserialize_map(Visitor)
+            }
+        }
+
+        impl Training {
+            /// These settings over `base`'s, field by field (a profile's over the paper's, a
+            /// profile's over the one it `extends`).
+            pub fn over(&self, base: &Training) -> Training {
+                Training {$(
+                    $field: self.$field.clone().or_else(|| base.$field.clone()),
+                )*}
+            }
+
+            /// The settings of `task`'s runs (`learn::train::Settings`: one type for a
+            /// manifest's training, `repro train`'s flags and what a command writes back); a
+            /// per-task setting that leaves `task` out gives none (`validate` refuses such a
+            /// manifest).
+            pub fn for_task(&self, task: Task) -> Settings {
+                Settings {$(
+                    $field: self.$field.as_ref().and_then(|v| v.of(task)),
+                )*}
+            }
+
+            /// Each setting given per task: its field, what an error calls it, and the tasks
+            /// it names.
+            pub(crate) fn per_task(&self) -> Vec<(&'static str, &'static str, Vec<Task>)> {
+                let mut out = Vec::new();
+                $(if let Some(v) = &self.$field {
+                    out.push((stringify!($field), $what, v.tasks()));
+                })*
+                out
+            }
+        }
+    };
 }
 
-impl Training {
-    /// These settings over `base`'s, field by field (a profile's over the paper's, a profile's
-    /// over the one it `extends`).
-    pub fn over(&self, base: &Training) -> Training {
-        let (o, base) = (self.clone(), base);
-        Training {
-            steps: o.steps.or_else(|| base.steps.clone()),
-            batch: o.batch.or(base.batch),
-            hidden: o.hidden.or_else(|| base.hidden.clone()),
-            warmup: o.warmup.or(base.warmup),
-            replay_capacity: o.replay_capacity.or(base.replay_capacity),
-            exploration_sigma: o.exploration_sigma.or(base.exploration_sigma),
-            exploration: o.exploration.or(base.exploration),
-            ou_theta: o.ou_theta.or(base.ou_theta),
-            reward_scale: o.reward_scale.or(base.reward_scale),
-            gamma: o.gamma.or_else(|| base.gamma.clone()),
-            kernel: o.kernel.or(base.kernel),
-        }
-    }
-
-    /// The settings of `task`'s runs (`learn::train::Settings`: one type for a manifest's
-    /// training, `repro train`'s flags and what a command writes back); a per-task budget or γ
-    /// that leaves `task` out gives none (`validate` refuses such a manifest).
-    pub fn for_task(&self, task: Task) -> Settings {
-        Settings {
-            steps: self.steps.as_ref().and_then(|b| b.of(task)),
-            batch: self.batch,
-            hidden: self.hidden.clone(),
-            warmup: self.warmup,
-            replay_capacity: self.replay_capacity,
-            gamma: self.gamma.as_ref().and_then(|g| g.of(task)),
-            exploration_sigma: self.exploration_sigma,
-            exploration: self.exploration,
-            ou_theta: self.ou_theta,
-            reward_scale: self.reward_scale,
-            kernel: self.kernel,
-        }
-    }
-}
+repro_learn::training_settings!(define_training);
 
 /// Evaluation settings.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -148,12 +163,12 @@ impl<'de, T: serde::de::DeserializeOwned> Deserialize<'de> for PerTask<T> {
     }
 }
 
-impl<T: Copy> PerTask<T> {
+impl<T: Clone> PerTask<T> {
     /// The setting of a `task` run; `None` where a per-task setting does not name it.
     pub fn of(&self, task: Task) -> Option<T> {
         match self {
-            PerTask::All(x) => Some(*x),
-            PerTask::ByTask(by_task) => by_task.get(&task).copied(),
+            PerTask::All(x) => Some(x.clone()),
+            PerTask::ByTask(by_task) => by_task.get(&task).cloned(),
         }
     }
 

@@ -156,7 +156,7 @@ fn a_profile_world_takes_every_world_setting() {
         && r.train.env.target_spawn_within == Some(200.0)));
     let command = runs[0].command(Path::new("d"));
     assert!(
-        command.contains(" --target-within 200 --collision-reward -1000 "),
+        command.contains(" --target-spawn-within 200 --collision-reward -1000 "),
         "{command}"
     );
     let near = profiles.replace("target_spawn_within: 200", "target_spawn_within: 1");
@@ -354,10 +354,14 @@ fn bad_profiles_name_the_field() {
         (PROFILES.replace("seeds: [0]}", "seeds: [0], colour: red}"), "profiles.yaml: smoke: unknown field `colour`"),
         (format!("{PROFILES}wide: {{items: [Table 6], seeds: []}}\n"), "profiles.yaml: field `wide.seeds`: no seeds: nothing to run (composed with m.yaml)"),
         (format!("{PROFILES}wide: {{items: [Table 6], seeds: {{ddpg3c: [0, 1], td3: [0]}}}}\n"), "profiles.yaml: field `wide.seeds`: names no seeds for algorithm ddpg"),
-        (PROFILES.replace("steps: 2000, batch: 32", "steps: {tracking: -5}, batch: 32"), "profiles.yaml: smoke.training: tracking: invalid value: integer `-5`, expected u64"),
-        (PROFILES.replace("steps: 2000, batch: 32", "steps: {Tracking: 2000}, batch: 32"), "profiles.yaml: smoke.training: unknown task `Tracking`; expected search, tracking or single_stage"),
-        (PROFILES.replace("steps: 2000, batch: 32", "steps: {}, batch: 32"), "profiles.yaml: smoke.training: names no task"),
+        (PROFILES.replace("steps: 2000, batch: 32", "steps: {tracking: -5}, batch: 32"), "profiles.yaml: smoke.training: steps: tracking: invalid value: integer `-5`, expected u64"),
+        (PROFILES.replace("steps: 2000, batch: 32", "steps: {Tracking: 2000}, batch: 32"), "profiles.yaml: smoke.training: steps: unknown task `Tracking`; expected search, tracking or single_stage"),
+        (PROFILES.replace("steps: 2000, batch: 32", "steps: {}, batch: 32"), "profiles.yaml: smoke.training: steps: names no task"),
         (PROFILES.replace("steps: 2000, batch: 32", "steps: {tracking: 2000, tracking: 3000}, batch: 32"), "profiles.yaml: smoke.training.steps: duplicate entry with key \"tracking\""),
+        (PROFILES.replace("warmup: 500", "warmup: 500, colour: red"), "profiles.yaml: smoke.training: unknown field `colour`, expected one of `steps`, `batch`"),
+        (PROFILES.replace("warmup: 500", "warmup: 500, batch: 64"), "profiles.yaml: smoke.training: duplicate entry with key \"batch\""),
+        (PROFILES.replace("warmup: 500", "warmup: 500, kernel: fast"), "profiles.yaml: smoke.training: kernel: unknown variant `fast`, expected `portable` or `native`"),
+        (PROFILES.replace("warmup: 500", "warmup: {search: 100}"), "profiles.yaml: field `smoke.training.warmup`: names no warm-up for task tracking"),
         (format!("{PROFILES}wide: {{items: [Table 6], extends: narrow}}\n"), "profiles.yaml: field `wide.extends`: no profile `narrow` is declared"),
         (format!("{PROFILES}wide: {{items: [Table 6], extends: wide2}}\nwide2: {{items: [Table 6]}}\n"), "profiles.yaml: field `wide.extends`: `wide2` is declared below `wide`: a profile extends one above it"),
         (format!("{PROFILES}wide: {{items: [Table 6], extends: wide}}\n"), "profiles.yaml: field `wide.extends`: a profile extends another, not itself"),
@@ -594,7 +598,8 @@ fn a_profile_kernel_names_its_runs_apart() {
     }
     let e = check(GOOD, &profiles.replace("kernel: native", "kernel: fast"));
     assert!(
-        e.contains("profiles.yaml: wide400.training.kernel") && e.contains("portable"),
+        e.contains("profiles.yaml: wide400.training: kernel: unknown variant")
+            && e.contains("portable"),
         "{e}"
     );
 }

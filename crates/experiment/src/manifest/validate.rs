@@ -37,18 +37,10 @@ impl Manifest {
         }
         for p in self.profiles.keys().map(String::as_str) {
             let training = self.training_of(p);
-            let per_task = [
-                (
-                    "steps",
-                    "budget",
-                    training.steps.as_ref().map(PerTask::tasks),
-                ),
-                ("gamma", "γ", training.gamma.as_ref().map(PerTask::tasks)),
-            ];
-            for (name, what, tasks) in per_task {
-                let Some(tasks) = tasks.filter(|t| !t.is_empty()) else {
+            for (name, what, tasks) in training.per_task() {
+                if tasks.is_empty() {
                     continue;
-                };
+                }
                 let field = format!("profiles.{p}.training.{name}");
                 // A profile serves every item: it may name tasks this one does not need.
                 if let Some(n) = self.needs.iter().find(|n| !tasks.contains(&n.task)) {

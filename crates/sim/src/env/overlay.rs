@@ -56,13 +56,20 @@ pub struct Setting {
     pub about: String,
 }
 
-/// A setting as declared: its field, its flag's long name, its help (meaning, unit, SPEC's
-/// value), and for a setting that names one of several readings, their names (none: a number).
+/// A setting as declared: its field (its flag is the field with hyphens), its help (meaning,
+/// unit, SPEC's value), and for a setting that names one of several readings, their names
+/// (none: a number).
 pub struct Declared {
     pub field: &'static str,
-    pub long: &'static str,
     pub about: &'static str,
     pub choices: &'static [&'static str],
+}
+
+impl Declared {
+    /// Its flag's long name: the field with hyphens.
+    pub fn long(&self) -> String {
+        self.field.replace('_', "-")
+    }
 }
 
 /// A world setting's value: a number, or the name of a reading (`obstacle_reading`).
@@ -93,7 +100,6 @@ impl WorldOverlay {
     pub const SETTINGS: [Declared; 8] = [
         Declared {
             field: "proximity_unit",
-            long: "proximity-unit",
             about: "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
                     open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
                     sides)",
@@ -101,21 +107,18 @@ impl WorldOverlay {
         },
         Declared {
             field: "target_offset_range",
-            long: "target-offset-range",
             about: "The range the target offset d_target is normalized by, m (SPEC §2: the \
                     sensor range)",
             choices: &[],
         },
         Declared {
             field: "obstacle_offset_range",
-            long: "obstacle-offset-range",
             about: "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
                     sensor range)",
             choices: &[],
         },
         Declared {
             field: "obstacle_reading",
-            long: "obstacle-reading",
             about: "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, \
                     the nearest point of the nearest disc or wall (SPEC's); per_axis, the \
                     nearest surface along each axis; discs, the nearest disc only (the walls \
@@ -124,28 +127,24 @@ impl WorldOverlay {
         },
         Declared {
             field: "dt",
-            long: "dt",
             about: "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
                     period runs the search and tracking actors in one world",
             choices: &[],
         },
         Declared {
             field: "target_spawn_within",
-            long: "target-within",
             about: "Spawn the target at most this far from the UAV at a random start, m (SPEC \
                     §1: anywhere)",
             choices: &[],
         },
         Declared {
             field: "collision_reward",
-            long: "collision-reward",
             about: "The reward of a collision, the terminal penalty of every task (paper: \
                     −200)",
             choices: &[],
         },
         Declared {
             field: "braking_reward",
-            long: "braking-reward",
             about: "A shaping reward for flying too fast towards a wall or disc to stop short \
                     of the safety distance, per step, scaled by the overshoot (not the paper's; \
                     SPEC: 0, off)",
@@ -159,7 +158,7 @@ impl WorldOverlay {
             .iter()
             .map(|d| Setting {
                 field: d.field.to_string(),
-                flag: format!("--{}", d.long),
+                flag: format!("--{}", d.long()),
                 about: d.about.to_string(),
             })
             .collect()
