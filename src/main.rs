@@ -29,6 +29,10 @@ enum Command {
     /// Make the training runs a manifest needs under a profile (resuming partial ones, reusing
     /// done ones) and record them with the hashes of their artifacts in RESULTS/PROFILE/repro.lock.
     Run(cli::run::Args),
+    /// Train one of a manifest's runs in snapshots, each measured on the learning study's
+    /// episodes as it is written (a row of the study's table), resuming from its checkpoint;
+    /// with `--adopt`, copy the trained run into its profile's store for `repro run --adopt`.
+    Lane(cli::lane::Args),
     /// Re-hash every artifact against the lock files under RESULTS; exit status 1 on any
     /// mismatch, missing or extra file.
     Verify(cli::verify::VerifyArgs),
@@ -44,7 +48,7 @@ enum Command {
     Check(cli::report::CheckArgs),
     /// Measure the profile's bands on its per-seed values: each cell's false-alarm rate over
     /// every split of the seeds into halves, the shift each band catches, the bands that
-    /// cannot fail (tab-separated, a line a cell).
+    /// cannot fail (tab-separated, a line a cell); with `--bless`, write them afresh.
     Bands(cli::report::BandsArgs),
     /// List the training runs a manifest needs under a profile, with their status; with
     /// `--commands`, one self-contained `repro train` command per run still to do (for a
@@ -72,6 +76,7 @@ fn main() -> ExitCode {
     let done = match command {
         Command::Rollout(a) => cli::rollout::run(a),
         Command::Train(a) => cli::train::run(a),
+        Command::Lane(a) => cli::lane::run(a),
         Command::Run(a) => cli::run::run(a),
         Command::Verify(a) => cli::verify::verify(a),
         Command::CompareLock(a) => cli::verify::compare_lock(a),

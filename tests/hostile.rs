@@ -24,22 +24,6 @@ fn smoke_evaluation(dir: &Path, evaluation: &str) {
     });
 }
 
-/// `run_smoke` with `--adopt`.
-fn run_smoke_adopting(dir: &Path) -> Output {
-    repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--adopt",
-        ],
-        dir,
-    )
-}
-
 /// The smoke store's lock under `dir` without run `name`, as a store that never made it.
 fn unlock_run(dir: &Path, name: &str) {
     edit_lock(dir, |lock| {
@@ -546,7 +530,7 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
         1,
         &format!("not adopted: run {name} is finished but not in the lock"),
     );
-    let out = run_smoke_adopting(dir.path());
+    let out = common::run_smoke_adopting(dir.path());
     assert!(!out.status.success());
     assert!(
         text(&out).contains("not adopted") && text(&out).contains("metrics.yaml"),
@@ -578,7 +562,7 @@ fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
     unlock_run(dir.path(), &name);
     refused(&run_smoke(dir.path()), 1, "--adopt to take it as it is");
     assert_eq!(std::fs::read_to_string(&episodes).unwrap(), laundered);
-    ok(&run_smoke_adopting(dir.path()));
+    ok(&common::run_smoke_adopting(dir.path()));
     let locked: serde_yaml::Value = serde_yaml::from_str(
         &std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap(),
     )

@@ -518,18 +518,7 @@ fn an_actor_moved_into_another_runs_folder_is_refused() {
     common::edit_lock(d, |lock| {
         lock["runs"].as_mapping_mut().unwrap().remove(name.as_str());
     });
-    let out = repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--adopt",
-        ],
-        d,
-    );
+    let out = common::run_smoke_adopting(d);
     refused(&out, 1, "not adopted: the actor of another run");
 }
 
@@ -731,18 +720,7 @@ fn lesser_findings_of_the_fourth_pass_hold() {
     common::edit_lock(d, |lock| {
         lock["runs"].as_mapping_mut().unwrap().remove(name.as_str());
     });
-    let out = repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--adopt",
-        ],
-        d,
-    );
+    let out = common::run_smoke_adopting(d);
     refused(&out, 1, "not adopted: a file that is no artifact of a run");
 }
 

@@ -130,6 +130,7 @@ pub fn guard_output(flag: &str, path: &Path, what: Output) -> Result<(), Box<dyn
 
 pub mod convergence;
 pub mod evaluate;
+pub mod lane;
 pub mod peers;
 pub mod plan;
 pub mod progress;

@@ -1,6 +1,7 @@
 //! The pipeline that makes a results store: one run into its folder (`runner`), a manifest's
 //! runs under a profile as a queue over jobs, then recorded in the profile's lock (`queue`),
-//! what is derived from the runs (`derive`), how long what is left takes (`estimate`) and the
+//! what is derived from the runs (`derive`), one run trained in measured snapshots (`lane`),
+//! how long what is left takes (`estimate`) and the
 //! re-evaluation of committed actors (`reevaluate`); every evaluation writes its per-episode
 //! outcomes through `outcomes`. What the store is on disk (its paths, its
 //! lock) is `store`'s; this part writes it.
@@ -12,6 +13,7 @@ use runner::RunError;
 
 pub mod derive;
 pub mod estimate;
+pub mod lane;
 pub mod peers;
 pub mod queue;
 pub mod reevaluate;

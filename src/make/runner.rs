@@ -51,7 +51,7 @@ pub fn check_kernel(kernel: Kernel) -> Result<(), RunError> {
     }
 }
 
-fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
+pub(super) fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError + '_ {
     move |source| RunError::Io {
         file: file.to_path_buf(),
         source,
@@ -231,7 +231,7 @@ fn drop_checkpoint(dir: &Path) -> Result<(), RunError> {
 /// Whether `dir` holds a trained run: its results and `spec.yaml` and `provenance.yaml`, which
 /// are written after them, so that a run killed during its final evaluation is evaluated again,
 /// never trained again.
-fn trained(dir: &Path) -> bool {
+pub(super) fn trained(dir: &Path) -> bool {
     [
         ACTOR_FILE,
         CRITICS_FILE,

@@ -86,6 +86,22 @@ pub fn run_smoke(dir: &Path) -> Output {
     )
 }
 
+/// `run_smoke` with `--adopt`.
+pub fn run_smoke_adopting(dir: &Path) -> Output {
+    repro(
+        &[
+            "run",
+            "t6.yaml",
+            "--profile",
+            "smoke",
+            "--results",
+            "r",
+            "--adopt",
+        ],
+        dir,
+    )
+}
+
 /// The smoke store's lock under `dir`, edited by `edit` as YAML.
 pub fn edit_lock(dir: &Path, edit: impl FnOnce(&mut serde_yaml::Value)) {
     let lock = dir.join("r/smoke/repro.lock");

@@ -171,6 +171,16 @@ macro_rules! define_settings {
                 )*}
             }
 
+            /// The settings of `spec` that depart from a fresh spec of its task, algorithm,
+            /// seed, budget and batch (what a study's table writes as a run's flags).
+            pub fn departures(spec: &TrainSpec) -> Settings {
+                let base =
+                    TrainSpec::new(spec.task, spec.algorithm, spec.steps, spec.batch, spec.seed);
+                Settings {$(
+                    $field: (spec.$($path).+ != base.$($path).+).then(|| spec.$($path).+.clone()),
+                )*}
+            }
+
             /// These settings over `base`'s, field by field.
             pub fn over(&self, base: &Settings) -> Settings {
                 Settings {$(
