@@ -107,8 +107,8 @@ fn arm(
     ))
 }
 
-/// `repro lane`.
-pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+/// The lane the flags name: the manifest's run (or a study's arm of it), checked.
+fn lane_of(args: &Args) -> Result<Lane, Box<dyn Error>> {
     let experiments = args.manifest.parent().unwrap_or(Path::new("."));
     check_profile(&args.profile, experiments)?;
     let m = load_with_seeds(&args.manifest, &args.profile, None)?;
@@ -157,7 +157,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let dir = args.work.join(&args.profile).join(&run.name);
     super::guard_output("--work", &dir, super::Output::Folder)?;
     super::guard_output("--rows", &args.rows, super::Output::File)?;
-    let lane = Lane {
+    Ok(Lane {
         run: run.clone(),
         dir,
         snapshots: lane::every(steps, every),
@@ -165,7 +165,13 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         seed: args.eval_seed,
         rows: args.rows.clone(),
         variant,
-    };
+    })
+}
+
+/// `repro lane`.
+pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
+    let lane = lane_of(&args)?;
+    let run = &lane.run;
     check_kernel_flag(run.train.kernel)?;
     say!(
         "{}: {} snapshots, each measured on {} episodes into {} as `{}`",

@@ -8,9 +8,11 @@
 //! shift of the seeds' mean that a rerun of as many seeds leaves it with probability 0.8; and
 //! each band that cannot fail, or fails on one side only, named.
 
+use std::collections::BTreeMap;
+
 use statrs::distribution::{ContinuousCDF, Normal};
 
-use super::{Report, Verdict};
+use super::{Report, Value, Verdict};
 use crate::stats::seeds::{for_each_subset, students_t_quantile, Summary};
 use repro_experiment::manifest::{Kind, Metric, Row};
 
@@ -297,44 +299,12 @@ fn written(metric: Metric, x: f64) -> String {
 /// cell's interval `widened`. Items, rows and metrics in the manifests' order, tables first;
 /// `existing`'s first two comment lines kept as the header.
 pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Blessing, String> {
-    type Bands = std::collections::BTreeMap<
-        String,
-        std::collections::BTreeMap<Row, std::collections::BTreeMap<Metric, [f64; 2]>>,
-    >;
     let mut bands: Bands = if existing.trim().is_empty() {
         Bands::new()
     } else {
         serde_yaml::from_str(existing).map_err(|e| e.to_string())?
     };
-    // Every checked cell with a value, in its manifest's order of checks.
-    let mut found = Vec::new();
-    let mut order = Vec::new();
-    for t in &report.tables {
-        let manifest = &report.items[t.item].manifest;
-        let stem = manifest.reproduces.stem();
-        order.push((
-            stem.clone(),
-            manifest
-                .checks
-                .iter()
-                .map(|c| (c.row, c.metric))
-                .collect::<Vec<_>>(),
-        ));
-        for check in &manifest.checks {
-            let value = t
-                .rows
-                .iter()
-                .filter(|r| r.row == check.row)
-                .flat_map(|r| &r.cells)
-                .find(|c| c.metric == check.metric)
-                .and_then(|c| c.ours.as_ref());
-            let Some(v) = value else { continue };
-            let e = &v.estimate;
-            if [e.mean, e.low, e.high].iter().all(|x| x.is_finite()) {
-                found.push((stem.clone(), check.row, check.metric, v));
-            }
-        }
-    }
+    let (found, order) = checked_cells(report);
     let alpha = crate::stats::seeds::ALPHA / found.len().max(1) as f64;
     let (mut blessed_now, mut by_prediction) = (0, 0);
     for (stem, row, metric, v) in &found {
@@ -362,23 +332,69 @@ pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Bles
             .insert(*metric, band);
         blessed_now += 1;
     }
+    let kept: Vec<&str> = existing
+        .lines()
+        .filter(|l| l.starts_with('#'))
+        .take(2)
+        .collect();
+    let header = if kept.is_empty() {
+        header(&report.profile)
+    } else {
+        kept.iter().map(|l| format!("{l}\n")).collect()
+    };
+    Ok(Blessing {
+        text: header + &bands_text(&bands, &order),
+        blessed: blessed_now,
+        cells: found.len(),
+        by_prediction,
+        alpha,
+    })
+}
+
+/// A bands file's bands: item, row, metric.
+type Bands = BTreeMap<String, BTreeMap<Row, BTreeMap<Metric, [f64; 2]>>>;
+
+/// An item's stem and its checked cells (row, metric) in its manifest's order.
+type Order = Vec<(String, Vec<(Row, Metric)>)>;
+
+/// Every checked cell of `report` with a value (its item's stem, row, metric and value), in its
+/// manifest's order of checks; and every item's checked cells, tables first, by number.
+fn checked_cells(report: &Report) -> (Vec<(String, Row, Metric, &Value)>, Order) {
+    let (mut found, mut order) = (Vec::new(), Vec::new());
+    for t in &report.tables {
+        let manifest = &report.items[t.item].manifest;
+        let stem = manifest.reproduces.stem();
+        let cells = manifest.checks.iter().map(|c| (c.row, c.metric)).collect();
+        order.push((stem.clone(), cells));
+        for check in &manifest.checks {
+            let value = t
+                .rows
+                .iter()
+                .filter(|r| r.row == check.row)
+                .flat_map(|r| &r.cells)
+                .find(|c| c.metric == check.metric)
+                .and_then(|c| c.ours.as_ref());
+            let Some(v) = value else { continue };
+            let e = &v.estimate;
+            if [e.mean, e.low, e.high].iter().all(|x| x.is_finite()) {
+                found.push((stem.clone(), check.row, check.metric, v));
+            }
+        }
+    }
     let number = |stem: &str| -> u32 {
         stem.trim_start_matches(char::is_alphabetic)
             .parse()
             .unwrap_or(u32::MAX)
     };
     order.sort_by_key(|(stem, _)| (!stem.starts_with("table"), number(stem)));
-    let kept: Vec<&str> = existing
-        .lines()
-        .filter(|l| l.starts_with('#'))
-        .take(2)
-        .collect();
-    let mut text = if kept.is_empty() {
-        header(&report.profile)
-    } else {
-        kept.iter().map(|l| format!("{l}\n")).collect()
-    };
-    for (stem, cells) in &order {
+    (found, order)
+}
+
+/// `bands` as a bands file writes them, items, rows and metrics in `order` (an item, a row or a
+/// metric without a band left out).
+fn bands_text(bands: &Bands, order: &Order) -> String {
+    let mut text = String::new();
+    for (stem, cells) in order {
         let Some(rows) = bands.get(stem).filter(|r| !r.is_empty()) else {
             continue;
         };
@@ -408,13 +424,7 @@ pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Bles
             text += &format!("{stem}:\n{lines}");
         }
     }
-    Ok(Blessing {
-        text,
-        blessed: blessed_now,
-        cells: found.len(),
-        by_prediction,
-        alpha,
-    })
+    text
 }
 
 #[cfg(test)]
