@@ -458,9 +458,32 @@ fn held_out(report: &Report, h: &super::HeldOut, out: &mut String) {
     };
 }
 
-/// REPORT.md.
+/// REPORT.md: its sections in order.
 pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     let mut out = String::new();
+    let family = super::claims::Family::of(&report.claims);
+    headline_markdown(report, &family, &mut out);
+    family_markdown(report, &family, &mut out);
+    beside_markdown(report, &mut out);
+    tables_markdown(report, &mut out);
+    claims_markdown(report, &mut out);
+    other_criterion_markdown(report, &mut out);
+    thesis_markdown(report, &mut out);
+    if let Some(h) = &report.held_out {
+        held_out(report, h, &mut out);
+    }
+    if !report.beside.is_empty() {
+        super::readings::markdown(report, &mut out);
+    }
+    figures_markdown(figures, &mut out);
+    faults_markdown(report, &mut out);
+    bands_markdown(report, &mut out);
+    super::provenance::section(report, &mut out);
+    out
+}
+
+/// The headline: the claims decided, the cells within their bands and agreeing with the paper.
+fn headline_markdown(report: &Report, family: &super::claims::Family, out: &mut String) {
     let cells: Vec<_> = report
         .tables
         .iter()
@@ -477,7 +500,6 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         ),
     };
     let compared = count(&|c| matches!(c.agreement(), Verdict::Within | Verdict::Outside));
-    let family = super::claims::Family::of(&report.claims);
     let bh = if family.pairs == 0 {
         String::new()
     } else {
@@ -542,7 +564,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
         p = report.profile,
         source = repository_relative(report),
     );
-    family_markdown(report, &family, &mut out);
+}
+
+/// Why the profile departs from the paper, and the optional profiles shown beside it.
+fn beside_markdown(report: &Report, out: &mut String) {
     if let Some(why) = report
         .items
         .first()
@@ -574,8 +599,12 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             p = b.profile,
         );
     }
+}
+
+/// Each table, with the optional profiles' beside it and the field's learners after it.
+fn tables_markdown(report: &Report, out: &mut String) {
     for t in &report.tables {
-        table_markdown(report, t, &mut out, None);
+        table_markdown(report, t, out, None);
         let path = &report.items[t.item].manifest_path;
         for b in &report.beside {
             if let Some(bt) = b
@@ -583,16 +612,20 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
                 .iter()
                 .find(|bt| &b.items[bt.item].manifest_path == path)
             {
-                table_markdown(b, bt, &mut out, Some(report));
+                table_markdown(b, bt, out, Some(report));
             }
         }
         super::peers::markdown(
             &report.peers,
             &report.items[t.item],
             &report.profile_dir,
-            &mut out,
+            out,
         );
     }
+}
+
+/// The paper's claims, decided pair by pair.
+fn claims_markdown(report: &Report, out: &mut String) {
     let _ = writeln!(
         out,
         "\n## The paper's claims, decided on our runs\n\n\
@@ -633,14 +666,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             pairs.join("<br>")
         );
     }
-    other_criterion_markdown(report, &mut out);
-    thesis_markdown(report, &mut out);
-    if let Some(h) = &report.held_out {
-        held_out(report, h, &mut out);
-    }
-    if !report.beside.is_empty() {
-        super::readings::markdown(report, &mut out);
-    }
+}
+
+/// The figures, each with its caption and note.
+fn figures_markdown(figures: &[Figure], out: &mut String) {
     if !figures.is_empty() {
         let _ = writeln!(out, "\n## Figures\n");
         for f in figures {
@@ -651,6 +680,10 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             }
         }
     }
+}
+
+/// The paper's faults bearing on each item, and the choice made.
+fn faults_markdown(report: &Report, out: &mut String) {
     let _ = writeln!(
         out,
         "## The paper's faults, and the choices made\n\n\
@@ -676,9 +709,6 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
             );
         }
     }
-    bands_markdown(report, &mut out);
-    super::provenance::section(report, &mut out);
-    out
 }
 
 /// The bands measured (`bands::measure`): how often they would fail an unchanged rerun, and
