@@ -199,6 +199,15 @@ pub fn markdown(groups: &[PeerGroup], item: &ItemData, profile_dir: &Path, out: 
 }
 
 fn group_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut String) {
+    intro_markdown(g, item, profile_dir, out);
+    runs_markdown(g, item, out);
+    verdicts_markdown(g, item, out);
+    paper_markdown(g, item, out);
+}
+
+/// What the peers are, where they were made and the rule they are decided by, and the head of
+/// the runs' table.
+fn intro_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut String) {
     let p = &g.peers;
     let made: usize = g.runs.iter().map(|(_, r)| r.len()).sum();
     let wanted = p.seeds.len() * p.learners.len();
@@ -230,6 +239,12 @@ fn group_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut 
         episodes = thousands(p.reference.eval_episodes),
         steps = crate::format::fmt_steps(p.steps as f64),
     );
+}
+
+/// A row a learner, ours and theirs: each metric's mean over runs with its 95 % interval, the
+/// mean return, the wall time per run.
+fn runs_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
+    let p = &g.peers;
     let cell = |metric: Option<Metric>, xs: &[f64]| -> String {
         let bounds = metric.map(|_| [0.0, 1.0]);
         let e = t_interval(xs, bounds);
@@ -313,6 +328,12 @@ fn group_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut 
             )
         );
     }
+}
+
+/// Each of ours against the field's by the rule: the difference per metric, its intervals, the
+/// margin and the verdict, then a sentence a pair.
+fn verdicts_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
+    let p = &g.peers;
     let _ = writeln!(
         out,
         "\n| ours against the field's | metric | ours − theirs, points (95 %) | 90 % interval | \
@@ -377,7 +398,6 @@ fn group_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut 
         ));
     }
     let _ = writeln!(out, "\n{}.", summaries.join("; "));
-    paper_markdown(g, item, out);
 }
 
 /// Where each peer that has no learner of ours by its name lands against the paper's values
