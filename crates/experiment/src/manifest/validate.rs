@@ -35,6 +35,35 @@ impl Manifest {
             repro_learn::eval::check_episodes(episodes)
                 .map_err(|e| ("evaluation.episodes".to_string(), e.to_string()))?;
         }
+        self.validate_profiles()?;
+        if let Some(wp) = &self.whole_period {
+            for (i, m) in wp.methods.iter().enumerate() {
+                for task in m.tasks() {
+                    let needed = self
+                        .needs
+                        .iter()
+                        .any(|n| n.task == *task && n.algorithms.contains(&wp.algorithm));
+                    if !needed {
+                        return err(
+                            &format!("whole_period.methods[{i}]"),
+                            format!(
+                                "{} needs a {} run of {}, which `needs` does not list",
+                                m.name(),
+                                task.name(),
+                                wp.algorithm.name()
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        self.validate_rows()
+    }
+
+    /// Each profile's runs of this item: per-task settings and seeds that cover `needs`, at
+    /// most `MAX_SEEDS` seeds, valid training settings, no run listed twice.
+    fn validate_profiles(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
         for p in self.profiles.keys().map(String::as_str) {
             let training = self.training_of(p);
             for (name, what, tasks) in training.per_task() {
@@ -105,27 +134,12 @@ impl Manifest {
                 );
             }
         }
-        if let Some(wp) = &self.whole_period {
-            for (i, m) in wp.methods.iter().enumerate() {
-                for task in m.tasks() {
-                    let needed = self
-                        .needs
-                        .iter()
-                        .any(|n| n.task == *task && n.algorithms.contains(&wp.algorithm));
-                    if !needed {
-                        return err(
-                            &format!("whole_period.methods[{i}]"),
-                            format!(
-                                "{} needs a {} run of {}, which `needs` does not list",
-                                m.name(),
-                                task.name(),
-                                wp.algorithm.name()
-                            ),
-                        );
-                    }
-                }
-            }
-        }
+        Ok(())
+    }
+
+    /// The checks, claims, scripted rows and scenarios: each names what it may, once.
+    fn validate_rows(&self) -> Result<(), (String, String)> {
+        let err = |f: &str, m: String| Err((f.to_string(), m));
         for (i, c) in self.checks.iter().enumerate() {
             if c.row.is_scripted() {
                 return err(
