@@ -105,6 +105,16 @@ fn check_reused(
 /// anyway). The curves and critics cannot be checked without training again: they are taken
 /// with the actor they came with.
 fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeError> {
+    check_adopted_folder(r, dir)?;
+    let Some((episodes, seed)) = runner::evaluated(dir) else {
+        return Ok(());
+    };
+    check_adopted_actor(r, dir, episodes, seed, progress)
+}
+
+/// A run folder to adopt holds no link and nothing but its artifacts, and its spec is its
+/// name's.
+fn check_adopted_folder(r: &RunSpec, dir: &Path) -> Result<(), MakeError> {
     if let Some(link) = repro_store::lock::links_in_run(dir) {
         return Err(file_error(
             &link,
@@ -133,9 +143,18 @@ fn check_adopted(r: &RunSpec, dir: &Path, progress: &Sink) -> Result<(), MakeErr
             format!("not adopted: not the spec of run {}", r.name),
         ));
     }
-    let Some((episodes, seed)) = runner::evaluated(dir) else {
-        return Ok(());
-    };
+    Ok(())
+}
+
+/// A run's actor to adopt is its run's, and makes the metrics and outcomes the folder holds
+/// on `episodes` of `seed` (outcomes written from this evaluation where there are none).
+fn check_adopted_actor(
+    r: &RunSpec,
+    dir: &Path,
+    episodes: u64,
+    seed: u64,
+    progress: &Sink,
+) -> Result<(), MakeError> {
     progress(&Event::Note(format!(
         "adopting {}: re-evaluating its actor on {episodes} episodes",
         r.name
@@ -230,22 +249,7 @@ pub fn run(
     let mut lock = read_lock(&lock_file)?;
     let as_read = lock.clone();
     check_reused(&runs, &root, &mut lock, reuse, progress)?;
-    // A done run evaluated on fewer episodes than this manifest asks, or with another
-    // evaluation seed, is evaluated again (never retrained); one evaluated on more episodes of
-    // the same seed is reused, so that manifests sharing a run with different counts leave it
-    // at the largest, whatever their order.
-    let (todo, reused): (Vec<&RunSpec>, Vec<&RunSpec>) = runs.iter().partition(|r| {
-        let dir = root.join(&r.name);
-        Status::of(&dir) != Status::Done
-            // A locked run whose evaluation is not locked (see below): evaluated again.
-            || lock.runs.get(&r.name).is_some_and(|l| {
-                EVALUATION_FILES.iter().any(|f| !l.artifacts.contains_key(*f))
-            })
-            || runner::evaluated(&dir)
-                .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
-            // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
-            || !dir.join(layout::OUTCOMES_FILE).is_file()
-    });
+    let (todo, reused) = to_make(&runs, &root, &lock);
     // Every run to make is listed before it starts, without its evaluation's entries (a new run
     // with no artifact at all), and regains them once made: a kill in between leaves it to be
     // evaluated again by the next `repro run`, as this store's own run, neither refused as a
@@ -273,12 +277,72 @@ pub fn run(
         fmt_duration(estimate_left(&todo, &root) / jobs as f64),
         count_of(jobs, "job"),
     )));
-    let queue = Mutex::new(todo.clone());
+    make_all(&todo, &root, &lock_file, jobs, progress)?;
+    // Read again: the queue locked each run it made.
+    lock = read_lock(&lock_file)?;
+    for r in &runs {
+        lock.record_run(&r.name, &r.id, &root.join(&r.name))?;
+    }
+    let world = manifest.world_config(profile);
+    let locked_derived = lock.derived.clone();
+    for rel in derive(
+        manifest_path,
+        manifest,
+        &runs,
+        &world,
+        &profile_dir,
+        &locked_derived,
+        progress,
+    )? {
+        lock.record_derived(&profile_dir, &rel)?;
+    }
+    let names = listed_runs(&runs, &lock, manifest_path, results, progress);
+    lock.record_manifest(manifest_path, results, names);
+    lock.save(&lock_file)?;
+    Ok(RunReport {
+        made: todo.iter().map(|r| r.name.clone()).collect(),
+        reused: reused.iter().map(|r| r.name.clone()).collect(),
+    })
+}
+
+/// The runs of `runs` to make, and those reused as they are. A done run evaluated on fewer
+/// episodes than this manifest asks, or with another evaluation seed, is evaluated again (never
+/// retrained); one evaluated on more episodes of the same seed is reused, so that manifests
+/// sharing a run with different counts leave it at the largest, whatever their order.
+fn to_make<'a>(
+    runs: &'a [RunSpec],
+    root: &Path,
+    lock: &Lock,
+) -> (Vec<&'a RunSpec>, Vec<&'a RunSpec>) {
+    runs.iter().partition(|r| {
+        let dir = root.join(&r.name);
+        Status::of(&dir) != Status::Done
+            // A locked run whose evaluation is not locked (see below): evaluated again.
+            || lock.runs.get(&r.name).is_some_and(|l| {
+                EVALUATION_FILES.iter().any(|f| !l.artifacts.contains_key(*f))
+            })
+            || runner::evaluated(&dir)
+                .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
+            // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
+            || !dir.join(layout::OUTCOMES_FILE).is_file()
+    })
+}
+
+/// Makes `todo`, `jobs` at a time (one thread each), each locked in `lock_file` as soon as it
+/// is made; the first failure stops the queue and is returned.
+fn make_all(
+    todo: &[&RunSpec],
+    root: &Path,
+    lock_file: &Path,
+    jobs: usize,
+    progress: &Sink,
+) -> Result<(), MakeError> {
+    let queue = Mutex::new(todo.to_vec());
     // What is left: the estimate of every run not yet made, scaled by the steps it has left
     // (from its checkpoint while queued, from its reports while it trains).
     let left: Arc<Mutex<BTreeMap<String, f64>>> = Arc::new(Mutex::new(
         todo.iter()
-            .map(|r| (r.name.clone(), estimate_left(&[r], &root)))
+            .map(|r| (r.name.clone(), estimate_left(&[r], root)))
             .collect(),
     ));
     let finished = Mutex::new(0usize);
@@ -292,23 +356,10 @@ pub fn run(
                 if failure.lock().expect("failure").is_some() {
                     break;
                 }
-                let full = estimate_seconds(&r.train);
                 let opts = RunOptions {
                     threads: 1,
                     label: r.name.clone(),
-                    progress: Arc::new({
-                        let (progress, left, name) =
-                            (progress.clone(), left.clone(), r.name.clone());
-                        move |e: &Event| {
-                            if let Event::Trained { steps, total, .. } = e {
-                                let share = 1.0 - *steps as f64 / (*total).max(1) as f64;
-                                if let Some(l) = left.lock().expect("left").get_mut(&name) {
-                                    *l = full * share;
-                                }
-                            }
-                            progress(e)
-                        }
-                    }),
+                    progress: tracking_left(r, &left, progress),
                     ..RunOptions::default()
                 };
                 let dir = root.join(&r.name);
@@ -323,9 +374,9 @@ pub fn run(
                         // Locked as soon as it is made, one writer at a time (`finished` is
                         // held), so that a kill before this manifest's end loses none of it.
                         let mut done = finished.lock().expect("finished");
-                        if let Err(e) = read_lock(&lock_file).and_then(|mut lock| {
+                        if let Err(e) = read_lock(lock_file).and_then(|mut lock| {
                             lock.record_run(&r.name, &r.id, &dir)?;
-                            lock.save(&lock_file)
+                            lock.save(lock_file)
                         }) {
                             failure.lock().expect("failure").get_or_insert(e.into());
                             break;
@@ -356,28 +407,36 @@ pub fn run(
     if let Some(e) = failure.into_inner().expect("failure") {
         return Err(e);
     }
-    // Read again: the queue locked each run it made.
-    lock = read_lock(&lock_file)?;
-    for r in &runs {
-        lock.record_run(&r.name, &r.id, &root.join(&r.name))?;
-    }
-    let world = manifest.world_config(profile);
-    let locked_derived = lock.derived.clone();
-    for rel in derive(
-        manifest_path,
-        manifest,
-        &runs,
-        &world,
-        &profile_dir,
-        &locked_derived,
-        progress,
-    )? {
-        lock.record_derived(&profile_dir, &rel)?;
-    }
-    // The runs of other seeds that an earlier `run --seeds` listed stay listed while the lock
-    // holds them: a plain run after one with more seeds unlisted them, and the report then
-    // dropped seeds without a word (issue 47). The report reads them as it always did
-    // (`report::data::runs_of`: those the current manifest makes for their seeds).
+    Ok(())
+}
+
+/// `progress`, with what is left of `r`'s estimate in `left` kept up to date from its reports.
+fn tracking_left(r: &RunSpec, left: &Arc<Mutex<BTreeMap<String, f64>>>, progress: &Sink) -> Sink {
+    let full = estimate_seconds(&r.train);
+    let (progress, left, name) = (progress.clone(), left.clone(), r.name.clone());
+    Arc::new(move |e: &Event| {
+        if let Event::Trained { steps, total, .. } = e {
+            let share = 1.0 - *steps as f64 / (*total).max(1) as f64;
+            if let Some(l) = left.lock().expect("left").get_mut(&name) {
+                *l = full * share;
+            }
+        }
+        progress(e)
+    })
+}
+
+/// The runs the lock lists for the manifest: `runs`, and the runs of other seeds that an
+/// earlier `run --seeds` listed while the lock holds them (a plain run after one with more
+/// seeds unlisted them, and the report then dropped seeds without a word; issue 47). The report
+/// reads them as it always did (`report::data::runs_of`: those the current manifest makes for
+/// their seeds).
+fn listed_runs(
+    runs: &[RunSpec],
+    lock: &Lock,
+    manifest_path: &Path,
+    results: &Path,
+    progress: &Sink,
+) -> Vec<String> {
     let mut names: Vec<String> = runs.iter().map(|r| r.name.clone()).collect();
     let key = repro_store::layout::manifest_key(manifest_path, results);
     if let Some(before) = lock.manifests.get(&key) {
@@ -395,12 +454,7 @@ pub fn run(
         }
         names.extend(kept);
     }
-    lock.record_manifest(manifest_path, results, names);
-    lock.save(&lock_file)?;
-    Ok(RunReport {
-        made: todo.iter().map(|r| r.name.clone()).collect(),
-        reused: reused.iter().map(|r| r.name.clone()).collect(),
-    })
+    names
 }
 
 #[cfg(test)]
