@@ -141,6 +141,154 @@ struct WholePeriodInputs {
     scenarios: BTreeMap<String, String>,
 }
 
+/// What deriving one manifest's whole period reads: its runs' actors, its world, its scenarios.
+struct WholePeriod<'a> {
+    manifest_path: &'a Path,
+    manifest: &'a Manifest,
+    runs: &'a [RunSpec],
+    cfg: &'a EnvConfig,
+    profile_dir: &'a Path,
+    algorithm: repro_learn::learn::agent::Algorithm,
+}
+
+/// A whole-period controller's policy maker.
+type MakePolicy = Box<dyn Fn() -> Box<dyn Policy> + Sync>;
+
+impl WholePeriod<'_> {
+    fn run_of(&self, task: Task, seed: u64) -> &RunSpec {
+        self.runs
+            .iter()
+            .find(|r| {
+                (r.train.task, r.train.algorithm, r.train.seed) == (task, self.algorithm, seed)
+            })
+            .expect("validation guarantees the runs")
+    }
+
+    fn actor_file(&self, task: Task, seed: u64) -> std::path::PathBuf {
+        self.profile_dir
+            .join(repro_store::layout::RUNS_DIR)
+            .join(&self.run_of(task, seed).name)
+            .join(ACTOR_FILE)
+    }
+
+    /// The actor of `task`'s run of `seed`, on the kernel the run trained on.
+    fn actor(&self, task: Task, seed: u64) -> Result<ActorPolicy, MakeError> {
+        let file = self.actor_file(task, seed);
+        let kernel = self.run_of(task, seed).train.kernel;
+        runner::check_kernel(kernel)?;
+        let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
+        policy
+            .check_world(self.cfg)
+            .map_err(|message| file_error(&file, message))?;
+        Ok(policy.on(kernel))
+    }
+
+    fn scenario_path(&self, scenario: &Path) -> std::path::PathBuf {
+        self.manifest_path
+            .parent()
+            .unwrap_or(Path::new(""))
+            .join(scenario)
+    }
+
+    /// sha256 of each fixed-start scenario file, by the path the manifest gives.
+    fn scenario_hashes(&self) -> Result<BTreeMap<String, String>, MakeError> {
+        let mut out = BTreeMap::new();
+        for scenario in &self.manifest.scenarios {
+            let path = self.scenario_path(scenario);
+            let hash = hash_file(&path).map_err(|e| file_error(&path, e.message))?;
+            out.insert(scenario.display().to_string(), hash.sha256);
+        }
+        Ok(out)
+    }
+
+    /// Whether a method's outputs were made from `inputs` and are locked (then reused).
+    fn made(
+        &self,
+        inputs: &WholePeriodInputs,
+        metrics_rel: &str,
+        inputs_rel: &str,
+        outputs: &[String],
+        is_locked: &IsLocked,
+    ) -> Result<bool, MakeError> {
+        let same_inputs = repro_io::read_regular_text(
+            &self.profile_dir.join(inputs_rel),
+            repro_io::MAX_INPUT_BYTES,
+        )
+        .ok()
+        .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
+        .is_some_and(|made| made == *inputs);
+        let metrics = self.profile_dir.join(metrics_rel);
+        let mut kept =
+            same_inputs && metrics_of(&metrics, inputs.episodes, inputs.eval_seed).is_some();
+        for rel in outputs {
+            kept = kept && is_locked(rel)?;
+        }
+        Ok(kept)
+    }
+
+    /// `method`'s controller on `seed`'s actors.
+    fn policy(&self, method: Method, seed: u64) -> Result<MakePolicy, MakeError> {
+        Ok(match method {
+            Method::TwoStage => {
+                let (search, tracking) = (
+                    self.actor(Task::Search, seed)?,
+                    self.actor(Task::Tracking, seed)?,
+                );
+                Box::new(move || {
+                    Box::new(TwoStage::new(
+                        Box::new(search.clone()),
+                        Box::new(tracking.clone()),
+                    ))
+                })
+            }
+            Method::SingleStage => {
+                let single = self.actor(Task::SingleStage, seed)?;
+                Box::new(move || Box::new(single.clone()))
+            }
+        })
+    }
+
+    /// Evaluates `policy` on the whole-period episodes of `inputs` and writes its outcomes and
+    /// metrics, one trace per fixed start (the format of `repro rollout`; Figures 9–10), and
+    /// the inputs last: inputs without their outputs are never there.
+    fn make(
+        &self,
+        policy: &MakePolicy,
+        inputs: &WholePeriodInputs,
+        metrics_rel: &str,
+        inputs_rel: &str,
+        traces: &[String],
+    ) -> Result<(), MakeError> {
+        let spec = EvalSpec {
+            task: Task::WholePeriod,
+            cfg: *self.cfg,
+            max_steps: Task::WholePeriod.default_max_steps(),
+            seed: inputs.eval_seed,
+            episodes: inputs.episodes,
+            threads: EVAL_THREADS,
+            batch: EVAL_BATCH,
+        };
+        let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
+        let outcomes = self.profile_dir.join(outcomes_beside(metrics_rel));
+        let metrics = repro_outcomes::record(&outcomes, &records, inputs.eval_seed)
+            .map_err(|e| file_error(&outcomes, e))?;
+        let file = self.profile_dir.join(metrics_rel);
+        repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
+        for (scenario, rel) in self.manifest.scenarios.iter().zip(traces) {
+            let path = self.scenario_path(scenario);
+            let s = Scenario::load(&path, self.cfg).map_err(|e| file_error(&path, e))?;
+            let mut env = Env::new(s.task, *self.cfg, s.max_steps);
+            env.reset_to(&s.start);
+            let rows = rollout(&mut env, 0, policy().as_mut());
+            let file = self.profile_dir.join(rel);
+            repro_io::write_atomic(&file, trace_csv(&rows).as_bytes())
+                .map_err(|e| file_error(&file, e))?;
+        }
+        let file = self.profile_dir.join(inputs_rel);
+        repro_io::write_yaml(&file, inputs).map_err(|e| file_error(&file, e))
+    }
+}
+
 fn derive_whole_period(
     manifest_path: &Path,
     manifest: &Manifest,
@@ -153,46 +301,15 @@ fn derive_whole_period(
     let Some(wp) = &manifest.whole_period else {
         return Ok(Vec::new());
     };
-    let run_of = |task: Task, seed: u64| {
-        runs.iter()
-            .find(|r| {
-                r.train.task == task && r.train.algorithm == wp.algorithm && r.train.seed == seed
-            })
-            .expect("validation guarantees the runs")
+    let whole = WholePeriod {
+        manifest_path,
+        manifest,
+        runs,
+        cfg,
+        profile_dir,
+        algorithm: wp.algorithm,
     };
-    let actor_file = |task: Task, seed: u64| {
-        profile_dir
-            .join(repro_store::layout::RUNS_DIR)
-            .join(&run_of(task, seed).name)
-            .join(ACTOR_FILE)
-    };
-    // On the kernel the run trained on.
-    let actor = |task: Task, seed: u64| -> Result<ActorPolicy, MakeError> {
-        let file = actor_file(task, seed);
-        let kernel = run_of(task, seed).train.kernel;
-        runner::check_kernel(kernel)?;
-        let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
-        policy
-            .check_world(cfg)
-            .map_err(|message| file_error(&file, message))?;
-        Ok(policy.on(kernel))
-    };
-    let scenario_path = |scenario: &Path| {
-        manifest_path
-            .parent()
-            .unwrap_or(Path::new(""))
-            .join(scenario)
-    };
-    let mut scenarios = BTreeMap::new();
-    for scenario in &manifest.scenarios {
-        let path = scenario_path(scenario);
-        scenarios.insert(
-            scenario.display().to_string(),
-            hash_file(&path)
-                .map_err(|e| file_error(&path, e.message))?
-                .sha256,
-        );
-    }
+    let scenarios = whole.scenario_hashes()?;
     let item = manifest.reproduces.stem();
     let mut written = Vec::new();
     for seed in repro_experiment::runs::seeds(runs) {
@@ -204,7 +321,7 @@ fn derive_whole_period(
         for &method in &wp.methods {
             let mut actors = BTreeMap::new();
             for &task in method.tasks() {
-                let file = actor_file(task, seed);
+                let file = whole.actor_file(task, seed);
                 actors.insert(task.name().to_string(), hash_file(&file)?.sha256);
             }
             let inputs = WholePeriodInputs {
@@ -221,85 +338,27 @@ fn derive_whole_period(
                 .iter()
                 .map(|scenario| trace_path(&item, scenario, method.name(), seed))
                 .collect();
-            let outcomes_rel = outcomes_beside(&metrics_rel);
             let outputs: Vec<String> = [
-                outcomes_rel.clone(),
+                outcomes_beside(&metrics_rel),
                 metrics_rel.clone(),
                 inputs_rel.clone(),
             ]
             .into_iter()
             .chain(traces.iter().cloned())
             .collect();
-            let same_inputs = repro_io::read_regular_text(
-                &profile_dir.join(&inputs_rel),
-                repro_io::MAX_INPUT_BYTES,
-            )
-            .ok()
-            .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
-            .is_some_and(|made| made == inputs);
-            let mut kept = same_inputs
-                && metrics_of(&profile_dir.join(&metrics_rel), episodes, eval_seed).is_some();
-            for rel in &outputs {
-                kept = kept && is_locked(rel)?;
+            if !whole.made(&inputs, &metrics_rel, &inputs_rel, &outputs, is_locked)? {
+                progress(&Event::Note(format!(
+                    "deriving {metrics_rel}: {} on {episodes} whole-period episodes{}",
+                    method.name(),
+                    if traces.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" and {}", repro_io::count_of(traces.len(), "trace"))
+                    }
+                )));
+                let policy = whole.policy(method, seed)?;
+                whole.make(&policy, &inputs, &metrics_rel, &inputs_rel, &traces)?;
             }
-            if kept {
-                written.extend(outputs);
-                continue;
-            }
-            progress(&Event::Note(format!(
-                "deriving {metrics_rel}: {} on {episodes} whole-period episodes{}",
-                method.name(),
-                if traces.is_empty() {
-                    String::new()
-                } else {
-                    format!(" and {}", repro_io::count_of(traces.len(), "trace"))
-                }
-            )));
-            let policy: Box<dyn Fn() -> Box<dyn Policy> + Sync> = match method {
-                Method::TwoStage => {
-                    let (search, tracking) =
-                        (actor(Task::Search, seed)?, actor(Task::Tracking, seed)?);
-                    Box::new(move || {
-                        Box::new(TwoStage::new(
-                            Box::new(search.clone()),
-                            Box::new(tracking.clone()),
-                        ))
-                    })
-                }
-                Method::SingleStage => {
-                    let single = actor(Task::SingleStage, seed)?;
-                    Box::new(move || Box::new(single.clone()))
-                }
-            };
-            let spec = EvalSpec {
-                task: Task::WholePeriod,
-                cfg: *cfg,
-                max_steps: Task::WholePeriod.default_max_steps(),
-                seed: eval_seed,
-                episodes,
-                threads: EVAL_THREADS,
-                batch: EVAL_BATCH,
-            };
-            let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
-            let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = repro_outcomes::record(&outcomes, &records, eval_seed)
-                .map_err(|e| file_error(&outcomes, e))?;
-            let file = profile_dir.join(&metrics_rel);
-            repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
-            // Figures 9–10: one trace per fixed start (the format of `repro rollout`).
-            for (scenario, rel) in manifest.scenarios.iter().zip(&traces) {
-                let path = scenario_path(scenario);
-                let s = Scenario::load(&path, cfg).map_err(|e| file_error(&path, e))?;
-                let mut env = Env::new(s.task, *cfg, s.max_steps);
-                env.reset_to(&s.start);
-                let rows = rollout(&mut env, 0, policy().as_mut());
-                let file = profile_dir.join(rel);
-                repro_io::write_atomic(&file, trace_csv(&rows).as_bytes())
-                    .map_err(|e| file_error(&file, e))?;
-            }
-            // Written last: inputs without their outputs are never there.
-            let file = profile_dir.join(&inputs_rel);
-            repro_io::write_yaml(&file, &inputs).map_err(|e| file_error(&file, e))?;
             written.extend(outputs);
         }
     }
