@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{EpisodePoint, QPoint, TrainSpec, Trainer};
+use super::{Curves, EpisodePoint, QPoint, Replay, TrainSpec, Trainer};
 use crate::learn::agent::Agent;
 use crate::learn::nn::Mlp;
 use crate::learn::weights::{Loaded, TensorFile, WeightsError};
@@ -193,134 +193,10 @@ impl Trainer {
             return Err(bad("the Q curve's running sum is not a finite number"));
         }
         let mut t = Trainer::new(spec);
-        let a = &mut t.agent;
-        let prefixes = network_prefixes(a.critics.len());
-        for (prefix, net) in prefixes.iter().zip(networks_mut(a)) {
-            loaded.load_network(prefix, net)?;
-        }
-        if c.adam_t.len() != 1 + a.critic_opts.len() || c.rng_words.len() != 3 {
-            return Err(bad("checkpoint counters do not match the agent"));
-        }
-        let opts = std::iter::once((&a.actor, &mut a.actor_opt))
-            .chain(a.critics.iter().zip(a.critic_opts.iter_mut()));
-        for (k, (net, opt)) in opts.enumerate() {
-            opt.t = c.adam_t[k];
-            for (j, (name, p)) in net.params().into_iter().enumerate() {
-                opt.m[j] = loaded.f32(&adam_name(k, "m", &name))?;
-                opt.v[j] = loaded.f32(&adam_name(k, "v", &name))?;
-                if opt.m[j].len() != p.len() || opt.v[j].len() != p.len() {
-                    return Err(bad("Adam moments of the wrong size"));
-                }
-                let finite = opt.m[j].iter().all(|x| x.is_finite());
-                if !finite || !opt.v[j].iter().all(|x| x.is_finite() && *x >= 0.0) {
-                    return Err(bad(&format!(
-                        "Adam moments `{}` or `{}`: not finite (or a negative second moment)",
-                        adam_name(k, "m", &name),
-                        adam_name(k, "v", &name)
-                    )));
-                }
-            }
-        }
-        a.updates = c.updates;
-        let r = &mut t.replay;
-        let (n, d) = (c.replay_len, r.obs_dim);
-        if n > r.capacity || c.replay_next >= r.capacity.max(1) {
-            return Err(bad("replay larger than its capacity"));
-        }
-        let put = |dst: &mut [f32], src: Vec<f32>| -> Result<(), WeightsError> {
-            if src.len() != dst.len() {
-                return Err(bad("replay column of the wrong length"));
-            }
-            dst.copy_from_slice(&src);
-            Ok(())
-        };
-        let [obs, next_obs, action, reward, terminated, truncated] = REPLAY;
-        put(&mut r.obs[..n * d], loaded.f32(obs)?)?;
-        put(&mut r.next_obs[..n * d], loaded.f32(next_obs)?)?;
-        put(&mut r.action[..n * 2], loaded.f32(action)?)?;
-        put(&mut r.reward[..n], loaded.f32(reward)?)?;
-        let term = loaded.u8(terminated)?;
-        let trunc = loaded.u8(truncated)?;
-        if term.len() != n || trunc.len() != n {
-            return Err(bad("replay flags of the wrong length"));
-        }
-        let replay_finite = [
-            &r.obs[..n * d],
-            &r.next_obs[..n * d],
-            &r.action[..n * 2],
-            &r.reward[..n],
-        ]
-        .iter()
-        .all(|col| col.iter().all(|x| x.is_finite()));
-        if !replay_finite {
-            return Err(bad("the replay holds a non-finite number"));
-        }
-        r.terminated[..n].copy_from_slice(&term);
-        r.truncated[..n].copy_from_slice(&trunc);
-        r.len = n;
-        r.next = c.replay_next;
-        let [step, ret, length, collided, coverage, distance] = EPISODE_CURVE;
-        let steps = loaded.u64(step)?;
-        let returns = loaded.f64(ret)?;
-        let lengths = loaded.u64(length)?;
-        let collided = loaded.u8(collided)?;
-        let coverage = loaded.f64(coverage)?;
-        let distance = loaded.f64(distance)?;
-        let k = steps.len();
-        let lens = [
-            returns.len(),
-            lengths.len(),
-            collided.len(),
-            coverage.len(),
-            distance.len(),
-        ];
-        if lens.iter().any(|&l| l != k) {
-            return Err(bad("episode curve columns of unequal length"));
-        }
+        restore_agent(&mut t.agent, &loaded, &c, &bad)?;
+        restore_replay(&mut t.replay, &loaded, &c, &bad)?;
         let max_steps = u64::from(t.spec.max_steps);
-        if let Some(i) = (0..k).find(|&i| lengths[i] == 0 || lengths[i] > max_steps) {
-            return Err(bad(&format!(
-                "episode {i} of the curve is {} steps long: 1 to {max_steps}",
-                lengths[i]
-            )));
-        }
-        let numbers = [&returns, &coverage, &distance];
-        if let Some(i) = (0..k).find(|&i| numbers.iter().any(|c| !c[i].is_finite())) {
-            return Err(bad(&format!(
-                "episode {i} of the curve holds a non-finite number"
-            )));
-        }
-        if (1..k).any(|i| steps[i] < steps[i - 1]) || steps.last().is_some_and(|&s| s > c.step) {
-            return Err(bad(
-                "the episode curve's steps run backwards or past the run's step",
-            ));
-        }
-        t.curves.episodes = (0..k)
-            .map(|i| EpisodePoint {
-                step: steps[i],
-                episode_return: returns[i],
-                length: lengths[i] as u32,
-                collided: collided[i] != 0,
-                coverage: coverage[i],
-                final_distance: distance[i],
-            })
-            .collect();
-        let [q_step, q_updates, q_mean_y] = Q_CURVE;
-        let (qs, qu, qy) = (
-            loaded.u64(q_step)?,
-            loaded.u64(q_updates)?,
-            loaded.f64(q_mean_y)?,
-        );
-        if qu.len() != qs.len() || qy.len() != qs.len() {
-            return Err(bad("Q curve columns of unequal length"));
-        }
-        t.curves.q = (0..qs.len())
-            .map(|i| QPoint {
-                step: qs[i],
-                updates: qu[i],
-                mean_y: qy[i],
-            })
-            .collect();
+        t.curves = restore_curves(&loaded, c.step, max_steps, &bad)?;
         for (g, w) in [&mut t.explore, &mut t.sample, &mut t.noise]
             .into_iter()
             .zip(&c.rng_words)
@@ -337,6 +213,165 @@ impl Trainer {
         t.obs = t.env.observe().for_task(t.spec.task).to_vec();
         Ok(t)
     }
+}
+
+/// An error of a checkpoint's content, naming its file.
+type Bad<'a> = dyn Fn(&str) -> WeightsError + 'a;
+
+/// The networks and their Adam state from `loaded`, each moment checked finite.
+fn restore_agent(
+    a: &mut Agent,
+    loaded: &Loaded,
+    c: &Counters,
+    bad: &Bad,
+) -> Result<(), WeightsError> {
+    let prefixes = network_prefixes(a.critics.len());
+    for (prefix, net) in prefixes.iter().zip(networks_mut(a)) {
+        loaded.load_network(prefix, net)?;
+    }
+    if c.adam_t.len() != 1 + a.critic_opts.len() || c.rng_words.len() != 3 {
+        return Err(bad("checkpoint counters do not match the agent"));
+    }
+    let opts = std::iter::once((&a.actor, &mut a.actor_opt))
+        .chain(a.critics.iter().zip(a.critic_opts.iter_mut()));
+    for (k, (net, opt)) in opts.enumerate() {
+        opt.t = c.adam_t[k];
+        for (j, (name, p)) in net.params().into_iter().enumerate() {
+            opt.m[j] = loaded.f32(&adam_name(k, "m", &name))?;
+            opt.v[j] = loaded.f32(&adam_name(k, "v", &name))?;
+            if opt.m[j].len() != p.len() || opt.v[j].len() != p.len() {
+                return Err(bad("Adam moments of the wrong size"));
+            }
+            let finite = opt.m[j].iter().all(|x| x.is_finite());
+            if !finite || !opt.v[j].iter().all(|x| x.is_finite() && *x >= 0.0) {
+                return Err(bad(&format!(
+                    "Adam moments `{}` or `{}`: not finite (or a negative second moment)",
+                    adam_name(k, "m", &name),
+                    adam_name(k, "v", &name)
+                )));
+            }
+        }
+    }
+    a.updates = c.updates;
+    Ok(())
+}
+
+/// The replay from `loaded`: within its capacity, every column of its length and finite.
+fn restore_replay(
+    r: &mut Replay,
+    loaded: &Loaded,
+    c: &Counters,
+    bad: &Bad,
+) -> Result<(), WeightsError> {
+    let (n, d) = (c.replay_len, r.obs_dim);
+    if n > r.capacity || c.replay_next >= r.capacity.max(1) {
+        return Err(bad("replay larger than its capacity"));
+    }
+    let put = |dst: &mut [f32], src: Vec<f32>| -> Result<(), WeightsError> {
+        if src.len() != dst.len() {
+            return Err(bad("replay column of the wrong length"));
+        }
+        dst.copy_from_slice(&src);
+        Ok(())
+    };
+    let [obs, next_obs, action, reward, terminated, truncated] = REPLAY;
+    put(&mut r.obs[..n * d], loaded.f32(obs)?)?;
+    put(&mut r.next_obs[..n * d], loaded.f32(next_obs)?)?;
+    put(&mut r.action[..n * 2], loaded.f32(action)?)?;
+    put(&mut r.reward[..n], loaded.f32(reward)?)?;
+    let term = loaded.u8(terminated)?;
+    let trunc = loaded.u8(truncated)?;
+    if term.len() != n || trunc.len() != n {
+        return Err(bad("replay flags of the wrong length"));
+    }
+    let replay_finite = [
+        &r.obs[..n * d],
+        &r.next_obs[..n * d],
+        &r.action[..n * 2],
+        &r.reward[..n],
+    ]
+    .iter()
+    .all(|col| col.iter().all(|x| x.is_finite()));
+    if !replay_finite {
+        return Err(bad("the replay holds a non-finite number"));
+    }
+    r.terminated[..n].copy_from_slice(&term);
+    r.truncated[..n].copy_from_slice(&trunc);
+    r.len = n;
+    r.next = c.replay_next;
+    Ok(())
+}
+
+/// The episode and Q curves from `loaded`: columns of equal length, episodes 1 to `max_steps`
+/// long, finite, their steps in order and not past `run_step`.
+fn restore_curves(
+    loaded: &Loaded,
+    run_step: u64,
+    max_steps: u64,
+    bad: &Bad,
+) -> Result<Curves, WeightsError> {
+    let [step, ret, length, collided, coverage, distance] = EPISODE_CURVE;
+    let steps = loaded.u64(step)?;
+    let returns = loaded.f64(ret)?;
+    let lengths = loaded.u64(length)?;
+    let collided = loaded.u8(collided)?;
+    let coverage = loaded.f64(coverage)?;
+    let distance = loaded.f64(distance)?;
+    let k = steps.len();
+    let lens = [
+        returns.len(),
+        lengths.len(),
+        collided.len(),
+        coverage.len(),
+        distance.len(),
+    ];
+    if lens.iter().any(|&l| l != k) {
+        return Err(bad("episode curve columns of unequal length"));
+    }
+    if let Some(i) = (0..k).find(|&i| lengths[i] == 0 || lengths[i] > max_steps) {
+        return Err(bad(&format!(
+            "episode {i} of the curve is {} steps long: 1 to {max_steps}",
+            lengths[i]
+        )));
+    }
+    let numbers = [&returns, &coverage, &distance];
+    if let Some(i) = (0..k).find(|&i| numbers.iter().any(|c| !c[i].is_finite())) {
+        return Err(bad(&format!(
+            "episode {i} of the curve holds a non-finite number"
+        )));
+    }
+    if (1..k).any(|i| steps[i] < steps[i - 1]) || steps.last().is_some_and(|&s| s > run_step) {
+        return Err(bad(
+            "the episode curve's steps run backwards or past the run's step",
+        ));
+    }
+    let episodes = (0..k)
+        .map(|i| EpisodePoint {
+            step: steps[i],
+            episode_return: returns[i],
+            length: lengths[i] as u32,
+            collided: collided[i] != 0,
+            coverage: coverage[i],
+            final_distance: distance[i],
+        })
+        .collect();
+    let [q_step, q_updates, q_mean_y] = Q_CURVE;
+    let (qs, qu, qy) = (
+        loaded.u64(q_step)?,
+        loaded.u64(q_updates)?,
+        loaded.f64(q_mean_y)?,
+    );
+    if qu.len() != qs.len() || qy.len() != qs.len() {
+        return Err(bad("Q curve columns of unequal length"));
+    }
+    let q = (0..qs.len())
+        .map(|i| QPoint {
+            step: qs[i],
+            updates: qu[i],
+            mean_y: qy[i],
+        })
+        .collect();
+    Ok(Curves { episodes, q })
 }
 
 #[cfg(test)]
