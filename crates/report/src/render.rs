@@ -33,6 +33,97 @@ fn claims_with(report: &Report, v: ClaimVerdict) -> usize {
 use repro_experiment::manifest::{Metric, Row};
 
 /// The markdown of table `t` of `report`; `beside` names the report it is shown in when that is
+/// One cell of a table: the paper's value, ours, one run's interval, the profile's band and
+/// whether ours agrees with the paper, a line each.
+fn cell_text(report: &Report, c: &super::Cell) -> String {
+    let mut parts = Vec::new();
+    if let Some(p) = c.paper {
+        parts.push(format!("paper {}", fmt_metric(c.metric, p)));
+    }
+    parts.push(match &c.ours {
+        Some(v) => format!("ours {}", fmt_value(c.metric, v)),
+        None => "ours: not run".to_string(),
+    });
+    if let (Some(_), Some(p)) = (c.paper, c.one_run()) {
+        parts.push(format!("one run: {}", fmt_band(c.metric, [p.low, p.high])));
+    }
+    if let Some(b) = c.band {
+        parts.push(format!(
+            "{} band {}: {}",
+            report.profile,
+            fmt_band(c.metric, b),
+            match c.verdict() {
+                Verdict::Within => "within",
+                Verdict::Outside => "**OUTSIDE**",
+                v => v.word(),
+            }
+        ));
+    }
+    if let (Some(_), Some(_), false) = (c.paper, &c.ours, report.profile == "paper") {
+        parts.push(match (c.incomparable, c.agreement()) {
+            (Some(why), _) => format!("cannot agree: {why}"),
+            (None, Verdict::Within) => {
+                "agrees: the paper's value is inside one run's interval".to_string()
+            }
+            (None, Verdict::Outside) => {
+                "disagrees: the paper's value is outside one run's interval".to_string()
+            }
+            (None, Verdict::NotConverged) => "not converged: no agreement to state".to_string(),
+            _ => "one seed: no interval to hold the paper's value against".to_string(),
+        });
+    }
+    parts.join("<br>")
+}
+
+/// What follows a table: what our figures are, its figure of the seeds, its scripted rows,
+/// how its rows end and what is missing (`beside`: an optional profile's table, shown under
+/// the report's own, which has them).
+fn table_notes(item: &super::data::ItemData, t: &Table, beside: bool, out: &mut String) {
+    let m = &item.manifest;
+    let stem = item.stem();
+    let seeds = repro_experiment::runs::seeds(item.runs.iter().map(|r| &r.spec));
+    let _ = writeln!(
+        out,
+        "\nOurs: training seeds {seeds:?}, {} per seed; every learned figure is the mean over \
+         the training seeds with a 95 % Student's t interval over the seeds' values (a rate's \
+         clipped to [0 %, 100 %]; none with one seed): the run is the sample, not the episode \
+         (docs/CHOICES.md). *One run* is the 95 % prediction interval of a single new run \
+         (mean ± t·s·√(1 + 1/n)): the paper states no seed count, so its value is most likely one \
+         run, and it *agrees* when it lies there. Counts in parentheses are summed over seeds, \
+         for scale only.",
+        episodes_per_seed(item)
+    );
+    if !beside && crate::figures::has_seeds(t) {
+        let file = crate::figures::per_seed_file(&stem);
+        let _ = writeln!(
+            out,
+            "\n![{file}]({file})\n\n*{}: each training seed's value, our mean with its 95 % \
+             interval over seeds, and the paper's value.*\n",
+            m.reproduces.paper
+        );
+    }
+    if let Some(s) = m.scripted.first() {
+        let _ = writeln!(
+            out,
+            "Scripted rows: {} episodes of the same evaluation seed (a superset of the learned \
+             rows' episodes), a yardstick of what a hand-written controller reaches; they are \
+             not the paper's.",
+            s.episodes
+        );
+    }
+    if !beside && !item.endings.is_empty() {
+        endings_markdown(item, out);
+    }
+    if !item.missing.is_empty() {
+        let _ = writeln!(
+            out,
+            "\n**Missing runs** (`repro run {}` makes them): {}.",
+            item.manifest_path.display(),
+            item.missing.join(", ")
+        );
+    }
+}
+
 /// another profile's (its links then lead from that report's folder to this one's).
 fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&Report>) {
     let item = &report.items[t.item];
@@ -78,89 +169,11 @@ fn table_markdown(report: &Report, t: &Table, out: &mut String, beside: Option<&
     for row in &t.rows {
         let _ = write!(out, "| {} |", row_label(row.row));
         for c in &row.cells {
-            let mut parts = Vec::new();
-            if let Some(p) = c.paper {
-                parts.push(format!("paper {}", fmt_metric(c.metric, p)));
-            }
-            parts.push(match &c.ours {
-                Some(v) => format!("ours {}", fmt_value(c.metric, v)),
-                None => "ours: not run".to_string(),
-            });
-            if let (Some(_), Some(p)) = (c.paper, c.one_run()) {
-                parts.push(format!("one run: {}", fmt_band(c.metric, [p.low, p.high])));
-            }
-            if let Some(b) = c.band {
-                parts.push(format!(
-                    "{} band {}: {}",
-                    report.profile,
-                    fmt_band(c.metric, b),
-                    match c.verdict() {
-                        Verdict::Within => "within",
-                        Verdict::Outside => "**OUTSIDE**",
-                        v => v.word(),
-                    }
-                ));
-            }
-            if let (Some(_), Some(_), false) = (c.paper, &c.ours, report.profile == "paper") {
-                parts.push(match (c.incomparable, c.agreement()) {
-                    (Some(why), _) => format!("cannot agree: {why}"),
-                    (None, Verdict::Within) => {
-                        "agrees: the paper's value is inside one run's interval".to_string()
-                    }
-                    (None, Verdict::Outside) => {
-                        "disagrees: the paper's value is outside one run's interval".to_string()
-                    }
-                    (None, Verdict::NotConverged) => {
-                        "not converged: no agreement to state".to_string()
-                    }
-                    _ => "one seed: no interval to hold the paper's value against".to_string(),
-                });
-            }
-            let _ = write!(out, " {} |", parts.join("<br>"));
+            let _ = write!(out, " {} |", cell_text(report, c));
         }
         out.push('\n');
     }
-    let seeds = repro_experiment::runs::seeds(item.runs.iter().map(|r| &r.spec));
-    let _ = writeln!(
-        out,
-        "\nOurs: training seeds {seeds:?}, {} per seed; every learned figure is the mean over \
-         the training seeds with a 95 % Student's t interval over the seeds' values (a rate's \
-         clipped to [0 %, 100 %]; none with one seed): the run is the sample, not the episode \
-         (docs/CHOICES.md). *One run* is the 95 % prediction interval of a single new run \
-         (mean ± t·s·√(1 + 1/n)): the paper states no seed count, so its value is most likely one \
-         run, and it *agrees* when it lies there. Counts in parentheses are summed over seeds, \
-         for scale only.",
-        episodes_per_seed(item)
-    );
-    if beside.is_none() && crate::figures::has_seeds(t) {
-        let file = crate::figures::per_seed_file(&stem);
-        let _ = writeln!(
-            out,
-            "\n![{file}]({file})\n\n*{}: each training seed's value, our mean with its 95 % \
-             interval over seeds, and the paper's value.*\n",
-            m.reproduces.paper
-        );
-    }
-    if let Some(s) = m.scripted.first() {
-        let _ = writeln!(
-            out,
-            "Scripted rows: {} episodes of the same evaluation seed (a superset of the learned \
-             rows' episodes), a yardstick of what a hand-written controller reaches; they are \
-             not the paper's.",
-            s.episodes
-        );
-    }
-    if beside.is_none() && !item.endings.is_empty() {
-        endings_markdown(item, out);
-    }
-    if !item.missing.is_empty() {
-        let _ = writeln!(
-            out,
-            "\n**Missing runs** (`repro run {}` makes them): {}.",
-            item.manifest_path.display(),
-            item.missing.join(", ")
-        );
-    }
+    table_notes(item, t, beside.is_some(), out);
 }
 
 /// Error control over the report (issue 49): the claims' verdicts with every tested pair of the
@@ -482,6 +495,21 @@ pub fn markdown(report: &Report, figures: &[Figure]) -> String {
     out
 }
 
+/// The claims' verdicts with Benjamini–Hochberg over every pair of the report, for the
+/// headline (nothing without a pair).
+fn bh_text(family: &super::claims::Family) -> String {
+    if family.pairs == 0 {
+        return String::new();
+    }
+    let n = |x: ClaimVerdict| family.bh.iter().filter(|y| **y == x).count();
+    format!(
+        "; with Benjamini–Hochberg over all of them, claims {} / {} / {}",
+        n(ClaimVerdict::Reproduced),
+        n(ClaimVerdict::Contradicted),
+        n(ClaimVerdict::Undecided)
+    )
+}
+
 /// The headline: the claims decided, the cells within their bands and agreeing with the paper.
 fn headline_markdown(report: &Report, family: &super::claims::Family, out: &mut String) {
     let cells: Vec<_> = report
@@ -500,17 +528,7 @@ fn headline_markdown(report: &Report, family: &super::claims::Family, out: &mut 
         ),
     };
     let compared = count(&|c| matches!(c.agreement(), Verdict::Within | Verdict::Outside));
-    let bh = if family.pairs == 0 {
-        String::new()
-    } else {
-        let n = |x: ClaimVerdict| family.bh.iter().filter(|y| **y == x).count();
-        format!(
-            "; with Benjamini–Hochberg over all of them, claims {} / {} / {}",
-            n(ClaimVerdict::Reproduced),
-            n(ClaimVerdict::Contradicted),
-            n(ClaimVerdict::Undecided)
-        )
-    };
+    let bh = bh_text(family);
     let incomparable = count(&|c| c.paper.is_some() && c.incomparable.is_some());
     let left_out = match incomparable {
         0 => String::new(),
