@@ -127,7 +127,6 @@ impl ScenarioFile {
         finite("uav.velocity", &self.uav.velocity)?;
         finite("target.position", &self.target.position)?;
         finite("target.heading", &[self.target.heading])?;
-        let (l, r) = (cfg.arena, cfg.obstacle_radius);
         let max_steps = self.max_steps.unwrap_or(self.task.default_max_steps());
         if !(1..=MAX_STEPS_LIMIT).contains(&max_steps) {
             return Err((
@@ -151,6 +150,34 @@ impl ScenarioFile {
                 format!("each component must be within ±{} m/s", cfg.v_max),
             ));
         }
+        let (l, r) = (cfg.arena, cfg.obstacle_radius);
+        let obstacles = self.obstacles_in(l, r)?;
+        let uav = Vec2::new(self.uav.position[0], self.uav.position[1]);
+        uav_clear(uav, &obstacles, cfg)?;
+        let target = Vec2::new(self.target.position[0], self.target.position[1]);
+        target_placed(target, &obstacles, l, r)?;
+        Ok(Scenario {
+            task: self.task,
+            max_steps,
+            start: Start {
+                uav: Body {
+                    position: uav,
+                    velocity: Vec2::new(self.uav.velocity[0], self.uav.velocity[1]),
+                },
+                target: Body {
+                    position: target,
+                    velocity: Vec2::from_angle(self.target.heading) * speed,
+                },
+                obstacles,
+            },
+        })
+    }
+}
+
+impl ScenarioFile {
+    /// The obstacles' centres: finite, each disc of radius `r` wholly inside the arena of side
+    /// `l`, no two overlapping.
+    fn obstacles_in(&self, l: f64, r: f64) -> Result<Vec<Vec2>, Invalid> {
         let obstacles: Vec<Vec2> = self
             .obstacles
             .iter()
@@ -182,71 +209,66 @@ impl ScenarioFile {
                 ));
             }
         }
-        let uav = Vec2::new(self.uav.position[0], self.uav.position[1]);
-        if let Some((i, &c)) = obstacles
-            .iter()
-            .enumerate()
-            .find(|(_, &c)| (uav - c).norm() - r < cfg.safety_distance)
-        {
-            let what = if (uav - c).norm() < r {
-                "inside"
-            } else {
-                "within the safety distance of"
-            };
-            return Err((
-                "uav.position".into(),
-                format!(
-                    "{} is {what} obstacles[{i}] at {} (radius {r} m, safety distance {} m)",
-                    at(uav),
-                    at(c),
-                    cfg.safety_distance
-                ),
-            ));
-        }
-        let wall_gap = uav.x.min(l - uav.x).min(uav.y).min(l - uav.y);
-        if wall_gap < cfg.safety_distance {
-            return Err((
-                "uav.position".into(),
-                format!(
-                    "{} is outside the arena or within the safety distance {} m of a wall",
-                    at(uav),
-                    cfg.safety_distance
-                ),
-            ));
-        }
-        let target = Vec2::new(self.target.position[0], self.target.position[1]);
-        if target.x < 0.0 || target.x > l || target.y < 0.0 || target.y > l {
-            return Err((
-                "target.position".into(),
-                format!("{} is outside the arena [0, {l}]²", at(target)),
-            ));
-        }
-        if let Some(i) = obstacles.iter().position(|&c| (target - c).norm() < r) {
-            return Err((
-                "target.position".into(),
-                format!(
-                    "{} is inside obstacles[{i}] at {}",
-                    at(target),
-                    at(obstacles[i])
-                ),
-            ));
-        }
-        Ok(Scenario {
-            task: self.task,
-            max_steps,
-            start: Start {
-                uav: Body {
-                    position: uav,
-                    velocity: Vec2::new(self.uav.velocity[0], self.uav.velocity[1]),
-                },
-                target: Body {
-                    position: target,
-                    velocity: Vec2::from_angle(self.target.heading) * speed,
-                },
-                obstacles,
-            },
-        })
+        Ok(obstacles)
     }
+}
+
+/// The UAV at `uav` clear of every obstacle and wall by more than the safety distance.
+fn uav_clear(uav: Vec2, obstacles: &[Vec2], cfg: &EnvConfig) -> Result<(), Invalid> {
+    let (l, r) = (cfg.arena, cfg.obstacle_radius);
+    if let Some((i, &c)) = obstacles
+        .iter()
+        .enumerate()
+        .find(|(_, &c)| (uav - c).norm() - r < cfg.safety_distance)
+    {
+        let what = if (uav - c).norm() < r {
+            "inside"
+        } else {
+            "within the safety distance of"
+        };
+        return Err((
+            "uav.position".into(),
+            format!(
+                "{} is {what} obstacles[{i}] at {} (radius {r} m, safety distance {} m)",
+                at(uav),
+                at(c),
+                cfg.safety_distance
+            ),
+        ));
+    }
+    let wall_gap = uav.x.min(l - uav.x).min(uav.y).min(l - uav.y);
+    if wall_gap < cfg.safety_distance {
+        return Err((
+            "uav.position".into(),
+            format!(
+                "{} is outside the arena or within the safety distance {} m of a wall",
+                at(uav),
+                cfg.safety_distance
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The target at `target` inside the arena of side `l`, outside every obstacle of radius `r`.
+fn target_placed(target: Vec2, obstacles: &[Vec2], l: f64, r: f64) -> Result<(), Invalid> {
+    if target.x < 0.0 || target.x > l || target.y < 0.0 || target.y > l {
+        return Err((
+            "target.position".into(),
+            format!("{} is outside the arena [0, {l}]²", at(target)),
+        ));
+    }
+    if let Some(i) = obstacles.iter().position(|&c| (target - c).norm() < r) {
+        return Err((
+            "target.position".into(),
+            format!(
+                "{} is inside obstacles[{i}] at {}",
+                at(target),
+                at(obstacles[i])
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]
