@@ -72,51 +72,63 @@ pub fn verify_profile(profile_dir: &Path) -> Result<Vec<String>, FileError> {
         }
     }
     for (name, run) in &lock.runs {
-        let dir = runs.join(name);
-        if !dir.is_dir() || run.artifacts.is_empty() {
+        problems.extend(verify_run(&runs.join(name), name, run)?);
+    }
+    Ok(problems)
+}
+
+/// The problems of run `name` in `dir` against its entry of the lock: missing, an artifact
+/// that differs, an extra file, another kernel than the locked one, a spec that does not hash
+/// to its id.
+fn verify_run(
+    dir: &Path,
+    name: &str,
+    run: &super::lock::LockedRun,
+) -> Result<Vec<String>, FileError> {
+    let mut problems = Vec::new();
+    if !dir.is_dir() || run.artifacts.is_empty() {
+        problems.push(format!(
+            "missing: {} (a run the lock lists{})",
+            dir.display(),
+            if run.artifacts.is_empty() {
+                " with no artifact"
+            } else {
+                ""
+            }
+        ));
+        return Ok(problems);
+    }
+    for (file, want) in &run.artifacts {
+        problems.extend(check_artifact(&dir.join(file), want)?);
+    }
+    for f in files_under(dir) {
+        if !run.artifacts.contains_key(&f) && f != PROVENANCE_FILE {
+            problems.push(format!("extra: {}", dir.join(f).display()));
+        }
+    }
+    // The kernel its provenance records is the locked one.
+    if let Some(locked) = &run.kernel {
+        let here = recorded_kernel(dir)?;
+        if here.as_ref() != Some(locked) {
             problems.push(format!(
-                "missing: {} (a run the lock lists{})",
-                dir.display(),
-                if run.artifacts.is_empty() {
-                    " with no artifact"
-                } else {
-                    ""
-                }
+                "mismatch: {} records kernel {}; the lock says {locked} for run {name}",
+                dir.join(PROVENANCE_FILE).display(),
+                here.as_deref().unwrap_or("none")
             ));
-            continue;
         }
-        for (file, want) in &run.artifacts {
-            problems.extend(check_artifact(&dir.join(file), want)?);
-        }
-        for f in files_under(&dir) {
-            if !run.artifacts.contains_key(&f) && f != PROVENANCE_FILE {
-                problems.push(format!("extra: {}", dir.join(f).display()));
-            }
-        }
-        // The kernel its provenance records is the locked one.
-        if let Some(locked) = &run.kernel {
-            let here = recorded_kernel(&dir)?;
-            if here.as_ref() != Some(locked) {
-                problems.push(format!(
-                    "mismatch: {} records kernel {}; the lock says {locked} for run {name}",
-                    dir.join(PROVENANCE_FILE).display(),
-                    here.as_deref().unwrap_or("none")
-                ));
-            }
-        }
-        // The run's identity: its spec hashes to the locked id, which its name ends with.
-        let spec = dir.join(SPEC_FILE);
-        if let Ok(bytes) = repro_io::read_regular(&spec, repro_io::MAX_INPUT_BYTES) {
-            let id = format!("{:x}", Sha256::digest(&bytes));
-            if id != run.spec_sha256
-                || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
-            {
-                problems.push(format!(
-                    "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
-                    spec.display(),
-                    run.spec_sha256
-                ));
-            }
+    }
+    // The run's identity: its spec hashes to the locked id, which its name ends with.
+    let spec = dir.join(SPEC_FILE);
+    if let Ok(bytes) = repro_io::read_regular(&spec, repro_io::MAX_INPUT_BYTES) {
+        let id = format!("{:x}", Sha256::digest(&bytes));
+        if id != run.spec_sha256
+            || !name.ends_with(&run.spec_sha256[..12.min(run.spec_sha256.len())])
+        {
+            problems.push(format!(
+                "mismatch: {} hashes to spec id {id}; the lock says {} for run {name}",
+                spec.display(),
+                run.spec_sha256
+            ));
         }
     }
     Ok(problems)
