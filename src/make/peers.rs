@@ -94,23 +94,18 @@ pub fn adopt(
 }
 
 /// One trained run: checked, its actor written and evaluated in a staging folder, which then
-/// becomes the run's.
-fn adopt_one(
+/// A trained run's record is the run `learner`, `seed` of `peers` asks: its learner and seed,
+/// its budget and its library.
+fn check_made(
     peers: &Peers,
     learner: &str,
     seed: u64,
-    trained: &Path,
-    runs: &Path,
-    progress: &Sink,
-) -> Result<PeerRun, MakeError> {
-    let made_file = trained.join(MADE_FILE);
-    let made_text = repro_io::read_regular_text(&made_file, repro_io::MAX_YAML_BYTES as u64)
-        .map_err(|e| file_error(&made_file, e))?;
-    repro_io::check_yaml_text(&made_text).map_err(|m| file_error(&made_file, m))?;
-    let made: Made = serde_yaml::from_str(&made_text).map_err(|e| file_error(&made_file, e))?;
+    made: &Made,
+    made_file: &Path,
+) -> Result<(), MakeError> {
     let wanted = &peers.learners[learner];
     let refuse =
-        |field: &str, message: String| file_error(&made_file, format!("{field}: {message}"));
+        |field: &str, message: String| file_error(made_file, format!("{field}: {message}"));
     if (made.learner.as_str(), made.seed) != (learner, seed) {
         return Err(refuse(
             "learner, seed",
@@ -140,13 +135,31 @@ fn adopt_one(
             ),
         ));
     }
+    Ok(())
+}
+
+/// becomes the run's.
+fn adopt_one(
+    peers: &Peers,
+    learner: &str,
+    seed: u64,
+    trained: &Path,
+    runs: &Path,
+    progress: &Sink,
+) -> Result<PeerRun, MakeError> {
+    let made_file = trained.join(MADE_FILE);
+    let made_text = repro_io::read_regular_text(&made_file, repro_io::MAX_YAML_BYTES as u64)
+        .map_err(|e| file_error(&made_file, e))?;
+    repro_io::check_yaml_text(&made_text).map_err(|m| file_error(&made_file, m))?;
+    let made: Made = serde_yaml::from_str(&made_text).map_err(|e| file_error(&made_file, e))?;
+    check_made(peers, learner, seed, &made, &made_file)?;
     let run = peers.spec(learner, seed, &made.version).run();
     let task = peers.task;
     if made.world.config().for_task(task) != run.spec.env.for_task(task) {
-        return Err(refuse(
-            "world",
+        return Err(file_error(
+            &made_file,
             format!(
-                "not the world of {}'s {} runs under profile {}",
+                "world: not the world of {}'s {} runs under profile {}",
                 peers.beside,
                 task.name(),
                 peers.profile
