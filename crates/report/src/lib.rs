@@ -241,33 +241,7 @@ impl Report {
     pub fn build(experiments: &Path, results: &Path, profile: &str) -> Result<Self, Error> {
         let profile_dir = results.join(profile);
         check_store(&profile_dir)?;
-        let lock_file = profile_dir.join(repro_store::layout::LOCK_FILE);
-        let lock = repro_store::lock::read_lock(&lock_file).map_err(|e| data::DataError {
-            file: lock_file.clone(),
-            message: e.to_string(),
-        })?;
-        let mut items = manifests(experiments)?
-            .iter()
-            .map(|p| ItemData::load(p, &profile_dir, profile, &lock))
-            .collect::<Result<Vec<_>, _>>()?;
-        items.retain(|i| i.manifest.defines(profile));
-        items.sort_by_key(paper_order);
-        // One manifest a paper item: a copy beside the original would be reported twice.
-        if let Some(w) = items
-            .windows(2)
-            .find(|w| w[0].manifest.reproduces.paper == w[1].manifest.reproduces.paper)
-        {
-            return Err(Error::Data(data::DataError {
-                file: w[1].manifest_path.clone(),
-                message: format!(
-                    "reproduces {} as {} does: one manifest an item under {} (move a copy out \
-                     of the folder, or pass --experiments)",
-                    w[0].manifest.reproduces.paper,
-                    w[0].manifest_path.display(),
-                    experiments.display()
-                ),
-            }));
-        }
+        let items = items_of(experiments, &profile_dir, profile)?;
         let mut beside = Vec::new();
         let profiles = repro_experiment::profiles::Profiles::load(experiments)?;
         let optional: Vec<&str> = profiles.optional().collect();
@@ -298,35 +272,10 @@ impl Report {
                 .collect();
             HeldOut { chosen, claims }
         });
-        // Each claim decided again with one training seed left out, each seed in turn.
         let seeds = repro_experiment::runs::seeds(
             items.iter().flat_map(|i| i.runs.iter().map(|r| &r.spec)),
         );
-        let subsets: Vec<Vec<ClaimResult>> = if seeds.len() >= 3 {
-            seeds
-                .iter()
-                .map(|&s| {
-                    items
-                        .iter()
-                        .enumerate()
-                        .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&[s]), profile))
-                        .collect()
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        let stability = (0..claims.len())
-            .map(|k| {
-                (!subsets.is_empty()).then(|| {
-                    let kept = subsets
-                        .iter()
-                        .filter(|sub| sub[k].verdict() == claims[k].verdict())
-                        .count();
-                    (kept, subsets.len())
-                })
-            })
-            .collect();
+        let stability = stability(&items, &claims, profile, &seeds);
         let other_criterion = other_criterion(&items, &claims, profile, &seeds);
         Ok(Self {
             profile: profile.to_string(),
@@ -513,4 +462,72 @@ fn stage(report: &Report, profile_dir: &Path, staging: &Path) -> Result<Vec<Stri
     written.extend(per_seed);
     written.extend(figures.into_iter().map(|f| f.file));
     Ok(written)
+}
+
+/// The items of the manifests in `experiments` that run under `profile`, read from its store,
+/// in the paper's order, one manifest an item.
+fn items_of(experiments: &Path, profile_dir: &Path, profile: &str) -> Result<Vec<ItemData>, Error> {
+    let lock_file = profile_dir.join(repro_store::layout::LOCK_FILE);
+    let lock = repro_store::lock::read_lock(&lock_file).map_err(|e| data::DataError {
+        file: lock_file.clone(),
+        message: e.to_string(),
+    })?;
+    let mut items = manifests(experiments)?
+        .iter()
+        .map(|p| ItemData::load(p, profile_dir, profile, &lock))
+        .collect::<Result<Vec<_>, _>>()?;
+    items.retain(|i| i.manifest.defines(profile));
+    items.sort_by_key(paper_order);
+    // One manifest a paper item: a copy beside the original would be reported twice.
+    if let Some(w) = items
+        .windows(2)
+        .find(|w| w[0].manifest.reproduces.paper == w[1].manifest.reproduces.paper)
+    {
+        return Err(Error::Data(data::DataError {
+            file: w[1].manifest_path.clone(),
+            message: format!(
+                "reproduces {} as {} does: one manifest an item under {} (move a copy out \
+                 of the folder, or pass --experiments)",
+                w[0].manifest.reproduces.paper,
+                w[0].manifest_path.display(),
+                experiments.display()
+            ),
+        }));
+    }
+    Ok(items)
+}
+
+/// Each claim decided again with one training seed left out, each seed in turn: how many of
+/// the subsets keep its verdict (none with fewer than three seeds).
+fn stability(
+    items: &[ItemData],
+    claims: &[ClaimResult],
+    profile: &str,
+    seeds: &[u64],
+) -> Vec<Option<(usize, usize)>> {
+    let subsets: Vec<Vec<ClaimResult>> = if seeds.len() >= 3 {
+        seeds
+            .iter()
+            .map(|&s| {
+                items
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(i, item)| claims_of(i, &item.without_seeds(&[s]), profile))
+                    .collect()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    (0..claims.len())
+        .map(|k| {
+            (!subsets.is_empty()).then(|| {
+                let kept = subsets
+                    .iter()
+                    .filter(|sub| sub[k].verdict() == claims[k].verdict())
+                    .count();
+                (kept, subsets.len())
+            })
+        })
+        .collect()
 }
