@@ -242,46 +242,52 @@ fn intro_markdown(g: &PeerGroup, item: &ItemData, profile_dir: &Path, out: &mut 
 }
 
 /// A row a learner, ours and theirs: each metric's mean over runs with its 95 % interval, the
+/// A metric's mean over runs with its 95 % t interval (a rate's clipped to [0, 1]; `None`:
+/// the mean return, one decimal), the mean alone for one run.
+fn mean_cell(metric: Option<Metric>, xs: &[f64]) -> String {
+    let bounds = metric.map(|_| [0.0, 1.0]);
+    let e = t_interval(xs, bounds);
+    let f = |x: f64| match metric {
+        Some(m) => fmt_metric(m, x),
+        None => format!("{x:.1}"),
+    };
+    if xs.len() < 2 {
+        return f(e.mean);
+    }
+    format!("{} [{}, {}]", f(e.mean), f(e.low), f(e.high))
+}
+
+/// A row of the runs' table: the runs' count, each metric, the mean return, the wall time per
+/// run (a range) and a note.
+fn run_row(name: String, metrics: &[&Metrics], wall: &[f64], note: String) -> String {
+    let mut cells: Vec<String> = SHOWN
+        .iter()
+        .map(|&m| {
+            let xs: Vec<f64> = metrics.iter().map(|r| value(Some(m), r)).collect();
+            mean_cell(Some(m), &xs)
+        })
+        .collect();
+    let returns: Vec<f64> = metrics.iter().map(|r| value(None, r)).collect();
+    cells.push(mean_cell(None, &returns));
+    let (low, high) = (
+        wall.iter().copied().fold(f64::INFINITY, f64::min),
+        wall.iter().copied().fold(0.0, f64::max),
+    );
+    let wall = match (wall.is_empty(), low == high) {
+        (true, _) => String::new(),
+        (false, true) => fmt_wall(low),
+        (false, false) => format!("{}–{}", fmt_wall(low), fmt_wall(high)),
+    };
+    format!(
+        "| {name} | {} | {} | {wall}{note} |",
+        metrics.len(),
+        cells.join(" | ")
+    )
+}
+
 /// mean return, the wall time per run.
 fn runs_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
     let p = &g.peers;
-    let cell = |metric: Option<Metric>, xs: &[f64]| -> String {
-        let bounds = metric.map(|_| [0.0, 1.0]);
-        let e = t_interval(xs, bounds);
-        let f = |x: f64| match metric {
-            Some(m) => fmt_metric(m, x),
-            None => format!("{x:.1}"),
-        };
-        if xs.len() < 2 {
-            return f(e.mean);
-        }
-        format!("{} [{}, {}]", f(e.mean), f(e.low), f(e.high))
-    };
-    let row = |name: String, metrics: &[&Metrics], wall: &[f64], note: String| {
-        let mut cells: Vec<String> = SHOWN
-            .iter()
-            .map(|&m| {
-                let xs: Vec<f64> = metrics.iter().map(|r| value(Some(m), r)).collect();
-                cell(Some(m), &xs)
-            })
-            .collect();
-        let returns: Vec<f64> = metrics.iter().map(|r| value(None, r)).collect();
-        cells.push(cell(None, &returns));
-        let (low, high) = (
-            wall.iter().copied().fold(f64::INFINITY, f64::min),
-            wall.iter().copied().fold(0.0, f64::max),
-        );
-        let wall = match (wall.is_empty(), low == high) {
-            (true, _) => String::new(),
-            (false, true) => fmt_wall(low),
-            (false, false) => format!("{}–{}", fmt_wall(low), fmt_wall(high)),
-        };
-        format!(
-            "| {name} | {} | {} | {wall}{note} |",
-            metrics.len(),
-            cells.join(" | ")
-        )
-    };
     let mut ours_shown = Vec::new();
     for (learner, runs) in &g.runs {
         let ours = ours_for(item, learner);
@@ -296,7 +302,7 @@ fn runs_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
             let _ = writeln!(
                 out,
                 "{}",
-                row(
+                run_row(
                     format!("{ours_label} (ours)"),
                     &metrics,
                     &wall,
@@ -320,7 +326,7 @@ fn runs_markdown(g: &PeerGroup, item: &ItemData, out: &mut String) {
         let _ = writeln!(
             out,
             "{}",
-            row(
+            run_row(
                 format!("*{}* (the field's)", label(g, learner)),
                 &metrics,
                 &wall,
