@@ -216,39 +216,47 @@ pub(super) fn pair_text(p: &Pair, metric: Metric) -> String {
         e.mean, e.low, e.high
     );
     if p.answer == Answer::Undecided {
-        let seeds = |n: Option<u64>| match n {
-            // No difference, or no spread, to size it from (issue 48: "none" read as zero).
-            None => "no number (nothing to size it from)".to_string(),
-            Some(n) if n > MAX_SEEDS => format!("more than {MAX_SEEDS}"),
-            Some(n) => n.to_string(),
-        };
-        let _ = write!(
-            s,
-            "; seeds {} to decide at power 0.8: {} for our difference",
-            if p.test.is_some_and(|t| t.kind == TestKind::Paired) {
-                "(pairs)"
-            } else {
-                "per arm"
-            },
-            seeds(p.seeds_observed)
-        );
-        if let Some((far, near)) = p.seeds_range {
-            let near = match near {
-                Some(n) => seeds(Some(n)),
-                None => "no finite number, since it reaches no difference".to_string(),
-            };
-            let _ = write!(
-                s,
-                " (over its 95 % interval, {} to {near})",
-                seeds(Some(far))
-            );
-        }
-        if p.seeds_paper.is_some() {
-            let _ = write!(s, ", {} for the paper's", seeds(p.seeds_paper));
-        }
+        s += &seeds_to_decide(p);
     }
     s.push(')');
     s
+}
+
+/// An undecided pair's seeds to decide at power 0.8: for our difference (and over its
+/// interval), and for the paper's.
+fn seeds_to_decide(p: &Pair) -> String {
+    let mut out = String::new();
+    let seeds = |n: Option<u64>| match n {
+        // No difference, or no spread, to size it from (issue 48: "none" read as zero).
+        None => "no number (nothing to size it from)".to_string(),
+        Some(n) if n > MAX_SEEDS => format!("more than {MAX_SEEDS}"),
+        Some(n) => n.to_string(),
+    };
+    let _ = write!(
+        out,
+        "; seeds {} to decide at power 0.8: {} for our difference",
+        if p.test.is_some_and(|t| t.kind == TestKind::Paired) {
+            "(pairs)"
+        } else {
+            "per arm"
+        },
+        seeds(p.seeds_observed)
+    );
+    if let Some((far, near)) = p.seeds_range {
+        let near = match near {
+            Some(n) => seeds(Some(n)),
+            None => "no finite number, since it reaches no difference".to_string(),
+        };
+        let _ = write!(
+            out,
+            " (over its 95 % interval, {} to {near})",
+            seeds(Some(far))
+        );
+    }
+    if p.seeds_paper.is_some() {
+        let _ = write!(out, ", {} for the paper's", seeds(p.seeds_paper));
+    }
+    out
 }
 
 /// A p-value as stated: "p = 0.012" to three decimals, or "p < 0.001".
