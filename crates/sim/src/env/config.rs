@@ -214,42 +214,7 @@ impl EnvConfig {
     /// rewards are bounded so that returns stay finite, and Δt so that one step at full speed
     /// stays within the safety margin.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let positive = [
-            ("arena", self.arena),
-            ("obstacle_radius", self.obstacle_radius),
-            ("mass", self.mass),
-            ("dt", self.dt),
-            ("thrust_max", self.thrust_max),
-            ("v_max", self.v_max),
-            ("sensor_range", self.sensor_range),
-            ("cell", self.cell),
-            ("proximity_unit", self.proximity_unit),
-        ];
-        for (field, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((field, format!("must be a finite number > 0, got {value}")));
-            }
-        }
-        let non_negative = [
-            ("safety_distance", self.safety_distance),
-            ("target_speed", self.target_speed),
-            ("spawn_clearance", self.spawn_clearance),
-            ("spawn_speed_max", self.spawn_speed_max),
-        ];
-        for (field, value) in non_negative {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err((field, format!("must be a finite number >= 0, got {value}")));
-            }
-        }
-        for (field, value) in [
-            ("target_spawn_within", self.target_spawn_within),
-            ("target_offset_range", self.target_offset_range),
-            ("obstacle_offset_range", self.obstacle_offset_range),
-        ] {
-            if let Some(d) = value.filter(|d| !(d.is_finite() && *d > 0.0)) {
-                return Err((field, format!("must be a finite number > 0, got {d}")));
-            }
-        }
+        self.check_signs()?;
         if let Some(r) = self
             .target_spawn_within
             .filter(|r| *r < MIN_TARGET_SPAWN_WITHIN)
@@ -300,6 +265,47 @@ impl EnvConfig {
                     self.dt
                 ),
             ));
+        }
+        Ok(())
+    }
+
+    /// Every quantity that must be positive (or absent) or non-negative, and finite.
+    fn check_signs(&self) -> Result<(), (&'static str, String)> {
+        let positive = [
+            ("arena", self.arena),
+            ("obstacle_radius", self.obstacle_radius),
+            ("mass", self.mass),
+            ("dt", self.dt),
+            ("thrust_max", self.thrust_max),
+            ("v_max", self.v_max),
+            ("sensor_range", self.sensor_range),
+            ("cell", self.cell),
+            ("proximity_unit", self.proximity_unit),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((field, format!("must be a finite number > 0, got {value}")));
+            }
+        }
+        let non_negative = [
+            ("safety_distance", self.safety_distance),
+            ("target_speed", self.target_speed),
+            ("spawn_clearance", self.spawn_clearance),
+            ("spawn_speed_max", self.spawn_speed_max),
+        ];
+        for (field, value) in non_negative {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err((field, format!("must be a finite number >= 0, got {value}")));
+            }
+        }
+        for (field, value) in [
+            ("target_spawn_within", self.target_spawn_within),
+            ("target_offset_range", self.target_offset_range),
+            ("obstacle_offset_range", self.obstacle_offset_range),
+        ] {
+            if let Some(d) = value.filter(|d| !(d.is_finite() && *d > 0.0)) {
+                return Err((field, format!("must be a finite number > 0, got {d}")));
+            }
         }
         Ok(())
     }
