@@ -40,6 +40,32 @@ pub struct Args {
     pub world: WorldArgs,
 }
 
+/// The episode's world at its start: a fixed start's, or episode `episode` (0 when not given)
+/// of `seed`'s evaluation stream of `task`.
+fn start(
+    scenario: Option<&std::path::Path>,
+    task: Option<Task>,
+    episode: Option<u64>,
+    seed: u64,
+    cfg: EnvConfig,
+) -> Result<(Env, u64), Box<dyn Error>> {
+    Ok(match scenario {
+        Some(path) => {
+            let s = Scenario::load(path, &cfg)?;
+            let mut env = Env::new(s.task, cfg, s.max_steps);
+            env.reset_to(&s.start);
+            (env, 0)
+        }
+        None => {
+            let task = task.expect("clap requires --task without --scenario");
+            let episode = episode.unwrap_or(0);
+            let mut env = Env::new(task, cfg, task.default_max_steps());
+            EpisodeStarts::new(seed).reset(&mut env, episode)?;
+            (env, episode)
+        }
+    })
+}
+
 /// `repro rollout`.
 pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     let Args {
@@ -60,21 +86,7 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
     }
     let cfg = world.config_for(&policy)?;
     let scenario_name = scenario.as_ref().map(|p| p.display().to_string());
-    let (mut env, episode) = match scenario {
-        Some(path) => {
-            let s = Scenario::load(&path, &cfg)?;
-            let mut env = Env::new(s.task, cfg, s.max_steps);
-            env.reset_to(&s.start);
-            (env, 0)
-        }
-        None => {
-            let task = task.expect("clap requires --task without --scenario");
-            let episode = episode.unwrap_or(0);
-            let mut env = Env::new(task, cfg, task.default_max_steps());
-            EpisodeStarts::new(seed).reset(&mut env, episode)?;
-            (env, episode)
-        }
-    };
+    let (mut env, episode) = start(scenario.as_deref(), task, episode, seed, cfg)?;
     policy
         .check(env.task(), &cfg)
         .map_err(|e| usage(format!("--policy: {e}")))?;
