@@ -121,6 +121,59 @@ fn shift_for(
 
 /// The bands of `report`'s checked cells, measured over every split of their seeds.
 pub fn measure(report: &Report) -> BandsMeasured {
+    let (mut cells, values) = banded_cells(report);
+    // K: the cells with a mean, as `bless` counts them (a convergence step some seed
+    // did not reach has none).
+    let measured = cells.iter().filter(|c| c.budget.is_none()).count();
+    let alpha = crate::stats::seeds::ALPHA / measured.max(1) as f64;
+    // The splits of the seeds every checked cell has (the profile's).
+    let seeds = repro_experiment::runs::seeds(
+        report
+            .items
+            .iter()
+            .flat_map(|i| i.runs.iter().map(|r| &r.spec)),
+    );
+    let splits = if seeds.len() >= 4 {
+        halves(seeds.len())
+    } else {
+        Vec::new()
+    };
+    let mut alarms = vec![0usize; cells.len()];
+    let mut any = 0usize;
+    for half in &splits {
+        let first: Vec<u64> = half.iter().map(|&i| seeds[i]).collect();
+        let mut out = false;
+        for (k, (cell, per_seed)) in cells.iter().zip(&values).enumerate() {
+            let (a, b): (Vec<_>, Vec<_>) = per_seed.iter().partition(|(s, _)| first.contains(s));
+            if a.len() < 2 || b.is_empty() {
+                continue;
+            }
+            let xa: Vec<f64> = a.iter().map(|(_, x)| *x).collect();
+            let mean_b = b.iter().map(|(_, x)| *x).sum::<f64>() / b.len() as f64;
+            let [lo, hi] = blessed(cell.metric, &xa, alpha, b.len());
+            if mean_b < lo || mean_b > hi {
+                alarms[k] += 1;
+                out = true;
+            }
+        }
+        any += usize::from(out);
+    }
+    for (cell, n) in cells.iter_mut().zip(&alarms) {
+        if !splits.is_empty() && cell.seeds == seeds.len() && cell.budget.is_none() {
+            cell.false_alarm = Some(*n as f64 / splits.len() as f64);
+        }
+    }
+    BandsMeasured {
+        family_false_alarm: (!splits.is_empty()).then(|| any as f64 / splits.len() as f64),
+        splits: splits.len(),
+        cells,
+        alpha,
+    }
+}
+
+/// Each checked cell of `report` with a band and a value, measured on its own seeds (a
+/// convergence step some seed did not reach: its budget, no mean), with its per-seed values.
+fn banded_cells(report: &Report) -> (Vec<BandCheck>, Vec<Vec<(u64, f64)>>) {
     let mut cells = Vec::new();
     let mut values: Vec<Vec<(u64, f64)>> = Vec::new();
     for t in &report.tables {
@@ -171,53 +224,7 @@ pub fn measure(report: &Report) -> BandsMeasured {
             }
         }
     }
-    // K: the cells with a mean, as `bless` counts them (a convergence step some seed
-    // did not reach has none).
-    let measured = cells.iter().filter(|c| c.budget.is_none()).count();
-    let alpha = crate::stats::seeds::ALPHA / measured.max(1) as f64;
-    // The splits of the seeds every checked cell has (the profile's).
-    let seeds = repro_experiment::runs::seeds(
-        report
-            .items
-            .iter()
-            .flat_map(|i| i.runs.iter().map(|r| &r.spec)),
-    );
-    let splits = if seeds.len() >= 4 {
-        halves(seeds.len())
-    } else {
-        Vec::new()
-    };
-    let mut alarms = vec![0usize; cells.len()];
-    let mut any = 0usize;
-    for half in &splits {
-        let first: Vec<u64> = half.iter().map(|&i| seeds[i]).collect();
-        let mut out = false;
-        for (k, (cell, per_seed)) in cells.iter().zip(&values).enumerate() {
-            let (a, b): (Vec<_>, Vec<_>) = per_seed.iter().partition(|(s, _)| first.contains(s));
-            if a.len() < 2 || b.is_empty() {
-                continue;
-            }
-            let xa: Vec<f64> = a.iter().map(|(_, x)| *x).collect();
-            let mean_b = b.iter().map(|(_, x)| *x).sum::<f64>() / b.len() as f64;
-            let [lo, hi] = blessed(cell.metric, &xa, alpha, b.len());
-            if mean_b < lo || mean_b > hi {
-                alarms[k] += 1;
-                out = true;
-            }
-        }
-        any += usize::from(out);
-    }
-    for (cell, n) in cells.iter_mut().zip(&alarms) {
-        if !splits.is_empty() && cell.seeds == seeds.len() && cell.budget.is_none() {
-            cell.false_alarm = Some(*n as f64 / splits.len() as f64);
-        }
-    }
-    BandsMeasured {
-        family_false_alarm: (!splits.is_empty()).then(|| any as f64 / splits.len() as f64),
-        splits: splits.len(),
-        cells,
-        alpha,
-    }
+    (cells, values)
 }
 
 impl BandCheck {
