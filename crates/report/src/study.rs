@@ -44,6 +44,28 @@ fn panels(task: &str) -> [(&'static str, &'static str); 3] {
     }
 }
 
+/// A study row's values are drawable: its steps a count of env steps, each panel's value
+/// bounded, a rate from 0 to 1 (what is wrong, else).
+fn check_row(task: &str, steps: f64, values: [f64; 3]) -> Result<(), String> {
+    if !(0.0..=MAX_STEPS).contains(&steps) {
+        return Err(format!(
+            "steps {steps} is not a count of env steps from 0 to {MAX_STEPS}"
+        ));
+    }
+    for (value, (column, _)) in values.iter().zip(panels(task)) {
+        if value.is_infinite() || value.abs() > MAX_VALUE {
+            return Err(format!(
+                "{column} {value} is not a value to draw (at most {MAX_VALUE} in size)"
+            ));
+        }
+        // A rate is a share of episodes: 2.5 or −1 is no rate, never drawn clipped.
+        if column != "mean_return" && !(0.0..=1.0).contains(value) && !value.is_nan() {
+            return Err(format!("{column} {value} is not a rate from 0 to 1"));
+        }
+    }
+    Ok(())
+}
+
 fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
     let error = |e: PolarsError| DataError {
         file: csv.to_path_buf(),
@@ -98,32 +120,7 @@ fn read(csv: &Path, task: &str, only: &[String]) -> Result<Series, DataError> {
                     ),
                 ));
             }
-            if !(0.0..=MAX_STEPS).contains(&steps[i]) {
-                return Err(bad_row(
-                    i,
-                    format!(
-                        "steps {} is not a count of env steps from 0 to {MAX_STEPS}",
-                        steps[i]
-                    ),
-                ));
-            }
-            for (value, (column, _)) in [a[i], b[i], c[i]].iter().zip(panels(task)) {
-                if value.is_infinite() || value.abs() > MAX_VALUE {
-                    return Err(bad_row(
-                        i,
-                        format!(
-                            "{column} {value} is not a value to draw (at most {MAX_VALUE} in size)"
-                        ),
-                    ));
-                }
-                // A rate is a share of episodes: 2.5 or −1 is no rate, never drawn clipped.
-                if column != "mean_return" && !(0.0..=1.0).contains(value) && !value.is_nan() {
-                    return Err(bad_row(
-                        i,
-                        format!("{column} {value} is not a rate from 0 to 1"),
-                    ));
-                }
-            }
+            check_row(task, steps[i], [a[i], b[i], c[i]]).map_err(|what| bad_row(i, what))?;
             series
                 .entry(variants[i].clone())
                 .or_default()
