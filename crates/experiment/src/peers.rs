@@ -160,6 +160,67 @@ pub fn is_peers_key(key: &str) -> bool {
         .is_some_and(|p| p.file_name().is_some_and(|n| n == DIR))
 }
 
+impl Written {
+    /// What serde cannot check of the file as written: a budget, seeds listed once, margins of
+    /// rates, learners named as their runs are, with widths; the error names its field.
+    fn check(&self) -> Result<(), (String, String)> {
+        if self.steps == 0 {
+            return Err(("steps".to_string(), "a positive number of env steps".into()));
+        }
+        if self.seeds.is_empty() || self.seeds.len() > MAX_SEEDS {
+            return Err((
+                "seeds".to_string(),
+                format!("{} seeds; 1 to {MAX_SEEDS}", self.seeds.len()),
+            ));
+        }
+        if let Some(s) = self
+            .seeds
+            .iter()
+            .enumerate()
+            .find_map(|(i, s)| self.seeds[..i].contains(s).then_some(s))
+        {
+            return Err(("seeds".to_string(), format!("seed {s} is listed twice")));
+        }
+        if self.margins.is_empty() {
+            return Err((
+                "margins".to_string(),
+                "names no metric to decide the peers on".into(),
+            ));
+        }
+        for (metric, margin) in &self.margins {
+            if !(metric.is_rate() && *margin > 0.0 && *margin < 1.0) {
+                return Err((
+                    format!("margins.{}", metric.name()),
+                    format!("{margin}: a margin is a rate's, a fraction in (0, 1)"),
+                ));
+            }
+        }
+        if self.learners.is_empty() {
+            return Err(("learners".to_string(), "names no learner".into()));
+        }
+        for (name, learner) in &self.learners {
+            let field = format!("learners.{name}");
+            let word = !name.is_empty()
+                && name.len() <= 40
+                && name
+                    .bytes()
+                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit());
+            if !word {
+                return Err((
+                    field,
+                    "a learner's name is lower-case letters and digits, at most 40 (it names \
+                     its runs)"
+                        .into(),
+                ));
+            }
+            learner
+                .hidden()
+                .map_err(|m| (format!("{field}.settings"), m))?;
+        }
+        Ok(())
+    }
+}
+
 impl Peers {
     /// Loads and validates the peers manifest at `path` (`experiments/peers/<store>.yaml`),
     /// with the item it names beside it (`experiments/<beside>.yaml`).
@@ -204,59 +265,8 @@ impl Peers {
             .parent()
             .and_then(Path::parent)
             .unwrap_or(Path::new(""));
-        if w.steps == 0 {
-            return Err(invalid("steps", "a positive number of env steps".into()));
-        }
-        if w.seeds.is_empty() || w.seeds.len() > MAX_SEEDS {
-            return Err(invalid(
-                "seeds",
-                format!("{} seeds; 1 to {MAX_SEEDS}", w.seeds.len()),
-            ));
-        }
-        if let Some(s) = w
-            .seeds
-            .iter()
-            .enumerate()
-            .find_map(|(i, s)| w.seeds[..i].contains(s).then_some(s))
-        {
-            return Err(invalid("seeds", format!("seed {s} is listed twice")));
-        }
-        if w.margins.is_empty() {
-            return Err(invalid(
-                "margins",
-                "names no metric to decide the peers on".into(),
-            ));
-        }
-        for (metric, margin) in &w.margins {
-            if !(metric.is_rate() && *margin > 0.0 && *margin < 1.0) {
-                return Err(invalid(
-                    &format!("margins.{}", metric.name()),
-                    format!("{margin}: a margin is a rate's, a fraction in (0, 1)"),
-                ));
-            }
-        }
-        if w.learners.is_empty() {
-            return Err(invalid("learners", "names no learner".into()));
-        }
-        for (name, learner) in &w.learners {
-            let field = format!("learners.{name}");
-            let word = !name.is_empty()
-                && name.len() <= 40
-                && name
-                    .bytes()
-                    .all(|b| b.is_ascii_lowercase() || b.is_ascii_digit());
-            if !word {
-                return Err(invalid(
-                    &field,
-                    "a learner's name is lower-case letters and digits, at most 40 (it names \
-                     its runs)"
-                        .into(),
-                ));
-            }
-            learner
-                .hidden()
-                .map_err(|m| invalid(&format!("{field}.settings"), m))?;
-        }
+        w.check()
+            .map_err(|(field, message)| invalid(&field, message))?;
         let item = experiments.join(format!("{}.yaml", w.beside));
         check_name(&w.beside).map_err(|m| invalid("beside", m))?;
         let manifest = Manifest::load_for(&item, &w.profile)?;
