@@ -228,7 +228,7 @@ pub struct ItemData {
     /// How the tracking rows' episodes ended (issue 46), for an item that checks tracking
     /// (Tables 6 and 7): per row, each seed's shares of `Ending::ALL`, read from the outcomes
     /// files (a scripted row: its one evaluation).
-    pub endings: Vec<(Row, Vec<[f64; 5]>)>,
+    pub endings: Endings,
 }
 
 /// The runs of `manifest` under `profile` in the store at `profile_dir`: the manifest's own,
@@ -365,48 +365,7 @@ impl ItemData {
                 ));
             }
         }
-        let tracks = manifest
-            .checks
-            .iter()
-            .any(|c| matches!(c.metric, Metric::TrackingSuccess | Metric::StepsToTrack));
-        let mut endings: Vec<(Row, Vec<[f64; 5]>)> = Vec::new();
-        if tracks {
-            let mut files: Vec<(Row, PathBuf, Option<u64>)> = Vec::new();
-            // A whole-period item's rows are its methods; its tracking runs are their parts.
-            let learned = runs.iter().filter(|r| {
-                r.spec.train.task == repro_sim::env::Task::Tracking
-                    && manifest.whole_period.is_none()
-            });
-            for r in learned {
-                let dir = profile_dir
-                    .join(repro_store::layout::RUNS_DIR)
-                    .join(&r.spec.name);
-                files.push((
-                    Row::Algorithm(r.spec.train.algorithm),
-                    dir.join(layout::OUTCOMES_FILE),
-                    Some(r.spec.eval_episodes),
-                ));
-            }
-            for (method, seed, _) in &methods {
-                let rel =
-                    layout::method_metrics_path(&manifest.reproduces.stem(), method.name(), *seed);
-                files.push((
-                    Row::Method(*method),
-                    profile_dir.join(layout::outcomes_beside(&rel)),
-                    None,
-                ));
-            }
-            files.extend(scripted_outcomes.into_iter().map(|(r, f)| (r, f, None)));
-            for (row, file, first) in files {
-                let records = repro_outcomes::read(&file).map_err(|e| data_error(&file, e))?;
-                let n = first.map_or(records.len(), |n| (n as usize).min(records.len()));
-                let shares = Ending::shares(&records[..n]);
-                match endings.iter_mut().find(|(r, _)| *r == row) {
-                    Some((_, seeds)) => seeds.push(shares),
-                    None => endings.push((row, vec![shares])),
-                }
-            }
-        }
+        let endings = endings_of(&manifest, profile_dir, &runs, &methods, scripted_outcomes)?;
         Ok(Self {
             manifest_path: manifest_path.to_path_buf(),
             manifest,
@@ -425,6 +384,63 @@ pub enum Error {
     Manifest(#[from] repro_experiment::manifest::ManifestError),
     #[error(transparent)]
     Data(#[from] DataError),
+}
+
+/// Each row's shares of the five endings, one entry a seed.
+pub type Endings = Vec<(Row, Vec<[f64; 5]>)>;
+
+/// How each tracking row's episodes end (`Ending::shares`), per seed: its learned runs' (on
+/// their item's episode count), its whole-period methods' and its scripted rows' outcomes;
+/// nothing for an item that checks no tracking.
+fn endings_of(
+    manifest: &Manifest,
+    profile_dir: &Path,
+    runs: &[RunData],
+    methods: &[(Method, u64, Metrics)],
+    scripted_outcomes: Vec<(Row, PathBuf)>,
+) -> Result<Endings, Error> {
+    let tracks = manifest
+        .checks
+        .iter()
+        .any(|c| matches!(c.metric, Metric::TrackingSuccess | Metric::StepsToTrack));
+    let mut endings: Endings = Vec::new();
+    if !tracks {
+        return Ok(endings);
+    }
+    let mut files: Vec<(Row, PathBuf, Option<u64>)> = Vec::new();
+    // A whole-period item's rows are its methods; its tracking runs are their parts.
+    let learned = runs.iter().filter(|r| {
+        r.spec.train.task == repro_sim::env::Task::Tracking && manifest.whole_period.is_none()
+    });
+    for r in learned {
+        let dir = profile_dir
+            .join(repro_store::layout::RUNS_DIR)
+            .join(&r.spec.name);
+        files.push((
+            Row::Algorithm(r.spec.train.algorithm),
+            dir.join(layout::OUTCOMES_FILE),
+            Some(r.spec.eval_episodes),
+        ));
+    }
+    for (method, seed, _) in methods {
+        let rel = layout::method_metrics_path(&manifest.reproduces.stem(), method.name(), *seed);
+        files.push((
+            Row::Method(*method),
+            profile_dir.join(layout::outcomes_beside(&rel)),
+            None,
+        ));
+    }
+    files.extend(scripted_outcomes.into_iter().map(|(r, f)| (r, f, None)));
+    for (row, file, first) in files {
+        let records = repro_outcomes::read(&file).map_err(|e| data_error(&file, e))?;
+        let n = first.map_or(records.len(), |n| (n as usize).min(records.len()));
+        let shares = Ending::shares(&records[..n]);
+        match endings.iter_mut().find(|(r, _)| *r == row) {
+            Some((_, seeds)) => seeds.push(shares),
+            None => endings.push((row, vec![shares])),
+        }
+    }
+    Ok(endings)
 }
 
 #[cfg(test)]
