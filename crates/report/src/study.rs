@@ -191,6 +191,7 @@ pub fn study_curves(
     // Grey lines first, so that the highlighted ones lie on top.
     let mut order: Vec<usize> = (0..series.len()).collect();
     order.sort_by_key(|&i| styles[i].1);
+    let drawn: Vec<(usize, (RGBColor, u32))> = order.iter().map(|&i| (i, styles[i])).collect();
     if series.is_empty() {
         let which = if only.is_empty() {
             String::new()
@@ -224,52 +225,7 @@ pub fn study_curves(
         let (plots, legend) = body.split_vertically(520);
         let areas = plots.split_evenly((1, 3));
         for (k, (area, (column, title))) in areas.iter().zip(panels(task)).enumerate() {
-            let rate = column != "mean_return";
-            let values = series.values().flat_map(|p| p.iter().map(|q| q.1[k]));
-            let (lo, hi) = values
-                .filter(|v| v.is_finite())
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                    (lo.min(v), hi.max(v))
-                });
-            let (lo, hi) = if rate {
-                (0.0, 100.0)
-            } else if lo.is_finite() {
-                (
-                    lo - 0.05 * (hi - lo).max(1.0),
-                    hi + 0.05 * (hi - lo).max(1.0),
-                )
-            } else {
-                (0.0, 1.0)
-            };
-            let mut chart = ChartBuilder::on(area)
-                .caption(title, (FONT, 20))
-                .margin(12)
-                .x_label_area_size(44)
-                .y_label_area_size(64)
-                .build_cartesian_2d(0.0..max_step / 1e3, lo..hi)?;
-            chart
-                .configure_mesh()
-                .x_desc("env steps (k)")
-                .y_desc(if rate { "% of episodes" } else { "return" })
-                .x_label_formatter(&tick)
-                .y_label_formatter(&tick)
-                .label_style((FONT, 15))
-                .axis_desc_style((FONT, 16))
-                .light_line_style(RGBColor(235, 235, 235))
-                .draw()?;
-            let all: Vec<&Vec<(f64, [f64; 3])>> = series.values().collect();
-            for &i in &order {
-                let scale = if rate { 100.0 } else { 1.0 };
-                let line: Vec<(f64, f64)> = all[i]
-                    .iter()
-                    .filter(|p| p.1[k].is_finite())
-                    .map(|p| (p.0 / 1e3, p.1[k] * scale))
-                    .collect();
-                let (c, width) = styles[i];
-                chart.draw_series(LineSeries::new(line.clone(), c.stroke_width(width)))?;
-                let dot = width + 1;
-                chart.draw_series(line.iter().map(|&p| Circle::new(p, dot, c.filled())))?;
-            }
+            curves_panel(area, &series, k, column, title, &drawn, max_step)?;
         }
         // The legend: one entry per variant, in rows under the panels.
         for (i, name) in series.keys().enumerate() {
@@ -285,6 +241,65 @@ pub fn study_curves(
         Ok(())
     })?;
     Ok(series.len())
+}
+
+/// Panel `k` of the study's figure in `area`: each variant's snapshots as a line, in the
+/// order `drawn` gives (grey first), in its colour and width.
+fn curves_panel(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    series: &Series,
+    k: usize,
+    column: &str,
+    title: &str,
+    drawn: &[(usize, (RGBColor, u32))],
+    max_step: f64,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let rate = column != "mean_return";
+    let values = series.values().flat_map(|p| p.iter().map(|q| q.1[k]));
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    let (lo, hi) = if rate {
+        (0.0, 100.0)
+    } else if lo.is_finite() {
+        (
+            lo - 0.05 * (hi - lo).max(1.0),
+            hi + 0.05 * (hi - lo).max(1.0),
+        )
+    } else {
+        (0.0, 1.0)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 20))
+        .margin(12)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        .build_cartesian_2d(0.0..max_step / 1e3, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("env steps (k)")
+        .y_desc(if rate { "% of episodes" } else { "return" })
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    let all: Vec<&Vec<(f64, [f64; 3])>> = series.values().collect();
+    for &(i, (c, width)) in drawn {
+        let scale = if rate { 100.0 } else { 1.0 };
+        let line: Vec<(f64, f64)> = all[i]
+            .iter()
+            .filter(|p| p.1[k].is_finite())
+            .map(|p| (p.0 / 1e3, p.1[k] * scale))
+            .collect();
+        chart.draw_series(LineSeries::new(line.clone(), c.stroke_width(width)))?;
+        let dot = width + 1;
+        chart.draw_series(line.iter().map(|&p| Circle::new(p, dot, c.filled())))?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
