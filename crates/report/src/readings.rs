@@ -200,6 +200,33 @@ fn bh_of(r: &Report) -> Vec<Vec<Option<f64>>> {
 
 /// The CSV: one line per (claim, reading that has it, pair of the claim's order: its
 /// neighbouring pairs, which decide it, then the others, `pair_of` saying which; one line with
+/// Where reading `name`'s claim `r` lies among `reports`: its report and its index there.
+fn place_of(reports: &[&Report], name: &str, r: &ClaimResult) -> (usize, usize) {
+    reports
+        .iter()
+        .enumerate()
+        .find_map(|(k, rep)| {
+            (rep.profile == name)
+                .then(|| rep.claims.iter().position(|o| std::ptr::eq(o, r)))
+                .flatten()
+                .map(|at| (k, at))
+        })
+        .expect("a reading is one of the reports' claims")
+}
+
+/// A claim's pairs as the CSV lists them: its own (neighbours), then the others its order
+/// implies (beyond, issue 49); one empty line for a claim without a pair.
+fn pairs_of(r: &ClaimResult) -> Vec<(Option<&super::Pair>, &'static str)> {
+    if r.pairs.is_empty() {
+        return vec![(None, "")];
+    }
+    r.pairs
+        .iter()
+        .map(|x| (Some(x), "neighbours"))
+        .chain(r.beyond.iter().map(|x| (Some(x), "beyond")))
+        .collect()
+}
+
 /// empty pair fields where the claim could not be tested).
 pub fn csv(report: &Report) -> PolarsResult<String> {
     let (mut item, mut says, mut metric, mut profile) = (vec![], vec![], vec![], vec![]);
@@ -218,29 +245,9 @@ pub fn csv(report: &Report) -> PolarsResult<String> {
         for (name, r) in &c.readings {
             let Some(r) = r else { continue };
             // The reading's report and the claim's place in it: its family and its stability.
-            let (k, at) = reports
-                .iter()
-                .enumerate()
-                .find_map(|(k, rep)| {
-                    (rep.profile == *name)
-                        .then(|| rep.claims.iter().position(|o| std::ptr::eq(o, *r)))
-                        .flatten()
-                        .map(|at| (k, at))
-                })
-                .expect("a reading is one of the reports' claims");
+            let (k, at) = place_of(&reports, name, r);
             let kept = reports[k].stability.get(at).copied().flatten();
-            let none = [None];
-            // The claim's own pairs, then the others its order implies (issue 49).
-            let pairs: Vec<(Option<&super::Pair>, &str)> = if r.pairs.is_empty() {
-                none.iter().map(|x| (*x, "")).collect()
-            } else {
-                r.pairs
-                    .iter()
-                    .map(|x| (Some(x), "neighbours"))
-                    .chain(r.beyond.iter().map(|x| (Some(x), "beyond")))
-                    .collect()
-            };
-            for (j, (x, which)) in pairs.into_iter().enumerate() {
+            for (j, (x, which)) in pairs_of(r).into_iter().enumerate() {
                 kind.push(which);
                 // Neighbouring pairs come first: their index is the pair's.
                 p_bh.push(
