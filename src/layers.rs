@@ -574,3 +574,76 @@ fn a_setting_is_named_where_architecture_md_says() {
         ]
     );
 }
+
+/// The functions of `text` over `limit` lines outside its trailing test module, as (first line,
+/// name, lines), with no comment holding "over 80 lines" (the reason) within the six lines above
+/// them. rustfmt's layout: a `fn` ends at the first `}` line of its indentation.
+fn long_functions(text: &str, limit: usize) -> Vec<(usize, String, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let end = (0..lines.len().saturating_sub(1))
+        .find(|&i| lines[i].starts_with("#[cfg(test)]") && lines[i + 1].starts_with("mod tests"))
+        .unwrap_or(lines.len());
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < end {
+        let line = lines[i];
+        let code = line.trim_start();
+        let code = ["pub(crate) ", "pub(super) ", "pub "]
+            .iter()
+            .find_map(|p| code.strip_prefix(p))
+            .unwrap_or(code);
+        let code = code.strip_prefix("const ").unwrap_or(code);
+        if let Some(rest) = code
+            .strip_prefix("fn ")
+            .filter(|_| !line.trim_end().ends_with(';'))
+        {
+            let name: String = rest
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            let close = format!("{}}}", &line[..line.len() - line.trim_start().len()]);
+            let j = (i + 1..end).find(|&j| lines[j] == close).unwrap_or(end);
+            let reason = lines[i.saturating_sub(6)..i]
+                .iter()
+                .any(|l| l.contains("over 80 lines"));
+            if j - i + 1 > limit && !reason {
+                out.push((i + 1, name, j - i + 1));
+            }
+            i = j;
+        }
+        i += 1;
+    }
+    out
+}
+
+/// Issue 51: no library or binary function over 80 lines without a reason stated beside it
+/// (a comment holding "over 80 lines" just above it).
+#[test]
+fn no_function_is_over_80_lines_without_a_reason() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut trees = vec!["src".to_string()];
+    trees.extend(CRATE_FOLDERS.iter().map(|c| format!("{c}/src")));
+    let mut long = Vec::new();
+    for tree in trees {
+        for file in sources(&root.join(&tree)) {
+            let rel = file.strip_prefix(root).unwrap().display().to_string();
+            if rel.ends_with("tests.rs")
+                || rel.ends_with("dfdx_oracle.rs")
+                || rel == "src/layers.rs"
+            {
+                continue;
+            }
+            let text = std::fs::read_to_string(&file).unwrap();
+            for (line, name, n) in long_functions(&text, 80) {
+                long.push(format!("{rel}:{line}: {name} is {n} lines"));
+            }
+        }
+    }
+    assert_eq!(long, Vec::<String>::new());
+    // The check finds one, and takes a reason.
+    let body = "    x();\n".repeat(81);
+    let text = format!(
+        "fn big() {{\n{body}}}\n// over 80 lines: a table of cases\nfn kept() {{\n{body}}}\n"
+    );
+    assert_eq!(long_functions(&text, 80), [(1, "big".to_string(), 83)]);
+}
