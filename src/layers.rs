@@ -510,9 +510,9 @@ fn the_crates_depend_on_what_the_architecture_says() {
     assert_eq!(checked, 9);
 }
 
-/// The non-test sources under the workspace's crates and `src/` whose code names `word`, as
-/// paths from the repository.
-fn files_naming(word: &str) -> Vec<String> {
+/// Every library and binary source of the workspace outside tests, as (path from the
+/// repository, text): `src/` and each crate's, without test files, the dfdx oracle or this file.
+fn library_files() -> Vec<(String, String)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut trees = vec!["src".to_string()];
     trees.extend(CRATE_FOLDERS.iter().map(|c| format!("{c}/src")));
@@ -520,21 +520,27 @@ fn files_naming(word: &str) -> Vec<String> {
     for tree in trees {
         for file in sources(&root.join(&tree)) {
             let rel = file.strip_prefix(root).unwrap().display().to_string();
-            if rel.ends_with("/tests.rs")
-                || rel.ends_with("dfdx_oracle.rs")
-                || rel == "src/layers.rs"
-            {
-                continue;
-            }
-            let text = std::fs::read_to_string(&file).unwrap();
-            // A file's test module is its last item (its strings may start a line, which the
-            // indentation rule of `code_lines` cannot follow).
-            let text = text.split("\n#[cfg(test)]\nmod tests").next().unwrap();
-            if code_lines(text).iter().any(|(_, l)| l.contains(word)) {
-                out.push(rel);
+            let test = rel.ends_with("tests.rs") || rel.ends_with("dfdx_oracle.rs");
+            if !test && rel != "src/layers.rs" {
+                out.push((rel, std::fs::read_to_string(&file).unwrap()));
             }
         }
     }
+    out
+}
+
+/// The non-test sources whose code names `word`, as paths from the repository.
+fn files_naming(word: &str) -> Vec<String> {
+    let mut out: Vec<String> = library_files()
+        .into_iter()
+        .filter(|(_, text)| {
+            // A file's test module is its last item (its strings may start a line, which the
+            // indentation rule of `code_lines` cannot follow).
+            let text = text.split("\n#[cfg(test)]\nmod tests").next().unwrap();
+            code_lines(text).iter().any(|(_, l)| l.contains(word))
+        })
+        .map(|(rel, _)| rel)
+        .collect();
     out.sort();
     out
 }
@@ -620,23 +626,10 @@ fn long_functions(text: &str, limit: usize) -> Vec<(usize, String, usize)> {
 /// (a comment holding "over 80 lines" just above it).
 #[test]
 fn no_function_is_over_80_lines_without_a_reason() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut trees = vec!["src".to_string()];
-    trees.extend(CRATE_FOLDERS.iter().map(|c| format!("{c}/src")));
     let mut long = Vec::new();
-    for tree in trees {
-        for file in sources(&root.join(&tree)) {
-            let rel = file.strip_prefix(root).unwrap().display().to_string();
-            if rel.ends_with("tests.rs")
-                || rel.ends_with("dfdx_oracle.rs")
-                || rel == "src/layers.rs"
-            {
-                continue;
-            }
-            let text = std::fs::read_to_string(&file).unwrap();
-            for (line, name, n) in long_functions(&text, 80) {
-                long.push(format!("{rel}:{line}: {name} is {n} lines"));
-            }
+    for (rel, text) in library_files() {
+        for (line, name, n) in long_functions(&text, 80) {
+            long.push(format!("{rel}:{line}: {name} is {n} lines"));
         }
     }
     assert_eq!(long, Vec::<String>::new());
