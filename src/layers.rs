@@ -556,9 +556,10 @@ const CRATE_FOLDERS: [&str; 7] = [
     "crates/report",
 ];
 
-/// ARCHITECTURE.md's "Adding a setting", counted in files against the code: a training
-/// setting is named in its declaration and the learner that uses it, nowhere else; a world
-/// setting in its declaration, the config's field and the world that reads it.
+/// ARCHITECTURE.md's "Adding a setting" and "Adding an algorithm", counted in files against
+/// the code: a training setting is named in its declaration and the learner that uses it,
+/// nowhere else; a world setting in its declaration, the config's field and the world that
+/// reads it; an algorithm in the learner's enum and the vocabulary's rows.
 #[test]
 fn a_setting_is_named_where_architecture_md_says() {
     for setting in ["ou_theta", "reward_scale"] {
@@ -577,6 +578,15 @@ fn a_setting_is_named_where_architecture_md_says() {
             "crates/sim/src/env/config.rs",
             "crates/sim/src/env/overlay.rs",
             "crates/sim/src/env/task.rs"
+        ]
+    );
+    // "Adding an algorithm": a variant of the one update is named in the learner's `Algorithm`
+    // and the vocabulary's order of rows, nowhere else.
+    assert_eq!(
+        files_naming("Ddpg3c"),
+        [
+            "crates/experiment/src/vocabulary.rs",
+            "crates/learn/src/learn/agent.rs"
         ]
     );
 }
