@@ -461,17 +461,7 @@ fn the_crates_depend_on_what_the_architecture_says() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let doc = std::fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
     let mut checked = 0;
-    for (name, folder) in [
-        ("repro-sim", "crates/sim"),
-        ("repro-io", "crates/io"),
-        ("repro-learn", "crates/learn"),
-        ("repro-experiment", "crates/experiment"),
-        ("repro-store", "crates/store"),
-        ("repro-outcomes", "crates/outcomes"),
-        ("repro-report", "crates/report"),
-        ("repro", "."),
-        ("repro-py", "python"),
-    ] {
+    for (name, folder) in WORKSPACE {
         let cargo = std::fs::read_to_string(root.join(folder).join("Cargo.toml")).unwrap();
         let mut deps: Vec<String> = cargo
             .split("\n[dependencies]\n")
@@ -514,8 +504,11 @@ fn the_crates_depend_on_what_the_architecture_says() {
 /// repository, text): `src/` and each crate's, without test files, the dfdx oracle or this file.
 fn library_files() -> Vec<(String, String)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut trees = vec!["src".to_string()];
-    trees.extend(CRATE_FOLDERS.iter().map(|c| format!("{c}/src")));
+    // The Rust sources of every package but the Python module's (its own rules: PyO3's).
+    let trees = WORKSPACE
+        .iter()
+        .filter(|(name, _)| *name != "repro-py")
+        .map(|(_, folder)| format!("{folder}/src"));
     let mut out = Vec::new();
     for tree in trees {
         for file in sources(&root.join(&tree)) {
@@ -545,15 +538,17 @@ fn files_naming(word: &str) -> Vec<String> {
     out
 }
 
-/// The crates' folders (besides the root's `src/`).
-const CRATE_FOLDERS: [&str; 7] = [
-    "crates/sim",
-    "crates/io",
-    "crates/learn",
-    "crates/experiment",
-    "crates/store",
-    "crates/outcomes",
-    "crates/report",
+/// Every package of the workspace and its folder.
+const WORKSPACE: [(&str, &str); 9] = [
+    ("repro-sim", "crates/sim"),
+    ("repro-io", "crates/io"),
+    ("repro-learn", "crates/learn"),
+    ("repro-experiment", "crates/experiment"),
+    ("repro-store", "crates/store"),
+    ("repro-outcomes", "crates/outcomes"),
+    ("repro-report", "crates/report"),
+    ("repro", "."),
+    ("repro-py", "python"),
 ];
 
 /// ARCHITECTURE.md's "Adding a setting" and "Adding an algorithm", counted in files against

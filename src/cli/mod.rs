@@ -427,26 +427,13 @@ fn threads() -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::<usize>::new().range(1..=MAX_THREADS)
 }
 
-/// A flag whose values are the names of one of the library's enums (`all` in help order, `name`
-/// the name a manifest uses too): the library knows no clap.
-fn named<T: Copy + Send + Sync + 'static>(
-    all: &'static [T],
-    name: fn(T) -> &'static str,
-) -> impl clap::builder::TypedValueParser<Value = T> {
-    use clap::builder::TypedValueParser;
-    clap::builder::PossibleValuesParser::new(all.iter().map(|&v| name(v))).map(move |s| {
-        *all.iter()
-            .find(|&&v| name(v) == s)
-            .expect("a possible value")
-    })
-}
-
-/// `--kernel`'s values.
+/// `--kernel`'s values: a training setting's words (`SettingText`), which the library declares
+/// without clap.
 fn kernels() -> impl clap::builder::TypedValueParser<Value = repro_learn::learn::nn::Kernel> {
-    named(
-        &repro_learn::learn::nn::Kernel::ALL,
-        repro_learn::learn::nn::Kernel::name,
-    )
+    use clap::builder::TypedValueParser;
+    use repro_learn::learn::{nn::Kernel, train::settings::SettingText};
+    clap::builder::PossibleValuesParser::new(Kernel::CHOICES)
+        .map(|s| Kernel::from_text(&s).expect("a possible value"))
 }
 
 fn parse_task(s: &str) -> Result<Task, String> {

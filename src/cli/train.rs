@@ -88,7 +88,8 @@ impl clap::Args for TrainingArgs {
             defaults::STEPS,
             defaults::BATCH,
             0,
-        ));
+        ))
+        .to_flags();
         let cmd = cmd.next_help_heading("Training (departures from SPEC §4's)");
         settings::DECLARED.iter().fold(cmd, |cmd, d| {
             let long = settings::flag_of(d.field).expect("a declared field");
@@ -100,7 +101,7 @@ impl clap::Args for TrainingArgs {
             if !d.choices.is_empty() {
                 arg = arg.value_parser(clap::builder::PossibleValuesParser::new(d.choices));
             }
-            if let Some(default) = fresh.to_flags().chunks(2).find(|w| w[0] == long) {
+            if let Some(default) = fresh.chunks(2).find(|w| w[0] == long) {
                 arg = arg.default_value(default[1].clone());
             }
             cmd.arg(arg)

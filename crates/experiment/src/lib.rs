@@ -12,6 +12,18 @@ pub mod vocabulary;
 
 pub use repro_io::InputError;
 
+/// A manifest's, a profiles file's or a bands file's text, read as a regular file and bounded;
+/// an error names the file and `what` it is.
+fn read_yaml(path: &std::path::Path, what: &'static str) -> Result<String, InputError> {
+    repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(|source| {
+        InputError::Read {
+            file: path.to_path_buf(),
+            what,
+            source,
+        }
+    })
+}
+
 /// The repository's root, where the tests read the committed manifests and profiles.
 #[cfg(test)]
 fn repo() -> &'static std::path::Path {

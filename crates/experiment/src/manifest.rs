@@ -229,13 +229,7 @@ impl Manifest {
 
     /// Loads the manifest at `path` with the profiles beside it (`profiles.yaml`, `bands/`).
     pub fn load(path: &Path) -> Result<Self, ManifestError> {
-        let text = repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(
-            |source| ManifestError::Read {
-                file: path.to_path_buf(),
-                what: "manifest",
-                source,
-            },
-        )?;
+        let text = crate::read_yaml(path, "manifest")?;
         let profiles = Profiles::load(path.parent().unwrap_or(Path::new("")))?;
         Self::parse(&text, path, &profiles)
     }

@@ -230,13 +230,7 @@ impl Peers {
             field: field.to_string(),
             message,
         };
-        let text = repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(
-            |source| ManifestError::Read {
-                file: path.to_path_buf(),
-                what: "peers manifest",
-                source,
-            },
-        )?;
+        let text = crate::read_yaml(path, "peers manifest")?;
         repro_io::check_yaml_text(&text).map_err(|message| ManifestError::Parse {
             file: path.to_path_buf(),
             message,

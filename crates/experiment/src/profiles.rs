@@ -79,14 +79,14 @@ impl Profiles {
     /// `profiles/bands/`.
     pub fn load(experiments: &Path) -> Result<Self, InputError> {
         let file = experiments.join(FILE);
-        let text = read_yaml(&file, "profiles file")?;
+        let text = crate::read_yaml(&file, "profiles file")?;
         // `parse` places the bands folder beside the file (`profiles/bands/`).
         let mut profiles = Self::parse(&text, &file)?;
         let names: Vec<String> = profiles.names().map(String::from).collect();
         for name in names {
             let path = profiles.bands_dir.join(format!("{name}.yaml"));
             if path.is_file() {
-                let text = read_yaml(&path, "bands file")?;
+                let text = crate::read_yaml(&path, "bands file")?;
                 profiles.add_bands(name.clone(), &text, &path)?;
                 // Every item a bands file names is a manifest's: a misspelt one would check
                 // nothing (issue 47: `tabel6:` dropped Table 6's cells from `repro check`).
@@ -432,14 +432,4 @@ pub fn check_name(name: &str) -> Result<(), String> {
         ));
     }
     Ok(())
-}
-
-fn read_yaml(path: &Path, what: &'static str) -> Result<String, InputError> {
-    repro_io::read_regular_text(path, repro_io::MAX_YAML_BYTES as u64).map_err(|source| {
-        InputError::Read {
-            file: path.to_path_buf(),
-            what,
-            source,
-        }
-    })
 }
