@@ -17,59 +17,43 @@ use repro_learn::learn::agent::Algorithm;
 use repro_sim::env::{EnvConfig, Task, WorldOverlay};
 use repro_sim::scenario::Scenario;
 
-/// A manifest: as written (`experiments/*.yaml`: what the item reproduces, needs, checks and
-/// claims, and where it differs from every profile), composed with the profiles that run on its
-/// item (`experiments/profiles/profiles.yaml`) and their bands (`experiments/profiles/bands/`) when it is loaded
-/// (`Manifest::compose`). The fields marked *composed* are never written in a manifest (an
-/// unknown field there); everything downstream reads the composed manifest.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A manifest composed for everything downstream: the file as written ([`ManifestFile`]) with
+/// the profiles that run on its item (`experiments/profiles/profiles.yaml`) and their bands
+/// (`experiments/profiles/bands/`), made once by `Manifest::load` and validated as a whole. The
+/// fields marked *composed* come from the profiles, never from the manifest's file.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Manifest {
     /// What of the paper this reproduces.
     pub reproduces: Reproduces,
     /// The training runs it needs: per task, the algorithms (times the seeds).
     pub needs: Vec<Need>,
     /// *Composed*: the paper profile's training settings; other profiles overlay them.
-    #[serde(skip_deserializing)]
     pub training: Training,
-    /// The item's own evaluation where it differs from the paper profile's (Table 7's 20,000
-    /// episodes); composed over the paper profile's, and a profile's own overlays it.
-    #[serde(default)]
+    /// The item's own evaluation (Table 7's 20,000 episodes) over the paper profile's; a
+    /// profile's own overlays it.
     pub evaluation: Evaluation,
     /// *Composed*: the paper profile's departures from SPEC's world (none); other profiles
     /// overlay them, field by field. They are part of every run's spec (and so its name), and
     /// the derived evaluations (Table 7, Figures 9–10, scripted rows) run in the same world;
     /// docs/CHOICES.md says which profile takes which, and why.
-    #[serde(skip_deserializing)]
     pub world: WorldOverlay,
-    /// The item's own training seeds as written, for every profile (Figures 9–10 draw one
-    /// run); absent, each profile's own.
-    #[serde(rename = "seeds", default, skip_serializing)]
-    pub own_seeds: Option<Vec<u64>>,
     /// *Composed*: the paper profile's training seeds (the item's own where it has them).
-    #[serde(skip_deserializing)]
     pub seeds: Vec<u64>,
     /// *Composed*: the profiles that run on this item, by name (`paper`, `reference`, `smoke`
-    /// and the optional ones whose `items` name it), each as it overlays the paper profile.
-    #[serde(skip_deserializing)]
+    /// and the optional ones whose `items` name it), each as it overlays the paper profile
+    /// (with the item's own seeds, where it has them).
     pub profiles: BTreeMap<String, Profile>,
-    /// The cells this manifest checks against the paper.
-    #[serde(default)]
+    /// The cells this manifest checks against the paper, with their bands.
     pub checks: Vec<Check>,
     /// Faults of the paper that bear on this table or figure, and what the project does.
-    #[serde(default)]
     pub faults: Vec<Fault>,
     /// Fixed-start scenario files the figure runs, relative to the manifest.
-    #[serde(default)]
     pub scenarios: Vec<PathBuf>,
     /// Whole-period evaluations of controllers built from the trained actors (Table 7).
-    #[serde(default)]
     pub whole_period: Option<WholePeriod>,
     /// The paper's qualitative claims this item bears on, each decided on our runs.
-    #[serde(default)]
     pub claims: Vec<Claim>,
     /// Scripted controllers evaluated on the same episodes, a yardstick row of the table.
-    #[serde(default)]
     pub scripted: Vec<ScriptedRow>,
 }
 
@@ -125,8 +109,7 @@ pub struct Reproduces {
 }
 
 /// One checked cell: the paper's value and the band ours must fall in, per profile.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Check {
     /// The row: an algorithm (`ddpg`, `td3`, `ddpg3c`) or a method (`two_stage`, `single_stage`).
     pub row: Row,
@@ -134,9 +117,8 @@ pub struct Check {
     pub metric: Metric,
     /// The paper's value.
     pub paper: f64,
-    /// *Composed*: `[low, high]` by profile, from `experiments/profiles/bands/<profile>.yaml`; a profile
-    /// without a band does not check the cell.
-    #[serde(skip_deserializing)]
+    /// *Composed*: `[low, high]` by profile, from `experiments/profiles/bands/<profile>.yaml`; a
+    /// profile without a band does not check the cell.
     pub bands: BTreeMap<String, [f64; 2]>,
 }
 
@@ -241,10 +223,11 @@ impl Manifest {
             file: file.to_path_buf(),
             message,
         })?;
-        let written: Manifest = serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
-            file: file.to_path_buf(),
-            message: compose::with_hint(e.to_string()),
-        })?;
+        let written: ManifestFile =
+            serde_yaml::from_str(text).map_err(|e| ManifestError::Parse {
+                file: file.to_path_buf(),
+                message: compose::with_hint(e.to_string()),
+            })?;
         let m = written.compose(file, profiles)?;
         m.validate().map_err(|(field, message)| {
             // A field of a profile is the profiles file's to fix.
@@ -275,6 +258,8 @@ impl Manifest {
 
 mod compose;
 mod validate;
+mod written;
+pub use written::{CheckFile, ManifestFile};
 // The vocabulary and the settings a manifest is written in, under the manifest's name too.
 pub use crate::settings::{Budget, Evaluation, PerTask, Seeds, Training};
 pub use crate::vocabulary::{check_item, Facets, Kind, Method, Metric, Row, Scripted};

@@ -1,30 +1,29 @@
-//! A manifest as written composed with the profiles that run on its item and their bands
-//! (`experiment::profiles`): what `Manifest::load` hands everything downstream.
+//! A manifest as written (`ManifestFile`) composed with the profiles that run on its item and
+//! their bands (`experiment::profiles`): the `Manifest` that `Manifest::load` hands everything
+//! downstream.
 
 use super::*;
 
-impl Manifest {
+impl ManifestFile {
     /// The manifest as written, with the paper profile's settings under its own, each profile
     /// that runs on its item, and their bands of its checks.
     pub(super) fn compose(
-        mut self,
+        self,
         file: &Path,
         profiles: &Profiles,
-    ) -> Result<Self, ManifestError> {
+    ) -> Result<Manifest, ManifestError> {
         check_item(&self.reproduces.paper).map_err(|message| ManifestError::Invalid {
             file: file.to_path_buf(),
             field: "reproduces.paper".into(),
             message,
         })?;
         let paper = profiles.get("paper").cloned().unwrap_or_default();
-        self.training = paper.training;
-        self.world = paper.world;
-        self.evaluation = self.evaluation.over(&paper.evaluation);
-        self.seeds = match (&self.own_seeds, paper.seeds) {
+        let seeds = match (&self.seeds, paper.seeds) {
             (Some(own), _) => own.clone(),
             (None, Some(Seeds::All(seeds))) => seeds,
             (None, _) => Vec::new(),
         };
+        let mut composed = BTreeMap::new();
         for (name, declared) in profiles.of_item(&self.reproduces.paper) {
             // The paper profile's settings are the manifest's own fields, under every overlay.
             let mut p = if name == "paper" {
@@ -35,11 +34,45 @@ impl Manifest {
             } else {
                 declared.clone()
             };
-            if let Some(own) = &self.own_seeds {
+            if let Some(own) = &self.seeds {
                 p.seeds = Some(Seeds::All(own.clone()));
             }
-            self.profiles.insert(name.to_string(), p);
+            composed.insert(name.to_string(), p);
         }
+        let checks = self
+            .checks
+            .into_iter()
+            .map(|c| Check {
+                row: c.row,
+                metric: c.metric,
+                paper: c.paper,
+                bands: BTreeMap::new(),
+            })
+            .collect();
+        let mut m = Manifest {
+            reproduces: self.reproduces,
+            needs: self.needs,
+            training: paper.training,
+            evaluation: self.evaluation.over(&paper.evaluation),
+            world: paper.world,
+            seeds,
+            profiles: composed,
+            checks,
+            faults: self.faults,
+            scenarios: self.scenarios,
+            whole_period: self.whole_period,
+            claims: self.claims,
+            scripted: self.scripted,
+        };
+        m.compose_bands(file, profiles)?;
+        Ok(m)
+    }
+}
+
+impl Manifest {
+    /// Each profile's bands of this item's checked cells, from its bands file; a band of a cell
+    /// the item does not check, or of a profile that does not run on it, is an error there.
+    fn compose_bands(&mut self, file: &Path, profiles: &Profiles) -> Result<(), ManifestError> {
         let stem = self.reproduces.stem();
         for (profile, bands) in &profiles.bands {
             let Some(rows) = bands.get(&stem) else {
@@ -76,7 +109,7 @@ impl Manifest {
                 }
             }
         }
-        Ok(self)
+        Ok(())
     }
 }
 
