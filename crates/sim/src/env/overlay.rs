@@ -1,43 +1,18 @@
 //! Departures from SPEC's world: the one home of every world setting a study may change.
 //!
-//! [`WorldOverlay`] is at once a manifest's `world:` (serde), the world flags of `repro train`,
-//! `evaluate` and `rollout` (declared here in [`WorldOverlay::SETTINGS`]: the binary builds its
-//! flags from them), the keyword arguments of the Python environment, and what a trained
-//! actor's file records of the world it saw. Each field is named as the [`EnvConfig`] field it
-//! sets, and every operation here (applying, layering, reading the departures back out of a
-//! config, writing flags) walks the fields through serde and the declarations rather than by
-//! name, so adding a setting of an existing `EnvConfig` field is one field and one declaration
-//! (a new one is an `EnvConfig` field too, and the env code that reads it); the tests below
-//! fail for a field without its declaration or that does not reach the config or the spec's
-//! bytes.
+//! Each setting is declared once, in `world_settings!` below: its field (named as the
+//! [`EnvConfig`] field it sets), its type and its help. Everything else follows from that list:
+//! [`WorldOverlay`] (at once a manifest's `world:`, the world flags of `repro train`, `evaluate`
+//! and `rollout`, the keyword arguments of the Python environment, and what a trained actor's
+//! file records of the world it saw), [`WorldOverlay::SETTINGS`] (the binary builds its flags
+//! from them), and every operation here (applying, layering, reading the departures back out of
+//! a config, writing flags), each written field by field. Adding a setting of an existing
+//! `EnvConfig` field is one entry in the list; a new one is an `EnvConfig` field too, and the env
+//! code that reads it. The tests below walk every setting to the config and the spec's bytes.
 
 use serde::{Deserialize, Serialize};
-use serde_yaml::{Mapping, Value};
 
 use super::{EnvConfig, ObstacleReading};
-
-/// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md §1–§3). Each
-/// field's meaning, unit and flag are declared in [`WorldOverlay::SETTINGS`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WorldOverlay {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub proximity_unit: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target_offset_range: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub obstacle_offset_range: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub obstacle_reading: Option<ObstacleReading>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dt: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub target_spawn_within: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub collision_reward: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub braking_reward: Option<f64>,
-}
 
 /// A setting in which two overlays differ: its flag and each side's value (absent: SPEC's).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -88,6 +63,27 @@ impl std::fmt::Display for SettingValue {
     }
 }
 
+/// The type of a world setting: how it is written as a [`SettingValue`] and read back.
+pub trait WorldValue: Copy + PartialEq {
+    /// The names it may take (none: a number).
+    const CHOICES: &'static [&'static str] = &[];
+    fn to_value(self) -> SettingValue;
+    /// `None` for a value of the wrong kind.
+    fn from_value(value: &SettingValue) -> Option<Self>;
+}
+
+impl WorldValue for f64 {
+    fn to_value(self) -> SettingValue {
+        SettingValue::Number(self)
+    }
+    fn from_value(value: &SettingValue) -> Option<Self> {
+        match value {
+            SettingValue::Number(x) => Some(*x),
+            SettingValue::Word(_) => None,
+        }
+    }
+}
+
 /// The names of the d_obs readings, as a world setting's choices.
 const OBSTACLE_READINGS: [&str; 3] = [
     ObstacleReading::ALL[0].name(),
@@ -95,63 +91,193 @@ const OBSTACLE_READINGS: [&str; 3] = [
     ObstacleReading::ALL[2].name(),
 ];
 
-impl WorldOverlay {
-    /// Every setting, in the fields' order (a test holds them to the struct's fields).
-    pub const SETTINGS: [Declared; 8] = [
-        Declared {
-            field: "proximity_unit",
-            about: "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
-                    open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
-                    sides)",
-            choices: &[],
-        },
-        Declared {
-            field: "target_offset_range",
-            about: "The range the target offset d_target is normalized by, m (SPEC §2: the \
-                    sensor range)",
-            choices: &[],
-        },
-        Declared {
-            field: "obstacle_offset_range",
-            about: "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
-                    sensor range)",
-            choices: &[],
-        },
-        Declared {
-            field: "obstacle_reading",
-            about: "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, \
-                    the nearest point of the nearest disc or wall (SPEC's); per_axis, the \
-                    nearest surface along each axis; discs, the nearest disc only (the walls \
-                    left to p_UAV)",
-            choices: &OBSTACLE_READINGS,
-        },
-        Declared {
-            field: "dt",
-            about: "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
-                    period runs the search and tracking actors in one world",
-            choices: &[],
-        },
-        Declared {
-            field: "target_spawn_within",
-            about: "Spawn the target at most this far from the UAV at a random start, m (SPEC \
-                    §1: anywhere)",
-            choices: &[],
-        },
-        Declared {
-            field: "collision_reward",
-            about: "The reward of a collision, the terminal penalty of every task (paper: \
-                    −200)",
-            choices: &[],
-        },
-        Declared {
-            field: "braking_reward",
-            about: "A shaping reward for flying too fast towards a wall or disc to stop short \
-                    of the safety distance, per step, scaled by the overshoot (not the paper's; \
-                    SPEC: 0, off)",
-            choices: &[],
-        },
-    ];
+impl WorldValue for ObstacleReading {
+    const CHOICES: &'static [&'static str] = &OBSTACLE_READINGS;
+    fn to_value(self) -> SettingValue {
+        SettingValue::Word(self.name().to_string())
+    }
+    fn from_value(value: &SettingValue) -> Option<Self> {
+        match value {
+            SettingValue::Word(w) => ObstacleReading::ALL.into_iter().find(|r| r.name() == w),
+            SettingValue::Number(_) => None,
+        }
+    }
+}
 
+/// An [`EnvConfig`] field a world setting sets: the value itself (`dt`), or an optional one
+/// whose absence means a default the config computes (`target_spawn_within`: anywhere).
+trait ConfigField<T> {
+    fn put(&mut self, value: T);
+    /// The value it holds (none for an optional field left unset).
+    fn read(&self) -> Option<T>;
+}
+
+impl<T: Copy> ConfigField<T> for T {
+    fn put(&mut self, value: T) {
+        *self = value;
+    }
+    fn read(&self) -> Option<T> {
+        Some(*self)
+    }
+}
+
+impl<T: Copy> ConfigField<T> for Option<T> {
+    fn put(&mut self, value: T) {
+        *self = Some(value);
+    }
+    fn read(&self) -> Option<T> {
+        *self
+    }
+}
+
+/// Every world setting, once: each entry `field: Type, "help";`, the field named as the
+/// [`EnvConfig`] field it sets, its flag `--` and the field with hyphens, its type a
+/// [`WorldValue`].
+macro_rules! world_settings {
+    ($($field:ident: $ty:ty, $about:literal;)*) => {
+        /// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md
+        /// §1–§3). Each field's meaning and unit are its help in [`WorldOverlay::SETTINGS`].
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct WorldOverlay {
+            $(
+                #[doc = $about]
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                pub $field: Option<$ty>,
+            )*
+        }
+
+        impl WorldOverlay {
+            /// Every setting, in the declaration's order.
+            pub const SETTINGS: &'static [Declared] = &[$(Declared {
+                field: stringify!($field),
+                about: $about,
+                choices: <$ty as WorldValue>::CHOICES,
+            }),*];
+
+            /// The overlay that `values` give, each a setting's field and its value; an error
+            /// names a field that is no setting, or a value of the wrong kind (a number for a
+            /// reading, a name that is none of its readings).
+            pub fn from_values(values: &[(&str, SettingValue)]) -> Result<Self, String> {
+                let mut out = WorldOverlay::default();
+                for (field, v) in values {
+                    match *field {
+                        $(stringify!($field) => {
+                            out.$field = Some(<$ty as WorldValue>::from_value(v).ok_or_else(
+                                || wrong_kind(field, <$ty as WorldValue>::CHOICES, v),
+                            )?);
+                        })*
+                        _ => return Err(format!("`{field}` is not a world setting")),
+                    }
+                }
+                Ok(out)
+            }
+
+            /// The settings given, each by its field and value, in declaration order: the
+            /// inverse of `from_values`.
+            pub fn values(&self) -> Vec<(&'static str, SettingValue)> {
+                let mut out = Vec::new();
+                $(if let Some(v) = self.$field {
+                    out.push((stringify!($field), v.to_value()));
+                })*
+                out
+            }
+
+            /// This overlay over `base`, field by field: a setting given here wins.
+            pub fn over(&self, base: &WorldOverlay) -> WorldOverlay {
+                WorldOverlay {$($field: self.$field.or(base.$field),)*}
+            }
+
+            /// The settings given here that `other` does not give.
+            pub fn without(&self, other: &WorldOverlay) -> WorldOverlay {
+                WorldOverlay {$(
+                    $field: if other.$field.is_some() { None } else { self.$field },
+                )*}
+            }
+
+            /// Whether no setting is given.
+            pub fn is_empty(&self) -> bool {
+                true $(&& self.$field.is_none())*
+            }
+
+            /// `cfg` with these departures.
+            pub fn apply(&self, cfg: &EnvConfig) -> EnvConfig {
+                let mut cfg = *cfg;
+                $(if let Some(v) = self.$field {
+                    ConfigField::<$ty>::put(&mut cfg.$field, v);
+                })*
+                cfg
+            }
+
+            /// The settings in which `cfg` departs from SPEC's world: `departures(&o.config())
+            /// == o` for an overlay `o` that gives no setting at SPEC's value.
+            pub fn departures(cfg: &EnvConfig) -> WorldOverlay {
+                let spec = EnvConfig::default();
+                WorldOverlay {$(
+                    $field: {
+                        let here = ConfigField::<$ty>::read(&cfg.$field);
+                        here.filter(|_| here != ConfigField::<$ty>::read(&spec.$field))
+                    },
+                )*}
+            }
+
+            /// The settings in which `self` (here) and `other` (there) differ.
+            pub fn differences(&self, other: &WorldOverlay) -> Vec<Difference> {
+                let mut out = Vec::new();
+                $(if self.$field != other.$field {
+                    out.push(Difference {
+                        flag: concat!("--", stringify!($field)).replace('_', "-"),
+                        here: self.$field.map(|v| v.to_value().to_string()),
+                        there: other.$field.map(|v| v.to_value().to_string()),
+                    });
+                })*
+                out
+            }
+        }
+    };
+}
+
+world_settings! {
+        proximity_unit: f64,
+            "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
+            open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
+            sides)";
+        target_offset_range: f64,
+            "The range the target offset d_target is normalized by, m (SPEC §2: the \
+            sensor range)";
+        obstacle_offset_range: f64,
+            "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
+            sensor range)";
+        obstacle_reading: ObstacleReading,
+            "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, \
+            the nearest point of the nearest disc or wall (SPEC's); per_axis, the \
+            nearest surface along each axis; discs, the nearest disc only (the walls \
+            left to p_UAV)";
+        dt: f64,
+            "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
+            period runs the search and tracking actors in one world";
+        target_spawn_within: f64,
+            "Spawn the target at most this far from the UAV at a random start, m (SPEC \
+            §1: anywhere)";
+        collision_reward: f64,
+            "The reward of a collision, the terminal penalty of every task (paper: \
+            −200)";
+        braking_reward: f64,
+            "A shaping reward for flying too fast towards a wall or disc to stop short \
+            of the safety distance, per step, scaled by the overshoot (not the paper's; \
+            SPEC: 0, off)";
+}
+
+/// The error of a value of the wrong kind for `field`.
+fn wrong_kind(field: &str, choices: &[&str], v: &SettingValue) -> String {
+    if choices.is_empty() {
+        format!("`{field}` must be a number, got {v}")
+    } else {
+        format!("`{field}` must be one of {}, got {v}", choices.join(", "))
+    }
+}
+
+impl WorldOverlay {
     /// Every setting, in declaration order.
     pub fn settings() -> Vec<Setting> {
         Self::SETTINGS
@@ -160,54 +286,6 @@ impl WorldOverlay {
                 field: d.field.to_string(),
                 flag: format!("--{}", d.long()),
                 about: d.about.to_string(),
-            })
-            .collect()
-    }
-
-    /// The overlay that `values` give, each a setting's field and its value; an error names a
-    /// field that is no setting, or a value of the wrong kind (a number for a reading, a name
-    /// that is none of its readings).
-    pub fn from_values(values: &[(&str, SettingValue)]) -> Result<Self, String> {
-        let mut entries = Mapping::new();
-        for (field, v) in values {
-            let Some(d) = Self::SETTINGS.iter().find(|d| d.field == *field) else {
-                return Err(format!("`{field}` is not a world setting"));
-            };
-            let value = match (v, d.choices.is_empty()) {
-                (SettingValue::Number(x), true) => Value::from(*x),
-                (SettingValue::Word(w), false) if d.choices.contains(&w.as_str()) => {
-                    Value::String(w.clone())
-                }
-                (_, true) => return Err(format!("`{field}` must be a number, got {v}")),
-                (_, false) => {
-                    return Err(format!(
-                        "`{field}` must be one of {}, got {v}",
-                        d.choices.join(", ")
-                    ))
-                }
-            };
-            entries.insert(Value::String(field.to_string()), value);
-        }
-        Ok(Self::from_entries(entries))
-    }
-
-    /// The settings given, each by its field and value, in declaration order: the inverse of
-    /// `from_values`.
-    pub fn values(&self) -> Vec<(&'static str, SettingValue)> {
-        let entries = self.entries();
-        Self::SETTINGS
-            .iter()
-            .filter_map(|d| {
-                let v = entries.get(Value::String(d.field.to_string()))?;
-                Some((
-                    d.field,
-                    match v.as_f64() {
-                        Some(x) => SettingValue::Number(x),
-                        None => SettingValue::Word(
-                            v.as_str().expect("a setting is a number or a name").into(),
-                        ),
-                    },
-                ))
             })
             .collect()
     }
@@ -233,64 +311,9 @@ impl WorldOverlay {
             .collect()
     }
 
-    /// The settings given, in declaration order, as YAML values.
-    fn entries(&self) -> Mapping {
-        mapping_of(self)
-    }
-
-    fn from_entries(entries: Mapping) -> Self {
-        serde_yaml::from_value(Value::Mapping(entries))
-            .expect("entries come from an overlay's own fields")
-    }
-
-    /// This overlay over `base`, field by field: a setting given here wins.
-    pub fn over(&self, base: &WorldOverlay) -> WorldOverlay {
-        let mut entries = base.entries();
-        entries.extend(self.entries());
-        Self::from_entries(entries)
-    }
-
-    /// The settings given here that `other` does not give.
-    pub fn without(&self, other: &WorldOverlay) -> WorldOverlay {
-        let given = other.entries();
-        let mut entries = self.entries();
-        entries.retain(|k, _| !given.contains_key(k));
-        Self::from_entries(entries)
-    }
-
-    /// Whether no setting is given.
-    pub fn is_empty(&self) -> bool {
-        self.entries().is_empty()
-    }
-
-    /// `cfg` with these departures.
-    pub fn apply(&self, cfg: &EnvConfig) -> EnvConfig {
-        let mut fields = mapping_of(cfg);
-        fields.extend(self.entries());
-        serde_yaml::from_value(Value::Mapping(fields))
-            .expect("every world setting is an EnvConfig field of the same type")
-    }
-
     /// SPEC's world with these departures.
     pub fn config(&self) -> EnvConfig {
         self.apply(&EnvConfig::default())
-    }
-
-    /// The settings in which `cfg` departs from SPEC's world: `departures(&o.config()) == o`
-    /// for an overlay `o` that gives no setting at SPEC's value.
-    pub fn departures(cfg: &EnvConfig) -> WorldOverlay {
-        let (here, spec) = (mapping_of(cfg), mapping_of(&EnvConfig::default()));
-        let mut entries = Mapping::new();
-        for s in Self::settings() {
-            let key = Value::String(s.field);
-            match here.get(&key) {
-                Some(v) if !v.is_null() && spec.get(&key) != Some(v) => {
-                    entries.insert(key, v.clone());
-                }
-                _ => {}
-            }
-        }
-        Self::from_entries(entries)
     }
 
     /// The settings that change what an actor observes or how its actions move the UAV: what
@@ -321,51 +344,10 @@ impl WorldOverlay {
 
     /// The settings given, as the command-line words that set them (`--dt 0.125 …`).
     pub fn to_flags(&self) -> Vec<String> {
-        let entries = self.entries();
-        let mut words = Vec::new();
-        for s in Self::settings() {
-            if let Some(v) = entries.get(Value::String(s.field)) {
-                words.push(s.flag);
-                words.push(show(v));
-            }
-        }
-        words
-    }
-
-    /// The settings in which `self` (here) and `other` (there) differ.
-    pub fn differences(&self, other: &WorldOverlay) -> Vec<Difference> {
-        let (a, b) = (self.entries(), other.entries());
-        Self::settings()
+        self.values()
             .into_iter()
-            .filter_map(|s| {
-                let key = Value::String(s.field);
-                let (x, y) = (a.get(&key), b.get(&key));
-                (x != y).then(|| Difference {
-                    flag: s.flag,
-                    here: x.map(show),
-                    there: y.map(show),
-                })
-            })
+            .flat_map(|(field, v)| [format!("--{}", field.replace('_', "-")), v.to_string()])
             .collect()
-    }
-}
-
-/// A struct's fields as a YAML mapping, in declaration order.
-fn mapping_of(value: &impl Serialize) -> Mapping {
-    match serde_yaml::to_value(value).expect("a struct serializes") {
-        Value::Mapping(m) => m,
-        other => unreachable!("a struct serializes to a mapping, not {other:?}"),
-    }
-}
-
-/// A setting's value as a flag's word: a number as Rust prints it (`200`, `0.125`).
-fn show(v: &Value) -> String {
-    match v.as_f64() {
-        Some(x) => x.to_string(),
-        None => serde_yaml::to_string(v)
-            .expect("a value serializes")
-            .trim()
-            .to_string(),
     }
 }
 
@@ -382,13 +364,15 @@ mod tests {
     fn every_setting_goes_round_trip_through_the_config_and_the_spec_bytes() {
         let overlay = every_setting();
         let settings = WorldOverlay::settings();
-        // The declarations are the struct's fields, in its order.
-        let fields: Vec<String> = overlay
-            .entries()
+        // The declarations are the struct's fields, in its order, each given.
+        let yaml = serde_yaml::to_value(overlay).unwrap();
+        let fields: Vec<&str> = yaml
+            .as_mapping()
+            .unwrap()
             .keys()
-            .map(|k| k.as_str().unwrap().to_string())
+            .map(|k| k.as_str().unwrap())
             .collect();
-        let declared: Vec<String> = settings.iter().map(|s| s.field.clone()).collect();
+        let declared: Vec<&str> = settings.iter().map(|s| s.field.as_str()).collect();
         assert_eq!(fields, declared, "every field declared, in order");
         assert_eq!(
             WorldOverlay::from_values(&overlay.values()).unwrap(),
@@ -413,27 +397,29 @@ mod tests {
         let cfg = overlay.config();
         assert_eq!(WorldOverlay::departures(&cfg), overlay);
         let spec = EnvConfig::default();
-        for s in &settings {
-            let one = WorldOverlay::from_entries(
-                [(
-                    Value::String(s.field.clone()),
-                    overlay.entries()[s.field.as_str()].clone(),
-                )]
-                .into_iter()
-                .collect(),
+        for one in overlay.values() {
+            let alone = WorldOverlay::from_values(std::slice::from_ref(&one)).unwrap();
+            assert_ne!(alone.config(), spec, "{} changes the config", one.0);
+            assert_eq!(
+                WorldOverlay::departures(&alone.config()),
+                alone,
+                "{}",
+                one.0
             );
-            assert_ne!(one.config(), spec, "{} changes the config", s.field);
         }
 
-        // → the spec's bytes, and back as a manifest's `world:`.
+        // → the spec's bytes, the flags, and back as a manifest's `world:`.
         let yaml = serde_yaml::to_string(&cfg).unwrap();
-        for s in &settings {
-            let value = show(&overlay.entries()[s.field.as_str()]);
+        for (field, value) in overlay.values() {
             assert!(
-                yaml.contains(&format!("{}: {value}", s.field)),
-                "{} in\n{yaml}",
-                s.field
+                yaml.contains(&format!("{field}: {value}")),
+                "{field} in\n{yaml}"
             );
+        }
+        let flags = overlay.to_flags();
+        assert_eq!(flags.len(), 2 * settings.len());
+        for (pair, s) in flags.chunks(2).zip(&settings) {
+            assert_eq!(pair[0], s.flag);
         }
         let manifest_world: WorldOverlay =
             serde_yaml::from_str(&serde_yaml::to_string(&overlay).unwrap()).unwrap();
