@@ -176,8 +176,15 @@ pub fn run(args: Args) -> Result<(), Box<dyn Error>> {
         );
     }
     let progress = super::progress::sink();
+    let make = repro::make::queue::Make {
+        profile: &profile,
+        results: &results,
+        jobs,
+        reuse,
+        progress: &progress,
+    };
     for (path, m) in manifests.iter().zip(&loaded) {
-        let report = repro::make::queue::run(path, m, &profile, &results, jobs, reuse, &progress)?;
+        let report = repro::make::queue::run(&make, path, m)?;
         say!(
             "{} made, {} reused; lock: {}",
             report.made.len(),

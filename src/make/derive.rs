@@ -22,47 +22,43 @@ use repro_store::layout::{
 use repro_store::lock::{hash_file, Artifact};
 use repro_store::progress::{Event, Sink};
 
-/// Table 7: every whole-period method of `manifest`, per seed, on the same episodes (the
-/// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
-/// `profile_dir`; Figures 9–10: a trace of each of the manifest's scenarios per method and seed,
-/// `derived/<paper item>/<scenario>-<method>-s<seed>.csv`. Returns the paths relative to
-/// `profile_dir`. Everything runs in the profile's world `cfg`.
-///
-/// What is already there is reused when its inputs are the ones that made it and its bytes are
-/// the ones `locked` (the profile's lock) recorded: a scripted row by its name (which holds the
-/// world) and its metrics' protocol, a whole-period method by its inputs file (the sha256 of
-/// every actor it ran, the episodes, the seed, the world and the scenarios).
-pub(super) fn derive(
-    manifest_path: &Path,
-    manifest: &Manifest,
-    runs: &[RunSpec],
-    cfg: &EnvConfig,
-    profile_dir: &Path,
-    locked: &BTreeMap<String, Artifact>,
-    progress: &Sink,
-) -> Result<Vec<String>, MakeError> {
-    let is_locked = |rel: &str| -> Result<bool, MakeError> {
-        let file = profile_dir.join(rel);
-        Ok(match locked.get(rel) {
-            Some(want) if file.is_file() => hash_file(&file)? == *want,
-            _ => false,
-        })
-    };
-    let mut written = derive_scripted(manifest, runs, cfg, profile_dir, &is_locked, progress)?;
-    written.extend(derive_whole_period(
-        manifest_path,
-        manifest,
-        runs,
-        cfg,
-        profile_dir,
-        &is_locked,
-        progress,
-    )?);
-    Ok(written)
+/// What every derived stage of one manifest's make shares: the manifest and its runs, the
+/// profile's world, the profile's folder and what its lock recorded, where progress goes.
+pub(super) struct Stage<'a> {
+    pub manifest_path: &'a Path,
+    pub manifest: &'a Manifest,
+    pub runs: &'a [RunSpec],
+    /// The profile's world: everything derived runs in it.
+    pub cfg: &'a EnvConfig,
+    pub profile_dir: &'a Path,
+    /// The derived files the profile's lock recorded.
+    pub locked: &'a BTreeMap<String, Artifact>,
+    pub progress: &'a Sink,
 }
 
-/// Whether `rel` under the profile's folder holds the bytes the lock recorded.
-type IsLocked<'a> = dyn Fn(&str) -> Result<bool, MakeError> + 'a;
+impl Stage<'_> {
+    /// Table 7: every whole-period method of the manifest, per seed, on the same episodes (the
+    /// evaluation seed), written as `derived/<paper item>/<method>-s<seed>.metrics.yaml` under
+    /// the profile's folder; Figures 9–10: a trace of each of the manifest's scenarios per
+    /// method and seed, `derived/<paper item>/<scenario>-<method>-s<seed>.csv`; the scripted
+    /// rows. Returns the paths relative to the profile's folder.
+    ///
+    /// What is already there is kept by the one reuse rule (`make::kept`): a scripted row's
+    /// inputs are its name (which holds the world) and its metrics' protocol, a whole-period
+    /// method's its inputs file (the sha256 of every actor it ran, the episodes, the seed, the
+    /// world and the scenarios).
+    pub(super) fn derive(&self) -> Result<Vec<String>, MakeError> {
+        let mut written = self.scripted()?;
+        written.extend(self.whole_period()?);
+        Ok(written)
+    }
+
+    /// Whether what `outputs` (paths under the profile's folder) hold is kept: `make::kept`.
+    fn kept(&self, inputs_match: bool, outputs: &[String]) -> Result<bool, MakeError> {
+        let outputs: Vec<&str> = outputs.iter().map(String::as_str).collect();
+        super::kept(self.profile_dir, self.locked, inputs_match, &outputs)
+    }
+}
 
 /// The metrics in `file`, if they parse and were evaluated on `episodes` episodes of `seed`.
 fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
@@ -76,56 +72,51 @@ fn metrics_of(file: &Path, episodes: u64, seed: u64) -> Option<Metrics> {
 /// profile's world (as the row's task reads it). Made once per world and protocol: a locked
 /// file of the same episodes and seed is kept (it depends on no training run, and its name
 /// holds the world).
-fn derive_scripted(
-    manifest: &Manifest,
-    runs: &[RunSpec],
-    cfg: &EnvConfig,
-    profile_dir: &Path,
-    is_locked: &IsLocked,
-    progress: &Sink,
-) -> Result<Vec<String>, MakeError> {
-    let eval_seed = runs.first().map_or(0, |r| r.eval_seed);
-    let mut written = Vec::new();
-    for row in &manifest.scripted {
-        let rel = scripted_metrics_path(
-            &manifest.reproduces.stem(),
-            row.policy.name(),
-            row.world_tag(cfg).as_deref(),
-        );
-        let file = profile_dir.join(&rel);
-        let outcomes_rel = outcomes_beside(&rel);
-        let kept = is_locked(&rel)?
-            && is_locked(&outcomes_rel)?
-            && metrics_of(&file, row.episodes, eval_seed).is_some();
-        if !kept {
-            progress(&Event::Note(format!(
-                "deriving {rel}: {} on {} episodes",
+impl Stage<'_> {
+    fn scripted(&self) -> Result<Vec<String>, MakeError> {
+        let (manifest, cfg, profile_dir, progress) =
+            (self.manifest, self.cfg, self.profile_dir, self.progress);
+        let eval_seed = self.runs.first().map_or(0, |r| r.eval_seed);
+        let mut written = Vec::new();
+        for row in &manifest.scripted {
+            let rel = scripted_metrics_path(
+                &manifest.reproduces.stem(),
                 row.policy.name(),
-                row.episodes
-            )));
-            let cfg = cfg.for_task(row.task);
-            let spec = EvalSpec {
-                task: row.task,
-                cfg,
-                max_steps: row.task.default_max_steps(),
-                seed: eval_seed,
-                episodes: row.episodes,
-                threads: EVAL_THREADS,
-                batch: EVAL_BATCH,
-            };
-            let policy = row.policy.spec();
-            let records =
-                evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
-            let outcomes = profile_dir.join(&outcomes_rel);
-            let metrics = repro_outcomes::record(&outcomes, &records, eval_seed)
-                .map_err(|e| file_error(&outcomes, e))?;
-            repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
-            progress(&Event::Note(format!("made {rel}")));
+                row.world_tag(cfg).as_deref(),
+            );
+            let file = profile_dir.join(&rel);
+            let outcomes_rel = outcomes_beside(&rel);
+            let same_protocol = metrics_of(&file, row.episodes, eval_seed).is_some();
+            if !self.kept(same_protocol, &[rel.clone(), outcomes_rel.clone()])? {
+                progress(&Event::Note(format!(
+                    "deriving {rel}: {} on {} episodes",
+                    row.policy.name(),
+                    row.episodes
+                )));
+                let cfg = cfg.for_task(row.task);
+                let spec = EvalSpec {
+                    task: row.task,
+                    cfg,
+                    max_steps: row.task.default_max_steps(),
+                    seed: eval_seed,
+                    episodes: row.episodes,
+                    threads: EVAL_THREADS,
+                    batch: EVAL_BATCH,
+                };
+                let policy = row.policy.spec();
+                let records =
+                    evaluate(&spec, &|| policy.build(&cfg, eval_seed)).map_err(RunError::from)?;
+                let outcomes = profile_dir.join(&outcomes_rel);
+                let metrics = repro_outcomes::record(&outcomes, &records, eval_seed)
+                    .map_err(|e| file_error(&outcomes, e))?;
+                repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
+                progress(&Event::Note(format!("made {rel}")));
+            }
+            written.push(outcomes_rel);
+            written.push(rel);
         }
-        written.push(outcomes_rel);
-        written.push(rel);
+        Ok(written)
     }
-    Ok(written)
 }
 
 /// What made a whole-period method's artifacts of one seed: reused only while it is the same.
@@ -141,13 +132,10 @@ struct WholePeriodInputs {
     scenarios: BTreeMap<String, String>,
 }
 
-/// What deriving one manifest's whole period reads: its runs' actors, its world, its scenarios.
+/// What deriving one manifest's whole period reads beyond its stage: the algorithm whose
+/// actors its controllers run.
 struct WholePeriod<'a> {
-    manifest_path: &'a Path,
-    manifest: &'a Manifest,
-    runs: &'a [RunSpec],
-    cfg: &'a EnvConfig,
-    profile_dir: &'a Path,
+    stage: &'a Stage<'a>,
     algorithm: repro_learn::learn::agent::Algorithm,
 }
 
@@ -156,7 +144,8 @@ type MakePolicy = Box<dyn Fn() -> Box<dyn Policy> + Sync>;
 
 impl WholePeriod<'_> {
     fn run_of(&self, task: Task, seed: u64) -> &RunSpec {
-        self.runs
+        self.stage
+            .runs
             .iter()
             .find(|r| {
                 (r.train.task, r.train.algorithm, r.train.seed) == (task, self.algorithm, seed)
@@ -165,7 +154,8 @@ impl WholePeriod<'_> {
     }
 
     fn actor_file(&self, task: Task, seed: u64) -> std::path::PathBuf {
-        self.profile_dir
+        self.stage
+            .profile_dir
             .join(repro_store::layout::RUNS_DIR)
             .join(&self.run_of(task, seed).name)
             .join(ACTOR_FILE)
@@ -178,13 +168,14 @@ impl WholePeriod<'_> {
         runner::check_kernel(kernel)?;
         let policy = ActorPolicy::load(&file).map_err(RunError::from)?;
         policy
-            .check_world(self.cfg)
+            .check_world(self.stage.cfg)
             .map_err(|message| file_error(&file, message))?;
         Ok(policy.on(kernel))
     }
 
     fn scenario_path(&self, scenario: &Path) -> std::path::PathBuf {
-        self.manifest_path
+        self.stage
+            .manifest_path
             .parent()
             .unwrap_or(Path::new(""))
             .join(scenario)
@@ -193,7 +184,7 @@ impl WholePeriod<'_> {
     /// sha256 of each fixed-start scenario file, by the path the manifest gives.
     fn scenario_hashes(&self) -> Result<BTreeMap<String, String>, MakeError> {
         let mut out = BTreeMap::new();
-        for scenario in &self.manifest.scenarios {
+        for scenario in &self.stage.manifest.scenarios {
             let path = self.scenario_path(scenario);
             let hash = hash_file(&path).map_err(|e| file_error(&path, e.message))?;
             out.insert(scenario.display().to_string(), hash.sha256);
@@ -208,22 +199,15 @@ impl WholePeriod<'_> {
         metrics_rel: &str,
         inputs_rel: &str,
         outputs: &[String],
-        is_locked: &IsLocked,
     ) -> Result<bool, MakeError> {
-        let same_inputs = repro_io::read_regular_text(
-            &self.profile_dir.join(inputs_rel),
-            repro_io::MAX_INPUT_BYTES,
-        )
-        .ok()
-        .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
-        .is_some_and(|made| made == *inputs);
-        let metrics = self.profile_dir.join(metrics_rel);
-        let mut kept =
-            same_inputs && metrics_of(&metrics, inputs.episodes, inputs.eval_seed).is_some();
-        for rel in outputs {
-            kept = kept && is_locked(rel)?;
-        }
-        Ok(kept)
+        let dir = self.stage.profile_dir;
+        let same_inputs =
+            repro_io::read_regular_text(&dir.join(inputs_rel), repro_io::MAX_INPUT_BYTES)
+                .ok()
+                .and_then(|t| serde_yaml::from_str::<WholePeriodInputs>(&t).ok())
+                .is_some_and(|made| made == *inputs)
+                && metrics_of(&dir.join(metrics_rel), inputs.episodes, inputs.eval_seed).is_some();
+        self.stage.kept(same_inputs, outputs)
     }
 
     /// `method`'s controller on `seed`'s actors.
@@ -261,7 +245,7 @@ impl WholePeriod<'_> {
     ) -> Result<(), MakeError> {
         let spec = EvalSpec {
             task: Task::WholePeriod,
-            cfg: *self.cfg,
+            cfg: *self.stage.cfg,
             max_steps: Task::WholePeriod.default_max_steps(),
             seed: inputs.eval_seed,
             episodes: inputs.episodes,
@@ -269,100 +253,91 @@ impl WholePeriod<'_> {
             batch: EVAL_BATCH,
         };
         let records = evaluate(&spec, policy.as_ref()).map_err(RunError::from)?;
-        let outcomes = self.profile_dir.join(outcomes_beside(metrics_rel));
+        let outcomes = self.stage.profile_dir.join(outcomes_beside(metrics_rel));
         let metrics = repro_outcomes::record(&outcomes, &records, inputs.eval_seed)
             .map_err(|e| file_error(&outcomes, e))?;
-        let file = self.profile_dir.join(metrics_rel);
+        let file = self.stage.profile_dir.join(metrics_rel);
         repro_io::write_yaml(&file, &metrics).map_err(|e| file_error(&file, e))?;
-        for (scenario, rel) in self.manifest.scenarios.iter().zip(traces) {
+        for (scenario, rel) in self.stage.manifest.scenarios.iter().zip(traces) {
             let path = self.scenario_path(scenario);
-            let s = Scenario::load(&path, self.cfg).map_err(|e| file_error(&path, e))?;
-            let mut env = Env::new(s.task, *self.cfg, s.max_steps);
+            let s = Scenario::load(&path, self.stage.cfg).map_err(|e| file_error(&path, e))?;
+            let mut env = Env::new(s.task, *self.stage.cfg, s.max_steps);
             env.reset_to(&s.start);
             let rows = rollout(&mut env, 0, policy().as_mut());
-            let file = self.profile_dir.join(rel);
+            let file = self.stage.profile_dir.join(rel);
             repro_io::write_atomic(&file, trace_csv(&rows).as_bytes())
                 .map_err(|e| file_error(&file, e))?;
         }
-        let file = self.profile_dir.join(inputs_rel);
+        let file = self.stage.profile_dir.join(inputs_rel);
         repro_io::write_yaml(&file, inputs).map_err(|e| file_error(&file, e))
     }
 }
 
-fn derive_whole_period(
-    manifest_path: &Path,
-    manifest: &Manifest,
-    runs: &[RunSpec],
-    cfg: &EnvConfig,
-    profile_dir: &Path,
-    is_locked: &IsLocked,
-    progress: &Sink,
-) -> Result<Vec<String>, MakeError> {
-    let Some(wp) = &manifest.whole_period else {
-        return Ok(Vec::new());
-    };
-    let whole = WholePeriod {
-        manifest_path,
-        manifest,
-        runs,
-        cfg,
-        profile_dir,
-        algorithm: wp.algorithm,
-    };
-    let scenarios = whole.scenario_hashes()?;
-    let item = manifest.reproduces.stem();
-    let mut written = Vec::new();
-    for seed in repro_experiment::runs::seeds(runs) {
-        let (episodes, eval_seed) = runs
-            .iter()
-            .find(|r| r.train.seed == seed)
-            .map(|r| (r.eval_episodes, r.eval_seed))
-            .expect("a run per seed");
-        for &method in &wp.methods {
-            let mut actors = BTreeMap::new();
-            for &task in method.tasks() {
-                let file = whole.actor_file(task, seed);
-                actors.insert(task.name().to_string(), hash_file(&file)?.sha256);
-            }
-            let inputs = WholePeriodInputs {
-                actors,
-                episodes,
-                eval_seed,
-                world: *cfg,
-                scenarios: scenarios.clone(),
-            };
-            let metrics_rel = method_metrics_path(&item, method.name(), seed);
-            let inputs_rel = method_inputs_path(&item, method.name(), seed);
-            let traces: Vec<String> = manifest
-                .scenarios
+impl Stage<'_> {
+    fn whole_period(&self) -> Result<Vec<String>, MakeError> {
+        let (manifest, runs, cfg, progress) = (self.manifest, self.runs, self.cfg, self.progress);
+        let Some(wp) = &manifest.whole_period else {
+            return Ok(Vec::new());
+        };
+        let whole = WholePeriod {
+            stage: self,
+            algorithm: wp.algorithm,
+        };
+        let scenarios = whole.scenario_hashes()?;
+        let item = manifest.reproduces.stem();
+        let mut written = Vec::new();
+        for seed in repro_experiment::runs::seeds(runs) {
+            let (episodes, eval_seed) = runs
                 .iter()
-                .map(|scenario| trace_path(&item, scenario, method.name(), seed))
+                .find(|r| r.train.seed == seed)
+                .map(|r| (r.eval_episodes, r.eval_seed))
+                .expect("a run per seed");
+            for &method in &wp.methods {
+                let mut actors = BTreeMap::new();
+                for &task in method.tasks() {
+                    let file = whole.actor_file(task, seed);
+                    actors.insert(task.name().to_string(), hash_file(&file)?.sha256);
+                }
+                let inputs = WholePeriodInputs {
+                    actors,
+                    episodes,
+                    eval_seed,
+                    world: *cfg,
+                    scenarios: scenarios.clone(),
+                };
+                let metrics_rel = method_metrics_path(&item, method.name(), seed);
+                let inputs_rel = method_inputs_path(&item, method.name(), seed);
+                let traces: Vec<String> = manifest
+                    .scenarios
+                    .iter()
+                    .map(|scenario| trace_path(&item, scenario, method.name(), seed))
+                    .collect();
+                let outputs: Vec<String> = [
+                    outcomes_beside(&metrics_rel),
+                    metrics_rel.clone(),
+                    inputs_rel.clone(),
+                ]
+                .into_iter()
+                .chain(traces.iter().cloned())
                 .collect();
-            let outputs: Vec<String> = [
-                outcomes_beside(&metrics_rel),
-                metrics_rel.clone(),
-                inputs_rel.clone(),
-            ]
-            .into_iter()
-            .chain(traces.iter().cloned())
-            .collect();
-            if !whole.made(&inputs, &metrics_rel, &inputs_rel, &outputs, is_locked)? {
-                progress(&Event::Note(format!(
-                    "deriving {metrics_rel}: {} on {episodes} whole-period episodes{}",
-                    method.name(),
-                    if traces.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" and {}", repro_io::count_of(traces.len(), "trace"))
-                    }
-                )));
-                let policy = whole.policy(method, seed)?;
-                whole.make(&policy, &inputs, &metrics_rel, &inputs_rel, &traces)?;
+                if !whole.made(&inputs, &metrics_rel, &inputs_rel, &outputs)? {
+                    progress(&Event::Note(format!(
+                        "deriving {metrics_rel}: {} on {episodes} whole-period episodes{}",
+                        method.name(),
+                        if traces.is_empty() {
+                            String::new()
+                        } else {
+                            format!(" and {}", repro_io::count_of(traces.len(), "trace"))
+                        }
+                    )));
+                    let policy = whole.policy(method, seed)?;
+                    whole.make(&policy, &inputs, &metrics_rel, &inputs_rel, &traces)?;
+                }
+                written.extend(outputs);
             }
-            written.extend(outputs);
         }
+        Ok(written)
     }
-    Ok(written)
 }
 
 #[cfg(test)]

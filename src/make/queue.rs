@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 
-use super::derive::derive;
+use super::derive::Stage;
 use super::estimate::{estimate_left, estimate_seconds, fmt_duration};
 use super::runner::{self, RunOptions};
 use super::{file_error, MakeError};
@@ -224,18 +224,29 @@ pub struct RunReport {
     pub reused: Vec<String>,
 }
 
-/// Makes every run `manifest` needs under `profile` that is not done, `jobs` at a time (one
-/// thread each; results do not depend on `jobs`), then records the manifest's runs in the lock.
-/// How far it is goes to `progress`.
-pub fn run(
-    manifest_path: &Path,
-    manifest: &Manifest,
-    profile: &str,
-    results: &Path,
-    jobs: usize,
-    reuse: Reuse,
-    progress: &Sink,
-) -> Result<RunReport, MakeError> {
+/// How a `repro run` makes a profile's store: the same for every manifest of the command.
+#[derive(Clone, Copy)]
+pub struct Make<'a> {
+    pub profile: &'a str,
+    /// The results folder (`results/`), the profile's store a folder of it.
+    pub results: &'a Path,
+    /// Runs made at once, one thread each (results do not depend on it).
+    pub jobs: usize,
+    pub reuse: Reuse,
+    /// Where how far it is goes.
+    pub progress: &'a Sink,
+}
+
+/// Makes every run `manifest` needs under the profile that is not done, `make.jobs` at a time,
+/// then what is derived from them, and records them all in the profile's lock.
+pub fn run(make: &Make, manifest_path: &Path, manifest: &Manifest) -> Result<RunReport, MakeError> {
+    let Make {
+        profile,
+        results,
+        jobs,
+        reuse,
+        progress,
+    } = *make;
     let profile_dir = results.join(profile);
     let _held = lock_profile(&profile_dir, progress)?;
     // Temporary files of a killed `repro run` (the lock, derived files) go before anything.
@@ -249,7 +260,7 @@ pub fn run(
     let mut lock = read_lock(&lock_file)?;
     let as_read = lock.clone();
     check_reused(&runs, &root, &mut lock, reuse, progress)?;
-    let (todo, reused) = to_make(&runs, &root, &lock);
+    let (todo, reused) = to_make(&runs, &root, &lock)?;
     // Every run to make is listed before it starts, without its evaluation's entries (a new run
     // with no artifact at all), and regains them once made: a kill in between leaves it to be
     // evaluated again by the next `repro run`, as this store's own run, neither refused as a
@@ -285,15 +296,16 @@ pub fn run(
     }
     let world = manifest.world_config(profile);
     let locked_derived = lock.derived.clone();
-    for rel in derive(
+    let stage = Stage {
         manifest_path,
         manifest,
-        &runs,
-        &world,
-        &profile_dir,
-        &locked_derived,
+        runs: &runs,
+        cfg: &world,
+        profile_dir: &profile_dir,
+        locked: &locked_derived,
         progress,
-    )? {
+    };
+    for rel in stage.derive()? {
         lock.record_derived(&profile_dir, &rel)?;
     }
     let names = listed_runs(&runs, &lock, manifest_path, results, progress);
@@ -305,27 +317,38 @@ pub fn run(
     })
 }
 
-/// The runs of `runs` to make, and those reused as they are. A done run evaluated on fewer
-/// episodes than this manifest asks, or with another evaluation seed, is evaluated again (never
-/// retrained); one evaluated on more episodes of the same seed is reused, so that manifests
-/// sharing a run with different counts leave it at the largest, whatever their order.
+/// The runs of `runs` to make, and those reused as they are, by the one reuse rule
+/// (`make::kept`): a run's inputs match when it is done (its name holds its spec) and was
+/// evaluated on at least the episodes this manifest asks, of its evaluation seed; its outputs
+/// are its evaluation's files as the lock recorded them (a run evaluated before per-episode
+/// outcomes were written, issue 33, or whose evaluation a stopped `repro run` had not locked
+/// yet, is evaluated again; never retrained). One evaluated on more episodes of the same seed
+/// is reused, so that manifests sharing a run with different counts leave it at the largest,
+/// whatever their order. `check_reused` has refused or removed every done run whose locked
+/// artifacts changed.
 fn to_make<'a>(
     runs: &'a [RunSpec],
     root: &Path,
     lock: &Lock,
-) -> (Vec<&'a RunSpec>, Vec<&'a RunSpec>) {
-    runs.iter().partition(|r| {
+) -> Result<(Vec<&'a RunSpec>, Vec<&'a RunSpec>), MakeError> {
+    let (mut todo, mut reused) = (Vec::new(), Vec::new());
+    for r in runs {
         let dir = root.join(&r.name);
-        Status::of(&dir) != Status::Done
-            // A locked run whose evaluation is not locked (see below): evaluated again.
-            || lock.runs.get(&r.name).is_some_and(|l| {
-                EVALUATION_FILES.iter().any(|f| !l.artifacts.contains_key(*f))
-            })
-            || runner::evaluated(&dir)
-                .is_none_or(|(n, seed)| n < r.eval_episodes || seed != r.eval_seed)
-            // Evaluated before per-episode outcomes were written (issue 33): evaluated again.
-            || !dir.join(layout::OUTCOMES_FILE).is_file()
-    })
+        let inputs_match = Status::of(&dir) == Status::Done
+            && runner::evaluated(&dir)
+                .is_some_and(|(n, seed)| n >= r.eval_episodes && seed == r.eval_seed);
+        let locked = lock.runs.get(&r.name).map(|l| &l.artifacts);
+        let kept = match locked {
+            Some(locked) => super::kept(&dir, locked, inputs_match, &EVALUATION_FILES)?,
+            None => false,
+        };
+        if kept {
+            reused.push(r);
+        } else {
+            todo.push(r);
+        }
+    }
+    Ok((todo, reused))
 }
 
 /// Makes `todo`, `jobs` at a time (one thread each), each locked in `lock_file` as soon as it

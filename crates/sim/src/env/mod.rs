@@ -32,8 +32,9 @@
 //!   bootstraps through it.
 //!
 //! ## Departures from SPEC's world ([`WorldOverlay`])
-//! The settings a manifest's `world:` or a world flag may change, declared once (the overlay
-//! declares each once in `world_settings!`, whence `WorldOverlay::SETTINGS`; the binary builds its flags from them).
+//! The settings a manifest's `world:` or a world flag may change, each declared once in the
+//! overlay's `world_settings!` (whence `WorldOverlay::SETTINGS`; the binary builds its flags
+//! from them).
 //!
 //! This module knows nothing of tensors or files and parses no command line; its randomness
 //! comes only from the generator handed to [`Env::reset_random`].
