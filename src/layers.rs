@@ -501,14 +501,11 @@ fn the_crates_depend_on_what_the_architecture_says() {
 }
 
 /// Every library and binary source of the workspace outside tests, as (path from the
-/// repository, text): `src/` and each crate's, without test files, the dfdx oracle or this file.
+/// repository, text): `src/` and each crate's (the Python module's too), without test files,
+/// the dfdx oracle or this file.
 fn library_files() -> Vec<(String, String)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    // The Rust sources of every package but the Python module's (its own rules: PyO3's).
-    let trees = WORKSPACE
-        .iter()
-        .filter(|(name, _)| *name != "repro-py")
-        .map(|(_, folder)| format!("{folder}/src"));
+    let trees = WORKSPACE.iter().map(|(_, folder)| format!("{folder}/src"));
     let mut out = Vec::new();
     for tree in trees {
         for file in sources(&root.join(&tree)) {
@@ -586,6 +583,45 @@ fn a_setting_is_named_where_architecture_md_says() {
     );
 }
 
+/// ARCHITECTURE.md's "Adding a metric" and "Adding a table", counted in files against the
+/// code: a metric's variant is named in the vocabulary and the report's cells, its `Metrics`
+/// field where evaluation computes it, the cells read it and the two places that show every
+/// metric (`repro evaluate`, the Python package); a paper item is named in no code at all (a
+/// table or figure is its manifest and its bands: data).
+#[test]
+fn a_metric_and_a_table_are_named_where_architecture_md_says() {
+    assert_eq!(
+        files_naming("Metric::StepsToFind"),
+        [
+            "crates/experiment/src/vocabulary.rs",
+            "crates/report/src/cells.rs"
+        ]
+    );
+    assert_eq!(
+        files_naming("mean_steps_to_find"),
+        [
+            "crates/learn/src/eval/metrics.rs",
+            "crates/report/src/cells.rs",
+            "python/src/lib.rs",
+            "src/cli/evaluate.rs"
+        ]
+    );
+    for n in 1..=12 {
+        for item in [
+            format!("\"Table {n}\""),
+            format!("\"Figure {n}\""),
+            format!("\"table{n}\""),
+            format!("\"fig{n}\""),
+        ] {
+            assert!(
+                files_naming(&item).is_empty(),
+                "{item}: {:?}",
+                files_naming(&item)
+            );
+        }
+    }
+}
+
 /// The functions of `text` over `limit` lines outside its trailing test module, as (first line,
 /// name, lines), with no comment holding "over 80 lines" (the reason) within the six lines above
 /// them. rustfmt's layout: a `fn` ends at the first `}` line of its indentation.
@@ -632,7 +668,11 @@ fn long_functions(text: &str, limit: usize) -> Vec<(usize, String, usize)> {
 #[test]
 fn no_function_is_over_80_lines_without_a_reason() {
     let mut long = Vec::new();
-    for (rel, text) in library_files() {
+    // The Python module keeps its own rules (PyO3's: one function a class's methods).
+    for (rel, text) in library_files()
+        .into_iter()
+        .filter(|(rel, _)| !rel.starts_with("python/"))
+    {
         for (line, name, n) in long_functions(&text, 80) {
             long.push(format!("{rel}:{line}: {name} is {n} lines"));
         }
