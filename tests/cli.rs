@@ -5,7 +5,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use common::{edited, ok, profiles_in, refused, repro, text};
+use common::{argv, edited, ok, owned_argv, profiles_in, refused, repro, repro_line, text};
 
 fn scenario(name: &str) -> String {
     let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
@@ -16,27 +16,7 @@ fn scenario(name: &str) -> String {
 
 /// `repro train` of a tiny search run (8-8 networks, a few seconds) into `out`.
 fn tiny_train(steps: &str, out: &str) -> Vec<String> {
-    [
-        "train",
-        "--task",
-        "search",
-        "--algorithm",
-        "td3",
-        "--steps",
-        steps,
-        "--warmup",
-        "500",
-        "--batch",
-        "32",
-        "--hidden",
-        "8,8",
-        "--out",
-        out,
-        "--eval-episodes",
-        "10",
-    ]
-    .map(String::from)
-    .to_vec()
+    owned_argv("train --task search --algorithm td3 --steps {} --warmup 500 --batch 32 --hidden 8,8 --out {} --eval-episodes 10", &[steps, out])
 }
 
 /// `repro` with owned arguments.
@@ -58,17 +38,10 @@ fn read_trace(path: &Path) -> Vec<Vec<String>> {
 fn rollout_writes_the_trace_format() {
     let dir = repro_io::TempDir::new();
     let trace = dir.path().join("fig9a.csv");
-    ok(&repro(
-        &[
-            "rollout",
-            "--scenario",
-            &scenario("fig9a.yaml"),
-            "--policy",
-            "two_stage_scripted",
-            "--trace",
-            trace.to_str().unwrap(),
-        ],
+    ok(&repro_line(
         dir.path(),
+        "rollout --scenario {} --policy two_stage_scripted --trace {}",
+        &[&scenario("fig9a.yaml"), trace.to_str().unwrap()],
     ));
     let rows = read_trace(&trace);
     assert_eq!(
@@ -116,17 +89,10 @@ fn thrust_file_rows_repeat_and_are_clipped() {
         "force_x,force_y\n1000,-1000\n0,50\n",
     )
     .unwrap();
-    ok(&repro(
-        &[
-            "rollout",
-            "--scenario",
-            &scenario("fig9b.yaml"),
-            "--policy",
-            "f.csv",
-            "--trace",
-            "t.csv",
-        ],
+    ok(&repro_line(
         dir.path(),
+        "rollout --scenario {} --policy f.csv --trace t.csv",
+        &[&scenario("fig9b.yaml")],
     ));
     let rows = read_trace(&dir.path().join("t.csv"));
     let forces: Vec<(&str, &str)> = rows[2..6]
@@ -143,21 +109,10 @@ fn thrust_file_rows_repeat_and_are_clipped() {
 fn same_command_same_bytes() {
     let dir = repro_io::TempDir::new();
     for name in ["a.csv", "b.csv"] {
-        ok(&repro(
-            &[
-                "rollout",
-                "--task",
-                "single_stage",
-                "--episode",
-                "17",
-                "--seed",
-                "3",
-                "--policy",
-                "random",
-                "--trace",
-                name,
-            ],
+        ok(&repro_line(
             dir.path(),
+            "rollout --task single_stage --episode 17 --seed 3 --policy random --trace {}",
+            &[name],
         ));
     }
     let a = std::fs::read(dir.path().join("a.csv")).unwrap();
@@ -168,17 +123,10 @@ fn same_command_same_bytes() {
 #[test]
 fn figure_10_as_printed_is_refused_by_field() {
     let dir = repro_io::TempDir::new();
-    let out = repro(
-        &[
-            "rollout",
-            "--scenario",
-            &scenario("fig10a-paper-start.yaml"),
-            "--policy",
-            "zero",
-            "--trace",
-            "t.csv",
-        ],
+    let out = repro_line(
         dir.path(),
+        "rollout --scenario {} --policy zero --trace t.csv",
+        &[&scenario("fig10a-paper-start.yaml")],
     );
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
@@ -201,17 +149,10 @@ fn every_committed_scenario_but_the_faulty_one_runs() {
         "fig10b.yaml",
         "fig10c.yaml",
     ] {
-        ok(&repro(
-            &[
-                "rollout",
-                "--scenario",
-                &scenario(name),
-                "--policy",
-                "two_stage_scripted",
-                "--trace",
-                "t.csv",
-            ],
+        ok(&repro_line(
             dir.path(),
+            "rollout --scenario {} --policy two_stage_scripted --trace t.csv",
+            &[&scenario(name)],
         ));
     }
 }
@@ -219,19 +160,10 @@ fn every_committed_scenario_but_the_faulty_one_runs() {
 #[test]
 fn evaluate_writes_metrics() {
     let dir = repro_io::TempDir::new();
-    let out = ok(&repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "pursuit",
-            "--episodes",
-            "50",
-            "--out",
-            "m.yaml",
-        ],
+    let out = ok(&repro_line(
         dir.path(),
+        "evaluate --task tracking --policy pursuit --episodes 50 --out m.yaml",
+        &[],
     ))
     .stdout
     .clone();
@@ -260,30 +192,7 @@ fn evaluate_writes_metrics() {
 fn train_stopped_and_resumed_gives_the_same_bytes() {
     let dir = repro_io::TempDir::new();
     let args = |out: &str| -> Vec<String> {
-        [
-            "train",
-            "--task",
-            "tracking",
-            "--algorithm",
-            "td3",
-            "--steps",
-            "1500",
-            "--warmup",
-            "300",
-            "--hidden",
-            "16,16",
-            "--batch",
-            "32",
-            "--eval-episodes",
-            "20",
-            "--checkpoint-every",
-            "400",
-            "--out",
-            out,
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect()
+        owned_argv("train --task tracking --algorithm td3 --steps 1500 --warmup 300 --hidden 16,16 --batch 32 --eval-episodes 20 --checkpoint-every 400 --out {}", &[out])
     };
     let run = |extra: &[&str], out: &str| {
         let mut a = args(out);
@@ -335,14 +244,10 @@ fn plan_commands_make_the_runs_the_manifest_names() {
         .collect();
     let manifest = manifest.to_string_lossy().into_owned();
     let plan = |extra: &[&str]| -> String {
-        let mut args = vec![
-            "plan",
-            manifest.as_str(),
-            "--profile",
-            "smoke",
-            "--results",
-            "res",
-        ];
+        let mut args = argv(
+            "plan {} --profile smoke --results res",
+            &[manifest.as_str()],
+        );
         args.extend(extra);
         String::from_utf8(ok(&repro(&args, dir.path())).stdout.clone()).unwrap()
     };
@@ -397,18 +302,10 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
     };
     let (table6, fig8) = (exp("table6.yaml"), exp("fig8.yaml"));
     let run = |m: &str, results: &str, jobs: &str| {
-        let out = ok(&repro(
-            &[
-                "run",
-                m,
-                "--profile",
-                "smoke",
-                "--results",
-                results,
-                "--jobs",
-                jobs,
-            ],
+        let out = ok(&repro_line(
             dir.path(),
+            "run {} --profile smoke --results {} --jobs {}",
+            &[m, results, jobs],
         ))
         .stderr
         .clone();
@@ -426,7 +323,7 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
         |r: &str| std::fs::read_to_string(dir.path().join(r).join("smoke/repro.lock")).unwrap();
     assert_eq!(lock("a"), lock("b"));
     assert!(lock("a").contains("sha256:"));
-    ok(&repro(&["verify", "--results", "a"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results a", &[]));
     // A run whose binary was built from a dirty tree is noted (the lock leaves provenance out,
     // so the bytes still verify), with the way to remake it cleanly.
     let b_runs = dir.path().join("b/smoke/runs");
@@ -444,7 +341,7 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
         text.replace(commit, "git_commit: abc1234-dirty"),
     )
     .unwrap();
-    let noted = ok(&repro(&["verify", "--results", "b"], dir.path()))
+    let noted = ok(&repro_line(dir.path(), "verify --results b", &[]))
         .stderr
         .clone();
     let noted = String::from_utf8_lossy(&noted);
@@ -466,7 +363,7 @@ fn run_reuses_locks_and_verify_catches_a_flipped_byte() {
     let last = bytes.len() - 1;
     bytes[last] ^= 1;
     std::fs::write(&actor, bytes).unwrap();
-    let out = repro(&["verify", "--results", "a"], dir.path());
+    let out = repro_line(dir.path(), "verify --results a", &[]);
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(
@@ -488,14 +385,16 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
     assert_eq!(manifests.len(), 9, "Tables 3-7 and Figures 7-10");
     for m in &manifests {
         let m = m.to_string_lossy();
-        ok(&repro(
-            &["run", &m, "--profile", "smoke", "--results", "r"],
+        ok(&repro_line(
             dir.path(),
+            "run {} --profile smoke --results r",
+            &[&m],
         ));
         let plan = String::from_utf8(
-            ok(&repro(
-                &["plan", &m, "--profile", "smoke", "--results", "r"],
+            ok(&repro_line(
                 dir.path(),
+                "plan {} --profile smoke --results r",
+                &[&m],
             ))
             .stdout
             .clone(),
@@ -504,9 +403,10 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
         assert!(!plan.contains("missing"), "{plan}");
         // The paper and reference profiles resolve too.
         for profile in ["paper", "reference"] {
-            ok(&repro(
-                &["plan", &m, "--profile", profile, "--results", "r"],
+            ok(&repro_line(
                 dir.path(),
+                "plan {} --profile {} --results r",
+                &[&m, profile],
             ));
         }
     }
@@ -523,7 +423,7 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
             "{m}"
         );
     }
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
     // The scripted yardsticks of Tables 4, 6, 7 at the paper's episode counts.
     for (rel, episodes) in [
         ("derived/table4/scripted-lawnmower.metrics.yaml", 10000),
@@ -543,17 +443,8 @@ fn every_manifest_plans_and_runs_its_smoke_profile() {
 /// twice; `repro check` passes, and fails naming the cell once a band excludes it.
 fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
     let exp = exp.to_string_lossy();
-    let base = [
-        "--results",
-        "r",
-        "--profile",
-        "smoke",
-        "--experiments",
-        &exp,
-    ];
-    let mut args = vec!["report"];
-    args.extend(base);
-    ok(&repro(&args, dir));
+    let base = "--results r --profile smoke --experiments {}";
+    ok(&repro_line(dir, &format!("report {base}"), &[&exp]));
     let smoke = dir.join("r/smoke");
     let md = std::fs::read_to_string(smoke.join("REPORT.md")).unwrap();
     for needle in [
@@ -598,7 +489,7 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
         bytes("figures/fig10b.png"),
         bytes("tables/table7.csv"),
     );
-    ok(&repro(&args, dir));
+    ok(&repro_line(dir, &format!("report {base}"), &[&exp]));
     assert_eq!(
         before,
         (
@@ -607,9 +498,7 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
             bytes("tables/table7.csv")
         )
     );
-    let mut check = vec!["check"];
-    check.extend(base);
-    ok(&repro(&check, dir));
+    ok(&repro_line(dir, &format!("check {base}"), &[&exp]));
     // A band that excludes our value: `repro check` names table, cell, value and band.
     let strict = dir.join("strict");
     std::fs::create_dir_all(strict.join("scenarios")).unwrap();
@@ -631,17 +520,10 @@ fn report_from_the_smoke_store(dir: &Path, exp: &Path) {
         let p = entry.unwrap().path();
         std::fs::copy(&p, strict.join("scenarios").join(p.file_name().unwrap())).unwrap();
     }
-    let out = repro(
-        &[
-            "check",
-            "--results",
-            "r",
-            "--profile",
-            "smoke",
-            "--experiments",
-            "strict",
-        ],
+    let out = repro_line(
         dir,
+        "check --results r --profile smoke --experiments strict",
+        &[],
     );
     assert_eq!(out.status.code(), Some(1));
     let text = String::from_utf8_lossy(&out.stdout);
@@ -666,16 +548,10 @@ fn run_killed_and_restarted_gives_the_same_lock() {
         edited(p, "training: {steps: 2000,", "training: {steps: 24000,")
     });
     let args = |results: &'static str| {
-        [
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            results,
-            "--jobs",
-            "2",
-        ]
+        argv(
+            "run t6.yaml --profile smoke --results {} --jobs 2",
+            &[results],
+        )
     };
     ok(&repro(&args("whole"), dir.path()));
     // Kill it once a run has written its first checkpoint and before it finished: a partial
@@ -716,7 +592,7 @@ fn run_killed_and_restarted_gives_the_same_lock() {
         lock("killed"),
         "{partial} runs were left partial by the kill"
     );
-    ok(&repro(&["verify", "--results", "killed"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results killed", &[]));
 }
 
 /// The files under `dir` with their bytes, to show that a refused command changed nothing.
@@ -888,7 +764,7 @@ fn bad_manifests_are_refused_by_field() {
         std::fs::create_dir(case.join("profiles")).unwrap();
         std::fs::write(case.join("profiles/profiles.yaml"), profiles).unwrap();
         let started = std::time::Instant::now();
-        let out = repro(&["plan", &file, "--profile", "smoke"], &case);
+        let out = repro_line(&case, "plan {} --profile smoke", &[&file]);
         let err = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(2), "case {i}: {err}");
         // A profile's field is the profiles file's to fix.
@@ -929,17 +805,10 @@ fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
             "training: {steps: 2000, batch: 32, hidden: [16, 16], warmup: 500, kernel: native}",
         )
     });
-    let out = repro(
-        &[
-            "run",
-            "m.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--yes",
-        ],
+    let out = repro_line(
         dir.path(),
+        "run m.yaml --profile smoke --results r --yes",
+        &[],
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -956,17 +825,10 @@ fn a_kernel_the_cpu_lacks_is_refused_before_any_work() {
 fn plan_commands_are_quoted_for_the_shell() {
     let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
-    let out = ok(&repro(
-        &[
-            "plan",
-            &exp.to_string_lossy(),
-            "--profile",
-            "smoke",
-            "--results",
-            "out;touch PWNED #'x",
-            "--commands",
-        ],
+    let out = ok(&repro_line(
         dir.path(),
+        "plan {} --profile smoke --results {} --commands",
+        &[&exp.to_string_lossy(), "out;touch PWNED #'x"],
     ))
     .stdout
     .clone();
@@ -1014,14 +876,7 @@ fn a_tampered_store_is_refused_by_every_reader() {
     let table6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy().into_owned();
     let run = |extra: &[&str]| {
-        let mut a = vec![
-            "run",
-            table6.as_str(),
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-        ];
+        let mut a = argv("run {} --profile smoke --results r", &[table6.as_str()]);
         a.extend(extra);
         repro(&a, dir.path())
     };
@@ -1038,26 +893,16 @@ fn a_tampered_store_is_refused_by_every_reader() {
     let original = std::fs::read_to_string(&metrics).unwrap();
     std::fs::write(&metrics, original.replacen("rate: ", "rate: 0.0", 1)).unwrap();
     let name = metrics.to_string_lossy().into_owned();
-    let report_args = [
-        "report",
-        "--profile",
-        "smoke",
-        "--results",
-        "r",
-        "--experiments",
-        &exp,
-    ];
-    let check_args = [
-        "check",
-        "--profile",
-        "smoke",
-        "--results",
-        "r",
-        "--experiments",
-        &exp,
-    ];
+    let report_args = argv(
+        "report --profile smoke --results r --experiments {}",
+        &[&exp],
+    );
+    let check_args = argv(
+        "check --profile smoke --results r --experiments {}",
+        &[&exp],
+    );
     for (what, out) in [
-        ("verify", repro(&["verify", "--results", "r"], dir.path())),
+        ("verify", repro_line(dir.path(), "verify --results r", &[])),
         ("run", run(&[])),
         ("report", repro(&report_args, dir.path())),
         ("check", repro(&check_args, dir.path())),
@@ -1091,7 +936,7 @@ fn a_tampered_store_is_refused_by_every_reader() {
     let lock = std::fs::read_to_string(&lock_file).unwrap();
     let id = lock.split("spec_sha256: ").nth(1).unwrap()[..64].to_string();
     std::fs::write(&lock_file, lock.replacen(&id, &"0".repeat(64), 1)).unwrap();
-    let out = repro(&["verify", "--results", "r"], dir.path());
+    let out = repro_line(dir.path(), "verify --results r", &[]);
     let text = String::from_utf8_lossy(&out.stdout);
     for (kind, file) in [
         ("extra: ", "extra.csv"),
@@ -1115,7 +960,7 @@ fn a_tampered_store_is_refused_by_every_reader() {
     // --remake makes the run again, with the bytes it had.
     ok(&run(&["--remake"]));
     assert_eq!(std::fs::read_to_string(&metrics).unwrap(), original);
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// Two `repro run`s on one store at once, with manifests that share runs: the second waits for
@@ -1126,14 +971,10 @@ fn concurrent_runs_on_one_store_lose_nothing() {
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let spawn = |manifest: &str| {
         Command::new(env!("CARGO_BIN_EXE_repro"))
-            .args([
-                "run",
-                &exp.join(manifest).to_string_lossy(),
-                "--profile",
-                "smoke",
-                "--results",
-                "r",
-            ])
+            .args(argv(
+                "run {} --profile smoke --results r",
+                &[&exp.join(manifest).to_string_lossy()],
+            ))
             .current_dir(dir.path())
             .stderr(std::process::Stdio::piped())
             .spawn()
@@ -1160,7 +1001,7 @@ fn concurrent_runs_on_one_store_lose_nothing() {
         lock.contains("table6.yaml") && lock.contains("fig8.yaml"),
         "{lock}"
     );
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// More than two hours of work (15 minutes into a store that holds nothing of the profile)
@@ -1169,16 +1010,10 @@ fn concurrent_runs_on_one_store_lose_nothing() {
 fn long_work_needs_a_yes() {
     let dir = repro_io::TempDir::new();
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
-    let out = repro(
-        &[
-            "run",
-            &exp.to_string_lossy(),
-            "--profile",
-            "paper",
-            "--results",
-            "r",
-        ],
+    let out = repro_line(
         dir.path(),
+        "run {} --profile paper --results r",
+        &[&exp.to_string_lossy()],
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -1186,16 +1021,10 @@ fn long_work_needs_a_yes() {
     assert!(!dir.path().join("r").exists(), "nothing started");
     // Issue 35: into a store that holds nothing of the profile, past 15 minutes (the
     // reference's Table 6: about an hour) is asked too, naming the empty store.
-    let out = repro(
-        &[
-            "run",
-            &exp.to_string_lossy(),
-            "--profile",
-            "reference",
-            "--results",
-            "r",
-        ],
+    let out = repro_line(
         dir.path(),
+        "run {} --profile reference --results r",
+        &[&exp.to_string_lossy()],
     );
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -1226,9 +1055,10 @@ fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
                 &format!("evaluation: {{episodes: {episodes}}}"),
             )
         });
-        ok(&repro(
-            &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+        ok(&repro_line(
             dir.path(),
+            "run t6.yaml --profile smoke --results r",
+            &[],
         ));
     };
     let runs = dir.path().join("r/smoke/runs");
@@ -1254,7 +1084,7 @@ fn more_evaluation_episodes_re_evaluate_and_fewer_reuse() {
         metrics,
         "fewer episodes reuse the 80"
     );
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// `repro run --jobs 2` draws a bar per running job on a terminal (here a pseudo-terminal made by
@@ -1292,18 +1122,10 @@ fn run_shows_progress_per_job_on_a_terminal_and_lines_in_a_log() {
     ] {
         assert!(shown.contains(part), "{part:?} not in {shown:?}");
     }
-    let log = ok(&repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "log",
-            "--jobs",
-            "2",
-        ],
+    let log = ok(&repro_line(
         dir.path(),
+        "run t6.yaml --profile smoke --results log --jobs 2",
+        &[],
     ))
     .stderr
     .clone();
@@ -1337,18 +1159,15 @@ fn a_partial_store_reports_what_is_missing() {
     let exp = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
     let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy();
-    ok(&repro(
-        &["run", &t6, "--profile", "smoke", "--results", "partial"],
+    ok(&repro_line(
         dir.path(),
+        "run {} --profile smoke --results partial",
+        &[&t6],
     ));
-    let args = [
-        "--profile",
-        "smoke",
-        "--results",
-        "partial",
-        "--experiments",
-        &exp,
-    ];
+    let args = argv(
+        "--profile smoke --results partial --experiments {}",
+        &[&exp],
+    );
     ok(&repro(&[&["report"][..], &args].concat(), dir.path()));
     let md = std::fs::read_to_string(dir.path().join("partial/smoke/REPORT.md")).unwrap();
     assert!(md.contains("**Missing runs**"), "{md}");
@@ -1374,28 +1193,15 @@ fn a_report_elsewhere_links_to_what_exists() {
     let dir = repro_io::TempDir::new();
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let exp = root.join("experiments").to_string_lossy().into_owned();
-    ok(&repro(
-        &[
-            "run",
-            &format!("{exp}/table6.yaml"),
-            "--profile",
-            "smoke",
-            "--results",
-            "work/first-run",
-        ],
+    ok(&repro_line(
         dir.path(),
+        "run {} --profile smoke --results work/first-run",
+        &[&format!("{exp}/table6.yaml")],
     ));
-    ok(&repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "work/first-run",
-            "--experiments",
-            &exp,
-        ],
+    ok(&repro_line(
         dir.path(),
+        "report --profile smoke --results work/first-run --experiments {}",
+        &[&exp],
     ));
     let profile = dir.path().join("work/first-run/smoke");
     let md = std::fs::read_to_string(profile.join("REPORT.md")).unwrap();
@@ -1441,9 +1247,10 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
     std::fs::write(dir.path().join("docs/CHOICES.md"), "").unwrap();
     std::fs::write(dir.path().join("docs/SPEC.md"), "").unwrap();
     let run = |manifest: &str, profile: &str| {
-        repro(
-            &["run", manifest, "--profile", profile, "--results", "r"],
+        repro_line(
             dir.path(),
+            "run {} --profile {} --results r",
+            &[manifest, profile],
         )
     };
     let refused = run("exp/table3.yaml", "literal");
@@ -1459,17 +1266,10 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
     ok(&run("exp/table6.yaml", "literal"));
     ok(&run("exp/table6.yaml", "smoke"));
     let report = |profile: &str| {
-        ok(&repro(
-            &[
-                "report",
-                "--profile",
-                profile,
-                "--results",
-                "r",
-                "--experiments",
-                "exp",
-            ],
+        ok(&repro_line(
             dir.path(),
+            "report --profile {} --results r --experiments exp",
+            &[profile],
         ));
         let folder = dir.path().join("r").join(profile);
         (
@@ -1497,15 +1297,10 @@ fn an_optional_profile_is_reported_beside_the_required_ones() {
 fn a_closed_pipe_ends_quietly() {
     let dir = repro_io::TempDir::new();
     let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
-        .args([
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "pursuit",
-            "--episodes",
-            "20",
-        ])
+        .args(argv(
+            "evaluate --task tracking --policy pursuit --episodes 20",
+            &[],
+        ))
         .current_dir(dir.path())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -1523,21 +1318,11 @@ fn a_closed_pipe_ends_quietly() {
 #[test]
 fn a_closed_stderr_ends_quietly() {
     let dir = repro_io::TempDir::new();
-    let evaluate = [
-        "evaluate",
-        "--task",
-        "tracking",
-        "--policy",
-        "pursuit",
-        "--episodes",
-        "20",
-    ];
-    let verify = ["verify", "--results", "nothing-here"];
-    let train = tiny_train("1500", "t");
+    let owned = |line: &str| argv(line, &[]).into_iter().map(String::from).collect();
     let commands: [Vec<String>; 3] = [
-        train,
-        evaluate.map(String::from).to_vec(),
-        verify.map(String::from).to_vec(),
+        tiny_train("1500", "t"),
+        owned("evaluate --task tracking --policy pursuit --episodes 20"),
+        owned("verify --results nothing-here"),
     ];
     for args in commands {
         let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
@@ -1641,15 +1426,10 @@ fn train_keeps_what_a_folder_holds() {
 fn world_flags_are_in_the_runs_spec() {
     let dir = repro_io::TempDir::new();
     let mut args = tiny_train("1000", "t");
-    args.extend(
-        [
-            "--collision-reward",
-            "-1000",
-            "--obstacle-offset-range",
-            "50",
-        ]
-        .map(String::from),
-    );
+    args.extend(owned_argv(
+        "--collision-reward -1000 --obstacle-offset-range 50",
+        &[],
+    ));
     ok(&repro_args(&args, dir.path()));
     let spec = std::fs::read_to_string(dir.path().join("t/spec.yaml")).unwrap();
     assert!(spec.contains("collision_reward: -1000.0"), "{spec}");
@@ -1696,17 +1476,10 @@ fn actor_files_are_checked_before_they_act() {
     let dir = repro_io::TempDir::new();
     ok(&repro_args(&tiny_train("1500", "t"), dir.path()));
     let evaluate = |task: &str, actor: &str| {
-        repro(
-            &[
-                "evaluate",
-                "--task",
-                task,
-                "--policy",
-                actor,
-                "--episodes",
-                "10",
-            ],
+        repro_line(
             dir.path(),
+            "evaluate --task {} --policy {} --episodes 10",
+            &[task, actor],
         )
     };
     let expect = |out: Output, code: i32, says: &str| {
@@ -1763,15 +1536,10 @@ fn evaluate_adopts_the_actors_world() {
     train.extend(["--obstacle-offset-range".to_string(), "50".to_string()]);
     ok(&repro_args(&train, dir.path()));
     let evaluate = |extra: &[&str]| {
-        let mut args = vec![
-            "evaluate",
-            "--task",
-            "search",
-            "--policy",
-            "t/actor.safetensors",
-            "--episodes",
-            "5",
-        ];
+        let mut args = argv(
+            "evaluate --task search --policy t/actor.safetensors --episodes 5",
+            &[],
+        );
         args.extend(extra);
         repro(&args, dir.path())
     };
@@ -1788,12 +1556,10 @@ fn evaluate_adopts_the_actors_world() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("--obstacle-offset-range"));
     // Issue 38: the metrics file records the task and the world it was made in, the actor's
     // recorded settings and the flags' alike.
-    ok(&evaluate(&[
-        "--target-spawn-within",
-        "30",
-        "--out",
-        "m.yaml",
-    ]));
+    ok(&evaluate(&argv(
+        "--target-spawn-within 30 --out m.yaml",
+        &[],
+    )));
     let m = std::fs::read_to_string(dir.path().join("m.yaml")).unwrap();
     assert!(m.contains("task: search\nworld:\n"), "{m}");
     assert!(m.contains("  obstacle_offset_range: 50.0\n"), "{m}");
@@ -1818,16 +1584,10 @@ fn a_complete_store_is_run_again_without_work() {
     std::fs::copy(exp.join("fig9.yaml"), dir.path().join("exp/fig9.yaml")).unwrap();
     profiles_in(&dir.path().join("exp"), str::to_string);
     let run = || {
-        let out = repro(
-            &[
-                "run",
-                "exp/fig9.yaml",
-                "--profile",
-                "smoke",
-                "--results",
-                "r",
-            ],
+        let out = repro_line(
             dir.path(),
+            "run exp/fig9.yaml --profile smoke --results r",
+            &[],
         );
         String::from_utf8_lossy(&ok(&out).stderr).into_owned()
     };
@@ -1858,14 +1618,10 @@ fn a_complete_store_is_run_again_without_work() {
 fn plan_from_elsewhere_reads_the_manifests_results() {
     let dir = repro_io::TempDir::new();
     let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/table6.yaml");
-    let out = ok(&repro(
-        &[
-            "plan",
-            &manifest.to_string_lossy(),
-            "--profile",
-            "reference",
-        ],
+    let out = ok(&repro_line(
         dir.path(),
+        "plan {} --profile reference",
+        &[&manifest.to_string_lossy()],
     ))
     .clone();
     let said = String::from_utf8_lossy(&out.stderr);
@@ -1895,7 +1651,7 @@ fn one_store_and_one_report_from_any_folder() {
     let t6 = t6.split("\nscripted:").next().unwrap().to_string();
     std::fs::write(exp.join("table6.yaml"), t6).unwrap();
     profiles_in(&exp, str::to_string);
-    let made = ok(&repro(&["run", "table6.yaml", "--profile", "smoke"], &exp)).clone();
+    let made = ok(&repro_line(&exp, "run table6.yaml --profile smoke", &[])).clone();
     let said = String::from_utf8_lossy(&made.stderr);
     assert!(said.contains("results: "), "{said}");
     assert!(repo.join("results/smoke/repro.lock").is_file(), "{said}");
@@ -1909,7 +1665,7 @@ fn one_store_and_one_report_from_any_folder() {
             "repo/experiments/table6.yaml".to_string(),
         ),
     ] {
-        let plan = ok(&repro(&["plan", &manifest, "--profile", "smoke"], &at)).clone();
+        let plan = ok(&repro_line(&at, "plan {} --profile smoke", &[&manifest])).clone();
         let listed = String::from_utf8_lossy(&plan.stdout);
         assert_eq!(
             listed.matches("  done     ").count(),
@@ -1919,8 +1675,8 @@ fn one_store_and_one_report_from_any_folder() {
         );
         assert!(String::from_utf8_lossy(&plan.stderr).contains("results: "));
         if at.starts_with(&repo) {
-            ok(&repro(&["report", "--profile", "smoke"], &at));
-            let check = ok(&repro(&["check", "--profile", "smoke"], &at)).clone();
+            ok(&repro_line(&at, "report --profile smoke", &[]));
+            let check = ok(&repro_line(&at, "check --profile smoke", &[])).clone();
             let said = String::from_utf8_lossy(&check.stderr);
             assert_eq!(said.matches("results: ").count(), 1, "said once: {said}");
             reports.push(std::fs::read(&report).unwrap());
@@ -1939,21 +1695,10 @@ fn one_store_and_one_report_from_any_folder() {
 #[test]
 fn an_episode_as_a_picture_and_a_trace_that_stands_alone() {
     let dir = repro_io::TempDir::new();
-    let args = [
-        "rollout",
-        "--task",
-        "tracking",
-        "--seed",
-        "0",
-        "--episode",
-        "0",
-        "--policy",
-        "pursuit",
-        "--trace",
-        "e.csv",
-        "--png",
-        "e.png",
-    ];
+    let args = argv(
+        "rollout --task tracking --seed 0 --episode 0 --policy pursuit --trace e.csv --png e.png",
+        &[],
+    );
     let out = ok(&repro(&args, dir.path())).clone();
     let png = std::fs::read(dir.path().join("e.png")).unwrap();
     assert!(png.starts_with(b"\x89PNG"), "a PNG");
@@ -1982,15 +1727,7 @@ fn progress_and_policy_errors_say_what_they_mean() {
     assert!(!warm.is_empty(), "{log}");
     assert!(warm.iter().all(|l| !l.contains("steps/s")), "{log}");
     let policy = |p: &str| {
-        let args = [
-            "evaluate",
-            "--task",
-            "search",
-            "--episodes",
-            "2",
-            "--policy",
-            p,
-        ];
+        let args = argv("evaluate --task search --episodes 2 --policy {}", &[p]);
         repro(&args, dir.path())
     };
     let out = policy("t");
@@ -2010,16 +1747,10 @@ fn more_seeds_in_one_flag() {
     let t6 = exp.join("table6.yaml").to_string_lossy().into_owned();
     let exp = exp.to_string_lossy().into_owned();
     let run = |seeds: &str| {
-        let args = [
-            "run",
-            &t6,
-            "--profile",
-            "smoke",
-            "--results",
-            "x",
-            "--seeds",
-            seeds,
-        ];
+        let args = argv(
+            "run {} --profile smoke --results x --seeds {}",
+            &[&t6, seeds],
+        );
         repro(&args, dir.path())
     };
     ok(&run("0-4"));
@@ -2027,33 +1758,18 @@ fn more_seeds_in_one_flag() {
         .unwrap()
         .count();
     assert_eq!(runs, 15, "five seeds of three algorithms");
-    let plan = ok(&repro(
-        &[
-            "plan",
-            &t6,
-            "--profile",
-            "smoke",
-            "--results",
-            "x",
-            "--seeds",
-            "0-4",
-        ],
+    let plan = ok(&repro_line(
         dir.path(),
+        "plan {} --profile smoke --results x --seeds 0-4",
+        &[&t6],
     ))
     .clone();
     let listed = String::from_utf8_lossy(&plan.stdout);
     assert_eq!(listed.matches("  done     ").count(), 15, "{listed}");
-    ok(&repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "x",
-            "--experiments",
-            &exp,
-        ],
+    ok(&repro_line(
         dir.path(),
+        "report --profile smoke --results x --experiments {}",
+        &[&exp],
     ));
     let md = std::fs::read_to_string(dir.path().join("x/smoke/REPORT.md")).unwrap();
     assert!(md.contains("training seeds [0, 1, 2, 3, 4]"), "{md}");
@@ -2079,15 +1795,10 @@ fn a_report_of_nothing_names_what_the_store_holds() {
     let exp = exp.to_string_lossy();
     std::fs::create_dir_all(dir.path().join("empty")).unwrap();
     for command in ["report", "check"] {
-        let args = [
-            command,
-            "--profile",
-            "smoke",
-            "--results",
-            "empty",
-            "--experiments",
-            &exp,
-        ];
+        let args = argv(
+            "{} --profile smoke --results empty --experiments {}",
+            &[command, &exp],
+        );
         let out = repro(&args, dir.path());
         assert_eq!(out.status.code(), Some(1), "{}", text(&out));
         assert!(
@@ -2109,15 +1820,10 @@ fn a_report_of_nothing_names_what_the_store_holds() {
     held.sort();
     assert!(held.len() > 1 && !held.contains(&"paper".to_string()));
     let results = results.to_string_lossy();
-    let args = [
-        "check",
-        "--profile",
-        "paper",
-        "--results",
-        &results,
-        "--experiments",
-        &exp,
-    ];
+    let args = argv(
+        "check --profile paper --results {} --experiments {}",
+        &[&results, &exp],
+    );
     let out = repro(&args, dir.path());
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     assert!(
@@ -2135,7 +1841,7 @@ fn a_report_of_nothing_names_what_the_store_holds() {
 #[test]
 fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag() {
     let docs = Path::new(env!("CARGO_MANIFEST_DIR")).join("docs");
-    let out = ok(&repro(&["check", "--profile", "smoke"], &docs)).clone();
+    let out = ok(&repro_line(&docs, "check --profile smoke", &[])).clone();
     let said = String::from_utf8_lossy(&out.stderr);
     assert!(
         said.contains("(the repository above; --experiments sets another)"),
@@ -2146,7 +1852,7 @@ fn check_from_a_subfolder_reads_the_repository_and_from_outside_names_the_flag()
         "{said}"
     );
     let elsewhere = repro_io::TempDir::new();
-    let out = repro(&["check", "--profile", "smoke"], elsewhere.path());
+    let out = repro_line(elsewhere.path(), "check --profile smoke", &[]);
     refused(
         &out,
         2,
@@ -2196,7 +1902,7 @@ fn convergence_says_what_table_5_says() {
     let empty = repro_io::TempDir::new();
     let not_a_run = empty.path().to_string_lossy().into_owned();
     refused(
-        &repro(&["convergence", &not_a_run], empty.path()),
+        &repro_line(empty.path(), "convergence {}", &[&not_a_run]),
         2,
         "spec.yaml",
     );
@@ -2221,19 +1927,10 @@ fn a_committed_actor_is_evaluated_in_its_own_world() {
         .unwrap();
     let dir = repro_io::TempDir::new();
     let actor = run.join("actor.safetensors");
-    let out = common::repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            actor.to_str().unwrap(),
-            "--episodes",
-            "100",
-            "--out",
-            "m.yaml",
-        ],
+    let out = common::repro_line(
         dir.path(),
+        "evaluate --task tracking --policy {} --episodes 100 --out m.yaml",
+        &[actor.to_str().unwrap()],
     );
     common::ok(&out);
     assert!(common::text(&out).contains("as the run's spec.yaml beside the actor records"));
@@ -2252,43 +1949,13 @@ fn a_committed_actor_is_evaluated_in_its_own_world() {
     // The same world by name, for any policy.
     // From the repository, where the profiles file is.
     let w = dir.path().join("w.yaml");
-    let named = common::repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "pursuit",
-            "--episodes",
-            "20",
-            "--world",
-            "reference",
-            "--out",
-            w.to_str().unwrap(),
-        ],
+    let named = common::repro_line(
         root,
+        "evaluate --task tracking --policy pursuit --episodes 20 --world reference --out {}",
+        &[w.to_str().unwrap()],
     );
     common::ok(&named);
-    let flags = common::repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "pursuit",
-            "--episodes",
-            "20",
-            "--proximity-unit",
-            "200",
-            "--target-offset-range",
-            "25",
-            "--obstacle-offset-range",
-            "50",
-            "--out",
-            "f.yaml",
-        ],
-        dir.path(),
-    );
+    let flags = common::repro_line(dir.path(), "evaluate --task tracking --policy pursuit --episodes 20 --proximity-unit 200 --target-offset-range 25 --obstacle-offset-range 50 --out f.yaml", &[]);
     common::ok(&flags);
     assert_eq!(
         std::fs::read(dir.path().join("w.yaml")).unwrap(),

@@ -8,8 +8,8 @@ use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 use common::{
-    edit_lock, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, run_smoke,
-    smoke_store, table6, text,
+    argv, edit_lock, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, repro_line,
+    run_smoke, smoke_store, table6, text,
 };
 
 /// The smoke profile beside `dir/t6.yaml` with its evaluation `evaluation` (`{episodes: 50}`
@@ -75,10 +75,7 @@ fn data_is_never_code_nor_a_path_out() {
     for paper in ["../../../../x", "Table 6/../..", "Table", "Table 6\0"] {
         let bad = t6.replacen("paper: Table 6,", &format!("paper: {paper:?},"), 1);
         std::fs::write(dir.path().join("bad.yaml"), bad).unwrap();
-        let out = repro(
-            &["run", "bad.yaml", "--profile", "smoke", "--results", "r"],
-            dir.path(),
-        );
+        let out = repro_line(dir.path(), "run bad.yaml --profile smoke --results r", &[]);
         assert_eq!(out.status.code(), Some(2), "{paper}: {}", text(&out));
         assert!(
             text(&out).contains("bad.yaml: field `reproduces.paper`"),
@@ -123,7 +120,7 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
         .modified()
         .unwrap();
     assert_eq!(actor, after, "evaluated again, not trained again");
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// Issue 38, item 5: a kill while `repro run` evaluates locked runs again, for a manifest that
@@ -146,9 +143,9 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
             .unwrap()
     };
     let (before, trained) = (metrics(), actor());
-    let args = ["run", "more.yaml", "--profile", "smoke", "--results", "r"];
+    let args = argv("run more.yaml --profile smoke --results r", &[]);
     let mut child = Command::new(env!("CARGO_BIN_EXE_repro"))
-        .args(args)
+        .args(&args)
         .current_dir(dir.path())
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
@@ -170,7 +167,7 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
     assert!(String::from_utf8(metrics())
         .unwrap()
         .starts_with("episodes: 4000"));
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// `verify --reevaluate` plays every committed actor again: an unchanged store passes on all of
@@ -180,7 +177,7 @@ fn a_kill_while_runs_are_evaluated_again_resumes_by_evaluation() {
 fn a_swapped_actor_is_found_by_reevaluating_all_or_the_first_episodes() {
     let dir = fresh_smoke();
     let verify = |more: &[&str]| {
-        let args = ["verify", "--results", "r", "--reevaluate", "smoke"];
+        let args = argv("verify --results r --reevaluate smoke", &[]);
         repro(&[&args[..], more].concat(), dir.path())
     };
     ok(&verify(&[]));
@@ -240,7 +237,7 @@ fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
     dead.wait().unwrap();
     let stale = run.join(format!(".metrics.yaml.{pid}.tmp"));
     std::fs::write(&stale, "half").unwrap();
-    let out = repro(&["verify", "--results", "r"], dir.path());
+    let out = repro_line(dir.path(), "verify --results r", &[]);
     assert!(
         !out.status.success() && text(&out).contains("extra: "),
         "{}",
@@ -248,7 +245,7 @@ fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
     );
     ok(&run_smoke(dir.path()));
     assert!(!stale.exists(), "removed on reuse");
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// The third hostile pass (issue 38), item 4: what decides the golden comparison is locked. The
@@ -258,9 +255,10 @@ fn a_dead_writers_temp_file_goes_when_the_run_is_reused() {
 #[test]
 fn the_kernel_that_decides_the_comparison_is_locked() {
     let dir = fresh_smoke();
-    ok(&repro(
-        &["run", "t6.yaml", "--profile", "smoke", "--results", "made"],
+    ok(&repro_line(
         dir.path(),
+        "run t6.yaml --profile smoke --results made",
+        &[],
     ));
     let lock = std::fs::read_to_string(dir.path().join("r/smoke/repro.lock")).unwrap();
     let run = first_run(dir.path());
@@ -277,7 +275,7 @@ fn the_kernel_that_decides_the_comparison_is_locked() {
         written.replace(&format!("kernel: {kernel}"), "kernel: avx512"),
     )
     .unwrap();
-    let out = repro(&["verify", "--results", "r"], dir.path());
+    let out = repro_line(dir.path(), "verify --results r", &[]);
     assert!(!out.status.success(), "{}", text(&out));
     assert!(
         text(&out).contains("records kernel avx512; the lock says"),
@@ -293,7 +291,7 @@ fn the_kernel_that_decides_the_comparison_is_locked() {
         .unwrap()
         .to_string();
     std::fs::write(&made, edited.replacen(&hash, &"0".repeat(64), 1)).unwrap();
-    let out = repro(&["compare-lock", "r/smoke", "made/smoke"], dir.path());
+    let out = repro_line(dir.path(), "compare-lock r/smoke made/smoke", &[]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     assert!(
         text(&out).contains("although the kernel is the recorded one"),
@@ -315,35 +313,22 @@ fn outputs_that_collide_are_refused_by_name() {
     std::fs::write(exp.join("a.yaml"), &t6).unwrap();
     std::fs::write(exp.join("b.yaml"), &t6).unwrap();
     profiles_in(&exp, str::to_string);
-    let out = repro(
-        &[
-            "run",
-            "exp/a.yaml",
-            "exp/b.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-        ],
+    let out = repro_line(
         dir.path(),
+        "run exp/a.yaml exp/b.yaml --profile smoke --results r",
+        &[],
     );
     refused(&out, 2, "both reproduce Table 6");
     assert!(!dir.path().join("r").exists(), "nothing written");
-    ok(&repro(
-        &["run", "exp/a.yaml", "--profile", "smoke", "--results", "r"],
+    ok(&repro_line(
         dir.path(),
+        "run exp/a.yaml --profile smoke --results r",
+        &[],
     ));
-    let out = repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            "exp",
-        ],
+    let out = repro_line(
         dir.path(),
+        "report --profile smoke --results r --experiments exp",
+        &[],
     );
     assert!(!out.status.success(), "{}", text(&out));
     assert!(
@@ -389,21 +374,14 @@ fn links_in_the_store_are_refused_and_never_walked() {
         .into_owned();
     let readers = |dir: &Path| {
         vec![
-            ("verify", repro(&["verify", "--results", "r"], dir)),
+            ("verify", repro_line(dir, "verify --results r", &[])),
             ("run", run_smoke(dir)),
             (
                 "check",
-                repro(
-                    &[
-                        "check",
-                        "--profile",
-                        "smoke",
-                        "--results",
-                        "r",
-                        "--experiments",
-                        &exp,
-                    ],
+                repro_line(
                     dir,
+                    "check --profile smoke --results r --experiments {}",
+                    &[&exp],
                 ),
             ),
         ]
@@ -421,12 +399,12 @@ fn links_in_the_store_are_refused_and_never_walked() {
     }
     std::fs::remove_file(&metrics).unwrap();
     std::fs::copy(&outside, &metrics).unwrap();
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
     // A loop of links: verify ends at once, naming them.
     std::os::unix::fs::symlink(".", run.join("a")).unwrap();
     std::os::unix::fs::symlink(".", run.join("b")).unwrap();
     let started = Instant::now();
-    let out = repro(&["verify", "--results", "r"], dir.path());
+    let out = repro_line(dir.path(), "verify --results r", &[]);
     assert!(started.elapsed() < Duration::from_secs(20));
     assert!(!out.status.success() && text(&out).contains("link: "));
     std::fs::remove_file(run.join("a")).unwrap();
@@ -458,24 +436,14 @@ fn a_fifo_or_a_device_is_never_read() {
     for args in [
         vec!["plan", f.as_str()],
         vec!["plan", "/dev/urandom"],
-        vec![
-            "rollout",
-            "--scenario",
-            f.as_str(),
-            "--policy",
-            "zero",
-            "--trace",
-            "t.csv",
-        ],
-        vec![
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            w.as_str(),
-            "--episodes",
-            "1",
-        ],
+        argv(
+            "rollout --scenario {} --policy zero --trace t.csv",
+            &[f.as_str()],
+        ),
+        argv(
+            "evaluate --task tracking --policy {} --episodes 1",
+            &[w.as_str()],
+        ),
     ] {
         let started = Instant::now();
         let out = repro(&args, dir.path());
@@ -571,18 +539,11 @@ fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
         locked["runs"][name.as_str()]["adopted"],
         serde_yaml::Value::Bool(true)
     );
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
-    ok(&repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            ".",
-        ],
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
+    ok(&repro_line(
         dir.path(),
+        "report --profile smoke --results r --experiments .",
+        &[],
     ));
     let report = std::fs::read_to_string(dir.path().join("r/smoke/REPORT.md")).unwrap();
     assert!(
@@ -604,22 +565,7 @@ fn impossible_settings_and_empty_locks_are_refused() {
         };
         let mut args = vec!["train"];
         args.extend(task);
-        args.extend([
-            "--algorithm",
-            "td3",
-            "--steps",
-            "1000",
-            "--warmup",
-            "100",
-            "--batch",
-            "8",
-            "--hidden",
-            "4,4",
-            "--eval-episodes",
-            "2",
-            "--out",
-            "t",
-        ]);
+        args.extend(argv("--algorithm td3 --steps 1000 --warmup 100 --batch 8 --hidden 4,4 --eval-episodes 2 --out t", &[]));
         args.extend(extra);
         repro(&args, dir.path())
     };
@@ -643,19 +589,10 @@ fn impossible_settings_and_empty_locks_are_refused() {
         assert!(text(&out).contains(says), "{extra:?}: {}", text(&out));
         assert!(!dir.path().join("t").exists(), "{extra:?} wrote");
     }
-    let out = repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "zero",
-            "--episodes",
-            "2",
-            "--collision-reward",
-            "1e308",
-        ],
+    let out = repro_line(
         dir.path(),
+        "evaluate --task tracking --policy zero --episodes 2 --collision-reward 1e308",
+        &[],
     );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out));
 
@@ -671,10 +608,10 @@ fn impossible_settings_and_empty_locks_are_refused() {
         std::fs::create_dir_all(&profile).unwrap();
         std::fs::write(profile.join("repro.lock"), lock).unwrap();
         let results = format!("r{i}");
-        let out = repro(&["verify", "--results", &results], dir.path());
+        let out = repro_line(dir.path(), "verify --results {}", &[&results]);
         assert!(!out.status.success(), "{lock}: {}", text(&out));
     }
-    let out = repro(&["compare-lock", "r0/p", "r0/p"], dir.path());
+    let out = repro_line(dir.path(), "compare-lock r0/p r0/p", &[]);
     assert!(!out.status.success(), "{}", text(&out));
     assert!(text(&out).contains("lists no"), "{}", text(&out));
 }
@@ -694,47 +631,17 @@ fn locked_artifacts_change_only_through_run() {
             .to_string()
     };
     let folder = run.to_string_lossy().into_owned();
-    let out = repro(
-        &[
-            "train",
-            "--task",
-            &field("task"),
-            "--algorithm",
-            &field("algorithm"),
-            "--steps",
-            &field("steps"),
-            "--batch",
-            &field("batch"),
-            "--warmup",
-            &field("warmup"),
-            "--hidden",
-            "16,16",
-            "--eval-episodes",
-            "51",
-            "--out",
-            &folder,
-        ],
-        dir.path(),
-    );
+    let out = repro_line(dir.path(), "train --task {} --algorithm {} --steps {} --batch {} --warmup {} --hidden 16,16 --eval-episodes 51 --out {}", &[&field("task"), &field("algorithm"), &field("steps"), &field("batch"), &field("warmup"), &folder]);
     refused(&out, 2, "locked by");
     let file = metrics.to_string_lossy().into_owned();
-    let out = repro(
-        &[
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "zero",
-            "--episodes",
-            "3",
-            "--out",
-            &file,
-        ],
+    let out = repro_line(
         dir.path(),
+        "evaluate --task tracking --policy zero --episodes 3 --out {}",
+        &[&file],
     );
     refused(&out, 2, "locked by");
     assert_eq!(std::fs::read(&metrics).unwrap(), before);
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
 }
 
 /// The third hostile pass (issue 38), item 2: a store is never written through a link (its
@@ -765,7 +672,7 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
     assert!(!elsewhere.join(".store-lock").exists());
     std::fs::remove_file(&profile).unwrap();
     std::fs::rename(&elsewhere, &profile).unwrap();
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
     // Lock keys that would lead out of the store.
     let lock = profile.join("repro.lock");
     let good = std::fs::read_to_string(&lock).unwrap();
@@ -783,21 +690,21 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
         let text = good.replacen("derived: {}\n", &bad, 1);
         assert_ne!(text, good);
         std::fs::write(&lock, text).unwrap();
-        fails(repro(&["verify", "--results", "r"], dir.path()), says);
+        fails(repro_line(dir.path(), "verify --results r", &[]), says);
     }
     let run = first_run(dir.path());
     let name = run.file_name().unwrap().to_string_lossy().into_owned();
     let outside = good.replace(&format!("  {name}:\n"), &format!("  ../{name}:\n"));
     std::fs::write(&lock, outside).unwrap();
     fails(
-        repro(&["verify", "--results", "r"], dir.path()),
+        repro_line(dir.path(), "verify --results r", &[]),
         "is not a run's name",
     );
     // A ghost: the lock lists a run whose folder is gone.
     std::fs::write(&lock, &good).unwrap();
     std::fs::rename(&run, dir.path().join("gone")).unwrap();
     fails(
-        repro(&["verify", "--results", "r"], dir.path()),
+        repro_line(dir.path(), "verify --results r", &[]),
         "missing: ",
     );
 }
@@ -813,15 +720,7 @@ fn every_writer_is_behind_the_lock() {
     let before = std::fs::read(&lock).unwrap();
     let evaluate = |out: &Path| {
         let out = out.to_string_lossy().into_owned();
-        let args = [
-            "evaluate",
-            "--task",
-            "tracking",
-            "--policy",
-            "zero",
-            "--episodes",
-            "3",
-        ];
+        let args = argv("evaluate --task tracking --policy zero --episodes 3", &[]);
         let mut args: Vec<&str> = args.to_vec();
         args.extend(["--out", &out]);
         repro(&args, dir.path())
@@ -833,26 +732,17 @@ fn every_writer_is_behind_the_lock() {
     std::fs::create_dir(&folder).unwrap();
     refused(&evaluate(&folder), 2, "a folder; name a file");
     let trace = run.join("episodes.csv").to_string_lossy().into_owned();
-    let rollout = [
-        "rollout", "--task", "tracking", "--seed", "0", "--policy", "zero", "--trace", &trace,
-    ];
+    let rollout = argv(
+        "rollout --task tracking --seed 0 --policy zero --trace {}",
+        &[&trace],
+    );
     refused(&repro(&rollout, dir.path()), 2, "--trace");
-    let train = [
-        "train",
-        "--task",
-        "search",
-        "--algorithm",
-        "td3",
-        "--steps",
-        "600",
-    ];
+    let train = argv("train --task search --algorithm td3 --steps 600", &[]);
     let mut train: Vec<&str> = train.to_vec();
-    train.extend([
-        "--warmup", "500", "--batch", "8", "--hidden", "4,4", "--out", "/",
-    ]);
+    train.extend(argv("--warmup 500 --batch 8 --hidden 4,4 --out /", &[]));
     refused(&repro(&train, dir.path()), 2, "top-level system folder");
     assert_eq!(std::fs::read(&lock).unwrap(), before);
-    ok(&repro(&["verify", "--results", "r"], dir.path()));
+    ok(&repro_line(dir.path(), "verify --results r", &[]));
     // A lock that does not parse vouches for everything beside it.
     std::fs::write(&lock, "not: [a lock").unwrap();
     let metrics = run.join("metrics.yaml");

@@ -8,7 +8,9 @@ use std::path::Path;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::{edited, first_run, fresh_smoke, profiles_in, refused, repro, table6, text};
+use common::{
+    argv, edited, first_run, fresh_smoke, profiles_in, refused, repro, repro_line, table6, text,
+};
 
 /// Makes a FIFO at `path` (mkfifo is in every Debian base image).
 fn mkfifo(path: &Path) {
@@ -40,30 +42,14 @@ fn outputs_that_are_not_regular_files_are_refused_and_left_as_they_were() {
     for target in &targets {
         let t = target.to_str().unwrap();
         let commands: [&[&str]; 2] = [
-            &[
-                "evaluate",
-                "--task",
-                "tracking",
-                "--policy",
-                "pursuit",
-                "--episodes",
-                "3",
-                "--out",
-                t,
-            ],
-            &[
-                "rollout",
-                "--task",
-                "tracking",
-                "--seed",
-                "0",
-                "--episode",
-                "0",
-                "--policy",
-                "pursuit",
-                "--trace",
-                t,
-            ],
+            &argv(
+                "evaluate --task tracking --policy pursuit --episodes 3 --out {}",
+                &[t],
+            ),
+            &argv(
+                "rollout --task tracking --seed 0 --episode 0 --policy pursuit --trace {}",
+                &[t],
+            ),
         ];
         for args in commands {
             let started = Instant::now();
@@ -119,7 +105,7 @@ fn a_bands_file_with_a_misspelt_or_repeated_key_is_refused() {
         let dir = repro_io::TempDir::new();
         table6(dir.path());
         std::fs::write(dir.path().join("profiles/bands/smoke.yaml"), text).unwrap();
-        let out = repro(&["plan", "t6.yaml", "--profile", "smoke"], dir.path());
+        let out = repro_line(dir.path(), "plan t6.yaml --profile smoke", &[]);
         refused(&out, 2, "smoke.yaml");
         assert!(
             common::text(&out).contains(says),
@@ -171,9 +157,10 @@ fn seeds_are_counted_before_they_are_expanded() {
         .collect();
     let seeds = ranges.join(",");
     let started = Instant::now();
-    let out = repro(
-        &["plan", "t6.yaml", "--profile", "smoke", "--seeds", &seeds],
+    let out = repro_line(
         dir.path(),
+        "plan t6.yaml --profile smoke --seeds {}",
+        &[&seeds],
     );
     assert!(started.elapsed() < Duration::from_secs(5));
     refused(&out, 2, "at most 100 seeds");
@@ -199,7 +186,7 @@ fn bless_bands_takes_a_declared_profile_by_name() {
     };
     let before = listing();
     let bless = |profile: &str, more: &[&str]| {
-        let mut args = vec!["bands", "--profile", profile, "--bless", "--results", "r"];
+        let mut args = argv("bands --profile {} --bless --results r", &[profile]);
         args.extend(["--experiments", "."]);
         args.extend(more);
         repro(&args, d)
@@ -214,7 +201,7 @@ fn bless_bands_takes_a_declared_profile_by_name() {
     ] {
         refused(&bless(arg, &[]), 2, says);
     }
-    refused(&repro(&["bands", "--metric", "coverage"], d), 2, "--bless");
+    refused(&repro_line(d, "bands --metric coverage", &[]), 2, "--bless");
     assert_eq!(listing(), before, "no bands file written");
     // Blessed afresh: the smoke store's one seed widens each cell's interval.
     let file = bands.join("smoke.yaml");
@@ -249,17 +236,10 @@ fn bless_bands_takes_a_declared_profile_by_name() {
         "a bless is a function of the store"
     );
     // What it wrote is what the profiles read, and the store it was blessed on is inside it.
-    common::ok(&repro(
-        &[
-            "check",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            ".",
-        ],
+    common::ok(&repro_line(
         d,
+        "check --profile smoke --results r --experiments .",
+        &[],
     ));
 }
 
@@ -294,54 +274,19 @@ fn every_command_exits_2_on_bad_input_and_1_on_a_failed_check() {
     ] {
         std::fs::write(d.join("t6.yaml"), bad).unwrap();
         for command in ["report", "check"] {
-            let out = repro(
-                &[
-                    command,
-                    "--profile",
-                    "smoke",
-                    "--results",
-                    "r",
-                    "--experiments",
-                    experiments,
-                ],
+            let out = repro_line(
                 d,
+                "{} --profile smoke --results r --experiments {}",
+                &[command, experiments],
             );
             assert_eq!(out.status.code(), Some(2), "{command}: {}", text(&out));
         }
     }
     std::fs::write(d.join("t6.yaml"), &good).unwrap();
     for args in [
-        vec![
-            "plot-study",
-            "study.csv",
-            "--task",
-            "tracking",
-            "--out",
-            "s.png",
-        ],
-        vec![
-            "plot-study",
-            "study.csv",
-            "--task",
-            "tracking",
-            "--out",
-            "s.jpg",
-        ],
-        vec![
-            "rollout",
-            "--task",
-            "tracking",
-            "--seed",
-            "0",
-            "--episode",
-            "0",
-            "--policy",
-            "pursuit",
-            "--trace",
-            "t.csv",
-            "--png",
-            "picture",
-        ],
+        argv("plot-study study.csv --task tracking --out s.png", &[]),
+        argv("plot-study study.csv --task tracking --out s.jpg", &[]),
+        argv("rollout --task tracking --seed 0 --episode 0 --policy pursuit --trace t.csv --png picture", &[]),
     ] {
         let out = repro(&args, d);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
@@ -359,17 +304,10 @@ fn every_command_exits_2_on_bad_input_and_1_on_a_failed_check() {
         ),
     )
     .unwrap();
-    let out = repro(
-        &[
-            "check",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            experiments,
-        ],
+    let out = repro_line(
         d,
+        "check --profile smoke --results r --experiments {}",
+        &[experiments],
     );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
 }
@@ -389,7 +327,7 @@ fn a_lock_listing_a_run_it_lacks_fails_verify() {
             .unwrap()
             .push("tracking-ddpg-s7-000000000000".into());
     });
-    let out = repro(&["verify", "--results", "r"], dir.path());
+    let out = repro_line(dir.path(), "verify --results r", &[]);
     refused(&out, 1, "not among its runs");
 }
 
@@ -401,7 +339,7 @@ fn a_plain_run_after_more_seeds_keeps_them_listed() {
     let d = dir.path();
     table6(d);
     let run = |extra: &[&str]| {
-        let mut args = vec!["run", "t6.yaml", "--profile", "smoke", "--results", "r"];
+        let mut args = argv("run t6.yaml --profile smoke --results r", &[]);
         args.extend_from_slice(extra);
         common::ok(&repro(&args, d)).clone()
     };
@@ -428,18 +366,11 @@ fn a_plain_run_after_more_seeds_keeps_them_listed() {
         text(&out)
     );
     assert_eq!(listed(d), 6, "the seed-1 runs stay listed");
-    common::ok(&repro(&["verify", "--results", "r"], d));
-    let report = repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            d.to_str().unwrap(),
-        ],
+    common::ok(&repro_line(d, "verify --results r", &[]));
+    let report = repro_line(
         d,
+        "report --profile smoke --results r --experiments {}",
+        &[d.to_str().unwrap()],
     );
     common::ok(&report);
     let md = std::fs::read_to_string(d.join("r/smoke/REPORT.md")).unwrap();
@@ -472,17 +403,10 @@ fn an_actor_moved_into_another_runs_folder_is_refused() {
         std::fs::copy(td3.join(f), ddpg.join(f)).unwrap();
     }
     let actor = ddpg.join("actor.safetensors");
-    let out = repro(
-        &[
-            "evaluate",
-            "--policy",
-            actor.to_str().unwrap(),
-            "--task",
-            "tracking",
-            "--episodes",
-            "5",
-        ],
+    let out = repro_line(
         d,
+        "evaluate --policy {} --task tracking --episodes 5",
+        &[actor.to_str().unwrap()],
     );
     refused(&out, 2, "the actor of another run");
     // The lock made to match the copied files: verify passes, re-evaluation does not.
@@ -500,19 +424,8 @@ fn an_actor_moved_into_another_runs_folder_is_refused() {
             lock["runs"][name.as_str()]["artifacts"][f] = hash;
         }
     });
-    common::ok(&repro(&["verify", "--results", "r"], d));
-    let out = repro(
-        &[
-            "verify",
-            "--results",
-            "r",
-            "--reevaluate",
-            "smoke",
-            "--first",
-            "5",
-        ],
-        d,
-    );
+    common::ok(&repro_line(d, "verify --results r", &[]));
+    let out = repro_line(d, "verify --results r --reevaluate smoke --first 5", &[]);
     refused(&out, 1, "the actor of another run");
     // Unlisted, the run is adopted only if its actor is its own.
     common::edit_lock(d, |lock| {
@@ -532,18 +445,7 @@ fn a_manifest_that_does_not_load_is_named_once_with_its_reason() {
     let t6 = d.join("t6.yaml");
     let manifest = std::fs::read_to_string(&t6).unwrap();
     std::fs::write(&t6, format!("{manifest}\nbogus: 1\n")).unwrap();
-    let out = repro(
-        &[
-            "verify",
-            "--results",
-            "r",
-            "--reevaluate",
-            "smoke",
-            "--first",
-            "2",
-        ],
-        d,
-    );
+    let out = repro_line(d, "verify --results r --reevaluate smoke --first 2", &[]);
     refused(&out, 2, "unknown field `bogus`");
     assert_eq!(text(&out).matches("t6.yaml").count(), 1, "{}", text(&out));
 }
@@ -562,15 +464,10 @@ fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
         "tracking"
     };
     let evaluate = || {
-        let args = [
-            "evaluate",
-            "--policy",
-            "a.safetensors",
-            "--task",
-            task,
-            "--episodes",
-            "2",
-        ];
+        let args = argv(
+            "evaluate --policy a.safetensors --task {} --episodes 2",
+            &[task],
+        );
         let out = repro(&args, d);
         common::ok(&out);
         text(&out)
@@ -603,17 +500,7 @@ fn a_ragged_csv_is_described_without_polars_advice() {
     let dir = repro_io::TempDir::new();
     let d = dir.path();
     std::fs::write(d.join("s.csv"), "variant,task\na,b,c\n").unwrap();
-    let out = repro(
-        &[
-            "plot-study",
-            "s.csv",
-            "--task",
-            "tracking",
-            "--out",
-            "o.png",
-        ],
-        d,
-    );
+    let out = repro_line(d, "plot-study s.csv --task tracking --out o.png", &[]);
     refused(&out, 2, "more fields than the header");
     assert!(
         !text(&out).contains("truncate_ragged_lines"),
@@ -634,17 +521,10 @@ fn a_file_that_is_no_mapping_is_refused_without_being_quoted() {
     )
     .unwrap();
     std::os::unix::fs::symlink(d.join("secret"), d.join("s.yaml")).unwrap();
-    let out = repro(
-        &[
-            "rollout",
-            "--scenario",
-            "s.yaml",
-            "--policy",
-            "pursuit",
-            "--trace",
-            "t.csv",
-        ],
+    let out = repro_line(
         d,
+        "rollout --scenario s.yaml --policy pursuit --trace t.csv",
+        &[],
     );
     refused(&out, 2, "not a YAML mapping of fields");
     assert!(!text(&out).contains("SECRET-CONTENT"), "{}", text(&out));
@@ -668,7 +548,7 @@ fn an_impossible_return_is_refused_not_converged() {
     cells[1] = "1e308".into();
     lines[1] = cells.join(",");
     std::fs::write(scratch.join("episodes.csv"), lines.join("\n") + "\n").unwrap();
-    let out = repro(&["convergence", "copy"], d);
+    let out = repro_line(d, "convergence copy", &[]);
     refused(&out, 2, "is no value an episode can give");
 }
 
@@ -688,19 +568,15 @@ fn lesser_findings_of_the_fourth_pass_hold() {
             "smoke:\n  chosen_on_seeds: [99]\n  training:",
         )
     });
-    common::ok(&repro(
-        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
+    common::ok(&repro_line(
         d,
+        "run t6.yaml --profile smoke --results r",
+        &[],
     ));
-    let report = [
-        "report",
-        "--profile",
-        "smoke",
-        "--results",
-        "r",
-        "--experiments",
-        d.to_str().unwrap(),
-    ];
+    let report = argv(
+        "report --profile smoke --results r --experiments {}",
+        &[d.to_str().unwrap()],
+    );
     common::ok(&repro(&report, d));
     let md = std::fs::read_to_string(d.join("r/smoke/REPORT.md")).unwrap();
     assert!(
@@ -710,7 +586,7 @@ fn lesser_findings_of_the_fourth_pass_hold() {
     assert!(!md.contains("those seeds' runs are among this report's"));
 
     profiles_in(d, |t| format!("{t}study:\n  items: [Table 6]\n"));
-    let out = repro(&["plan", "t6.yaml", "--profile", "smoke"], d);
+    let out = repro_line(d, "plan t6.yaml --profile smoke", &[]);
     refused(&out, 2, "the learning study's folder");
 
     profiles_in(d, str::to_string);
@@ -753,17 +629,10 @@ fn an_interrupted_store_says_how_to_finish() {
         lock["runs"] = serde_yaml::Value::Mapping(Default::default());
         lock["manifests"] = serde_yaml::Value::Mapping(Default::default());
     });
-    let out = repro(
-        &[
-            "report",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--experiments",
-            d.to_str().unwrap(),
-        ],
+    let out = repro_line(
         d,
+        "report --profile smoke --results r --experiments {}",
+        &[d.to_str().unwrap()],
     );
     refused(&out, 1, "run the same `repro run` again to finish");
     assert_eq!(

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{ok, refused, repro, text};
+use common::{argv, ok, refused, repro, repro_line, text};
 use repro_learn::learn::nn::{Arch, Mlp, Output};
 use repro_learn::learn::weights::TensorFile;
 use repro_sim::rng::Streams;
@@ -73,14 +73,10 @@ fn made(seed: u64, steps: u64) -> String {
 }
 
 fn peers(dir: &Path) -> std::process::Output {
-    repro(
-        &[
-            "peers",
-            "experiments/peers/mini.yaml",
-            "--results",
-            "results",
-        ],
+    repro_line(
         dir,
+        "peers experiments/peers/mini.yaml --results results",
+        &[],
     )
 }
 
@@ -115,10 +111,11 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
     assert_eq!(&made_by[..12], &runs[0][16..], "{runs:?}");
     let metrics = std::fs::read_to_string(run.join("metrics.yaml")).unwrap();
     assert!(metrics.contains("episodes: 50"), "{metrics}");
-    ok(&repro(&["verify", "--results", "results"], d));
-    ok(&repro(
-        &["verify", "--results", "results", "--reevaluate", "mini"],
+    ok(&repro_line(d, "verify --results results", &[]));
+    ok(&repro_line(
         d,
+        "verify --results results --reevaluate mini",
+        &[],
     ));
 
     // The second seed trained: adopted beside the first, which is reused.
@@ -126,9 +123,10 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
     let out = peers(d);
     ok(&out);
     assert!(text(&out).contains("1 adopted, 1 reused"), "{}", text(&out));
-    ok(&repro(
-        &["verify", "--results", "results", "--reevaluate", "mini"],
+    ok(&repro_line(
         d,
+        "verify --results results --reevaluate mini",
+        &[],
     ));
 
     // Seed 1's actor replaced by seed 0's (its metrics and outcomes too): verify sees the
@@ -143,7 +141,7 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
         std::fs::copy(s0.join(f), s1.join(f)).unwrap();
     }
     refused(
-        &repro(&["verify", "--results", "results"], d),
+        &repro_line(d, "verify --results results", &[]),
         1,
         "mismatch",
     );
@@ -157,12 +155,9 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
         lock["runs"][s1_name]["artifacts"][f] = hash;
     }
     std::fs::write(&lock_file, serde_yaml::to_string(&lock).unwrap()).unwrap();
-    ok(&repro(&["verify", "--results", "results"], d));
+    ok(&repro_line(d, "verify --results results", &[]));
     refused(
-        &repro(
-            &["verify", "--results", "results", "--reevaluate", "mini"],
-            d,
-        ),
+        &repro_line(d, "verify --results results --reevaluate mini", &[]),
         1,
         "the actor of another run",
     );
@@ -228,29 +223,18 @@ fn a_peer_trained_otherwise_than_its_manifest_is_refused() {
 fn the_report_shows_the_peers_beside_their_item_and_decides_them() {
     let dir = setup();
     let d = dir.path();
-    let run = [
-        "run",
-        "experiments/table6.yaml",
-        "--profile",
-        "smoke",
-        "--results",
-        "results",
-        "--seeds",
-        "0-1",
-    ];
+    let run = argv(
+        "run experiments/table6.yaml --profile smoke --results results --seeds 0-1",
+        &[],
+    );
     ok(&repro(&run, d));
     trained(d, 0, 1, &made(0, 3000));
     trained(d, 1, 2, &made(1, 3000));
     ok(&peers(d));
-    let report = [
-        "report",
-        "--profile",
-        "smoke",
-        "--results",
-        "results",
-        "--experiments",
-        "experiments",
-    ];
+    let report = argv(
+        "report --profile smoke --results results --experiments experiments",
+        &[],
+    );
     ok(&repro(&report, d));
     let text = std::fs::read_to_string(d.join("results/smoke/REPORT.md")).unwrap();
     let section = text

@@ -14,6 +14,32 @@ pub fn repro(args: &[&str], dir: &Path) -> Output {
         .expect("run repro")
 }
 
+/// The words of `line`, each `{}` of which takes the next of `values` whole (a path, a value
+/// that may hold a space): an argument list reads as one line, its fixed flags written once
+/// (`"run {} --profile smoke --results r"`).
+pub fn argv<'a>(line: &'a str, values: &[&'a str]) -> Vec<&'a str> {
+    let mut values = values.iter();
+    let args: Vec<&str> = line
+        .split_whitespace()
+        .map(|w| match w {
+            "{}" => *values.next().expect("a value for each {}"),
+            w => w,
+        })
+        .collect();
+    assert!(values.next().is_none(), "more values than {{}} in {line:?}");
+    args
+}
+
+/// `argv(line, values)`, owned.
+pub fn owned_argv(line: &str, values: &[&str]) -> Vec<String> {
+    argv(line, values).into_iter().map(String::from).collect()
+}
+
+/// `repro` run in `dir` with the arguments `argv(line, values)` gives.
+pub fn repro_line(dir: &Path, line: &str, values: &[&str]) -> Output {
+    repro(&argv(line, values), dir)
+}
+
 /// What a command printed, stdout then stderr.
 pub fn text(out: &Output) -> String {
     format!(
@@ -79,27 +105,14 @@ pub fn table6(dir: &Path) -> PathBuf {
     file
 }
 
+/// `repro run` of Table 6's manifest under the smoke profile, into `dir/r`.
 pub fn run_smoke(dir: &Path) -> Output {
-    repro(
-        &["run", "t6.yaml", "--profile", "smoke", "--results", "r"],
-        dir,
-    )
+    repro_line(dir, "run t6.yaml --profile smoke --results r", &[])
 }
 
 /// `run_smoke` with `--adopt`.
 pub fn run_smoke_adopting(dir: &Path) -> Output {
-    repro(
-        &[
-            "run",
-            "t6.yaml",
-            "--profile",
-            "smoke",
-            "--results",
-            "r",
-            "--adopt",
-        ],
-        dir,
-    )
+    repro_line(dir, "run t6.yaml --profile smoke --results r --adopt", &[])
 }
 
 /// The smoke store's lock under `dir`, edited by `edit` as YAML.
