@@ -175,3 +175,51 @@ fn spec_2s_table_is_the_declared_observation() {
         "docs/SPEC.md §2 should hold\n{table}"
     );
 }
+
+/// README's Guarantees name the test that shows each: every test named there exists, an
+/// integration test (`store::…`) in its file of `tests/`, a unit test (`a::b::tests::…`, a
+/// Python `test_…`) by its function in the sources.
+#[test]
+fn every_test_the_guarantees_name_exists() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let table = readme
+        .split("## Guarantees")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("README has its Guarantees");
+    let sources: String = texts()
+        .iter()
+        .filter(|p| p.extension().is_some_and(|x| x == "rs" || x == "py"))
+        .map(|p| std::fs::read_to_string(p).unwrap())
+        .collect();
+    let mut named = 0;
+    for row in table.lines().filter(|l| l.starts_with("| ")) {
+        let Some(tests) = row.trim_end_matches('|').rsplit('|').next() else {
+            continue;
+        };
+        for cited in tests.split('`').skip(1).step_by(2) {
+            let name = cited.rsplit("::").next().unwrap();
+            if !name.starts_with(|c: char| c.is_ascii_lowercase()) || name.contains([' ', '.']) {
+                continue;
+            }
+            named += 1;
+            let file = cited.split_once("::").map(|(f, _)| f);
+            let found = match file.filter(|f| root().join(format!("tests/{f}.rs")).is_file()) {
+                Some(f) if cited.matches("::").count() == 1 => {
+                    std::fs::read_to_string(root().join(format!("tests/{f}.rs")))
+                        .unwrap()
+                        .contains(&format!("fn {name}("))
+                }
+                _ => {
+                    sources.contains(&format!("fn {name}("))
+                        || sources.contains(&format!("def {name}("))
+                }
+            };
+            assert!(
+                found,
+                "README's Guarantees name `{cited}`, which is no test"
+            );
+        }
+    }
+    assert!(named > 40, "{named} tests named");
+}

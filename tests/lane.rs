@@ -4,6 +4,9 @@
 
 mod common;
 
+use std::path::Path;
+use std::process::Command;
+
 use common::{fresh_smoke, ok, refused, repro, table6, text};
 
 const ARGS: [&str; 14] = [
@@ -147,4 +150,23 @@ fn a_lane_refuses_what_is_no_run_of_the_manifest_or_no_name() {
             .all(|l| l.starts_with("arm,tracking,td3,16-16,0,--dt_0.125_--warmup_500,")),
         "{rows}"
     );
+}
+
+/// The fourth hostile pass (issue 47), finding 13: `scripts/lanes.sh` keeps no trainer copy of a `REPRO` that is not repro.
+#[test]
+fn lanes_keep_no_copy_of_a_bad_trainer() {
+    let dir = repro_io::TempDir::new();
+    let d = dir.path();
+    std::fs::create_dir_all(d.join("scripts")).unwrap();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(root.join("scripts/lanes.sh"), d.join("scripts/lanes.sh")).unwrap();
+    let out = Command::new("bash")
+        .arg(d.join("scripts/lanes.sh"))
+        .arg("wide128:ddpg3c:0")
+        .env("REPRO", "/bin/true")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a repro binary"));
+    assert!(!d.join("work/lanes/repro-train").exists());
 }

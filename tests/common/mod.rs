@@ -147,3 +147,41 @@ pub fn first_run(dir: &Path) -> PathBuf {
     runs.sort();
     runs.remove(0)
 }
+
+/// A committed fixed-start scenario file, by name, as a path argument.
+pub fn scenario(name: &str) -> String {
+    let p: PathBuf = [env!("CARGO_MANIFEST_DIR"), "experiments", "scenarios", name]
+        .iter()
+        .collect();
+    p.to_string_lossy().into_owned()
+}
+
+/// `repro train` of a tiny search run (8-8 networks, a few seconds) into `out`.
+pub fn tiny_train(steps: &str, out: &str) -> Vec<String> {
+    owned_argv("train --task search --algorithm td3 --steps {} --warmup 500 --batch 32 --hidden 8,8 --out {} --eval-episodes 10", &[steps, out])
+}
+
+/// `repro` with owned arguments.
+pub fn repro_args(args: &[String], dir: &Path) -> Output {
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    repro(&args, dir)
+}
+
+/// The files under `dir` with their bytes, to show that a refused command changed nothing.
+pub fn snapshot(dir: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut out = Vec::new();
+    let mut stack = vec![dir.to_path_buf()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).into_iter().flatten() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let bytes = std::fs::read(&p).unwrap();
+                out.push((p, bytes));
+            }
+        }
+    }
+    out.sort();
+    out
+}
