@@ -218,17 +218,13 @@ impl Lane {
                 )),
             });
         }
-        let staged = dest.with_extension("adopting");
-        let _ = std::fs::remove_dir_all(&staged);
-        std::fs::create_dir_all(&staged).map_err(runner::io_error(&staged))?;
-        for f in ARTIFACTS {
-            let (from, to) = (self.dir.join(f), staged.join(f));
-            if let Err(e) = std::fs::copy(&from, &to) {
-                let _ = std::fs::remove_dir_all(&staged);
-                return Err(runner::io_error(&from)(e));
+        runner::stage_folder(&dest, |stage| {
+            for f in ARTIFACTS {
+                let from = self.dir.join(f);
+                std::fs::copy(&from, stage.join(f)).map_err(runner::io_error(&from))?;
             }
-        }
-        std::fs::rename(&staged, &dest).map_err(runner::io_error(&dest))?;
+            Ok::<(), RunError>(())
+        })?;
         Ok(Some(dest))
     }
 }

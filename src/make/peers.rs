@@ -179,43 +179,39 @@ fn adopt_one(
         ));
     }
     let started = std::time::Instant::now();
-    let stage = runs.join(format!("{}.adopting", run.name));
-    if stage.exists() {
-        // A stopped adoption's: nothing in it was locked.
-        std::fs::remove_dir_all(&stage).map_err(|e| file_error(&stage, e))?;
-    }
-    std::fs::create_dir_all(&stage).map_err(|e| file_error(&stage, e))?;
-    let write = |name: &str, bytes: &[u8]| {
-        let file = stage.join(name);
-        repro_io::write_atomic(&file, bytes).map_err(|e| file_error(&file, e))
-    };
-    let net = load_peer_actor(&trained.join(WEIGHTS_FILE), task, &run.spec.hidden)
-        .map_err(RunError::from)?;
-    let info = ActorInfo {
-        made_by: Some(run.id.clone()),
-        ..ActorInfo::new(task, run.spec.hidden.clone(), &run.spec.env)
-    };
-    save_actor(&stage.join(ACTOR_FILE), &net, &info).map_err(RunError::from)?;
-    write(EPISODES_FILE, curve.as_bytes())?;
-    write(MADE_FILE, made_text.as_bytes())?;
-    runner::write_yaml(&stage, SPEC_FILE, &run.spec)?;
-    progress(&Event::Note(format!(
-        "adopting {}: evaluating its actor on {} episodes",
-        run.name, run.spec.episodes
-    )));
-    let actor = ActorPolicy::new(net, info, run.spec.env.thrust_max);
-    let records = runner::evaluate_on(&eval_spec(&run), run.spec.kernel, &actor)?;
-    let outcomes = stage.join(OUTCOMES_FILE);
-    let metrics = repro_outcomes::record(&outcomes, &records, run.spec.eval_seed)
-        .map_err(|e| file_error(&outcomes, e))?;
-    runner::write_yaml(&stage, METRICS_FILE, &metrics)?;
-    let provenance = Provenance::here(
-        super::BUILD,
-        runner::EVAL_THREADS,
-        started.elapsed().as_secs_f64(),
-    );
-    runner::write_yaml(&stage, PROVENANCE_FILE, &provenance)?;
-    std::fs::rename(&stage, &final_dir).map_err(|e| file_error(&final_dir, e))?;
+    runner::stage_folder(&final_dir, |stage| {
+        let write = |name: &str, bytes: &[u8]| {
+            let file = stage.join(name);
+            repro_io::write_atomic(&file, bytes).map_err(|e| file_error(&file, e))
+        };
+        let net = load_peer_actor(&trained.join(WEIGHTS_FILE), task, &run.spec.hidden)
+            .map_err(RunError::from)?;
+        let info = ActorInfo {
+            made_by: Some(run.id.clone()),
+            ..ActorInfo::new(task, run.spec.hidden.clone(), &run.spec.env)
+        };
+        save_actor(&stage.join(ACTOR_FILE), &net, &info).map_err(RunError::from)?;
+        write(EPISODES_FILE, curve.as_bytes())?;
+        write(MADE_FILE, made_text.as_bytes())?;
+        runner::write_yaml(stage, SPEC_FILE, &run.spec)?;
+        progress(&Event::Note(format!(
+            "adopting {}: evaluating its actor on {} episodes",
+            run.name, run.spec.episodes
+        )));
+        let actor = ActorPolicy::new(net, info, run.spec.env.thrust_max);
+        let records = runner::evaluate_on(&eval_spec(&run), run.spec.kernel, &actor)?;
+        let outcomes = stage.join(OUTCOMES_FILE);
+        let metrics = repro_outcomes::record(&outcomes, &records, run.spec.eval_seed)
+            .map_err(|e| file_error(&outcomes, e))?;
+        runner::write_yaml(stage, METRICS_FILE, &metrics)?;
+        let provenance = Provenance::here(
+            super::BUILD,
+            runner::EVAL_THREADS,
+            started.elapsed().as_secs_f64(),
+        );
+        runner::write_yaml(stage, PROVENANCE_FILE, &provenance)?;
+        Ok::<(), MakeError>(())
+    })?;
     Ok(run)
 }
 

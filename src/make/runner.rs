@@ -58,6 +58,27 @@ pub(super) fn io_error(file: &Path) -> impl FnOnce(std::io::Error) -> RunError +
     }
 }
 
+/// A run folder put into a store whole or not at all (a lane's adopted run, a peer run):
+/// `fill` writes it in `<dest>.adopting` (one a stopped adoption left is removed first: nothing
+/// in it was locked), which is then moved to `dest`; a failure removes the staging folder.
+pub(super) fn stage_folder<E: From<RunError>>(
+    dest: &Path,
+    fill: impl FnOnce(&Path) -> Result<(), E>,
+) -> Result<(), E> {
+    let name = dest.file_name().expect("a run folder has a name");
+    let stage = dest.with_file_name(format!("{}.adopting", name.to_string_lossy()));
+    if stage.exists() {
+        std::fs::remove_dir_all(&stage).map_err(io_error(&stage))?;
+    }
+    std::fs::create_dir_all(&stage).map_err(io_error(&stage))?;
+    if let Err(e) = fill(&stage) {
+        let _ = std::fs::remove_dir_all(&stage);
+        return Err(e);
+    }
+    std::fs::rename(&stage, dest).map_err(io_error(dest))?;
+    Ok(())
+}
+
 /// Worlds stepped together per thread in every evaluation the store makes (the metrics do not
 /// depend on it).
 pub const EVAL_BATCH: usize = 256;
