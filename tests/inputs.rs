@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use common::{
     argv, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, repro_args, repro_line,
-    run_smoke, snapshot, table6, text, tiny_train,
+    run_smoke, says, snapshot, table6, text, tiny_train,
 };
 
 /// Makes a FIFO at `path` (mkfifo is in every Debian base image).
@@ -111,8 +111,9 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
     assert_eq!(cases.len(), if native_runs_here { 20 } else { 22 });
 }
 
-/// The second hostile pass (issue 24), items 1 and 2: no field of a variants file is evaluated by the shell or becomes a path out of
-/// the study's folder; a manifest's paper item never becomes a path out of the store.
+/// The second hostile pass (issue 24), items 1 and 2: no field of a variants file is evaluated by
+/// the shell or becomes a path out of the study's folder; a manifest's paper item never becomes a
+/// path out of the store.
 #[test]
 fn data_is_never_code_nor_a_path_out() {
     let dir = repro_io::TempDir::new();
@@ -157,11 +158,7 @@ fn data_is_never_code_nor_a_path_out() {
         std::fs::write(dir.path().join("bad.yaml"), bad).unwrap();
         let out = repro_line(dir.path(), "run bad.yaml --profile smoke --results r", &[]);
         assert_eq!(out.status.code(), Some(2), "{paper}: {}", text(&out));
-        assert!(
-            text(&out).contains("bad.yaml: field `reproduces.paper`"),
-            "{}",
-            text(&out)
-        );
+        says(&out, "bad.yaml: field `reproduces.paper`");
         assert!(!dir.path().join("r").exists(), "{paper}: something written");
     }
 }
@@ -197,15 +194,12 @@ fn outputs_that_collide_are_refused_by_name() {
         &[],
     );
     assert!(!out.status.success(), "{}", text(&out));
-    assert!(
-        text(&out).contains("one manifest an item"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "one manifest an item");
 }
 
-/// The second hostile pass (issue 24), items 3 and 4: a link in the store (an artifact, a run folder, a loop of links) is named by
-/// `verify`, refused by `run`, `report` and `check`, and never walked.
+/// The second hostile pass (issue 24), items 3 and 4: a link in the store (an artifact, a run
+/// folder, a loop of links) is named by `verify`, refused by `run`, `report` and `check`, and never
+/// walked.
 #[test]
 fn links_in_the_store_are_refused_and_never_walked() {
     let dir = fresh_smoke();
@@ -260,7 +254,8 @@ fn links_in_the_store_are_refused_and_never_walked() {
     }
 }
 
-/// The second hostile pass (issue 24), item 5: a FIFO or a device as an input file is refused at once, never read.
+/// The second hostile pass (issue 24), item 5: a FIFO or a device as an input file is refused at
+/// once, never read.
 #[test]
 fn a_fifo_or_a_device_is_never_read() {
     let dir = repro_io::TempDir::new();
@@ -366,10 +361,10 @@ fn stores_are_never_written_through_links_and_lock_keys_stay_inside() {
     );
 }
 
-/// The fourth hostile pass (issue 47), finding 1: an output path that exists and is not a regular file (a FIFO, a character
-/// device, a link) is refused before any work, and left as it was; as root a device node made
-/// with mknod is tried too (`--out /dev/null` as root made the system's `/dev/null` a regular
-/// file).
+/// The fourth hostile pass (issue 47), finding 1: an output path that exists and is not a regular
+/// file (a FIFO, a character device, a link) is refused before any work, and left as it was; as
+/// root a device node made with mknod is tried too (`--out /dev/null` as root made the system's
+/// `/dev/null` a regular file).
 #[test]
 fn outputs_that_are_not_regular_files_are_refused_and_left_as_they_were() {
     let dir = repro_io::TempDir::new();
@@ -432,9 +427,9 @@ fn outputs_that_are_not_regular_files_are_refused_and_left_as_they_were() {
     }
 }
 
-/// The fourth hostile pass (issue 47), finding 5: a FIFO where a run's file should be never blocks a command: `run`, `verify
-/// --reevaluate` and `convergence` return at once (verify failing on it; a command that does
-/// not read that file may pass).
+/// The fourth hostile pass (issue 47), finding 5: a FIFO where a run's file should be never blocks
+/// a command: `run`, `verify --reevaluate` and `convergence` return at once (verify failing on it;
+/// a command that does not read that file may pass).
 #[test]
 fn a_fifo_inside_a_run_folder_never_blocks() {
     for file in ["metrics.yaml", "spec.yaml", "episodes.csv"] {
@@ -463,9 +458,9 @@ fn a_fifo_inside_a_run_folder_never_blocks() {
     }
 }
 
-/// The fourth hostile pass (issue 47), finding 11: one exit-code rule for every command: 2 for bad input (a manifest with an
-/// unknown field, malformed YAML, a picture that is no .png, a study CSV that is none), 1 for a
-/// check that failed.
+/// The fourth hostile pass (issue 47), finding 11: one exit-code rule for every command: 2 for bad
+/// input (a manifest with an unknown field, malformed YAML, a picture that is no .png, a study CSV
+/// that is none), 1 for a check that failed.
 #[test]
 fn every_command_exits_2_on_bad_input_and_1_on_a_failed_check() {
     let dir = fresh_smoke();
@@ -506,7 +501,11 @@ fn every_command_exits_2_on_bad_input_and_1_on_a_failed_check() {
     for args in [
         argv("plot-study study.csv --task tracking --out s.png", &[]),
         argv("plot-study study.csv --task tracking --out s.jpg", &[]),
-        argv("rollout --task tracking --seed 0 --episode 0 --policy pursuit --trace t.csv --png picture", &[]),
+        argv(
+            "rollout --task tracking --seed 0 --episode 0 --policy pursuit --trace t.csv \
+             --png picture",
+            &[],
+        ),
     ] {
         let out = repro(&args, d);
         assert_eq!(out.status.code(), Some(2), "{args:?}: {}", text(&out));
@@ -532,8 +531,8 @@ fn every_command_exits_2_on_bad_input_and_1_on_a_failed_check() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
 }
 
-/// The fourth hostile pass (issue 47), finding 12: a file that is not a YAML mapping (a link to a system file, say) is refused
-/// without quoting it back.
+/// The fourth hostile pass (issue 47), finding 12: a file that is not a YAML mapping (a link to a
+/// system file, say) is refused without quoting it back.
 #[test]
 fn a_file_that_is_no_mapping_is_refused_without_being_quoted() {
     let dir = repro_io::TempDir::new();

@@ -7,7 +7,7 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{fresh_smoke, ok, refused, repro, table6, text};
+use common::{fresh_smoke, ok, refused, repro, says, table6, text};
 
 const ARGS: [&str; 14] = [
     "lane",
@@ -34,11 +34,7 @@ fn a_lane_measures_its_snapshots_and_is_adopted_as_the_manifests_run() {
     // Stopped with a checkpoint, then resumed: the same bytes as a run made in one go.
     let stopped = repro(&[&ARGS[..], &["--stop-after", "1000"]].concat(), d);
     ok(&stopped);
-    assert!(
-        text(&stopped).contains("the same command resumes it"),
-        "{}",
-        text(&stopped)
-    );
+    says(&stopped, "the same command resumes it");
     let out = repro(&[&ARGS[..], &["--adopt", "--results", "r"]].concat(), d);
     ok(&out);
     let rows = std::fs::read_to_string(d.join("work/lanes/study-rows.csv")).unwrap();
@@ -64,7 +60,7 @@ fn a_lane_measures_its_snapshots_and_is_adopted_as_the_manifests_run() {
     // Again: trained already, nothing measured twice, adopted already.
     let again = repro(&[&ARGS[..], &["--adopt", "--results", "r"]].concat(), d);
     ok(&again);
-    assert!(text(&again).contains("holds"), "{}", text(&again));
+    says(&again, "holds");
     assert_eq!(
         std::fs::read_to_string(d.join("work/lanes/study-rows.csv")).unwrap(),
         rows
@@ -123,11 +119,7 @@ fn a_lane_refuses_what_is_no_run_of_the_manifest_or_no_name() {
     std::fs::write(d.join("work/lanes/study-rows.csv"), "not,the,study\n").unwrap();
     let out = repro(&ARGS, d);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
-    assert!(
-        text(&out).contains("its header is not the study's"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "its header is not the study's");
     // A study's arm: another run, named by its own spec.
     std::fs::remove_file(d.join("work/lanes/study-rows.csv")).unwrap();
     ok(&repro(&arm, d));
@@ -152,7 +144,8 @@ fn a_lane_refuses_what_is_no_run_of_the_manifest_or_no_name() {
     );
 }
 
-/// The fourth hostile pass (issue 47), finding 13: `scripts/lanes.sh` keeps no trainer copy of a `REPRO` that is not repro.
+/// The fourth hostile pass (issue 47), finding 13: `scripts/lanes.sh` keeps no trainer copy of a
+/// `REPRO` that is not repro.
 #[test]
 fn lanes_keep_no_copy_of_a_bad_trainer() {
     let dir = repro_io::TempDir::new();

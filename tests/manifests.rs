@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{
-    argv, edited, fresh_smoke, ok, profiles_in, refused, repro, repro_line, table6, text,
+    argv, edited, fresh_smoke, ok, profiles_in, refused, repro, repro_line, says, table6, text,
 };
 
 /// `repro report` on a complete smoke store: every table, claim and figure, the same bytes
@@ -355,8 +355,8 @@ fn plan_from_elsewhere_reads_the_manifests_results() {
     assert_eq!(listed.matches("  done     ").count(), runs, "{listed}");
 }
 
-/// The second hostile pass (issue 24), item 15: `plan --commands` refuses a results path it cannot write into a command line
-/// losslessly (a newline, a leading '-', bytes that are not UTF-8).
+/// The second hostile pass (issue 24), item 15: `plan --commands` refuses a results path it cannot
+/// write into a command line losslessly (a newline, a leading '-', bytes that are not UTF-8).
 #[test]
 fn plan_commands_refuse_paths_that_break_a_command_line() {
     use std::os::unix::ffi::OsStrExt;
@@ -372,22 +372,22 @@ fn plan_commands_refuse_paths_that_break_a_command_line() {
             .output()
             .unwrap()
     };
-    for (results, says) in [
+    for (results, want) in [
         (&b"r\nx"[..], "control character"),
         (b"-rf", "starts with '-'"),
         (b"r\xff", "not UTF-8"),
     ] {
         let out = plan(std::ffi::OsStr::from_bytes(results));
         assert_eq!(out.status.code(), Some(2), "{}", text(&out));
-        assert!(text(&out).contains(says), "{}", text(&out));
+        says(&out, want);
     }
     let out = plan(std::ffi::OsStr::new("./-rf"));
     ok(&out);
     assert_eq!(String::from_utf8_lossy(&out.stdout).lines().count(), 3);
 }
 
-/// The second hostile pass (issue 24), items 6, 11, 12 and 13: settings outside their physical or practical range are refused by
-/// name before any work, and nothing vacuous passes.
+/// The second hostile pass (issue 24), items 6, 11, 12 and 13: settings outside their physical or
+/// practical range are refused by name before any work, and nothing vacuous passes.
 #[test]
 fn impossible_settings_and_empty_locks_are_refused() {
     let dir = repro_io::TempDir::new();
@@ -399,7 +399,11 @@ fn impossible_settings_and_empty_locks_are_refused() {
         };
         let mut args = vec!["train"];
         args.extend(task);
-        args.extend(argv("--algorithm td3 --steps 1000 --warmup 100 --batch 8 --hidden 4,4 --eval-episodes 2 --out t", &[]));
+        args.extend(argv(
+            "--algorithm td3 --steps 1000 --warmup 100 --batch 8 --hidden 4,4 --eval-episodes 2 \
+             --out t",
+            &[],
+        ));
         args.extend(extra);
         repro(&args, dir.path())
     };
@@ -447,11 +451,12 @@ fn impossible_settings_and_empty_locks_are_refused() {
     }
     let out = repro_line(dir.path(), "compare-lock r0/p r0/p", &[]);
     assert!(!out.status.success(), "{}", text(&out));
-    assert!(text(&out).contains("lists no"), "{}", text(&out));
+    says(&out, "lists no");
 }
 
-/// The fourth hostile pass (issue 47), finding 3: a bands file's misspelt item or repeated key is refused by name (a misspelt
-/// `tabel6:` or a second `table6:` block dropped checked cells from `repro check`).
+/// The fourth hostile pass (issue 47), finding 3: a bands file's misspelt item or repeated key is
+/// refused by name (a misspelt `tabel6:` or a second `table6:` block dropped checked cells from
+/// `repro check`).
 #[test]
 fn a_bands_file_with_a_misspelt_or_repeated_key_is_refused() {
     let bands =
@@ -482,10 +487,10 @@ fn a_bands_file_with_a_misspelt_or_repeated_key_is_refused() {
     }
 }
 
-/// The fourth hostile pass (issue 47), finding 10: blessing takes a profile's name, never a path; a misspelt one writes nothing and
-/// exits 2 (found in `scripts/bless_bands.py`, which `repro bands --bless` replaced, issue 51).
-/// A bless writes the bands the profile then reads, the same bytes when blessed again, and
-/// `--metric` blesses only those metrics, keeping the rest.
+/// The fourth hostile pass (issue 47), finding 10: blessing takes a profile's name, never a path; a
+/// misspelt one writes nothing and exits 2 (found in `scripts/bless_bands.py`, which `repro bands
+/// --bless` replaced, issue 51). A bless writes the bands the profile then reads, the same bytes
+/// when blessed again, and `--metric` blesses only those metrics, keeping the rest.
 #[test]
 fn bless_bands_takes_a_declared_profile_by_name() {
     let dir = fresh_smoke();
@@ -527,7 +532,7 @@ fn bless_bands_takes_a_declared_profile_by_name() {
     )
     .unwrap();
     let out = bless("smoke", &["--metric", "tracking_success"]);
-    assert!(text(&out).contains("bands blessed"), "{}", text(&out));
+    says(&out, "bands blessed");
     let once = std::fs::read_to_string(&file).unwrap();
     assert!(once.starts_with("# head 1\n# head 2\ntable6:\n"), "{once}");
     assert!(
@@ -535,11 +540,7 @@ fn bless_bands_takes_a_declared_profile_by_name() {
         "{once}"
     );
     let out = bless("smoke", &[]);
-    assert!(
-        text(&out).contains("by prediction interval"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "by prediction interval");
     let all = std::fs::read_to_string(&file).unwrap();
     assert!(
         !all.contains("[0.0, 0.5]"),
@@ -559,9 +560,9 @@ fn bless_bands_takes_a_declared_profile_by_name() {
     ));
 }
 
-/// The fourth hostile pass (issue 47), finding 12: the texts that were unclear. `verify --reevaluate` on a store whose manifest
-/// does not load names the file once, with the reason (it printed the path twice and no
-/// reason), as bad input.
+/// The fourth hostile pass (issue 47), finding 12: the texts that were unclear. `verify
+/// --reevaluate` on a store whose manifest does not load names the file once, with the reason (it
+/// printed the path twice and no reason), as bad input.
 #[test]
 fn a_manifest_that_does_not_load_is_named_once_with_its_reason() {
     let dir = fresh_smoke();

@@ -7,7 +7,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{argv, ok, refused, repro, repro_line, text};
+use common::{argv, ok, refused, repro, repro_line, says, text};
 use repro_learn::learn::nn::{Arch, Mlp, Output};
 use repro_learn::learn::weights::TensorFile;
 use repro_sim::rng::Streams;
@@ -87,12 +87,8 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
     trained(d, 0, 1, &made(0, 3000));
     let out = peers(d);
     ok(&out);
-    assert!(text(&out).contains("1 adopted, 0 reused"), "{}", text(&out));
-    assert!(
-        text(&out).contains("not trained yet (1): td3-s1"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "1 adopted, 0 reused");
+    says(&out, "not trained yet (1): td3-s1");
     let lock = std::fs::read_to_string(d.join("results/mini/repro.lock")).unwrap();
     assert!(lock.contains("experiments/peers/mini.yaml"), "{lock}");
     assert!(lock.contains("adopted: true"), "{lock}");
@@ -122,7 +118,7 @@ fn a_trained_peer_is_evaluated_adopted_locked_and_verified() {
     trained(d, 1, 2, &made(1, 3000));
     let out = peers(d);
     ok(&out);
-    assert!(text(&out).contains("1 adopted, 1 reused"), "{}", text(&out));
+    says(&out, "1 adopted, 1 reused");
     ok(&repro_line(
         d,
         "verify --results results --reevaluate mini",

@@ -9,7 +9,7 @@ use std::process::Command;
 
 use common::{
     argv, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, repro_args, repro_line,
-    table6, text,
+    says, table6, text,
 };
 
 /// Nothing vacuous passes: verify on an empty folder, compare-lock on missing folders,
@@ -243,12 +243,8 @@ fn a_report_of_nothing_names_what_the_store_holds() {
         );
         let out = repro(&args, dir.path());
         assert_eq!(out.status.code(), Some(1), "{}", text(&out));
-        assert!(
-            text(&out).contains("no runs of profile smoke (it holds no profile)")
-                && text(&out).contains("repro run experiments/*.yaml --profile smoke"),
-            "{}",
-            text(&out)
-        );
+        says(&out, "no runs of profile smoke (it holds no profile)");
+        says(&out, "repro run experiments/*.yaml --profile smoke");
     }
     // The repository's store, whatever profiles it holds by now, and the one profile never
     // made here (the paper's budget).
@@ -268,13 +264,12 @@ fn a_report_of_nothing_names_what_the_store_holds() {
     );
     let out = repro(&args, dir.path());
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
-    assert!(
-        text(&out).contains(&format!(
+    says(
+        &out,
+        &format!(
             "no runs of profile paper (it holds {} (--profile))",
             held.join(", ")
-        )),
-        "{}",
-        text(&out)
+        ),
     );
 }
 
@@ -375,8 +370,8 @@ fn the_study_scripts_refuse_a_missing_file_and_read_their_csv() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("| trk-td3-u20-s0 |"));
 }
 
-/// The fourth hostile pass (issue 47), finding 12: a CSV polars cannot read is described in repro's words, without the advice
-/// polars gives its own API's users.
+/// The fourth hostile pass (issue 47), finding 12: a CSV polars cannot read is described in repro's
+/// words, without the advice polars gives its own API's users.
 #[test]
 fn a_ragged_csv_is_described_without_polars_advice() {
     let dir = repro_io::TempDir::new();
@@ -391,8 +386,8 @@ fn a_ragged_csv_is_described_without_polars_advice() {
     );
 }
 
-/// The fourth hostile pass (issue 47), finding 13: a training curve holding a return no episode can give (1e308) is refused, not
-/// called converged.
+/// The fourth hostile pass (issue 47), finding 13: a training curve holding a return no episode can
+/// give (1e308) is refused, not called converged.
 #[test]
 fn an_impossible_return_is_refused_not_converged() {
     let dir = fresh_smoke();
@@ -413,10 +408,10 @@ fn an_impossible_return_is_refused_not_converged() {
     refused(&out, 2, "is no value an episode can give");
 }
 
-/// The fourth hostile pass (issue 47), finding 13: a profile whose settings were chosen on a seed the report has no run of says
-/// so (it said that seed's runs were among its runs); a profile may not be named `study`, the
-/// learning study's folder of `results/`; a run folder with a file that is no artifact is not
-/// adopted (verify refused it once adopted).
+/// The fourth hostile pass (issue 47), finding 13: a profile whose settings were chosen on a seed
+/// the report has no run of says so (it said that seed's runs were among its runs); a profile may
+/// not be named `study`, the learning study's folder of `results/`; a run folder with a file that
+/// is no artifact is not adopted (verify refused it once adopted).
 #[test]
 fn lesser_findings_of_the_fourth_pass_hold() {
     let dir = repro_io::TempDir::new();

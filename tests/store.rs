@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use common::{
     argv, edit_lock, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, repro_line,
-    run_smoke, smoke_store, table6, text,
+    run_smoke, says, smoke_store, table6, text,
 };
 
 /// The smoke profile beside `dir/t6.yaml` with its evaluation `evaluation` (`{episodes: 50}`
@@ -615,7 +615,7 @@ fn a_store_made_before_outcomes_gains_them_by_evaluation() {
             .remove("outcomes.parquet");
     });
     let out = ok(&run_smoke(dir.path())).clone();
-    assert!(text(&out).contains("1 to make"), "{}", text(&out));
+    says(&out, "1 to make");
     assert_eq!(std::fs::read(&outcomes).unwrap(), made);
     assert_eq!(std::fs::read(run.join("metrics.yaml")).unwrap(), metrics);
     let after = std::fs::metadata(run.join("actor.safetensors"))
@@ -722,10 +722,9 @@ fn a_swapped_actor_is_found_by_reevaluating_all_or_the_first_episodes() {
         1,
         "the actor re-evaluated gives other metrics than these",
     );
-    assert!(
-        text(&out).contains("the actor re-evaluated on 50 episodes gives other outcomes"),
-        "{}",
-        text(&out)
+    says(
+        &out,
+        "the actor re-evaluated on 50 episodes gives other outcomes",
     );
 }
 
@@ -796,15 +795,12 @@ fn the_kernel_that_decides_the_comparison_is_locked() {
     std::fs::write(&made, edited.replacen(&hash, &"0".repeat(64), 1)).unwrap();
     let out = repro_line(dir.path(), "compare-lock r/smoke made/smoke", &[]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
-    assert!(
-        text(&out).contains("although the kernel is the recorded one"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "although the kernel is the recorded one");
 }
 
-/// The second hostile pass (issue 24), items 8 and 10: reuse compares the evaluation protocol, not only the episode count; a run
-/// folder the lock does not list is adopted only if its actor makes its metrics.
+/// The second hostile pass (issue 24), items 8 and 10: reuse compares the evaluation protocol, not
+/// only the episode count; a run folder the lock does not list is adopted only if its actor makes
+/// its metrics.
 #[test]
 fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
     let dir = repro_io::TempDir::new();
@@ -819,7 +815,7 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
     let actor = std::fs::read(run.join("actor.safetensors")).unwrap();
     smoke_evaluation(dir.path(), "{episodes: 50, seed: 5}");
     let out = ok(&run_smoke(dir.path())).clone();
-    assert!(text(&out).contains("3 to make"), "{}", text(&out));
+    says(&out, "3 to make");
     assert!(std::fs::read_to_string(&metrics)
         .unwrap()
         .starts_with("episodes: 50\nseed: 5\n"));
@@ -843,18 +839,15 @@ fn reuse_checks_the_protocol_and_adoption_checks_the_metrics() {
     );
     let out = common::run_smoke_adopting(dir.path());
     assert!(!out.status.success());
-    assert!(
-        text(&out).contains("not adopted") && text(&out).contains("metrics.yaml"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "not adopted");
+    says(&out, "metrics.yaml");
     assert_eq!(std::fs::read_to_string(&metrics).unwrap(), edited);
 }
 
-/// The second hostile pass (issue 24), item 3: a run copied in with laundered curves (every return 999.0 in `episodes.csv`, which
-/// nothing short of training again can check) and dropped from the lock was adopted silently,
-/// and Table 5 printed 999.0. It is now refused by name; `--adopt` takes it only as adopted,
-/// which the lock and the report say.
+/// The second hostile pass (issue 24), item 3: a run copied in with laundered curves (every return
+/// 999.0 in `episodes.csv`, which nothing short of training again can check) and dropped from the
+/// lock was adopted silently, and Table 5 printed 999.0. It is now refused by name; `--adopt` takes
+/// it only as adopted, which the lock and the report say.
 #[test]
 fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
     let (dir, run) = smoke_store();
@@ -895,8 +888,8 @@ fn a_run_the_lock_does_not_list_is_refused_or_adopted_as_adopted() {
     );
 }
 
-/// The second hostile pass (issue 24), item 9: `train --out` into a locked run folder and `evaluate --out` onto a locked artifact
-/// are refused, and the locked bytes stay.
+/// The second hostile pass (issue 24), item 9: `train --out` into a locked run folder and `evaluate
+/// --out` onto a locked artifact are refused, and the locked bytes stay.
 #[test]
 fn locked_artifacts_change_only_through_run() {
     let (dir, run) = smoke_store();
@@ -910,7 +903,19 @@ fn locked_artifacts_change_only_through_run() {
             .to_string()
     };
     let folder = run.to_string_lossy().into_owned();
-    let out = repro_line(dir.path(), "train --task {} --algorithm {} --steps {} --batch {} --warmup {} --hidden 16,16 --eval-episodes 51 --out {}", &[&field("task"), &field("algorithm"), &field("steps"), &field("batch"), &field("warmup"), &folder]);
+    let out = repro_line(
+        dir.path(),
+        "train --task {} --algorithm {} --steps {} --batch {} --warmup {} --hidden 16,16 \
+         --eval-episodes 51 --out {}",
+        &[
+            &field("task"),
+            &field("algorithm"),
+            &field("steps"),
+            &field("batch"),
+            &field("warmup"),
+            &folder,
+        ],
+    );
     refused(&out, 2, "locked by");
     let file = metrics.to_string_lossy().into_owned();
     let out = repro_line(
@@ -965,7 +970,8 @@ fn every_writer_is_behind_the_lock() {
     assert_eq!(std::fs::read(&metrics).unwrap(), kept);
 }
 
-/// The fourth hostile pass (issue 47), finding 12: a lock whose manifest list names a run it does not hold fails `verify`.
+/// The fourth hostile pass (issue 47), finding 12: a lock whose manifest list names a run it does
+/// not hold fails `verify`.
 #[test]
 fn a_lock_listing_a_run_it_lacks_fails_verify() {
     let dir = fresh_smoke();
@@ -984,8 +990,8 @@ fn a_lock_listing_a_run_it_lacks_fails_verify() {
     refused(&out, 1, "not among its runs");
 }
 
-/// The fourth hostile pass (issue 47), finding 9: a plain `repro run` after `run --seeds 0,1` keeps the extra seed's runs listed,
-/// so that the report still reads both seeds.
+/// The fourth hostile pass (issue 47), finding 9: a plain `repro run` after `run --seeds 0,1` keeps
+/// the extra seed's runs listed, so that the report still reads both seeds.
 #[test]
 fn a_plain_run_after_more_seeds_keeps_them_listed() {
     let dir = repro_io::TempDir::new();
@@ -1013,11 +1019,7 @@ fn a_plain_run_after_more_seeds_keeps_them_listed() {
     };
     assert_eq!(listed(d), 6);
     let out = run(&[]);
-    assert!(
-        text(&out).contains("kept 3 runs of other seeds"),
-        "{}",
-        text(&out)
-    );
+    says(&out, "kept 3 runs of other seeds");
     assert_eq!(listed(d), 6, "the seed-1 runs stay listed");
     common::ok(&repro_line(d, "verify --results r", &[]));
     let report = repro_line(
@@ -1030,9 +1032,10 @@ fn a_plain_run_after_more_seeds_keeps_them_listed() {
     assert!(md.contains("training seeds [0, 1]"), "{}", &md[..300]);
 }
 
-/// The fourth hostile pass (issue 47), finding 7: an actor records the run that made it, so that TD3's actor (with its metrics,
-/// outcomes and curves) moved into the DDPG run's folder is refused by adoption, by
-/// re-evaluation and by `evaluate`, where it was adopted, verified and reported as DDPG.
+/// The fourth hostile pass (issue 47), finding 7: an actor records the run that made it, so that
+/// TD3's actor (with its metrics, outcomes and curves) moved into the DDPG run's folder is refused
+/// by adoption, by re-evaluation and by `evaluate`, where it was adopted, verified and reported as
+/// DDPG.
 #[test]
 fn an_actor_moved_into_another_runs_folder_is_refused() {
     let dir = fresh_smoke();
@@ -1088,8 +1091,8 @@ fn an_actor_moved_into_another_runs_folder_is_refused() {
     refused(&out, 1, "not adopted: the actor of another run");
 }
 
-/// The fourth hostile pass (issue 47), finding 6: `--seeds` is counted before its ranges are expanded: a long list of ranges is
-/// refused at once.
+/// The fourth hostile pass (issue 47), finding 6: `--seeds` is counted before its ranges are
+/// expanded: a long list of ranges is refused at once.
 #[test]
 fn seeds_are_counted_before_they_are_expanded() {
     let dir = repro_io::TempDir::new();

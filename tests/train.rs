@@ -179,7 +179,11 @@ fn evaluate_writes_metrics() {
 fn train_stopped_and_resumed_gives_the_same_bytes() {
     let dir = repro_io::TempDir::new();
     let args = |out: &str| -> Vec<String> {
-        owned_argv("train --task tracking --algorithm td3 --steps 1500 --warmup 300 --hidden 16,16 --batch 32 --eval-episodes 20 --checkpoint-every 400 --out {}", &[out])
+        owned_argv(
+            "train --task tracking --algorithm td3 --steps 1500 --warmup 300 --hidden 16,16 \
+             --batch 32 --eval-episodes 20 --checkpoint-every 400 --out {}",
+            &[out],
+        )
     };
     let run = |extra: &[&str], out: &str| {
         let mut a = args(out);
@@ -544,7 +548,12 @@ fn a_committed_actor_is_evaluated_in_its_own_world() {
         &[w.to_str().unwrap()],
     );
     common::ok(&named);
-    let flags = common::repro_line(dir.path(), "evaluate --task tracking --policy pursuit --episodes 20 --proximity-unit 200 --target-offset-range 25 --obstacle-offset-range 50 --out f.yaml", &[]);
+    let flags = common::repro_line(
+        dir.path(),
+        "evaluate --task tracking --policy pursuit --episodes 20 --proximity-unit 200 \
+         --target-offset-range 25 --obstacle-offset-range 50 --out f.yaml",
+        &[],
+    );
     common::ok(&flags);
     assert_eq!(
         std::fs::read(dir.path().join("w.yaml")).unwrap(),
@@ -600,8 +609,9 @@ fn a_closed_stderr_ends_quietly() {
     assert!(dir.path().join("t/metrics.yaml").is_file());
 }
 
-/// The fourth hostile pass (issue 47), finding 12: an actor outside a run folder says what its file records and what it does not,
-/// without saying both "as the actor's file records" and "not recorded".
+/// The fourth hostile pass (issue 47), finding 12: an actor outside a run folder says what its file
+/// records and what it does not, without saying both "as the actor's file records" and "not
+/// recorded".
 #[test]
 fn an_actor_outside_a_run_says_plainly_what_its_file_lacks() {
     let dir = fresh_smoke();

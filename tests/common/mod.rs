@@ -66,6 +66,15 @@ pub fn refused(out: &Output, code: i32, says: &str) {
     );
 }
 
+/// Requires that what `out`'s command said holds `needle` (else a panic with what it said).
+pub fn says(out: &Output, needle: &str) {
+    assert!(
+        text(out).contains(needle),
+        "expected {needle:?} in: {}",
+        text(out)
+    );
+}
+
 /// The committed manifests' folder.
 pub fn experiments() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments")
@@ -158,7 +167,11 @@ pub fn scenario(name: &str) -> String {
 
 /// `repro train` of a tiny search run (8-8 networks, a few seconds) into `out`.
 pub fn tiny_train(steps: &str, out: &str) -> Vec<String> {
-    owned_argv("train --task search --algorithm td3 --steps {} --warmup 500 --batch 32 --hidden 8,8 --out {} --eval-episodes 10", &[steps, out])
+    owned_argv(
+        "train --task search --algorithm td3 --steps {} --warmup 500 --batch 32 \
+         --hidden 8,8 --out {} --eval-episodes 10",
+        &[steps, out],
+    )
 }
 
 /// `repro` with owned arguments.
