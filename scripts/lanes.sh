@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Lanes of `repro lane` (ARCHITECTURE.md), one after another: each the tracking run of
+# Lanes of `repro lane` (docs/CODE_MAP.md), one after another: each the tracking run of
 # experiments/table6.yaml under an optional profile that varies one axis of the reference
 # (wide128, wide400, long-reference, long-literal, long-b1024), trained with a snapshot every
 # tenth of its budget, each measured on the learning study's 1,000 episodes into
