@@ -38,6 +38,20 @@ pub struct Declared {
     pub field: &'static str,
     pub about: &'static str,
     pub choices: &'static [&'static str],
+    pub role: Role,
+}
+
+/// What a world setting changes, which decides what a trained actor's file records of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// What the actor observes or how its actions move the UAV: recorded, and a world that runs
+    /// the actor must match it.
+    Input,
+    /// A reward the actor was trained on: recorded, so that a world made from the file pays the
+    /// returns its training saw.
+    Reward,
+    /// Only the episodes' starts: not recorded.
+    Start,
 }
 
 impl Declared {
@@ -130,11 +144,11 @@ impl<T: Copy> ConfigField<T> for Option<T> {
     }
 }
 
-/// Every world setting, once: each entry `field: Type, "help";`, the field named as the
+/// Every world setting, once: each entry `field: Type, Role, "help";`, the field named as the
 /// [`EnvConfig`] field it sets, its flag `--` and the field with hyphens, its type a
-/// [`WorldValue`].
+/// [`WorldValue`], its [`Role`] what an actor's file keeps of it.
 macro_rules! world_settings {
-    ($($field:ident: $ty:ty, $about:literal;)*) => {
+    ($($field:ident: $ty:ty, $role:ident, $about:literal;)*) => {
         /// Departures from SPEC's world; an absent field keeps SPEC's value (docs/SPEC.md
         /// §1–§3). Each field's meaning and unit are its help in [`WorldOverlay::SETTINGS`].
         #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -153,7 +167,15 @@ macro_rules! world_settings {
                 field: stringify!($field),
                 about: $about,
                 choices: <$ty as WorldValue>::CHOICES,
+                role: Role::$role,
             }),*];
+
+            /// The settings given here whose role `keep` takes.
+            fn only(&self, keep: impl Fn(Role) -> bool) -> WorldOverlay {
+                WorldOverlay {$(
+                    $field: if keep(Role::$role) { self.$field } else { None },
+                )*}
+            }
 
             /// The overlay that `values` give, each a setting's field and its value; an error
             /// names a field that is no setting, or a value of the wrong kind (a number for a
@@ -238,34 +260,28 @@ macro_rules! world_settings {
 }
 
 world_settings! {
-        proximity_unit: f64,
-            "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an \
-            open reading: 1 reads metres, the default; 200 sensor ranges; 800 arena \
-            sides)";
-        target_offset_range: f64,
-            "The range the target offset d_target is normalized by, m (SPEC §2: the \
-            sensor range)";
-        obstacle_offset_range: f64,
-            "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the \
-            sensor range)";
-        obstacle_reading: ObstacleReading,
-            "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, \
-            the nearest point of the nearest disc or wall (SPEC's); per_axis, the \
-            nearest surface along each axis; discs, the nearest disc only (the walls \
-            left to p_UAV)";
-        dt: f64,
-            "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole \
-            period runs the search and tracking actors in one world";
-        target_spawn_within: f64,
-            "Spawn the target at most this far from the UAV at a random start, m (SPEC \
-            §1: anywhere)";
-        collision_reward: f64,
-            "The reward of a collision, the terminal penalty of every task (paper: \
-            −200)";
-        braking_reward: f64,
-            "A shaping reward for flying too fast towards a wall or disc to stop short \
-            of the safety distance, per step, scaled by the overshoot (not the paper's; \
-            SPEC: 0, off)";
+    proximity_unit: f64, Reward,
+        "The unit of d in the proximity reward r_pro = 5/(d + 0.5), m (SPEC §3, an open \
+         reading: 1 reads metres, the default; 200 sensor ranges; 800 arena sides)";
+    target_offset_range: f64, Input,
+        "The range the target offset d_target is normalized by, m (SPEC §2: the sensor range)";
+    obstacle_offset_range: f64, Input,
+        "The range the obstacle offset d_obs is normalized by, m (SPEC §2: the sensor range)";
+    obstacle_reading: ObstacleReading, Input,
+        "What the obstacle offset d_obs reads (SPEC §2, an open reading): nearest, the nearest \
+         point of the nearest disc or wall (SPEC's); per_axis, the nearest surface along each \
+         axis; discs, the nearest disc only (the walls left to p_UAV)";
+    dt: f64, Input,
+        "The sampling interval Δt, s (SPEC §1: 0.1), of every task: the whole period runs the \
+         search and tracking actors in one world";
+    target_spawn_within: f64, Start,
+        "Spawn the target at most this far from the UAV at a random start, m (SPEC §1: \
+         anywhere)";
+    collision_reward: f64, Reward,
+        "The reward of a collision, the terminal penalty of every task (paper: −200)";
+    braking_reward: f64, Reward,
+        "A shaping reward for flying too fast towards a wall or disc to stop short of the \
+         safety distance, per step, scaled by the overshoot (not the paper's; SPEC: 0, off)";
 }
 
 /// The error of a value of the wrong kind for `field`.
@@ -316,30 +332,19 @@ impl WorldOverlay {
         self.apply(&EnvConfig::default())
     }
 
-    /// The settings that change what an actor observes or how its actions move the UAV: what
-    /// its file records, and what a world that runs it must match. The others (rewards, the
-    /// target's spawn) change only the returns and the starts.
+    /// The settings that change what an actor observes or how its actions move the UAV (each
+    /// declared [`Role::Input`]): what its file records, and what a world that runs it must
+    /// match. The others change only the returns and the starts.
     pub fn inputs(&self) -> WorldOverlay {
-        WorldOverlay {
-            target_offset_range: self.target_offset_range,
-            obstacle_offset_range: self.obstacle_offset_range,
-            obstacle_reading: self.obstacle_reading,
-            dt: self.dt,
-            ..WorldOverlay::default()
-        }
+        self.only(|role| role == Role::Input)
     }
 
     /// What an actor's file records (issue 48): its inputs, and the settings of the rewards it
-    /// was trained on (`proximity_unit`, `collision_reward`, `braking_reward`), so that a world
-    /// made from the file alone pays the returns its training saw; the target's spawn, which
-    /// changes only the starts, is left out.
+    /// was trained on ([`Role::Reward`]), so that a world made from the file alone pays the
+    /// returns its training saw; the target's spawn ([`Role::Start`]), which changes only the
+    /// starts, is left out.
     pub fn recorded(&self) -> WorldOverlay {
-        WorldOverlay {
-            proximity_unit: self.proximity_unit,
-            collision_reward: self.collision_reward,
-            braking_reward: self.braking_reward,
-            ..self.inputs()
-        }
+        self.only(|role| role != Role::Start)
     }
 
     /// The settings given, as the command-line words that set them (`--dt 0.125 …`).
@@ -465,6 +470,36 @@ mod tests {
                     here: Some("0.125".into()),
                     there: None,
                 },
+            ]
+        );
+    }
+
+    /// An actor's file records its inputs and its rewards, never the target's spawn; a world
+    /// that runs it must match its inputs.
+    #[test]
+    fn what_an_actor_records_follows_each_settings_role() {
+        let every = every_setting();
+        let fields =
+            |o: WorldOverlay| -> Vec<&str> { o.values().iter().map(|(f, _)| *f).collect() };
+        assert_eq!(
+            fields(every.inputs()),
+            [
+                "target_offset_range",
+                "obstacle_offset_range",
+                "obstacle_reading",
+                "dt"
+            ]
+        );
+        assert_eq!(
+            fields(every.recorded()),
+            [
+                "proximity_unit",
+                "target_offset_range",
+                "obstacle_offset_range",
+                "obstacle_reading",
+                "dt",
+                "collision_reward",
+                "braking_reward"
             ]
         );
     }
