@@ -7,24 +7,12 @@ mod common;
 use std::path::Path;
 use std::process::Command;
 
-use common::{fresh_smoke, ok, refused, repro, says, table6, text};
+use common::{argv, fresh_smoke, ok, refused, repro, repro_line, says, table6, text};
 
-const ARGS: [&str; 14] = [
-    "lane",
-    "t6.yaml",
-    "--profile",
-    "smoke",
-    "--algorithm",
-    "td3",
-    "--seed",
-    "0",
-    "--every",
-    "500",
-    "--episodes",
-    "20",
-    "--work",
-    "w",
-];
+/// The lane every test here drives: Table 6's TD3 tracking run of seed 0 under the smoke
+/// profile, measured every 500 steps on 20 episodes, in `w/`.
+const LANE: &str =
+    "lane t6.yaml --profile smoke --algorithm td3 --seed 0 --every 500 --episodes 20 --work w";
 
 #[test]
 fn a_lane_measures_its_snapshots_and_is_adopted_as_the_manifests_run() {
@@ -32,10 +20,10 @@ fn a_lane_measures_its_snapshots_and_is_adopted_as_the_manifests_run() {
     let d = dir.path();
     table6(d);
     // Stopped with a checkpoint, then resumed: the same bytes as a run made in one go.
-    let stopped = repro(&[&ARGS[..], &["--stop-after", "1000"]].concat(), d);
+    let stopped = repro_line(d, &format!("{LANE} --stop-after 1000"), &[]);
     ok(&stopped);
     says(&stopped, "the same command resumes it");
-    let out = repro(&[&ARGS[..], &["--adopt", "--results", "r"]].concat(), d);
+    let out = repro_line(d, &format!("{LANE} --adopt --results r"), &[]);
     ok(&out);
     let rows = std::fs::read_to_string(d.join("work/lanes/study-rows.csv")).unwrap();
     let lines: Vec<&str> = rows.lines().collect();
@@ -58,7 +46,7 @@ fn a_lane_measures_its_snapshots_and_is_adopted_as_the_manifests_run() {
         "no snapshot in the store"
     );
     // Again: trained already, nothing measured twice, adopted already.
-    let again = repro(&[&ARGS[..], &["--adopt", "--results", "r"]].concat(), d);
+    let again = repro_line(d, &format!("{LANE} --adopt --results r"), &[]);
     ok(&again);
     says(&again, "holds");
     assert_eq!(
@@ -89,10 +77,10 @@ fn a_lane_refuses_what_is_no_run_of_the_manifest_or_no_name() {
     let dir = repro_io::TempDir::new();
     let d = dir.path();
     table6(d);
-    // Each bad input: the flags it adds to (or changes in) ARGS, and what the refusal says.
-    let with = |extra: &[&'static str]| -> Vec<&'static str> { [&ARGS[..], extra].concat() };
+    // Each bad input: the flags it adds to (or changes in) LANE, and what the refusal says.
+    let with = |extra: &[&'static str]| -> Vec<&'static str> { [&argv(LANE, &[]), extra].concat() };
     let changed = |at: usize, to: &'static str| {
-        let mut args = ARGS.to_vec();
+        let mut args = argv(LANE, &[]);
         args[at] = to;
         args
     };
@@ -117,7 +105,7 @@ fn a_lane_refuses_what_is_no_run_of_the_manifest_or_no_name() {
     }
     std::fs::create_dir_all(d.join("work/lanes")).unwrap();
     std::fs::write(d.join("work/lanes/study-rows.csv"), "not,the,study\n").unwrap();
-    let out = repro(&ARGS, d);
+    let out = repro_line(d, LANE, &[]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out));
     says(&out, "its header is not the study's");
     // A study's arm: another run, named by its own spec.
