@@ -10,8 +10,8 @@ use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
 use common::{
-    argv, edited, first_run, fresh_smoke, ok, profiles_in, refused, repro, repro_args, repro_line,
-    run_smoke, says, snapshot, table6, text, tiny_train,
+    argv, edited, first_run, fresh_smoke, ok, owned_argv, profiles_in, refused, repro, repro_args,
+    repro_line, run_smoke, says, snapshot, table6, text, tiny_train,
 };
 
 /// Makes a FIFO at `path` (mkfifo is in every Debian base image).
@@ -46,16 +46,11 @@ fn bad_input_is_refused_by_name_and_changes_nothing() {
     };
     // A profile the committed profiles file does not declare.
     let experiments = common::experiments().to_string_lossy().into_owned();
-    let unknown_profile = |command: &str| -> Vec<String> {
-        [
-            command,
-            "--profile",
-            "nonexistent",
-            "--experiments",
-            &experiments,
-        ]
-        .map(String::from)
-        .to_vec()
+    let unknown_profile = |command: &str| {
+        owned_argv(
+            "{} --profile nonexistent --experiments {}",
+            &[command, &experiments],
+        )
     };
     let mut cases: Vec<(Vec<String>, &str)> = vec![
         (train(&["--kernel", "fast"]), "--kernel"),
