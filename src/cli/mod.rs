@@ -446,16 +446,20 @@ fn parse_task(s: &str) -> Result<Task, String> {
 }
 
 fn parse_algorithm(s: &str) -> Result<Algorithm, String> {
-    Algorithm::ALL
-        .into_iter()
-        .find(|a| a.name() == s)
-        .ok_or_else(|| {
-            let names: Vec<&str> = Algorithm::ALL.iter().map(|a| a.name()).collect();
-            format!(
-                "unknown algorithm `{s}`: expected one of {}",
-                names.join(", ")
-            )
-        })
+    parse_named(&Algorithm::ALL, Algorithm::name, "algorithm", s)
+}
+
+/// The one of `all` named `s`; an error names `what` it is and every name it may be.
+fn parse_named<T: Copy>(
+    all: &[T],
+    name: fn(T) -> &'static str,
+    what: &str,
+    s: &str,
+) -> Result<T, String> {
+    all.iter().copied().find(|&v| name(v) == s).ok_or_else(|| {
+        let names: Vec<&str> = all.iter().map(|&v| name(v)).collect();
+        format!("unknown {what} `{s}`: expected one of {}", names.join(", "))
+    })
 }
 
 /// A bad flag, field or input file: exit status 2, as clap's own usage errors.

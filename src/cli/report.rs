@@ -149,13 +149,7 @@ pub struct BandsArgs {
 
 fn parse_metric(s: &str) -> Result<repro_experiment::manifest::Metric, String> {
     use repro_experiment::manifest::Metric;
-    Metric::ALL
-        .into_iter()
-        .find(|m| m.name() == s)
-        .ok_or_else(|| {
-            let names: Vec<&str> = Metric::ALL.iter().map(|m| m.name()).collect();
-            format!("unknown metric `{s}`: expected one of {}", names.join(", "))
-        })
+    super::parse_named(&Metric::ALL, Metric::name, "metric", s)
 }
 
 /// `repro bands --bless`: the bands blessed afresh, checked as the profiles read them, then
@@ -171,8 +165,9 @@ fn bless(
             .map_err(|e| usage(format!("{}: {e}", file.display())))?,
         false => String::new(),
     };
-    let b = repro_report::bands::bless(report, &existing, metrics)
-        .map_err(|e| usage(format!("{}: {e}", file.display())))?;
+    let none = repro_experiment::profiles::ProfileBands::new();
+    let bands = profiles.bands.get(&report.profile).unwrap_or(&none);
+    let b = repro_report::bands::bless(report, &existing, bands, metrics);
     // What the profiles and every manifest will read: refused before anything is written.
     let mut check = profiles.clone();
     check.add_bands(report.profile.clone(), &b.text, &file)?;

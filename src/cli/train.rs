@@ -116,11 +116,10 @@ impl clap::Args for TrainingArgs {
 /// The run's spec the flags give (every training setting through `Settings`, the one type a
 /// manifest's `training:` gives too), validated; a bad value is a usage error naming its flag.
 fn spec_of(args: &Args) -> Result<TrainSpec, Box<dyn Error>> {
-    let settings = &args.training.settings;
-    let steps = settings.steps.unwrap_or(defaults::STEPS);
-    let batch = settings.batch.unwrap_or(defaults::BATCH);
-    let mut spec = TrainSpec::new(args.task, args.algorithm, steps, batch, args.seed);
-    settings.apply(&mut spec);
+    let mut spec = args
+        .training
+        .settings
+        .spec(args.task, args.algorithm, args.seed);
     spec.env = args.world.config()?.for_task(args.task);
     spec.validate()
         .map_err(|(field, msg)| usage(format!("{}: {msg}", flag_of(&field))))?;

@@ -97,16 +97,8 @@ impl Manifest {
             .flat_map(|n| n.algorithms.iter().map(|&a| (n.task, a)));
         for (task, algorithm) in pairs {
             for &seed in seeds.of(algorithm) {
-                let settings = training.for_task(task);
-                let mut train = TrainSpec::new(
-                    task,
-                    algorithm,
-                    settings.steps.unwrap_or(defaults::STEPS),
-                    settings.batch.unwrap_or(defaults::BATCH),
-                    seed,
-                );
+                let mut train = training.for_task(task).spec(task, algorithm, seed);
                 train.env = env.for_task(task);
-                settings.apply(&mut train);
                 runs.push(RunSpec::new(train, episodes, eval_seed));
             }
         }

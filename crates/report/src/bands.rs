@@ -8,13 +8,12 @@
 //! shift of the seeds' mean that a rerun of as many seeds leaves it with probability 0.8; and
 //! each band that cannot fail, or fails on one side only, named.
 
-use std::collections::BTreeMap;
-
 use statrs::distribution::{ContinuousCDF, Normal};
 
 use super::{Report, Value, Verdict};
 use crate::stats::seeds::{for_each_subset, students_t_quantile, Summary};
 use repro_experiment::manifest::{Kind, Metric, Row};
+use repro_experiment::profiles::ProfileBands;
 
 /// One checked cell's band, measured.
 #[derive(Clone, Debug, PartialEq)]
@@ -299,18 +298,20 @@ fn written(metric: Metric, x: f64) -> String {
 }
 
 /// The bands of `report`'s profile blessed afresh (`metrics`: only these, the rest kept as
-/// `existing`, the bands file's text, has them): each checked cell with a value, by the rule of
-/// docs/CHOICES.md. Two seeds or more: the prediction interval for the mean of a rerun of as
-/// many, `blessed`, at α = 0.05 / K per cell (K the checked cells with a value: Bonferroni, so a
-/// rerun of an unchanged profile leaves some band with probability at most 5 %); fewer: the
-/// cell's interval `widened`. Items, rows and metrics in the manifests' order, tables first;
-/// `existing`'s first two comment lines kept as the header.
-pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Blessing, String> {
-    let mut bands: Bands = if existing.trim().is_empty() {
-        Bands::new()
-    } else {
-        serde_yaml::from_str(existing).map_err(|e| e.to_string())?
-    };
+/// `existing`, the bands as the profiles read them, has them): each checked cell with a value,
+/// by the rule of docs/CHOICES.md. Two seeds or more: the prediction interval for the mean of a
+/// rerun of as many, `blessed`, at α = 0.05 / K per cell (K the checked cells with a value:
+/// Bonferroni, so a rerun of an unchanged profile leaves some band with probability at most
+/// 5 %); fewer: the cell's interval `widened`. Items, rows and metrics in the manifests' order,
+/// tables first; the first two comment lines of `existing_text` (the bands file as it is) kept
+/// as the header.
+pub fn bless(
+    report: &Report,
+    existing_text: &str,
+    existing: &ProfileBands,
+    metrics: &[Metric],
+) -> Blessing {
+    let mut bands = existing.clone();
     let (found, order) = checked_cells(report);
     let alpha = crate::stats::seeds::ALPHA / found.len().max(1) as f64;
     let (mut blessed_now, mut by_prediction) = (0, 0);
@@ -339,7 +340,7 @@ pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Bles
             .insert(*metric, band);
         blessed_now += 1;
     }
-    let kept: Vec<&str> = existing
+    let kept: Vec<&str> = existing_text
         .lines()
         .filter(|l| l.starts_with('#'))
         .take(2)
@@ -349,17 +350,14 @@ pub fn bless(report: &Report, existing: &str, metrics: &[Metric]) -> Result<Bles
     } else {
         kept.iter().map(|l| format!("{l}\n")).collect()
     };
-    Ok(Blessing {
+    Blessing {
         text: header + &bands_text(&bands, &order),
         blessed: blessed_now,
         cells: found.len(),
         by_prediction,
         alpha,
-    })
+    }
 }
-
-/// A bands file's bands: item, row, metric.
-type Bands = BTreeMap<String, BTreeMap<Row, BTreeMap<Metric, [f64; 2]>>>;
 
 /// An item's stem and its checked cells (row, metric) in its manifest's order.
 type Order = Vec<(String, Vec<(Row, Metric)>)>;
@@ -367,12 +365,12 @@ type Order = Vec<(String, Vec<(Row, Metric)>)>;
 /// Every checked cell of `report` with a value (its item's stem, row, metric and value), in its
 /// manifest's order of checks; and every item's checked cells, tables first, by number.
 fn checked_cells(report: &Report) -> (Vec<(String, Row, Metric, &Value)>, Order) {
-    let (mut found, mut order) = (Vec::new(), Vec::new());
+    let (mut found, mut order): (_, Vec<(String, _, Vec<_>)>) = (Vec::new(), Vec::new());
     for t in &report.tables {
         let manifest = &report.items[t.item].manifest;
         let stem = manifest.reproduces.stem();
         let cells = manifest.checks.iter().map(|c| (c.row, c.metric)).collect();
-        order.push((stem.clone(), cells));
+        order.push((stem.clone(), manifest.reproduces.item(), cells));
         for check in &manifest.checks {
             let value = t
                 .rows
@@ -388,18 +386,17 @@ fn checked_cells(report: &Report) -> (Vec<(String, Row, Metric, &Value)>, Order)
             }
         }
     }
-    let number = |stem: &str| -> u32 {
-        stem.trim_start_matches(char::is_alphabetic)
-            .parse()
-            .unwrap_or(u32::MAX)
-    };
-    order.sort_by_key(|(stem, _)| (!stem.starts_with("table"), number(stem)));
+    order.sort_by_key(|(_, item, _)| *item);
+    let order = order
+        .into_iter()
+        .map(|(stem, _, cells)| (stem, cells))
+        .collect();
     (found, order)
 }
 
 /// `bands` as a bands file writes them, items, rows and metrics in `order` (an item, a row or a
 /// metric without a band left out).
-fn bands_text(bands: &Bands, order: &Order) -> String {
+fn bands_text(bands: &ProfileBands, order: &Order) -> String {
     let mut text = String::new();
     for (stem, cells) in order {
         let Some(rows) = bands.get(stem).filter(|r| !r.is_empty()) else {

@@ -11,7 +11,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{Exploration, TrainSpec};
+use crate::learn::agent::Algorithm;
 use crate::learn::nn::Kernel;
+use repro_sim::env::Task;
 
 /// Every training setting, once: `$then!` is called with the list, each entry
 /// `/// doc` `field: Type => spec.path, always|given, "what an error calls it";` (`always`: a
@@ -212,6 +214,18 @@ macro_rules! define_settings {
 }
 
 training_settings!(define_settings);
+
+impl Settings {
+    /// A fresh spec of `task`, `algorithm` and `seed` with these settings (SPEC §4's budget and
+    /// batch where they give none): what a manifest's run and `repro train`'s flags make.
+    pub fn spec(&self, task: Task, algorithm: Algorithm, seed: u64) -> TrainSpec {
+        let steps = self.steps.unwrap_or(super::defaults::STEPS);
+        let batch = self.batch.unwrap_or(super::defaults::BATCH);
+        let mut spec = TrainSpec::new(task, algorithm, steps, batch, seed);
+        self.apply(&mut spec);
+        spec
+    }
+}
 
 /// Every training setting's field, in the declaration's order.
 pub fn fields() -> impl Iterator<Item = &'static str> {
