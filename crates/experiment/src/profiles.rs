@@ -3,7 +3,7 @@
 //!
 //! A profile is the paper profile's settings with its departures, field by field. `paper`,
 //! `reference` and `smoke` run on every paper item; an optional profile names the `items` it
-//! runs on. A manifest is composed with them when it is loaded (`Manifest::compose`): the
+//! runs on. A manifest is composed with them when it is loaded (`ManifestFile::compose`): the
 //! resolved manifest carries each profile that runs on its item, so everything downstream reads
 //! one value whatever file it was written in.
 
@@ -212,7 +212,7 @@ impl Profiles {
     }
 
     /// Adds `profile`'s bands from `text` (read from `file`): each band finite and ordered.
-    /// Whether each names a check of its item is the manifest's to say (`Manifest::compose`).
+    /// Whether each names a check of its item is the manifest's to say (`ManifestFile::compose`).
     pub fn add_bands(
         &mut self,
         profile: String,
